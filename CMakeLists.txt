@@ -1,0 +1,68 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.22)
+project(jointbench VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(GSL REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Sources are globbed per folder so that adding a joint, a solver or a case is adding one file.
+# The library holds everything but the command-line entry point and the microbenchmarks.
+file(GLOB_RECURSE JB_LIB_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/models/*.cc ${CMAKE_SOURCE_DIR}/solvers/*.cc
+     ${CMAKE_SOURCE_DIR}/bench/cases/*.cc ${CMAKE_SOURCE_DIR}/bench/harness/*.cc
+     ${CMAKE_SOURCE_DIR}/bench/cli/*.cc)
+list(FILTER JB_LIB_SOURCES EXCLUDE REGEX ".*/bench/cli/main\\.cc$")
+add_library(jointbench_lib STATIC ${JB_LIB_SOURCES})
+target_include_directories(jointbench_lib PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(jointbench_lib PUBLIC Eigen3::Eigen Ceres::ceres GSL::gsl yaml-cpp
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Version strings recorded in run records (bench/harness/run_record.cc).
+find_package(Git QUIET)
+target_compile_definitions(jointbench_lib PUBLIC
+  JB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  JB_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  JB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}"
+  JB_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  JB_CERES_VERSION="${Ceres_VERSION}"
+  JB_GSL_VERSION="${GSL_VERSION}"
+  JB_YAMLCPP_VERSION="${yaml-cpp_VERSION}")
+
+add_executable(jointbench bench/cli/main.cc)
+target_link_libraries(jointbench PRIVATE jointbench_lib)
+
+file(GLOB_RECURSE JB_MICRO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/micro/*.cc)
+if(JB_MICRO_SOURCES)
+  add_executable(jointbench_micro ${JB_MICRO_SOURCES})
+  target_link_libraries(jointbench_micro PRIVATE jointbench_lib benchmark::benchmark)
+endif()
+
+enable_testing()
+file(GLOB_RECURSE JB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
+add_executable(jointbench_tests ${JB_TEST_SOURCES})
+target_link_libraries(jointbench_tests PRIVATE jointbench_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(jointbench_tests PRIVATE
+  JB_BINARY="$<TARGET_FILE:jointbench>")
+add_dependencies(jointbench_tests jointbench)
+include(GoogleTest)
+# Tests whose name contains "Long" sweep meshes and are labelled `long`; CI runs `-LE long`.
+gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     TEST_FILTER "-*Long*")
+gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     TEST_FILTER "*Long*" TEST_SUFFIX ".long" PROPERTIES LABELS long)

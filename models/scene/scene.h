@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+// The scene: the immutable description of an open chain of beams, as the user declared it in a
+// YAML file (DESIGN.md §5). Nothing here is assembled or solved; see models/problem.h.
+//
+// Units: any consistent set (lengths L, forces F): stiffnesses EA, GA in F, EI, GJ in F L^2,
+// pivot springs in F L / rad, prismatic springs in F / L, distributed loads in F / L.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "models/types.h"
+
+namespace jb {
+
+// Diagonal section stiffness of energy (5), generalised: material shear/axial stiffness
+// C = diag(GA1, GA2, EA) acting on (v_1, v_2, v_3 - 1) and bending/torsion stiffness
+// D = diag(EI1, EI2, GJ) acting on (u_1, u_2, u_3) - curvature0. The report's isotropic section
+// is GA1 = GA2 = G S, EA = E S, EI1 = EI2 = E I, GJ = 2 G I (its torsion term is G I u_3^2).
+struct Section {
+  double EA = 0, GA1 = 0, GA2 = 0;
+  double EI1 = 0, EI2 = 0, GJ = 0;
+  Vec3 curvature0 = Vec3::Zero();  // u^0, material components, 1/L
+  Vec3 C() const { return {GA1, GA2, EA}; }
+  Vec3 D() const { return {EI1, EI2, GJ}; }
+};
+
+struct BeamSpec {
+  std::string id;
+  double length = 0;  // l_i, L
+  int elements = 0;   // N
+  Section section;
+  // First beam: R_WB of its reference frame at s = 0 (columns d_1, d_2, d_3; from `direction`
+  // and `normal`). Later beams: the relative rotation R_PC with R_ref(child, 0) =
+  // R_ref(parent, l) * R_PC. The `rotation` key holds the matrix R_1 of (1), whose row i are the
+  // components of e^2_i in the basis e^1, so R_PC = R_1^T.
+  Mat3 rotation = Mat3::Identity();
+  int line = 0;  // line of the beam's entry in the scene file, for messages
+};
+
+enum class SupportType { kClamp, kPivot };
+
+struct SupportSpec {
+  SupportType type = SupportType::kClamp;
+  Vec3 axis_W = Vec3::UnitZ();  // u_0 of (9), unit; only for kPivot
+  int line = 0;
+};
+
+enum class JointType { kRigid, kPivot, kPrismatic, kCylindrical };
+enum class PivotLaw { kCosine, kLinear };
+
+// One joint between beam k and beam k+1. A pivot (13)-(15) shares director `axis_index` of the
+// parent's end frame with the child's start frame; a prismatic joint (30)-(33) slides along
+// `slide_axis`; a cylindrical joint (35)-(37) does both.
+struct JointSpec {
+  JointType type = JointType::kRigid;
+  // Pivot part (kPivot, kCylindrical).
+  int axis_index = 2;  // 0-based director index i_1 = i_2 (scene key `axis`, 1..3)
+  PivotLaw law = PivotLaw::kCosine;
+  double kappa = 0;  // kappa_1 of (14), F L / rad
+  // Prismatic part (kPrismatic, kCylindrical).
+  Vec3 slide_axis = Vec3::UnitX();  // c_1 of (30), unit, world components in the reference state
+  double kappa_slide = 0;           // hat kappa_1 of (31), F / L
+  double bound = std::numeric_limits<double>::infinity();  // B of (33), L
+  bool convected = false;  // false: c_1 space-fixed (the report); true: turns with beam k's end
+  int line = 0;
+
+  bool HasAngle() const { return type == JointType::kPivot || type == JointType::kCylindrical; }
+  bool HasSlide() const {
+    return type == JointType::kPrismatic || type == JointType::kCylindrical;
+  }
+};
+
+enum class LoadType { kTipForce, kDistributedForce, kTipMoment };
+
+struct LoadSpec {
+  LoadType type = LoadType::kTipForce;
+  int beam = 0;                // index into Scene::beams
+  Vec3 value_W = Vec3::Zero();  // F (force), F / L (distributed), F L (moment), world frame
+  int line = 0;
+};
+
+enum class Kinematics { kMidpoint, kHelicoidal };
+
+// The optional `solver:` block of a scene; the command line overrides any of it.
+struct SolverSpec {
+  std::string name = "ceres-energy";
+  std::optional<double> tolerance;      // relative equilibrium residual, > 0
+  std::optional<int> max_iterations;    // > 0
+  std::optional<std::string> trust_region;   // "lm" | "dogleg" (Ceres solvers)
+  std::optional<std::string> linear_solver;  // "auto" | "dense-qr" | "sparse-cholesky"
+  int line = 0;
+};
+
+struct Scene {
+  std::string name;
+  std::string file;  // path the scene was read from ("" when built in code)
+  std::vector<BeamSpec> beams;
+  SupportSpec support;
+  std::vector<JointSpec> joints;  // joints.size() == beams.size() - 1
+  std::vector<LoadSpec> loads;
+  std::optional<SolverSpec> solver;
+  Kinematics kinematics = Kinematics::kMidpoint;
+
+  int BeamIndex(const std::string& id) const {
+    for (size_t i = 0; i < beams.size(); ++i)
+      if (beams[i].id == id) return static_cast<int>(i);
+    return -1;
+  }
+  double TotalLength() const {
+    double l = 0;
+    for (const auto& b : beams) l += b.length;
+    return l;
+  }
+};
+
+// Deterministic unit vector orthogonal to `d3` (the default `normal`): the projection of the
+// world axis least aligned with d3.
+Vec3 DefaultNormal(const Vec3& d3);
+
+// Reference frame R_WB = [d1 d2 d3] from a direction d3 and a normal d1 (both unit, orthogonal).
+Mat3 FrameFromDirectionNormal(const Vec3& d3, const Vec3& d1);
+
+}  // namespace jb
