@@ -117,7 +117,7 @@ struct Scene {
 };
 
 // Deterministic unit vector orthogonal to `d3` (the default `normal`): the projection of the
-// world axis least aligned with d3.
+// world z axis, or of the x axis when |d3_z| >= 0.9.
 Vec3 DefaultNormal(const Vec3& d3);
 
 // Reference frame R_WB = [d1 d2 d3] from a direction d3 and a normal d1 (both unit, orthogonal).

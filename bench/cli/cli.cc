@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#include "bench/cli/cli.h"
+
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "bench/cli/commands.h"
+
+namespace jb {
+
+int RunCli(int argc, char** argv) {
+  CLI::App app{"jointbench: joint models in chains of geometrically exact beams"};
+  app.require_subcommand(1);
+  RegisterSolveCommand(app);
+  RegisterSolversCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  return CommandStatus();
+}
+
+}  // namespace jb

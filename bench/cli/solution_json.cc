@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#include "bench/cli/solution_json.h"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "solvers/residual.h"
+
+namespace jb {
+namespace {
+
+nlohmann::json Vec(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
+const char* JointTypeName(JointType t) {
+  switch (t) {
+    case JointType::kRigid: return "rigid";
+    case JointType::kPivot: return "pivot";
+    case JointType::kPrismatic: return "prismatic";
+    case JointType::kCylindrical: return "cylindrical";
+  }
+  return "?";
+}
+
+nlohmann::json JointJson(const Problem& problem, const VecX& x, int k) {
+  const JointModel& j = problem.joint(k);
+  const auto& cb = problem.joint_layout(k).coord_blocks;
+  double angle = 0, slide = 0;
+  bool at_bound = false;
+  for (int i = 0; i < j.NumCoordinates(); ++i) {
+    const Block& b = problem.blocks()[cb[i]];
+    if (j.Kind(i) == CoordinateKind::kAngle) {
+      angle = x[b.offset];
+    } else {
+      slide = x[b.offset];
+      at_bound = AtBound(b, slide);
+    }
+  }
+  return {{"type", JointTypeName(j.Type())}, {"angle", angle}, {"slide", slide},
+          {"at_bound", at_bound}};
+}
+
+}  // namespace
+
+nlohmann::json SolutionToJson(const Problem& problem, const VecX& x, const Report& report) {
+  const Scene& scene = problem.scene();
+  nlohmann::json j;
+  j["scene"] = scene.name;
+  j["file"] = scene.file;
+  j["kinematics"] = scene.kinematics == Kinematics::kMidpoint ? "midpoint" : "helicoidal";
+  j["load_factor"] = problem.options().load_factor;
+  j["solver"] = report.ToJson();
+  j["energy"] = report.energy;
+  j["residual"] = report.residual;
+  j["elements"] = problem.total_elements();
+  const auto frames = NodeFrames(problem, x);
+  j["beams"] = nlohmann::json::array();
+  for (size_t b = 0; b < frames.size(); ++b) {
+    const NodeFrame& tip = frames[b].back();
+    const Mat3 R = tip.q.toRotationMatrix();
+    nlohmann::json nodes = nlohmann::json::array();
+    for (const NodeFrame& f : frames[b]) nodes.push_back(Vec(f.r_W));
+    j["beams"].push_back({{"id", scene.beams[b].id},
+                          {"elements", problem.beams()[b].elements},
+                          {"tip",
+                           {{"position", Vec(tip.r_W)},
+                            {"directors", {Vec(R.col(0)), Vec(R.col(1)), Vec(R.col(2))}}}},
+                          {"nodes", nodes}});
+  }
+  j["joints"] = nlohmann::json::array();
+  for (int k = 0; k < problem.num_joints(); ++k) j["joints"].push_back(JointJson(problem, x, k));
+  const SupportModel& s = problem.support();
+  j["support"] = {{"type", s.type == SupportType::kClamp ? "clamp" : "pivot"},
+                  {"angle", s.block >= 0 ? x[problem.blocks()[s.block].offset] : 0.0}};
+  return j;
+}
+
+void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error("error while writing '" + path + "'");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot move '" + tmp + "' to '" + path + "'");
+}
+
+}  // namespace jb

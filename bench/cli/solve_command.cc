@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+// `jointbench solve SCENE.yaml [--solver NAME] [--tolerance T] [--elements N] [--json OUT]`.
+#include <iostream>
+#include <memory>
+
+#include "bench/cli/commands.h"
+#include "bench/cli/solution_json.h"
+#include "models/scene/scene_error.h"
+#include "models/scene/scene_reader.h"
+
+namespace jb {
+
+int& CommandStatus() {
+  static int status = 0;
+  return status;
+}
+
+void SolverFlags::Add(CLI::App* cmd) {
+  cmd->add_option("--solver", solver, "solver name (see `jointbench solvers`)");
+  cmd->add_option("--tolerance", tolerance, "relative equilibrium residual to reach");
+  cmd->add_option("--max-iterations", max_iterations, "iteration cap");
+  cmd->add_option("--trust-region", trust_region, "ceres-*: lm | dogleg");
+  cmd->add_option("--linear-solver", linear_solver, "ceres-*: auto | dense-qr | sparse-cholesky");
+  cmd->add_flag("--verbose", verbose, "print the residual at every iteration on stderr");
+  cmd->add_flag("--trajectory", trajectory, "record residual and energy per iteration");
+}
+
+SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
+  SolverChoice c;
+  const int line = scene.solver ? scene.solver->line : 0;
+  c.name = scene.solver ? scene.solver->name : "ceres-energy";
+  if (scene.solver) {
+    if (scene.solver->tolerance) c.options.tolerance = *scene.solver->tolerance;
+    if (scene.solver->max_iterations) c.options.max_iterations = *scene.solver->max_iterations;
+    if (scene.solver->trust_region) c.options.trust_region = *scene.solver->trust_region;
+    if (scene.solver->linear_solver) c.options.linear_solver = *scene.solver->linear_solver;
+  }
+  std::string where = "solver.name";
+  if (!f.solver.empty()) c.name = f.solver, where = "--solver";
+  if (f.tolerance != 0) c.options.tolerance = f.tolerance;
+  if (f.max_iterations != 0) c.options.max_iterations = f.max_iterations;
+  if (!f.trust_region.empty()) c.options.trust_region = f.trust_region;
+  if (!f.linear_solver.empty()) c.options.linear_solver = f.linear_solver;
+  c.options.verbose = f.verbose;
+  c.options.record_trajectory = f.trajectory;
+  if (!MakeSolver(c.name)) {
+    std::string names;
+    for (const auto& n : SolverNames()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(scene.file, line, where,
+                     "unknown solver '" + c.name + "', expected one of " + names);
+  }
+  std::string error;
+  if (!c.options.IsValid(&error)) throw InputError(scene.file, line, "solver", error);
+  return c;
+}
+
+namespace {
+
+struct SolveArgs {
+  std::string scene_path, json_path;
+  int elements = 0;
+  double load_factor = 1.0;
+  SolverFlags flags;
+};
+
+int RunSolve(const SolveArgs& a) {
+  try {
+    const Scene scene = ReadSceneFile(a.scene_path);
+    const SolverChoice choice = ChooseSolver(scene, a.flags);
+    if (a.elements < 0)
+      throw InputError(a.scene_path, 0, "--elements", "must be a positive integer");
+    Problem problem(scene, {a.elements, a.load_factor});
+    VecX x = problem.x_ref();
+    const Report report = MakeSolver(choice.name)->Solve(problem, choice.options, &x);
+    if (report.status == SolverStatus::kInvalidInput) {
+      std::cerr << a.scene_path << ":" << (scene.solver ? scene.solver->line : 0)
+                << ": key 'solver.name': " << report.message << "\n";
+      return 2;
+    }
+    std::cerr << report.BriefReport() << "\n";
+    if (!a.json_path.empty()) WriteJsonFile(a.json_path, SolutionToJson(problem, x, report));
+    return report.converged() ? 0 : 1;
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+void RegisterSolveCommand(CLI::App& app) {
+  auto args = std::make_shared<SolveArgs>();
+  CLI::App* cmd = app.add_subcommand("solve", "solve the equilibrium of a scene");
+  cmd->add_option("scene", args->scene_path, "scene file (YAML, DESIGN.md §5)")->required();
+  cmd->add_option("--elements", args->elements, "override every beam's element count");
+  cmd->add_option("--json", args->json_path, "write the solution as JSON");
+  cmd->add_option("--load-factor", args->load_factor, "scale every load by this factor");
+  args->flags.Add(cmd);
+  cmd->callback([args] { CommandStatus() = RunSolve(*args); });
+}
+
+void RegisterSolversCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("solvers", "list the solvers and their options");
+  cmd->callback([] {
+    for (const auto& name : SolverNames()) {
+      std::cout << name << "\n    " << MakeSolver(name)->Description() << "\n";
+    }
+    std::cout << "options: --tolerance T (default 1e-10), --max-iterations K (2000), "
+                 "--trust-region lm|dogleg, --linear-solver auto|dense-qr|sparse-cholesky, "
+                 "--trajectory, --verbose\n";
+    CommandStatus() = 0;
+  });
+}
+
+}  // namespace jb

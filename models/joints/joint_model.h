@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+// JointModel: the extension point for a joint between beam k (parent) and beam k+1 (child),
+// in reduced coordinates (DESIGN.md §2): the constraints of the report's manifold K hold by
+// construction, never by penalty.
+//
+// Contract of an implementation:
+//   * NumCoordinates() in {0, 1, 2}; coordinate kinds and box bounds (slides: -B <= delta <= B).
+//   * ChildFrame: the child's start frame (r_C, q_C) from the parent's end frame (r_P, q_P) and
+//     the coordinates; at coordinates 0 and the parent's reference frame it is the child's
+//     reference frame.
+//   * Potential: Q(coords) - n_W . (r_C - r_P) - M_W . theta_W, the spring energy minus the
+//     work, through the joint's own motion, of the force n_W and conservative moment M_W that
+//     the joint transmits (the loads applied downstream). theta_W is the spatial rotation
+//     vector of the joint's relative rotation, accumulated (not wrapped): phi R_P e_axis.
+//   * Squares / SquaresConstant: Potential = 1/2 |Squares|^2 + SquaresConstant, exactly, when
+//     SquaresSupported(); used by the ceres-energy solver (DESIGN.md §3.1).
+// Implementations write each of these once, templated on the scalar (JointModelT below).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <ceres/jet.h>
+
+#include "models/scene/scene.h"
+
+namespace jb {
+
+enum class CoordinateKind { kAngle, kSlide };
+
+// Stride of the dynamic automatic differentiation of the terms that involve joints.
+inline constexpr int kJetStride = 16;
+using JetD = ceres::Jet<double, kJetStride>;
+
+// The transmitted load through a joint (sums of the loads applied downstream of it).
+struct TransmittedLoad {
+  Vec3 n_W = Vec3::Zero();  // force, F
+  Vec3 M_W = Vec3::Zero();  // conservative moment, F L
+};
+
+class JointModel {
+ public:
+  virtual ~JointModel() = default;
+  virtual JointType Type() const = 0;
+  virtual int NumCoordinates() const = 0;
+  virtual CoordinateKind Kind(int i) const = 0;
+  virtual double LowerBound(int i) const = 0;
+  virtual double UpperBound(int i) const = 0;
+
+  virtual void ChildFrame(const double* r_P, const double* q_P, const double* coords,
+                          double* r_C, double* q_C) const = 0;
+  virtual void ChildFrame(const JetD* r_P, const JetD* q_P, const JetD* coords, JetD* r_C,
+                          JetD* q_C) const = 0;
+  virtual double Potential(const double* q_P, const double* coords,
+                           const TransmittedLoad& load) const = 0;
+  virtual JetD Potential(const JetD* q_P, const JetD* coords,
+                         const TransmittedLoad& load) const = 0;
+
+  // Sum-of-squares form. `why` receives the reason when unsupported.
+  virtual bool SquaresSupported(const TransmittedLoad& load, std::string* why) const = 0;
+  virtual int NumSquares() const = 0;
+  virtual double SquaresConstant(const TransmittedLoad& load) const = 0;
+  virtual void Squares(const double* q_P, const double* coords, const TransmittedLoad& load,
+                       double* res) const = 0;
+  virtual void Squares(const JetD* q_P, const JetD* coords, const TransmittedLoad& load,
+                       JetD* res) const = 0;
+};
+
+// Implements the virtual interface from templated members of Derived:
+//   template <T> void ChildFrameT(const T* r_P, const T* q_P, const T* coords, T* r_C, T* q_C);
+//   template <T> T PotentialT(const T* q_P, const T* coords, const TransmittedLoad&);
+//   template <T> void SquaresT(const T* q_P, const T* coords, const TransmittedLoad&, T* res);
+template <typename Derived>
+class JointModelT : public JointModel {
+ public:
+  void ChildFrame(const double* r_P, const double* q_P, const double* c, double* r_C,
+                  double* q_C) const override {
+    self().ChildFrameT(r_P, q_P, c, r_C, q_C);
+  }
+  void ChildFrame(const JetD* r_P, const JetD* q_P, const JetD* c, JetD* r_C,
+                  JetD* q_C) const override {
+    self().ChildFrameT(r_P, q_P, c, r_C, q_C);
+  }
+  double Potential(const double* q_P, const double* c, const TransmittedLoad& l) const override {
+    return self().PotentialT(q_P, c, l);
+  }
+  JetD Potential(const JetD* q_P, const JetD* c, const TransmittedLoad& l) const override {
+    return self().PotentialT(q_P, c, l);
+  }
+  void Squares(const double* q_P, const double* c, const TransmittedLoad& l,
+               double* res) const override {
+    self().SquaresT(q_P, c, l, res);
+  }
+  void Squares(const JetD* q_P, const JetD* c, const TransmittedLoad& l,
+               JetD* res) const override {
+    self().SquaresT(q_P, c, l, res);
+  }
+
+ private:
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
+// The joint of `spec`, given the parent's reference end frame q_P_ref (w, x, y, z) and the
+// child's relative reference rotation R_PC. Registration of every joint type is here
+// (models/joints/joint_factory.cc).
+std::unique_ptr<JointModel> MakeJointModel(const JointSpec& spec, const Quat& q_P_ref,
+                                           const Mat3& R_PC);
+
+}  // namespace jb

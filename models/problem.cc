@@ -1,0 +1,326 @@
+// SPDX-License-Identifier: MIT
+#include "models/problem.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace jb {
+namespace {
+
+Block MakeBlock(BlockKind kind, int& offset, int& tangent_offset) {
+  Block b;
+  b.kind = kind;
+  b.size = kind == BlockKind::kPosition ? 3 : kind == BlockKind::kQuaternion ? 4 : 1;
+  b.tangent_size = b.size == 4 ? 3 : b.size;
+  b.offset = offset;
+  b.tangent_offset = tangent_offset;
+  offset += b.size;
+  tangent_offset += b.tangent_size;
+  return b;
+}
+
+void PutQuat(const Quat& q, double* out) {
+  out[0] = q.w(); out[1] = q.x(); out[2] = q.y(); out[3] = q.z();
+}
+
+Quat GetQuat(const double* q) { return Quat(q[0], q[1], q[2], q[3]).normalized(); }
+
+// Reference frame of node n+1 from node n for a stress-free element of curvature u0: each
+// element of the discrete reference state has zero strain under the chosen kinematics.
+void NextReferenceNode(Kinematics kin, double h, const Vec3& u0, const Vec3& r, const Quat& q,
+                       Vec3* r_next, Quat* q_next) {
+  const Vec3 phi = h * u0;
+  double q_rel[4];
+  QuatExp(phi.data(), q_rel);
+  const Quat rel(q_rel[0], q_rel[1], q_rel[2], q_rel[3]);
+  *q_next = (q * rel).normalized();
+  Vec3 v;
+  if (kin == Kinematics::kMidpoint) {
+    double half[4];
+    QuatHalf(q_rel, half);
+    v = (q * Quat(half[0], half[1], half[2], half[3])) * Vec3::UnitZ();
+  } else {
+    // r' = R_n T(phi) e3 with T(phi) = I + alpha hat(phi) + gamma hat(phi)^2.
+    const double t = phi.norm();
+    const double alpha = t < 1e-4 ? 0.5 - t * t / 24 : (1 - std::cos(t)) / (t * t);
+    const double gamma = t < 1e-4 ? 1.0 / 6 - t * t / 120 : (t - std::sin(t)) / (t * t * t);
+    const Vec3 e3 = Vec3::UnitZ();
+    v = q * (e3 + alpha * phi.cross(e3) + gamma * phi.cross(phi.cross(e3)));
+  }
+  *r_next = r + h * v;
+}
+
+}  // namespace
+
+Problem::Problem(const Scene& scene, const AssemblyOptions& options)
+    : scene_(scene), options_(options) {
+  if (scene_.beams.empty()) throw std::invalid_argument("a scene needs at least one beam");
+  if (scene_.joints.size() + 1 != scene_.beams.size())
+    throw std::invalid_argument("a chain of B beams needs B - 1 joints");
+  AddBlocks();
+  BuildReference();
+  CollectLoads();
+  AddTerms();
+}
+
+int Problem::total_elements() const {
+  int n = 0;
+  for (const auto& b : beams_) n += b.elements;
+  return n;
+}
+
+void Problem::AddBlocks() {
+  int offset = 0, tangent = 0;
+  const SupportSpec& sup = scene_.support;
+  support_.type = sup.type;
+  const Mat3 R0 = scene_.beams[0].rotation;
+  support_.q_ref = Quat(R0).normalized();
+  if (sup.type == SupportType::kPivot) {
+    // (9): d_{j0}(0) = u_0 for the reference director most aligned with u_0.
+    const Vec3 c = R0.transpose() * sup.axis_W;
+    int j0 = 0;
+    for (int j = 1; j < 3; ++j)
+      if (std::abs(c[j]) > std::abs(c[j0])) j0 = j;
+    support_.axis_index = j0;
+    support_.sign = c[j0] >= 0 ? 1.0 : -1.0;
+    support_.u0_W = support_.sign * R0.col(j0);
+    support_.block = static_cast<int>(blocks_.size());
+    blocks_.push_back(MakeBlock(BlockKind::kAngle, offset, tangent));
+  }
+  for (size_t b = 0; b < scene_.beams.size(); ++b) {
+    if (b > 0) {
+      JointLayout jl;
+      jl.parent = static_cast<int>(b) - 1;
+      const JointSpec& js = scene_.joints[b - 1];
+      if (js.HasAngle()) {
+        jl.coord_blocks.push_back(static_cast<int>(blocks_.size()));
+        blocks_.push_back(MakeBlock(BlockKind::kAngle, offset, tangent));
+      }
+      if (js.HasSlide()) {
+        jl.coord_blocks.push_back(static_cast<int>(blocks_.size()));
+        Block blk = MakeBlock(BlockKind::kSlide, offset, tangent);
+        blk.lower = -js.bound;
+        blk.upper = js.bound;
+        blocks_.push_back(blk);
+      }
+      joint_layout_.push_back(jl);
+    }
+    BeamLayout bl;
+    const BeamSpec& bs = scene_.beams[b];
+    bl.elements = options_.elements_override > 0 ? options_.elements_override : bs.elements;
+    bl.h = bs.length / bl.elements;
+    bl.first_block = static_cast<int>(blocks_.size());
+    for (int n = 1; n <= bl.elements; ++n) {
+      blocks_.push_back(MakeBlock(BlockKind::kPosition, offset, tangent));
+      blocks_.push_back(MakeBlock(BlockKind::kQuaternion, offset, tangent));
+    }
+    beams_.push_back(bl);
+  }
+  x_ref_ = VecX::Zero(offset);
+  tangent_size_ = tangent;
+}
+
+void Problem::BuildReference() {
+  for (size_t b = 0; b < beams_.size(); ++b) {
+    BeamLayout& bl = beams_[b];
+    const BeamSpec& bs = scene_.beams[b];
+    Vec3 r = Vec3::Zero();
+    Quat q = support_.q_ref;
+    if (b > 0) {
+      const BeamLayout& parent = beams_[b - 1];
+      const Vec3 rP = parent.r_ref.back();
+      const Quat qP = parent.q_ref.back();
+      joints_.push_back(MakeJointModel(scene_.joints[b - 1], qP, bs.rotation));
+      double qPa[4], zero[2] = {0, 0}, qC[4];
+      PutQuat(qP, qPa);
+      joints_.back()->ChildFrame(rP.data(), qPa, zero, r.data(), qC);
+      q = GetQuat(qC);
+    }
+    bl.r_ref.assign(1, r);
+    bl.q_ref.assign(1, q);
+    for (int n = 0; n < bl.elements; ++n) {
+      Vec3 rn;
+      Quat qn;
+      NextReferenceNode(scene_.kinematics, bl.h, bs.section.curvature0, bl.r_ref.back(),
+                        bl.q_ref.back(), &rn, &qn);
+      bl.r_ref.push_back(rn);
+      bl.q_ref.push_back(qn);
+    }
+    for (int n = 1; n <= bl.elements; ++n) {
+      x_ref_.segment<3>(blocks_[bl.PositionBlock(n)].offset) = bl.r_ref[n];
+      PutQuat(bl.q_ref[n], x_ref_.data() + blocks_[bl.QuaternionBlock(n)].offset);
+    }
+  }
+}
+
+void Problem::CollectLoads() {
+  const double lambda = options_.load_factor;
+  double magnitude = 0;
+  for (const LoadSpec& l : scene_.loads) {
+    const BeamLayout& bl = beams_[l.beam];
+    const Vec3 v = lambda * l.value_W;
+    switch (l.type) {
+      case LoadType::kTipForce:
+        nodal_forces_.push_back({l.beam, bl.elements, v});
+        magnitude += v.norm();
+        break;
+      case LoadType::kDistributedForce:  // lumped, trapezoidal: second order like the element
+        for (int n = 0; n <= bl.elements; ++n) {
+          const double w = (n == 0 || n == bl.elements) ? 0.5 : 1.0;
+          nodal_forces_.push_back({l.beam, n, w * bl.h * v});
+        }
+        magnitude += v.norm() * scene_.beams[l.beam].length;
+        break;
+      case LoadType::kTipMoment:
+        end_moments_.push_back({l.beam, v});
+        magnitude += v.norm() / scene_.TotalLength();
+        break;
+    }
+  }
+  length_scale_ = scene_.TotalLength();
+  double stiff = 0;
+  for (const auto& b : scene_.beams) stiff = std::max(stiff, b.section.D().maxCoeff());
+  force_scale_ = magnitude > 0 ? magnitude : stiff / (length_scale_ * length_scale_);
+}
+
+void Problem::AddTerms() {
+  const int nb = static_cast<int>(beams_.size());
+  // Forces at each node and suffix sums downstream (static determinacy, DESIGN.md §3.1).
+  std::vector<std::vector<Vec3>> F(nb);
+  for (int b = 0; b < nb; ++b) F[b].assign(beams_[b].elements + 1, Vec3::Zero());
+  for (const NodalForce& f : nodal_forces_) F[f.beam][f.node] += f.F_W;
+  std::vector<Vec3> after(nb + 1, Vec3::Zero()), moment_from(nb + 1, Vec3::Zero());
+  for (int b = nb - 1; b >= 0; --b) {
+    after[b] = after[b + 1];
+    if (b + 1 < nb)
+      for (const Vec3& f : F[b + 1]) after[b] += f;
+    moment_from[b] = moment_from[b + 1];
+  }
+  for (const EndMoment& m : end_moments_) {
+    for (int b = 0; b <= m.beam; ++b) moment_from[b] += m.M_W;
+  }
+  // Support term: the pivot support turns everything by phi_0 about u_0.
+  if (support_.type == SupportType::kPivot) {
+    Term t;
+    t.kind = TermKind::kSupport;
+    t.blocks = {support_.block};
+    t.load.M_W = moment_from[0];
+    for (const Vec3& f : F[0]) t.load.n_W += f;
+    t.load.n_W += after[0];
+    terms_.push_back(t);
+  }
+  for (int b = 0; b < nb; ++b) {
+    const BeamLayout& bl = beams_[b];
+    const BeamSpec& bs = scene_.beams[b];
+    if (b > 0) {
+      JointLayout& jl = joint_layout_[b - 1];
+      jl.load.n_W = after[b - 1];
+      jl.load.M_W = moment_from[b];
+      if (!jl.coord_blocks.empty()) {
+        Term t;
+        t.kind = TermKind::kJoint;
+        t.joint = b - 1;
+        t.blocks = {beams_[b - 1].QuaternionBlock(beams_[b - 1].elements)};
+        t.blocks.insert(t.blocks.end(), jl.coord_blocks.begin(), jl.coord_blocks.end());
+        t.load = jl.load;
+        terms_.push_back(t);
+      }
+    }
+    Vec3 n = after[b];
+    for (int e = bl.elements - 1; e >= 0; --e) n += F[b][e + 1];
+    // n is now the force carried by element 0; walk forward, removing node loads.
+    for (int e = 0; e < bl.elements; ++e) {
+      Term t;
+      t.kind = TermKind::kElement;
+      t.beam = b;
+      t.element = e;
+      t.data.h = bl.h;
+      t.data.C = bs.section.C();
+      t.data.D = bs.section.D();
+      t.data.u0 = bs.section.curvature0;
+      t.data.n_W = n;
+      t.data.M_W = moment_from[b];
+      t.data.kinematics = scene_.kinematics;
+      if (e > 0) {
+        t.blocks = {bl.PositionBlock(e), bl.QuaternionBlock(e)};
+      } else if (b == 0) {
+        if (support_.type == SupportType::kPivot) t.blocks = {support_.block};
+      } else {
+        const BeamLayout& p = beams_[b - 1];
+        t.blocks = {p.PositionBlock(p.elements), p.QuaternionBlock(p.elements)};
+        const auto& cb = joint_layout_[b - 1].coord_blocks;
+        t.blocks.insert(t.blocks.end(), cb.begin(), cb.end());
+      }
+      t.blocks.push_back(bl.PositionBlock(e + 1));
+      t.blocks.push_back(bl.QuaternionBlock(e + 1));
+      if (e == 0 && b > 0) t.joint = b - 1;
+      terms_.push_back(t);
+      n -= F[b][e + 1];
+    }
+  }
+}
+
+std::vector<std::vector<NodeFrame>> NodeFrames(const Problem& problem, const VecX& x) {
+  std::vector<std::vector<NodeFrame>> frames(problem.beams().size());
+  const auto& blocks = problem.blocks();
+  for (size_t b = 0; b < frames.size(); ++b) {
+    const BeamLayout& bl = problem.beams()[b];
+    NodeFrame f0;
+    double r[3], q[4];
+    if (b == 0) {
+      const SupportModel& s = problem.support();
+      const double* phi = s.block >= 0 ? x.data() + blocks[s.block].offset : nullptr;
+      s.Frame(phi, r, q);
+    } else {
+      const NodeFrame& p = frames[b - 1].back();
+      double qP[4];
+      PutQuat(p.q, qP);
+      double coords[2] = {0, 0};
+      const auto& cb = problem.joint_layout(static_cast<int>(b) - 1).coord_blocks;
+      for (size_t i = 0; i < cb.size(); ++i) coords[i] = x[blocks[cb[i]].offset];
+      problem.joint(static_cast<int>(b) - 1).ChildFrame(p.r_W.data(), qP, coords, r, q);
+    }
+    f0.r_W = Vec3(r[0], r[1], r[2]);
+    f0.q = GetQuat(q);
+    frames[b].push_back(f0);
+    for (int n = 1; n <= bl.elements; ++n) {
+      NodeFrame f;
+      f.r_W = x.segment<3>(blocks[bl.PositionBlock(n)].offset);
+      f.q = GetQuat(x.data() + blocks[bl.QuaternionBlock(n)].offset);
+      frames[b].push_back(f);
+    }
+  }
+  return frames;
+}
+
+void Retract(const Problem& problem, const VecX& x, const VecX& xi, VecX* x_out) {
+  *x_out = x;
+  for (const Block& b : problem.blocks()) {
+    if (b.kind == BlockKind::kQuaternion) {
+      double dq[4], out[4];
+      QuatExp(xi.data() + b.tangent_offset, dq);
+      QuatMul(dq, x.data() + b.offset, out);
+      QuatNormalize(out, x_out->data() + b.offset);
+    } else {
+      for (int i = 0; i < b.size; ++i) (*x_out)[b.offset + i] += xi[b.tangent_offset + i];
+    }
+  }
+}
+
+double QuaternionDrift(const Problem& problem, const VecX& x) {
+  double d = 0;
+  for (const Block& b : problem.blocks())
+    if (b.kind == BlockKind::kQuaternion)
+      d = std::max(d, std::abs(x.segment<4>(b.offset).norm() - 1.0));
+  return d;
+}
+
+double BoundViolation(const Problem& problem, const VecX& x) {
+  double d = 0;
+  for (const Block& b : problem.blocks())
+    if (b.kind == BlockKind::kSlide)
+      d = std::max({d, x[b.offset] - b.upper, b.lower - x[b.offset]});
+  return d;
+}
+
+}  // namespace jb

@@ -1,0 +1,706 @@
+// SPDX-License-Identifier: MIT
+#include "models/scene/scene_reader.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "models/scene/scene_error.h"
+
+namespace jb {
+namespace {
+
+// Thresholds of the geometric checks (STYLE.md rule 6).
+constexpr double kMinAxisNorm = 1e-12;       // an axis vector shorter than this is "zero"
+constexpr double kParallelSine = 1e-6;       // sin(normal, direction) below this: parallel
+constexpr double kRotationTolerance = 1e-9;  // |R R^T - I|, |det R - 1|, |R e_i - e_i|
+
+constexpr char kRootKey[] = "<root>";
+constexpr char kYamlKey[] = "<yaml>";
+constexpr char kFileKey[] = "<file>";
+
+using Keys = std::vector<std::string>;
+
+const Keys kTopKeys = {"name", "beams", "support", "joints", "loads", "solver", "kinematics"};
+const Keys kBeamKeys = {"id", "length", "elements", "section", "direction", "normal", "rotation"};
+const Keys kStiffnessForm = {"EA", "GA", "EI", "GJ"};
+const Keys kModulusForm = {"E", "G", "S", "I"};
+const Keys kSectionKeys = {"EA", "GA",  "EI",  "GJ",  "E",   "G",         "S",
+                           "I",  "GA1", "GA2", "EI1", "EI2", "curvature0"};
+const Keys kJointKeys = {"type",       "axis",        "kappa", "law",
+                         "slide_axis", "kappa_slide", "bound", "convected"};
+
+constexpr char kVectorExpected[] = "a 3-vector such as [0, 0, 1]";
+constexpr char kSectionExpected[] = "a section mapping {EA:, GA:, EI:, GJ:} or {E:, G:, S:, I:}";
+constexpr char kRotationExpected[] =
+    "`identity`, a 3x3 list of rows [[..], [..], [..]] or {axis: [x, y, z], angle: radians}";
+
+// A value of the scene file, with what a message about it needs.
+struct Field {
+  YAML::Node node;
+  std::string key;   // key path, e.g. "beams[1].section.EA"
+  int line = 0;      // 1-based line of the value (of its key when the value is empty)
+  int key_line = 0;  // 1-based line of the key
+  const std::string* file = nullptr;
+};
+
+[[noreturn]] void Fail(const Field& f, const std::string& what) {
+  throw InputError(*f.file, f.line, f.key, what);
+}
+
+[[noreturn]] void FailAtKey(const Field& f, const std::string& what) {
+  throw InputError(*f.file, f.key_line, f.key, what);
+}
+
+// yaml-cpp marks an empty value at the next token, so empty values take `fallback`.
+int LineOf(const YAML::Node& n, int fallback) {
+  if (n.IsNull() || n.Mark().line < 0) return fallback;
+  return n.Mark().line + 1;
+}
+
+std::string Join(const Keys& words) {
+  std::string s;
+  for (const auto& w : words) s += (s.empty() ? "" : ", ") + w;
+  return s;
+}
+
+bool Contains(const Keys& words, const std::string& w) {
+  return std::find(words.begin(), words.end(), w) != words.end();
+}
+
+// "1 joint", "2 joints".
+std::string Count(size_t n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+std::string Fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+// What the file holds, for the "got ..." part of a message.
+std::string Describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      return (n.Tag() == "!" ? "the quoted string '" : "'") + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a sequence of " + std::to_string(n.size()) + " items";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    default:
+      return "an empty value";
+  }
+}
+
+[[noreturn]] void FailType(const Field& f, const std::string& expected) {
+  Fail(f, "got " + Describe(f.node) + ", expected " + expected);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mappings and sequences.
+
+// A mapping of the file whose keys have been checked: unique, and all from an allowed list.
+class MapView {
+ public:
+  MapView(const Field& self, const Keys& allowed, const std::string& expected);
+
+  bool Has(const std::string& key) const { return Find(key) != nullptr; }
+  std::optional<Field> Optional(const std::string& key) const;
+  // Fails at the line of this mapping when `key` is missing.
+  Field Required(const std::string& key, const std::string& expected) const;
+  // Fails on any present key outside `allowed`; `what` names the variant ("a pivot joint").
+  void Restrict(const Keys& allowed, const std::string& what) const;
+
+  const Field& self() const { return self_; }
+  const std::vector<std::pair<std::string, Field>>& entries() const { return entries_; }
+
+ private:
+  const Field* Find(const std::string& key) const;
+  std::string Path(const std::string& key) const {
+    return self_.key == kRootKey ? key : self_.key + "." + key;
+  }
+
+  Field self_;
+  std::vector<std::pair<std::string, Field>> entries_;
+};
+
+MapView::MapView(const Field& self, const Keys& allowed, const std::string& expected)
+    : self_(self) {
+  if (!self.node.IsMap()) FailType(self, expected);
+  for (const auto& kv : self.node) {
+    const int key_line = LineOf(kv.first, self.line);
+    if (!kv.first.IsScalar()) {
+      Fail(Field{kv.first, self.key, key_line, key_line, self.file},
+           "has a key that is not a name, expected keys among " + Join(allowed));
+    }
+    const std::string key = kv.first.Scalar();
+    const Field value{kv.second, Path(key), LineOf(kv.second, key_line), key_line, self.file};
+    if (!Contains(allowed, key)) FailAtKey(value, "unknown key, allowed keys: " + Join(allowed));
+    if (const Field* first = Find(key)) {
+      FailAtKey(value, "duplicate key (first given at line " + std::to_string(first->key_line) +
+                           "), expected each key once");
+    }
+    entries_.emplace_back(key, value);
+  }
+}
+
+const Field* MapView::Find(const std::string& key) const {
+  for (const auto& [k, f] : entries_)
+    if (k == key) return &f;
+  return nullptr;
+}
+
+std::optional<Field> MapView::Optional(const std::string& key) const {
+  const Field* f = Find(key);
+  return f ? std::optional<Field>(*f) : std::nullopt;
+}
+
+Field MapView::Required(const std::string& key, const std::string& expected) const {
+  if (const Field* f = Find(key)) return *f;
+  throw InputError(*self_.file, self_.line, Path(key), "missing, expected " + expected);
+}
+
+void MapView::Restrict(const Keys& allowed, const std::string& what) const {
+  for (const auto& [k, f] : entries_) {
+    if (!Contains(allowed, k)) {
+      FailAtKey(f, "is not a key of " + what + ", allowed keys: " + Join(allowed));
+    }
+  }
+}
+
+// The items of a sequence, with key paths `key[i]`.
+std::vector<Field> Items(const Field& f, const std::string& expected) {
+  if (!f.node.IsSequence()) FailType(f, expected);
+  std::vector<Field> items;
+  for (size_t i = 0; i < f.node.size(); ++i) {
+    const YAML::Node item = f.node[i];
+    const int line = LineOf(item, f.line);
+    items.push_back({item, f.key + "[" + std::to_string(i) + "]", line, line, f.file});
+  }
+  return items;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scalars and vectors.
+
+// A plain scalar: YAML reads a quoted "1.0" as a string, not a number.
+const std::string* PlainScalar(const Field& f) {
+  return f.node.IsScalar() && f.node.Tag() != "!" ? &f.node.Scalar() : nullptr;
+}
+
+// Parses a YAML number, including the non-finite .inf and .nan (rejected by the caller).
+std::optional<double> ParseDouble(std::string_view s) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const char* t : {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF"})
+    if (s == t) return kInf;
+  for (const char* t : {"-.inf", "-.Inf", "-.INF"})
+    if (s == t) return -kInf;
+  for (const char* t : {".nan", ".NaN", ".NAN"})
+    if (s == t) return std::numeric_limits<double>::quiet_NaN();
+  if (!s.empty() && s[0] == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && (s[0] == '+' || s[0] == '-')) return std::nullopt;
+  }
+  double v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (end != s.data() + s.size()) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) return kInf;
+  if (ec != std::errc()) return std::nullopt;
+  return v;
+}
+
+double Number(const Field& f, const std::string& expected) {
+  const std::string* s = PlainScalar(f);
+  const std::optional<double> v = s ? ParseDouble(*s) : std::nullopt;
+  if (!v) FailType(f, expected);
+  if (!std::isfinite(*v)) Fail(f, "got " + *s + ", not a finite number, expected " + expected);
+  return *v;
+}
+
+// A number > 0; `what` names it, e.g. "a length".
+double Positive(const Field& f, const std::string& what) {
+  const double v = Number(f, what + " > 0");
+  if (!(v > 0)) Fail(f, "got " + f.node.Scalar() + ", expected " + what + " > 0");
+  return v;
+}
+
+int Integer(const Field& f, const std::string& expected) {
+  const std::string* s = PlainScalar(f);
+  if (s) {
+    std::string_view t = *s;
+    if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
+    int v = 0;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (end == t.data() + t.size() && ec == std::errc()) return v;
+    if (end == t.data() + t.size() && ec == std::errc::result_out_of_range)
+      Fail(f, "got " + *s + ", out of the integer range, expected " + expected);
+  }
+  Number(f, expected);  // fails on a non-number and on a non-finite number
+  Fail(f, "got " + *s + ", not an integer, expected " + expected);
+}
+
+// An integer >= 1; `what` names it, e.g. "an element count".
+int PositiveInteger(const Field& f, const std::string& what) {
+  const int v = Integer(f, what + " (an integer >= 1)");
+  if (v < 1) Fail(f, "got " + f.node.Scalar() + ", expected " + what + " >= 1");
+  return v;
+}
+
+bool Bool(const Field& f) {
+  bool b = false;
+  if (PlainScalar(f) && YAML::convert<bool>::decode(f.node, b)) return b;
+  FailType(f, "true or false");
+}
+
+std::string NonEmptyString(const Field& f, const std::string& expected) {
+  if (!f.node.IsScalar() || f.node.Scalar().empty()) FailType(f, expected);
+  return f.node.Scalar();
+}
+
+std::string OneOf(const Field& f, const Keys& names) {
+  if (!f.node.IsScalar() || !Contains(names, f.node.Scalar())) FailType(f, "one of " + Join(names));
+  return f.node.Scalar();
+}
+
+template <class T>
+T Choice(const Field& f, const std::vector<std::pair<std::string, T>>& options) {
+  Keys names;
+  for (const auto& o : options) names.push_back(o.first);
+  const std::string name = OneOf(f, names);
+  for (const auto& [n, value] : options)
+    if (n == name) return value;
+  return options.front().second;  // not reached: OneOf checked the name
+}
+
+Vec3 Vector3(const Field& f) {
+  if (!f.node.IsSequence() || f.node.size() != 3) FailType(f, kVectorExpected);
+  const std::vector<Field> items = Items(f, kVectorExpected);
+  Vec3 v;
+  for (int i = 0; i < 3; ++i) v[i] = Number(items[i], "a number (a component of a 3-vector)");
+  return v;
+}
+
+// A non-zero 3-vector, normalised.
+Vec3 UnitVector(const Field& f) {
+  const Vec3 v = Vector3(f);
+  if (v.norm() < kMinAxisNorm) {
+    Fail(f, "is the zero vector, expected a non-zero direction (it is normalised)");
+  }
+  return v.normalized();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Beams.
+
+// Which of the two forms of (5) a section uses; fails on the first key that mixes them.
+bool UsesModulusForm(const MapView& m) {
+  std::optional<bool> modulus;
+  for (const auto& [key, field] : m.entries()) {
+    const bool in_modulus = Contains(kModulusForm, key);
+    if (!in_modulus && !Contains(kStiffnessForm, key)) continue;
+    if (modulus && *modulus != in_modulus) {
+      FailAtKey(field,
+                "mixes the section forms {EA, GA, EI, GJ} and {E, G, S, I}, expected one form "
+                "only (GA1, GA2, EI1, EI2 may override either)");
+    }
+    modulus = in_modulus;
+  }
+  return modulus.value_or(false);
+}
+
+double SectionValue(const MapView& m, const std::string& key, const std::string& what) {
+  return Positive(m.Required(key, what + " > 0 (" + std::string(kSectionExpected) + ")"), what);
+}
+
+Section SectionFromStiffnesses(const MapView& m) {
+  Section s;
+  s.EA = SectionValue(m, "EA", "an axial stiffness");
+  if (m.Has("GA") || !(m.Has("GA1") && m.Has("GA2")))
+    s.GA1 = s.GA2 = SectionValue(m, "GA", "a shear stiffness");
+  if (m.Has("EI") || !(m.Has("EI1") && m.Has("EI2")))
+    s.EI1 = s.EI2 = SectionValue(m, "EI", "a bending stiffness");
+  s.GJ = SectionValue(m, "GJ", "a torsional stiffness");
+  return s;
+}
+
+// The report's isotropic section (5): EA = E S, GA = G S, EI = E I, GJ = 2 G I.
+Section SectionFromModuli(const MapView& m) {
+  const double E = SectionValue(m, "E", "a Young's modulus");
+  const double G = SectionValue(m, "G", "a shear modulus");
+  const double S = SectionValue(m, "S", "a section area");
+  const double I = SectionValue(m, "I", "a second moment of area");
+  Section s;
+  s.EA = E * S;
+  s.GA1 = s.GA2 = G * S;
+  s.EI1 = s.EI2 = E * I;
+  s.GJ = 2 * G * I;
+  return s;
+}
+
+Section ReadSection(const Field& f) {
+  const MapView m(f, kSectionKeys, kSectionExpected);
+  Section s = UsesModulusForm(m) ? SectionFromModuli(m) : SectionFromStiffnesses(m);
+  const std::pair<const char*, double*> overrides[] = {
+      {"GA1", &s.GA1}, {"GA2", &s.GA2}, {"EI1", &s.EI1}, {"EI2", &s.EI2}};
+  for (const auto& [key, value] : overrides)
+    if (auto g = m.Optional(key)) *value = Positive(*g, "a stiffness");
+  if (auto g = m.Optional("curvature0")) s.curvature0 = Vector3(*g);
+  const std::pair<const char*, double> derived[] = {{"EA", s.EA},   {"GA1", s.GA1}, {"GA2", s.GA2},
+                                                    {"EI1", s.EI1}, {"EI2", s.EI2}, {"GJ", s.GJ}};
+  for (const auto& [key, value] : derived) {
+    if (!std::isfinite(value) || !(value > 0)) {
+      Fail(f, std::string("gives ") + key + " = " + Fmt(value) +
+                  ", expected finite stiffnesses > 0 (check the magnitudes of E, G, S, I)");
+    }
+  }
+  return s;
+}
+
+// Gram-Schmidt: the part of `normal` orthogonal to the unit direction d3, normalised.
+Vec3 OrthogonalNormal(const Field& f, const Vec3& d3) {
+  const Vec3 n = UnitVector(f);
+  const Vec3 n_perp = n - n.dot(d3) * d3;
+  if (n_perp.norm() < kParallelSine) {
+    Fail(f,
+         "is parallel to `direction`, expected a vector not parallel to it (its part "
+         "orthogonal to the direction becomes d_1)");
+  }
+  return n_perp.normalized();
+}
+
+// R_WB = [d1 d2 d3] of the first beam at s = 0.
+Mat3 FirstBeamFrame(const MapView& m) {
+  Vec3 d3 = Vec3::UnitZ();
+  if (auto f = m.Optional("direction")) d3 = UnitVector(*f);
+  Vec3 d1 = DefaultNormal(d3);
+  if (auto f = m.Optional("normal")) d1 = OrthogonalNormal(*f, d3);
+  return FrameFromDirectionNormal(d3, d1);
+}
+
+void CheckRotationMatrix(const Field& f, const Mat3& M) {
+  const double orthogonality = (M * M.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff();
+  if (orthogonality > kRotationTolerance) {
+    Fail(f, "is not orthogonal (max |R R^T - I| = " + Fmt(orthogonality) +
+                "), expected a rotation matrix, orthogonal within 1e-9");
+  }
+  const double det = M.determinant();
+  if (std::abs(det - 1) > kRotationTolerance) {
+    Fail(f, "has determinant " + Fmt(det) + ", expected +1 (a rotation, not a reflection)");
+  }
+}
+
+// The matrix R_1 of (1), given by rows: row i holds the components of e^2_i in the basis e^1.
+Mat3 RotationFromRows(const Field& f) {
+  if (f.node.size() != 3) FailType(f, kRotationExpected);
+  const std::vector<Field> rows = Items(f, kRotationExpected);
+  Mat3 M;
+  for (int i = 0; i < 3; ++i) {
+    if (!rows[i].node.IsSequence() || rows[i].node.size() != 3) {
+      FailType(rows[i], "a row of 3 numbers of a 3x3 rotation matrix");
+    }
+    const std::vector<Field> cells = Items(rows[i], "a row of 3 numbers");
+    for (int j = 0; j < 3; ++j) M(i, j) = Number(cells[j], "a number (a rotation matrix entry)");
+  }
+  CheckRotationMatrix(f, M);
+  return M;
+}
+
+Mat3 RotationFromAxisAngle(const Field& f) {
+  const MapView m(f, {"axis", "angle"}, kRotationExpected);
+  const Vec3 axis = UnitVector(m.Required("axis", "a rotation axis, a 3-vector"));
+  const double angle = Number(m.Required("angle", "an angle in radians"), "an angle in radians");
+  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+}
+
+// R_PC of a later beam, the rotation of its frame relative to its parent's end frame.
+Mat3 RelativeRotation(const std::optional<Field>& f) {
+  if (!f) return Mat3::Identity();
+  if (f->node.IsScalar() && f->node.Scalar() == "identity") return Mat3::Identity();
+  if (f->node.IsSequence()) return RotationFromRows(*f).transpose();  // R_PC = R_1^T
+  if (f->node.IsMap()) return RotationFromAxisAngle(*f);
+  FailType(*f, kRotationExpected);
+}
+
+void CheckFrameKeys(const MapView& m, int index) {
+  if (index == 0) {
+    if (auto f = m.Optional("rotation")) {
+      FailAtKey(*f,
+                "is only for the beams after the first (relative to the previous beam's "
+                "end), expected `direction` and `normal` on the first beam");
+    }
+    return;
+  }
+  for (const char* key : {"direction", "normal"}) {
+    if (auto f = m.Optional(key)) {
+      FailAtKey(*f,
+                "is only for the first beam, expected `rotation` (relative to the previous "
+                "beam's end frame) on later beams");
+    }
+  }
+}
+
+// Beam number `index`, after the beams `previous`.
+BeamSpec ReadBeam(const Field& f, const std::vector<BeamSpec>& previous) {
+  const int index = static_cast<int>(previous.size());
+  const MapView m(f, kBeamKeys, "a beam mapping with keys id, length, elements, section");
+  CheckFrameKeys(m, index);
+  BeamSpec b;
+  const Field id = m.Required("id", "a beam id such as b1");
+  b.id = NonEmptyString(id, "a beam id such as b1");
+  for (size_t j = 0; j < previous.size(); ++j) {
+    if (previous[j].id == b.id) {
+      Fail(id, "duplicate beam id '" + b.id + "' (also beams[" + std::to_string(j) +
+                   "]), expected unique ids");
+    }
+  }
+  b.length = Positive(m.Required("length", "a length > 0"), "a length");
+  b.elements = PositiveInteger(m.Required("elements", "an element count (an integer >= 1)"),
+                               "an element count");
+  b.section = ReadSection(m.Required("section", kSectionExpected));
+  b.rotation = index == 0 ? FirstBeamFrame(m) : RelativeRotation(m.Optional("rotation"));
+  b.line = f.line;
+  return b;
+}
+
+std::vector<BeamSpec> ReadBeams(const Field& f) {
+  const std::vector<Field> items = Items(f, "a sequence of beams");
+  if (items.empty()) Fail(f, "is empty, expected at least one beam");
+  std::vector<BeamSpec> beams;
+  for (const Field& item : items) beams.push_back(ReadBeam(item, beams));
+  return beams;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Support, joints, loads, solver.
+
+SupportSpec ReadSupport(const Field& f) {
+  const MapView m(f, {"type", "axis"}, "a support mapping such as {type: clamp}");
+  SupportSpec s;
+  s.line = f.line;
+  s.type = Choice<SupportType>(m.Required("type", "clamp or pivot"),
+                               {{"clamp", SupportType::kClamp}, {"pivot", SupportType::kPivot}});
+  if (s.type == SupportType::kClamp) {
+    m.Restrict({"type"}, "a clamp support");
+    return s;
+  }
+  s.axis_W = UnitVector(m.Required("axis", "the pivot axis u_0 of (9), a 3-vector"));
+  return s;
+}
+
+int DirectorIndex(const Field& f) {
+  const std::string expected = "a director index 1, 2 or 3";
+  const int i = Integer(f, expected);
+  if (i < 1 || i > 3) Fail(f, "got " + f.node.Scalar() + ", expected " + expected);
+  return i;
+}
+
+void ReadPivotPart(const MapView& m, JointSpec& j) {
+  j.axis_index = DirectorIndex(m.Required("axis", "a director index 1, 2 or 3")) - 1;
+  j.kappa = Positive(m.Required("kappa", "a pivot spring stiffness kappa > 0"),
+                     "a pivot spring stiffness");
+  if (auto f = m.Optional("law"))
+    j.law = Choice<PivotLaw>(*f, {{"cosine", PivotLaw::kCosine}, {"linear", PivotLaw::kLinear}});
+}
+
+void ReadSlidePart(const MapView& m, JointSpec& j, const char* axis_key, const char* kappa_key) {
+  j.slide_axis = UnitVector(m.Required(axis_key, "the slide axis c_1 of (30), a 3-vector"));
+  j.kappa_slide =
+      Positive(m.Required(kappa_key, "a slide spring stiffness > 0"), "a slide spring stiffness");
+  if (auto f = m.Optional("bound")) {
+    const std::string expected = "a bound B > 0 of the stop |slide| <= B (omit it for no stop)";
+    j.bound = Number(*f, expected);
+    if (!(j.bound > 0)) Fail(*f, "got " + f->node.Scalar() + ", expected " + expected);
+  }
+  if (auto f = m.Optional("convected")) j.convected = Bool(*f);
+}
+
+// (13): the child's frame must keep the shared director, R_PC e_i = e_i.
+void CheckKeptDirector(const Field& axis, int axis_index, const Mat3& R_PC, int child) {
+  const Vec3 e = Vec3::Unit(axis_index);
+  if ((R_PC * e - e).norm() > kRotationTolerance) {
+    const std::string i = std::to_string(axis_index + 1);
+    Fail(axis, "the child's `rotation` (beams[" + std::to_string(child) +
+                   "].rotation) must keep director " + i + " (R_1 e_" + i + " = e_" + i +
+                   " within 1e-9), expected a rotation about d_" + i + " or another axis index");
+  }
+}
+
+JointSpec ReadJoint(const Field& f, const std::vector<BeamSpec>& beams, int k) {
+  const MapView m(f, kJointKeys, "a joint mapping such as {type: pivot, axis: 1, kappa: 2.0}");
+  JointSpec j;
+  j.line = f.line;
+  j.type = Choice<JointType>(m.Required("type", "rigid, pivot, prismatic or cylindrical"),
+                             {{"rigid", JointType::kRigid},
+                              {"pivot", JointType::kPivot},
+                              {"prismatic", JointType::kPrismatic},
+                              {"cylindrical", JointType::kCylindrical}});
+  switch (j.type) {
+    case JointType::kRigid:
+      m.Restrict({"type"}, "a rigid joint");
+      break;
+    case JointType::kPivot:
+      m.Restrict({"type", "axis", "kappa", "law"}, "a pivot joint");
+      ReadPivotPart(m, j);
+      break;
+    case JointType::kPrismatic:
+      m.Restrict({"type", "axis", "kappa", "bound", "convected"}, "a prismatic joint");
+      ReadSlidePart(m, j, "axis", "kappa");
+      break;
+    case JointType::kCylindrical:
+      m.Restrict(kJointKeys, "a cylindrical joint");
+      ReadPivotPart(m, j);
+      ReadSlidePart(m, j, "slide_axis", "kappa_slide");
+      break;
+  }
+  if (j.HasAngle())
+    CheckKeptDirector(*m.Optional("axis"), j.axis_index, beams[k + 1].rotation, k + 1);
+  return j;
+}
+
+std::vector<JointSpec> ReadJoints(const MapView& top, const std::vector<BeamSpec>& beams) {
+  const size_t expected = beams.size() - 1;
+  const std::string what =
+      "a sequence of " + std::to_string(expected) + " joints (one per consecutive pair of beams)";
+  const std::optional<Field> f = top.Optional("joints");
+  if (!f && expected == 0) return {};
+  const Field list = f ? *f : top.Required("joints", what);
+  const std::vector<Field> items = list.node.IsNull() ? std::vector<Field>() : Items(list, what);
+  if (items.size() != expected) {
+    Fail(list, "has " + Count(items.size(), "joint") + " for " + Count(beams.size(), "beam") +
+                   ", expected beams - 1 = " + std::to_string(expected));
+  }
+  std::vector<JointSpec> joints;
+  for (size_t k = 0; k < items.size(); ++k)
+    joints.push_back(ReadJoint(items[k], beams, static_cast<int>(k)));
+  return joints;
+}
+
+LoadSpec ReadLoad(const Field& f, const Scene& scene) {
+  const MapView m(f, {"type", "beam", "value"},
+                  "a load mapping such as {type: tip_force, beam: b1, value: [0, -1, 0]}");
+  LoadSpec l;
+  l.line = f.line;
+  l.type = Choice<LoadType>(m.Required("type", "tip_force, distributed_force or tip_moment"),
+                            {{"tip_force", LoadType::kTipForce},
+                             {"distributed_force", LoadType::kDistributedForce},
+                             {"tip_moment", LoadType::kTipMoment}});
+  const Field beam = m.Required("beam", "a beam id");
+  l.beam = scene.BeamIndex(NonEmptyString(beam, "a beam id"));
+  if (l.beam < 0) {
+    Keys ids;
+    for (const auto& b : scene.beams) ids.push_back(b.id);
+    Fail(beam, "got '" + beam.node.Scalar() + "', not a beam id, expected one of " + Join(ids));
+  }
+  const Field value = m.Required("value", kVectorExpected);
+  l.value_W = Vector3(value);
+  if (l.type == LoadType::kTipMoment && l.value_W.norm() == 0) {
+    Fail(value, "is zero, expected a non-zero moment (its direction M/|M| is the fixed axis)");
+  }
+  return l;
+}
+
+std::vector<LoadSpec> ReadLoads(const std::optional<Field>& f, const Scene& scene) {
+  if (!f || f->node.IsNull()) return {};
+  std::vector<LoadSpec> loads;
+  for (const Field& item : Items(*f, "a sequence of loads")) loads.push_back(ReadLoad(item, scene));
+  return loads;
+}
+
+SolverSpec ReadSolver(const Field& f) {
+  const MapView m(f, {"name", "tolerance", "max_iterations", "trust_region", "linear_solver"},
+                  "a solver mapping such as {name: ceres-energy, tolerance: 1.0e-10}");
+  SolverSpec s;
+  s.line = f.line;
+  if (auto g = m.Optional("name")) s.name = NonEmptyString(*g, "a solver name");
+  if (auto g = m.Optional("tolerance")) s.tolerance = Positive(*g, "a tolerance");
+  if (auto g = m.Optional("max_iterations"))
+    s.max_iterations = PositiveInteger(*g, "an iteration count");
+  if (auto g = m.Optional("trust_region")) s.trust_region = OneOf(*g, {"lm", "dogleg"});
+  if (auto g = m.Optional("linear_solver"))
+    s.linear_solver = OneOf(*g, {"auto", "dense-qr", "sparse-cholesky"});
+  return s;
+}
+
+Scene ReadScene(const YAML::Node& root, const std::string& file) {
+  const Field root_field{root, kRootKey, LineOf(root, 1), LineOf(root, 1), &file};
+  const MapView top(root_field, kTopKeys, "a scene mapping with keys " + Join(kTopKeys));
+  Scene scene;
+  scene.file = file;
+  scene.name = NonEmptyString(top.Required("name", "a scene name"), "a scene name");
+  scene.beams = ReadBeams(top.Required("beams", "a sequence of beams"));
+  if (auto f = top.Optional("support")) scene.support = ReadSupport(*f);
+  scene.joints = ReadJoints(top, scene.beams);
+  scene.loads = ReadLoads(top.Optional("loads"), scene);
+  if (auto f = top.Optional("solver")) scene.solver = ReadSolver(*f);
+  if (auto f = top.Optional("kinematics")) {
+    scene.kinematics = Choice<Kinematics>(
+        *f, {{"midpoint", Kinematics::kMidpoint}, {"helicoidal", Kinematics::kHelicoidal}});
+  }
+  return scene;
+}
+
+[[noreturn]] void FailYaml(const std::string& file, const YAML::Exception& e) {
+  const std::string where =
+      e.mark.column >= 0 ? " (column " + std::to_string(e.mark.column + 1) + ")" : "";
+  throw InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, kYamlKey,
+                   e.msg + where + ", expected valid YAML");
+}
+
+YAML::Node LoadSingleDocument(const std::string& text, const std::string& file) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    FailYaml(file, e);
+  }
+  if (docs.size() > 1) {
+    throw InputError(file, LineOf(docs[1], 0), kYamlKey,
+                     "a second YAML document, expected one document per scene file");
+  }
+  return docs.empty() ? YAML::Node() : docs.front();
+}
+
+}  // namespace
+
+Scene ReadSceneString(const std::string& yaml_text, const std::string& file_label) {
+  const YAML::Node root = LoadSingleDocument(yaml_text, file_label);
+  try {
+    return ReadScene(root, file_label);
+  } catch (const YAML::Exception& e) {  // not expected: the reader checks types before use
+    FailYaml(file_label, e);
+  }
+}
+
+Scene ReadSceneFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 0, kFileKey, "is a directory, expected a readable YAML scene file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(path, 0, kFileKey,
+                     std::string("cannot be opened (") + std::strerror(errno) +
+                         "), expected a readable YAML scene file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, kFileKey, "cannot be read, expected a readable file");
+  return ReadSceneString(text.str(), path);
+}
+
+}  // namespace jb

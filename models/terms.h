@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+// Ceres cost functions of the energy terms of an assembled problem, in two forms built from the
+// same templated mechanics (models/element.h, models/joints/):
+//   * the potential form: one residual, the term's contribution to J_0 (its Jacobian row is the
+//     term's gradient); used by EnergyModel for every solver's energy and gradient;
+//   * the sum-of-squares form of DESIGN.md §3.1: term = 1/2 |residuals|^2 + constant; used by
+//     the ceres-energy solver.
+// Interior elements use fixed-size automatic differentiation; the few terms that involve the
+// support or a joint use dynamic automatic differentiation.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <ceres/cost_function.h>
+
+#include "models/problem.h"
+
+namespace jb {
+
+std::unique_ptr<ceres::CostFunction> MakePotentialCost(const Problem& problem, const Term& term);
+
+// nullptr when the term has no squares (a support that transmits no moment about its axis);
+// throws std::invalid_argument with the reason when the term is not a sum of squares.
+std::unique_ptr<ceres::CostFunction> MakeSquaresCost(const Problem& problem, const Term& term);
+
+// The constant c_t of term = 1/2 |residuals|^2 + c_t.
+double SquaresConstant(const Problem& problem, const Term& term);
+
+// Whether every term of the problem has a sum-of-squares form; `why` names the first that has
+// not.
+bool HasSquaresForm(const Problem& problem, std::string* why);
+
+}  // namespace jb

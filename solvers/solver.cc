@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+#include "solvers/solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <sstream>
+
+#include "solvers/residual.h"
+
+namespace jb {
+
+bool SolverOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(tolerance > 0) || !std::isfinite(tolerance))
+    return fail("tolerance must be a positive finite number");
+  if (max_iterations <= 0) return fail("max_iterations must be positive");
+  if (!(max_seconds > 0)) return fail("max_seconds must be positive");
+  if (trust_region != "lm" && trust_region != "dogleg")
+    return fail("trust_region must be lm or dogleg, not '" + trust_region + "'");
+  if (linear_solver != "auto" && linear_solver != "dense-qr" &&
+      linear_solver != "sparse-cholesky")
+    return fail("linear_solver must be auto, dense-qr or sparse-cholesky, not '" +
+                linear_solver + "'");
+  return true;
+}
+
+std::string ToString(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::kConverged: return "converged";
+    case SolverStatus::kMaxIterations: return "max_iterations";
+    case SolverStatus::kMaxTime: return "max_time";
+    case SolverStatus::kFailed: return "failed";
+    case SolverStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+std::string Report::BriefReport() const {
+  std::ostringstream os;
+  os << solver << ": " << ToString(status) << ", " << iterations << " iterations, residual "
+     << residual << ", energy " << energy << ", " << wall_seconds << " s";
+  return os.str();
+}
+
+std::string Report::FullReport() const {
+  std::ostringstream os;
+  os << "solver               " << solver << "\n"
+     << "status               " << ToString(status) << (message.empty() ? "" : " (" + message + ")")
+     << "\n"
+     << "iterations           " << iterations << "\n"
+     << "energy evaluations   " << energy_evaluations << "\n"
+     << "gradient evaluations " << gradient_evaluations << "\n"
+     << "jacobian evaluations " << jacobian_evaluations << "\n"
+     << "wall time [s]        " << wall_seconds << "\n"
+     << "cpu time [s]         " << cpu_seconds << "\n"
+     << "energy J_0           " << energy << "\n"
+     << "residual             " << residual << "\n"
+     << "quaternion drift     " << quaternion_drift << "\n"
+     << "bound violation      " << bound_violation << "\n";
+  return os.str();
+}
+
+nlohmann::json Report::ToJson() const {
+  nlohmann::json j = {{"name", solver},
+                      {"status", ToString(status)},
+                      {"message", message},
+                      {"iterations", iterations},
+                      {"energy_evaluations", energy_evaluations},
+                      {"gradient_evaluations", gradient_evaluations},
+                      {"jacobian_evaluations", jacobian_evaluations},
+                      {"wall_seconds", wall_seconds},
+                      {"cpu_seconds", cpu_seconds},
+                      {"energy", energy},
+                      {"residual", residual},
+                      {"quaternion_drift", quaternion_drift},
+                      {"bound_violation", bound_violation}};
+  if (!residual_trajectory.empty()) {
+    j["residual_trajectory"] = residual_trajectory;
+    j["energy_trajectory"] = energy_trajectory;
+  }
+  return j;
+}
+
+Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX* x) const {
+  Report report;
+  report.solver = Name();
+  std::string error;
+  if (!options.IsValid(&error)) {
+    report.status = SolverStatus::kInvalidInput;
+    report.message = error;
+    return report;
+  }
+  if (x->size() != problem.num_parameters()) *x = problem.x_ref();
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
+  DoSolve(problem, options, x, &report);
+  report.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  report.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  // The common, honest part of the report: one residual for every solver.
+  EnergyModel energy(problem);
+  VecX g;
+  report.energy = energy.Gradient(*x, &g);
+  report.residual = EquilibriumResidual(problem, *x, g);
+  report.quaternion_drift = QuaternionDrift(problem, *x);
+  report.bound_violation = BoundViolation(problem, *x);
+  if (report.status != SolverStatus::kInvalidInput) {
+    if (std::isfinite(report.residual) && report.residual <= options.tolerance)
+      report.status = SolverStatus::kConverged;
+    else if (report.status == SolverStatus::kConverged)
+      report.status = SolverStatus::kFailed;
+  }
+  return report;
+}
+
+}  // namespace jb
