@@ -1,0 +1,240 @@
+// SPDX-License-Identifier: MIT
+// Invariants of the assembled problem, for every joint law, support, load and kinematics:
+// energy and gradient vanish in the reference state; the sum-of-squares form equals the direct
+// energy J + Q - L; gradients agree with central differences on the manifold; the constraints
+// of K hold by construction.
+#include "models/problem.h"
+
+#include <gtest/gtest.h>
+
+#include "models/energy_model.h"
+#include "models/terms.h"
+#include "tests/test_scenes.h"
+
+namespace jb {
+namespace {
+
+using namespace jb::testing;
+
+struct Case {
+  std::string name;
+  Scene scene;
+};
+
+std::vector<Case> Cases() {
+  std::vector<Case> cases;
+  const Section sec = IsoSection(1e3, 5e2, 2.0, 1.5);
+  auto two = [&](const JointSpec& j) {
+    Scene s = Chain(2, 4, sec);
+    s.joints[0] = j;
+    s.loads = {Load(LoadType::kTipForce, 1, Vec3(0.3, -1.0, 0.2))};
+    return s;
+  };
+  cases.push_back({"CosinePivot", two(Pivot(0, 2.0, PivotLaw::kCosine))});
+  cases.push_back({"LinearPivot", two(Pivot(0, 2.0, PivotLaw::kLinear))});
+  cases.push_back({"PrismaticFixed", two(Prismatic(Vec3(1, 0.2, 0), 50, 0.3, false))});
+  cases.push_back({"PrismaticConvected", two(Prismatic(Vec3(1, 0, 0.1), 50, 0.3, true))});
+  cases.push_back(
+      {"Cylindrical", two(Cylindrical(2, 3.0, Vec3(1, 0, 0), 40, 0.2, PivotLaw::kCosine))});
+  cases.push_back({"Rigid", two(JointSpec{})});
+  {
+    Scene s = two(Pivot(0, 2.0, PivotLaw::kLinear));
+    s.support.type = SupportType::kPivot;
+    s.support.axis_W = Vec3(0, 0, -1);  // -d1: a reversed axis
+    s.loads.push_back(Load(LoadType::kTipMoment, 1, Vec3(0.4, 0.1, 0)));
+    cases.push_back({"PivotSupportMomentLinear", s});
+  }
+  {
+    Scene s = Chain(3, 3, sec);
+    s.joints = {Cylindrical(0, 1.0, Vec3(1, 0, 0), 30, 0.5, PivotLaw::kLinear),
+                Prismatic(Vec3(0, 1, 1), 20, 1e300, true)};
+    s.beams[1].rotation = Eigen::AngleAxisd(0.4, Vec3::UnitX()).toRotationMatrix();
+    s.beams[2].section.curvature0 = Vec3(0.3, -0.2, 0.1);
+    s.loads = {Load(LoadType::kDistributedForce, 0, Vec3(0, 0, -0.5)),
+               Load(LoadType::kTipForce, 1, Vec3(0.1, 0.2, 0.3)),
+               Load(LoadType::kTipMoment, 2, Vec3(0.0, 0.3, 0.5)),
+               Load(LoadType::kDistributedForce, 2, Vec3(0.2, 0, 0))};
+    cases.push_back({"ThreeBeamsMixed", s});
+    s.kinematics = Kinematics::kHelicoidal;
+    cases.push_back({"ThreeBeamsMixedHelicoidal", s});
+  }
+  {
+    Scene s = Chain(1, 6, sec);
+    s.beams[0].section.curvature0 = Vec3(0.5, 0, 0);
+    s.beams[0].section.EI2 = 3.0;
+    s.loads = {Load(LoadType::kTipMoment, 0, Vec3(0, 0, 1.0)),
+               Load(LoadType::kTipForce, 0, Vec3(0, 1, 0))};
+    cases.push_back({"CurvedMoment", s});
+  }
+  return cases;
+}
+
+class ProblemTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ProblemTest, EnergyAndGradientVanishInTheReferenceState) {
+  Problem p(GetParam().scene, {0, 0.0});  // loads scaled to zero
+  EnergyModel e(p);
+  VecX g;
+  EXPECT_NEAR(e.Gradient(p.x_ref(), &g), 0.0, 1e-13);
+  EXPECT_LT(g.lpNorm<Eigen::Infinity>(), 1e-11);
+  Problem loaded(GetParam().scene);
+  EXPECT_NEAR(EnergyModel(loaded).Energy(loaded.x_ref()), 0.0, 1e-13);
+}
+
+// In the reference state (stress free), the gradient is minus the applied nodal forces.
+TEST_P(ProblemTest, GradientInTheReferenceStateIsTheLoad) {
+  Scene s = GetParam().scene;
+  std::erase_if(s.loads, [](const LoadSpec& l) { return l.type == LoadType::kTipMoment; });
+  Problem p(s);
+  VecX g;
+  EnergyModel(p).Gradient(p.x_ref(), &g);
+  VecX expected = VecX::Zero(p.tangent_size());
+  for (const NodalForce& f : p.nodal_forces()) {
+    // Node 0 is not an unknown: fixed on the first beam; on a later beam r_C = r_P (+ delta c),
+    // so its force acts on the parent's last node.
+    if (f.node == 0 && f.beam == 0) continue;
+    const BeamLayout& bl = p.beams()[f.node == 0 ? f.beam - 1 : f.beam];
+    const Block& b = p.blocks()[bl.PositionBlock(f.node == 0 ? bl.elements : f.node)];
+    expected.segment<3>(b.tangent_offset) -= f.F_W;
+  }
+  // Joint coordinates see the forces at the child's node 0 and beyond; check nodes only.
+  for (const Block& b : p.blocks())
+    if (b.kind == BlockKind::kPosition || b.kind == BlockKind::kQuaternion)
+      for (int k = 0; k < b.tangent_size; ++k)
+        EXPECT_NEAR(g[b.tangent_offset + k], expected[b.tangent_offset + k], 1e-11);
+}
+
+// J + Q - L computed directly from node frames and coordinates, as in (17), (25), (26), (34).
+double DirectEnergy(const Problem& p, const VecX& x) {
+  const auto frames = NodeFrames(p, x);
+  double J = 0, Q = 0, L = 0;
+  std::vector<Vec3> theta(frames.size(), Vec3::Zero());  // accumulated rotation to beam tips
+  Vec3 acc = Vec3::Zero();
+  if (p.support().block >= 0) acc += x[p.blocks()[p.support().block].offset] * p.support().u0_W;
+  for (size_t b = 0; b < frames.size(); ++b) {
+    const Section& sec = p.scene().beams[b].section;
+    ElementData d;
+    d.h = p.beams()[b].h;
+    d.C = sec.C();
+    d.D = sec.D();
+    d.u0 = sec.curvature0;
+    d.kinematics = p.scene().kinematics;
+    if (b > 0) {
+      const JointSpec& js = p.scene().joints[b - 1];
+      const auto& cb = p.joint_layout(b - 1).coord_blocks;
+      int k = 0;
+      if (js.HasAngle()) {
+        const double phi = x[p.blocks()[cb[k++]].offset];
+        Q += js.law == PivotLaw::kCosine ? js.kappa * (1 - std::cos(phi))
+                                         : 0.5 * js.kappa * phi * phi;
+        acc += phi * (frames[b - 1].back().q * Vec3::Unit(js.axis_index));
+      }
+      if (js.HasSlide()) {
+        const Vec3 delta = frames[b - 1].back().r_W - frames[b].front().r_W;  // Delta of (34)
+        Q += 0.5 * js.kappa_slide * delta.squaredNorm();
+      }
+    }
+    for (size_t n = 0; n + 1 < frames[b].size(); ++n) {
+      const auto& f0 = frames[b][n];
+      const auto& f1 = frames[b][n + 1];
+      const double q0[4] = {f0.q.w(), f0.q.x(), f0.q.y(), f0.q.z()};
+      const double q1[4] = {f1.q.w(), f1.q.x(), f1.q.y(), f1.q.z()};
+      const auto s = ComputeStrains(d.kinematics, d.h, f0.r_W.data(), q0, f1.r_W.data(), q1);
+      J += d.h * EnergyDensity(d, s);
+      acc += Eigen::Map<const Vec3>(s.rot_W);
+    }
+    theta[b] = acc;
+  }
+  for (const NodalForce& f : p.nodal_forces()) L += f.F_W.dot(frames[f.beam][f.node].r_W);
+  for (const EndMoment& m : p.end_moments()) L += m.M_W.dot(theta[m.beam]);
+  return J + Q - L;
+}
+
+TEST_P(ProblemTest, SumOfSquaresEqualsDirectEnergy) {
+  Problem p(GetParam().scene);
+  if (!HasSquaresForm(p, nullptr)) GTEST_SKIP() << "no sum-of-squares form";
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    VecX x = RandomConfiguration(p, 0.2, seed);
+    double sos = 0;
+    for (const Term& t : p.terms()) {
+      sos += SquaresConstant(p, t);
+      auto cost = MakeSquaresCost(p, t);
+      if (!cost) continue;
+      std::vector<const double*> params;
+      for (int b : t.blocks) params.push_back(x.data() + p.blocks()[b].offset);
+      VecX r(cost->num_residuals());
+      cost->Evaluate(params.data(), r.data(), nullptr);
+      sos += 0.5 * r.squaredNorm();
+    }
+    const double direct = DirectEnergy(p, x);
+    EXPECT_NEAR(sos, direct, 1e-12 * std::max(1.0, std::abs(direct))) << "seed " << seed;
+    // The evaluator's energy is the same, measured from the reference state.
+    EXPECT_NEAR(EnergyModel(p).Energy(x), direct - DirectEnergy(p, p.x_ref()),
+                1e-12 * std::max(1.0, std::abs(direct)));
+  }
+}
+
+TEST_P(ProblemTest, GradientMatchesCentralDifferencesOnTheManifold) {
+  Problem p(GetParam().scene);
+  EnergyModel e(p);
+  std::mt19937 gen(7);
+  std::normal_distribution<double> nd;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const VecX x = RandomConfiguration(p, 0.2, seed);
+    VecX g;
+    e.Gradient(x, &g);
+    for (int trial = 0; trial < 3; ++trial) {
+      VecX xi(p.tangent_size());
+      for (int i = 0; i < xi.size(); ++i) xi[i] = nd(gen);
+      const double t = 1e-5;
+      VecX xp, xm;
+      Retract(p, x, t * xi, &xp);
+      Retract(p, x, -t * xi, &xm);
+      const double fd = (e.Energy(xp) - e.Energy(xm)) / (2 * t);
+      const double an = g.dot(xi);
+      EXPECT_NEAR(fd, an, 1e-6 * std::max(1.0, std::abs(an))) << "seed " << seed;
+    }
+  }
+}
+
+TEST_P(ProblemTest, ConstraintsOfKHoldAtRandomConfigurations) {
+  Problem p(GetParam().scene);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const VecX x = RandomConfiguration(p, 0.5, seed);
+    EXPECT_LT(QuaternionDrift(p, x), 1e-14);
+    EXPECT_EQ(BoundViolation(p, x), 0.0);
+    const auto fr = NodeFrames(p, x);
+    // Supports (8), (9): r(0) = 0; clamp d_j(0) = d_j^0; pivot d_{j0}(0) = u_0.
+    EXPECT_LT(fr[0][0].r_W.norm(), 1e-15);
+    const SupportModel& s = p.support();
+    const Mat3 R0 = fr[0][0].q.toRotationMatrix();
+    if (s.type == SupportType::kClamp)
+      EXPECT_LT((R0 - s.q_ref.toRotationMatrix()).norm(), 1e-14);
+    else
+      EXPECT_LT((s.sign * R0.col(s.axis_index) - s.u0_W).norm(), 1e-14);
+    for (int k = 0; k < p.num_joints(); ++k) {
+      const JointSpec& js = p.scene().joints[k];
+      const Mat3 RP = fr[k].back().q.toRotationMatrix(), RC = fr[k + 1][0].q.toRotationMatrix();
+      const Vec3 delta = fr[k].back().r_W - fr[k + 1][0].r_W;
+      if (js.HasAngle())  // (13): the shared director
+        EXPECT_LT((RC.col(js.axis_index) - RP.col(js.axis_index)).norm(), 1e-14);
+      else  // (30): frames rigidly linked
+        EXPECT_LT((RP.transpose() * RC - p.scene().beams[k + 1].rotation).norm(), 1e-14);
+      if (js.HasSlide()) {  // (30), (36): relative translation along c
+        const Vec3 c = js.convected ? Vec3(RP * (p.beams()[k].q_ref.back().conjugate() *
+                                                 js.slide_axis))
+                                    : js.slide_axis;
+        EXPECT_LT(delta.cross(c).norm(), 1e-14);
+        EXPECT_LE(delta.norm(), js.bound * (1 + 1e-15));
+      } else {  // (12): positions transmitted
+        EXPECT_LT(delta.norm(), 1e-15);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllJointsSupportsLoads, ProblemTest, ::testing::ValuesIn(Cases()),
+                         [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace jb

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// Small scenes built inline for the tests (STYLE rule 9).
+#pragma once
+
+#include <random>
+
+#include "models/problem.h"
+#include "models/scene/scene.h"
+
+namespace jb::testing {
+
+inline Section IsoSection(double EA, double GA, double EI, double GJ) {
+  Section s;
+  s.EA = EA; s.GA1 = GA; s.GA2 = GA; s.EI1 = EI; s.EI2 = EI; s.GJ = GJ;
+  return s;
+}
+
+// A chain of `n_beams` beams of length 1 along x (d1 = z, d2 = -y, d3 = x), clamped.
+inline Scene Chain(int n_beams, int elements, const Section& section) {
+  Scene s;
+  s.name = "test-chain";
+  for (int b = 0; b < n_beams; ++b) {
+    BeamSpec bs;
+    bs.id = "b" + std::to_string(b + 1);
+    bs.length = 1.0;
+    bs.elements = elements;
+    bs.section = section;
+    if (b == 0) bs.rotation = FrameFromDirectionNormal(Vec3::UnitX(), Vec3::UnitZ());
+    s.beams.push_back(bs);
+  }
+  s.joints.resize(n_beams - 1);
+  return s;
+}
+
+inline JointSpec Pivot(int axis, double kappa, PivotLaw law) {
+  JointSpec j;
+  j.type = JointType::kPivot;
+  j.axis_index = axis;
+  j.kappa = kappa;
+  j.law = law;
+  return j;
+}
+
+inline JointSpec Prismatic(const Vec3& c, double kappa, double bound, bool convected) {
+  JointSpec j;
+  j.type = JointType::kPrismatic;
+  j.slide_axis = c.normalized();
+  j.kappa_slide = kappa;
+  j.bound = bound;
+  j.convected = convected;
+  return j;
+}
+
+inline JointSpec Cylindrical(int axis, double kappa, const Vec3& c, double kappa_slide,
+                             double bound, PivotLaw law) {
+  JointSpec j = Pivot(axis, kappa, law);
+  j.type = JointType::kCylindrical;
+  j.slide_axis = c.normalized();
+  j.kappa_slide = kappa_slide;
+  j.bound = bound;
+  return j;
+}
+
+inline LoadSpec Load(LoadType type, int beam, const Vec3& v) {
+  LoadSpec l;
+  l.type = type;
+  l.beam = beam;
+  l.value_W = v;
+  return l;
+}
+
+// x_ref perturbed on the manifold by a random tangent vector of size `scale`, slides kept
+// inside their bounds.
+inline VecX RandomConfiguration(const Problem& p, double scale, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-scale, scale);
+  VecX xi(p.tangent_size());
+  for (int i = 0; i < xi.size(); ++i) xi[i] = u(gen);
+  VecX x;
+  Retract(p, p.x_ref(), xi, &x);
+  for (const Block& b : p.blocks())
+    if (b.kind == BlockKind::kSlide) x[b.offset] = std::clamp(x[b.offset], b.lower, b.upper);
+  return x;
+}
+
+}  // namespace jb::testing
