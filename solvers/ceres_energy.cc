@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include <Eigen/SparseCholesky>
+
 #include "models/terms.h"
 #include "solvers/ceres_common.h"
 #include "solvers/residual.h"
@@ -27,6 +29,56 @@ bool HoldSlidesAtStops(const Problem& problem, const EnergyModel& energy, VecX* 
     }
   }
   return changed;
+}
+
+// Gauss-Newton steps on the same sum of squares, accepted when the shared residual decreases.
+// Near the minimiser the trust region cannot resolve progress any more: a step that lowers the
+// residual from 1e-9 to 1e-10 changes a cost of order 1 by ~1e-20, below its rounding, so LM
+// rejects it (measured: stalls at 1.7e-10 on data/scenes/cylindrical.yaml and 6e-10 on the
+// stiff axial chain of prismatic_stop.yaml). The Gauss-Newton step needs J and r only, which
+// stay accurate. Returns the number of accepted steps.
+int PolishByGaussNewton(const Problem& problem, const EnergyModel& energy,
+                        const SolverOptions& options, VecX* x, ceres::Problem* cp) {
+  ceres::Problem::EvaluateOptions eo;
+  std::vector<const Block*> free_blocks;
+  for (const Block& b : problem.blocks()) {
+    double* p = x->data() + b.offset;
+    if (cp->IsParameterBlockConstant(p)) continue;
+    eo.parameter_blocks.push_back(p);
+    free_blocks.push_back(&b);
+  }
+  double r0 = EquilibriumResidual(energy, *x);
+  int accepted = 0;
+  for (int k = 0; k < 10 && r0 > options.tolerance; ++k) {
+    std::vector<double> res;
+    ceres::CRSMatrix crs;
+    cp->Evaluate(eo, nullptr, &res, nullptr, &crs);
+    Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> J(
+        crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(),
+        crs.cols.data(), crs.values.data());
+    const Eigen::SparseMatrix<double> JtJ = Eigen::SparseMatrix<double>(J.transpose()) * J;
+    const VecX rhs = -(J.transpose() * Eigen::Map<const VecX>(res.data(), res.size()));
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(JtJ);
+    if (ldlt.info() != Eigen::Success) break;
+    const VecX d = ldlt.solve(rhs);
+    VecX xi = VecX::Zero(problem.tangent_size());
+    int col = 0;
+    for (const Block* b : free_blocks) {  // Ceres' quaternion tangent is omega / 2
+      const double f = b->kind == BlockKind::kQuaternion ? 2.0 : 1.0;
+      for (int i = 0; i < b->tangent_size; ++i) xi[b->tangent_offset + i] = f * d[col++];
+    }
+    VecX x_new;
+    Retract(problem, *x, xi, &x_new);
+    for (const Block* b : free_blocks)
+      if (b->kind == BlockKind::kSlide)
+        x_new[b->offset] = std::clamp(x_new[b->offset], b->lower, b->upper);
+    const double r1 = EquilibriumResidual(energy, x_new);
+    if (!(r1 < r0)) break;
+    *x = x_new;  // the Ceres problem reads the blocks from *x
+    r0 = r1;
+    ++accepted;
+  }
+  return accepted;
 }
 
 }  // namespace
@@ -66,7 +118,15 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
     ceres::Solve(co, &cp, &summary);
     FillFromCeresSummary(summary, report);
     iterations += report->iterations;
-    if (report->converged() || !HoldSlidesAtStops(problem, energy, x, &cp)) break;
+    if (report->converged()) break;
+    if (report->status == SolverStatus::kFailed) {
+      const int polished = PolishByGaussNewton(problem, energy, options, x, &cp);
+      iterations += polished;
+      if (polished > 0) report->message += "; then " + std::to_string(polished) +
+                                           " Gauss-Newton steps on the residual";
+      if (EquilibriumResidual(energy, *x) <= options.tolerance) break;
+    }
+    if (!HoldSlidesAtStops(problem, energy, x, &cp)) break;
   }
   report->iterations = iterations;
   report->gradient_evaluations += energy.num_gradient_evaluations;

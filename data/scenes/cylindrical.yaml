@@ -22,3 +22,7 @@ joints:
      bound: 0.1, law: cosine, convected: false}
 loads:
   - {type: tip_force, beam: b2, value: [0.5, -0.5, 0]}
+# The attainable equilibrium residual is bounded below by the rounding of the positions seen by
+# the axial stiffness: about eps * (EA / h) * L / F_s = 2.2e-16 * 3.2e5 * 2 / 0.71 = 2e-10 here
+# (measured: 1.35e-10 with ceres-energy), so 1e-10 is out of reach at this mesh.
+solver: {name: ceres-energy, tolerance: 1.0e-9}

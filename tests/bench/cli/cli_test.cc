@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// The command-line contract (DESIGN.md §5): exit status 0/1/2, the JSON keys, and no output
+// file on bad input.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct CliRun {
+  int status;
+  std::string err;
+};
+
+CliRun Jointbench(const std::string& args) {
+  const std::string err_file = ::testing::TempDir() + "jb_cli_err.txt";
+  const std::string cmd = std::string(JB_BINARY) + " " + args + " 2>" + err_file + " >/dev/null";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(err_file);
+  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {WEXITSTATUS(rc), err};
+}
+
+bool Exists(const std::string& p) { return std::ifstream(p).good(); }
+
+TEST(Cli, SolveWritesTheContractJson) {
+  const std::string out = ::testing::TempDir() + "jb_cli_out.json";
+  std::remove(out.c_str());
+  const CliRun r = Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 8 --tolerance 1e-9 "
+                           "--json " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k : {"scene", "solver", "energy", "residual", "beams", "joints"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"name", "status", "iterations", "wall_seconds"})
+    EXPECT_TRUE(j["solver"].contains(k)) << k;
+  EXPECT_EQ(j["solver"]["status"], "converged");
+  ASSERT_EQ(j["beams"].size(), 2u);
+  EXPECT_EQ(j["beams"][1]["id"], "b2");
+  EXPECT_EQ(j["beams"][1]["nodes"].size(), 9u);
+  EXPECT_EQ(j["beams"][1]["tip"]["directors"].size(), 3u);
+  EXPECT_EQ(j["joints"][0]["type"], "pivot");
+  EXPECT_LT(j["joints"][0]["angle"].get<double>(), 0.0);  // the load turns it clockwise
+  EXPECT_FALSE(j["joints"][0]["at_bound"].get<bool>());
+  EXPECT_LE(j["residual"].get<double>(), 1e-9);
+}
+
+TEST(Cli, NotConvergedExitsOneAndStillWritesJson) {
+  const std::string out = ::testing::TempDir() + "jb_cli_nc.json";
+  std::remove(out.c_str());
+  const CliRun r =
+      Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --max-iterations 1 --json " + out);
+  EXPECT_EQ(r.status, 1);
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NE(j["solver"]["status"], "converged");
+}
+
+TEST(Cli, BadInputExitsTwoWithFileLineKeyAndNoOutput) {
+  const std::string scene = ::testing::TempDir() + "jb_bad.yaml";
+  std::ofstream(scene) << "name: bad\nbeams:\n  - id: b1\n    length: -1.0\n    elements: 4\n"
+                          "    section: {EA: 1, GA: 1, EI: 1, GJ: 1}\n";
+  const std::string out = ::testing::TempDir() + "jb_bad_out.json";
+  std::remove(out.c_str());
+  const CliRun r = Jointbench("solve " + scene + " --json " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(scene + ":4: key 'beams[0].length'"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(out));
+}
+
+TEST(Cli, UnknownSolverIsBadInput) {
+  const CliRun r = Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --solver nope");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown solver 'nope'"), std::string::npos) << r.err;
+}
+
+TEST(Cli, MissingFileIsBadInput) {
+  EXPECT_EQ(Jointbench("solve /nonexistent/scene.yaml").status, 2);
+}
+
+}  // namespace
