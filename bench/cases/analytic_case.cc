@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+#include "bench/cases/analytic_case.h"
+
+namespace jb {
+
+CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options,
+                              int elements) const {
+  const Scene scene = BuildScene(elements);
+  const int steps = LoadSteps();
+  CaseOutcome out;
+  VecX x;
+  Report total;
+  for (int k = 1; k <= steps; ++k) {
+    Problem problem(scene, {0, double(k) / steps});
+    if (k == 1) x = InitialGuess(problem);
+    out.report = solver.Solve(problem, options, &x);
+    total.iterations += out.report.iterations;
+    total.energy_evaluations += out.report.energy_evaluations;
+    total.gradient_evaluations += out.report.gradient_evaluations;
+    total.jacobian_evaluations += out.report.jacobian_evaluations;
+    total.wall_seconds += out.report.wall_seconds;
+    total.cpu_seconds += out.report.cpu_seconds;
+    if (out.report.status == SolverStatus::kInvalidInput) {
+      out.applicable = false;
+      return out;
+    }
+    if (k == steps) out.error = Error(problem, x);
+  }
+  out.report.iterations = total.iterations;
+  out.report.energy_evaluations = total.energy_evaluations;
+  out.report.gradient_evaluations = total.gradient_evaluations;
+  out.report.jacobian_evaluations = total.jacobian_evaluations;
+  out.report.wall_seconds = total.wall_seconds;
+  out.report.cpu_seconds = total.cpu_seconds;
+  return out;
+}
+
+Mat3 ReferenceFrame(const Vec3& direction, const Vec3& normal) {
+  return FrameFromDirectionNormal(direction.normalized(), normal.normalized());
+}
+
+Vec3 TipPosition(const Problem& problem, const VecX& x, int beam) {
+  return NodeFrames(problem, x)[beam].back().r_W;
+}
+
+Mat3 TipFrame(const Problem& problem, const VecX& x, int beam) {
+  return NodeFrames(problem, x)[beam].back().q.toRotationMatrix();
+}
+
+double JointCoordinate(const Problem& problem, const VecX& x, int joint, int k) {
+  return x[problem.blocks()[problem.joint_layout(joint).coord_blocks[k]].offset];
+}
+
+}  // namespace jb

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: MIT
+// AnalyticCase: the extension point for a verification case (DESIGN.md §4): a scene it builds
+// for a mesh of N elements per beam, its exact solution, and the error measure it reports.
+//
+// Contract: BuildScene(N) is deterministic; Run(solver, options, N) assembles the scene, solves
+// it (from InitialGuess, with LoadSteps() warm-started load steps), and returns the case's own
+// error of the solved state (Error) next to the solver's report. ExpectedOrder() is the
+// observed order of convergence the discretisation promises for this case (2 for the midpoint
+// rule), or 0 when the case is exact at any N (then the error is asserted below 1e-10).
+// Adding a case is one file (bench/cases/*_case.cc) and one line in bench/cases/registry.cc.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "models/problem.h"
+#include "models/scene/scene.h"
+#include "solvers/solver.h"
+
+namespace jb {
+
+struct CaseOutcome {
+  Report report;
+  double error = 0;        // the case's own error measure (dimensionless)
+  bool applicable = true;  // false when the solver cannot treat this case (report says why)
+};
+
+class AnalyticCase {
+ public:
+  virtual ~AnalyticCase() = default;
+  virtual std::string Name() const = 0;         // unique, kebab-case: "pure-bending-one-turn"
+  virtual std::string Description() const = 0;  // one line, with the closed form cited
+  virtual std::string ErrorMeasure() const = 0; // e.g. "relative tip position error |dr|/L"
+  virtual Scene BuildScene(int elements) const = 0;
+  virtual double ExpectedOrder() const { return 2.0; }
+  // Error of a solved state x of the problem assembled from BuildScene.
+  virtual double Error(const Problem& problem, const VecX& x) const = 0;
+  // The starting point of the solve (default: the reference state).
+  virtual VecX InitialGuess(const Problem& problem) const { return problem.x_ref(); }
+  // Number of equal load steps from 0 to the full load (default 1: the full load at once).
+  virtual int LoadSteps() const { return 1; }
+  // Solve and measure; cases that are not equilibria (buckling) override this.
+  virtual CaseOutcome Run(const Solver& solver, const SolverOptions& options,
+                          int elements) const;
+};
+
+// Registry (bench/cases/registry.cc).
+std::vector<std::unique_ptr<AnalyticCase>> AllCases();
+std::unique_ptr<AnalyticCase> MakeCase(const std::string& name);  // nullptr if unknown
+std::vector<std::string> CaseNames();
+
+// Helpers shared by the cases.
+// Frame [d1 d2 d3] of a straight first beam along `direction` with `normal` as d1.
+Mat3 ReferenceFrame(const Vec3& direction, const Vec3& normal);
+// Tip position and frame of beam b of a solved state.
+Vec3 TipPosition(const Problem& problem, const VecX& x, int beam);
+Mat3 TipFrame(const Problem& problem, const VecX& x, int beam);
+// Coordinate k (0: angle or slide first) of joint j.
+double JointCoordinate(const Problem& problem, const VecX& x, int joint, int k);
+
+}  // namespace jb

@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: MIT
+// One factory per case file; each appends its cases (a file may hold a family, e.g. several
+// turns of pure bending).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "bench/cases/analytic_case.h"
+
+namespace jb {
+
+using CaseList = std::vector<std::unique_ptr<AnalyticCase>>;
+
+void AddPureBendingCases(CaseList* cases);
+
+}  // namespace jb
