@@ -13,5 +13,6 @@ namespace jb {
 using CaseList = std::vector<std::unique_ptr<AnalyticCase>>;
 
 void AddPureBendingCases(CaseList* cases);
+void AddBucklingCases(CaseList* cases);
 
 }  // namespace jb

@@ -8,6 +8,7 @@ namespace jb {
 std::vector<std::unique_ptr<AnalyticCase>> AllCases() {
   std::vector<std::unique_ptr<AnalyticCase>> cases;
   AddPureBendingCases(&cases);
+  AddBucklingCases(&cases);
   return cases;
 }
 

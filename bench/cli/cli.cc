@@ -16,6 +16,7 @@ int RunCli(int argc, char** argv) {
   app.require_subcommand(1);
   RegisterSolveCommand(app);
   RegisterSolversCommand(app);
+  RegisterAnalysisCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

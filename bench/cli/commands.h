@@ -16,6 +16,7 @@ int& CommandStatus();
 
 void RegisterSolveCommand(CLI::App& app);
 void RegisterSolversCommand(CLI::App& app);
+void RegisterAnalysisCommands(CLI::App& app);  // critical, path
 
 // Solver name and options from the scene's `solver:` block, overridden by the flags given.
 struct SolverChoice {

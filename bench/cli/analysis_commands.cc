@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: MIT
+// `jointbench critical SCENE [--elements N] [--json OUT]` and
+// `jointbench path SCENE --to LAMBDA --steps K [--csv OUT] [--imperfection EPS]`.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "bench/cli/commands.h"
+#include "bench/cli/solution_json.h"
+#include "models/scene/scene_error.h"
+#include "models/scene/scene_reader.h"
+#include "solvers/buckling.h"
+#include "solvers/continuation.h"
+
+namespace jb {
+namespace {
+
+struct CriticalArgs {
+  std::string scene_path, json_path;
+  int elements = 0;
+  SolverFlags flags;
+};
+
+int RunCritical(const CriticalArgs& a) {
+  try {
+    const Scene scene = ReadSceneFile(a.scene_path);
+    const SolverChoice c = ChooseSolver(scene, a.flags);
+    BucklingOptions bo;
+    bo.elements_override = a.elements;
+    const BucklingResult r = FindCriticalLoad(scene, *MakeSolver(c.name), c.options, bo);
+    if (r.found)
+      std::cerr << "critical load factor " << r.lambda_cr << " (linearised estimate "
+                << r.linear_estimate << ", " << r.evaluations << " equilibria)\n";
+    else
+      std::cerr << "no critical load found: " << r.message << "\n";
+    if (!a.json_path.empty()) WriteJsonFile(a.json_path, BucklingToJson(scene, bo, r));
+    return r.found ? 0 : 1;
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+}
+
+struct PathArgs {
+  std::string scene_path, csv_path;
+  PathOptions path;
+  SolverFlags flags;
+};
+
+int RunPath(const PathArgs& a) {
+  try {
+    const Scene scene = ReadSceneFile(a.scene_path);
+    const SolverChoice c = ChooseSolver(scene, a.flags);
+    if (a.path.steps <= 0) throw InputError(a.scene_path, 0, "--steps", "must be >= 1");
+    std::unique_ptr<std::ofstream> file;
+    if (!a.csv_path.empty()) {
+      file = std::make_unique<std::ofstream>(a.csv_path);
+      if (!*file) throw InputError(a.csv_path, 0, "--csv", "cannot be written");
+    }
+    std::ostream& out = file ? *file : std::cout;
+    out << PathCsvHeader(scene) << "\n" << std::flush;
+    const auto path = FollowPath(scene, *MakeSolver(c.name), c.options, a.path,
+                                 [&](const PathPoint& p) {
+                                   out << PathCsvRow(p) << "\n" << std::flush;  // row by row
+                                   std::cerr << "step " << p.step << "/" << a.path.steps
+                                             << "  lambda " << p.lambda << "  "
+                                             << ToString(p.report.status) << "\n";
+                                 });
+    return !path.empty() && path.back().report.converged() && int(path.size()) == a.path.steps
+               ? 0
+               : 1;
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+void RegisterAnalysisCommands(CLI::App& app) {
+  auto ca = std::make_shared<CriticalArgs>();
+  CLI::App* crit = app.add_subcommand("critical", "critical load factor and buckling mode");
+  crit->add_option("scene", ca->scene_path, "scene file")->required();
+  crit->add_option("--elements", ca->elements, "override every beam's element count");
+  crit->add_option("--json", ca->json_path, "write {critical_load_factor, mode, ...}");
+  ca->flags.Add(crit);
+  crit->callback([ca] { CommandStatus() = RunCritical(*ca); });
+
+  auto pa = std::make_shared<PathArgs>();
+  CLI::App* path = app.add_subcommand("path", "load stepping from 0 to --to");
+  path->add_option("scene", pa->scene_path, "scene file")->required();
+  path->add_option("--to", pa->path.lambda_end, "final load factor")->required();
+  path->add_option("--steps", pa->path.steps, "number of equal load steps")->required();
+  path->add_option("--csv", pa->csv_path, "CSV output (default: standard output)");
+  path->add_option("--elements", pa->path.elements_override, "override every beam's count");
+  path->add_option("--imperfection", pa->path.imperfection,
+                   "start displaced along the linearised buckling mode by EPS * L");
+  pa->flags.Add(path);
+  path->callback([pa] { CommandStatus() = RunPath(*pa); });
+}
+
+}  // namespace jb

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+#include "solvers/continuation.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "solvers/buckling.h"
+
+namespace jb {
+namespace {
+
+PathPoint Measure(const Problem& p, const VecX& x, int step, double lambda, const Report& r) {
+  PathPoint pt;
+  pt.step = step;
+  pt.lambda = lambda;
+  pt.report = r;
+  const auto frames = NodeFrames(p, x);
+  const NodeFrame& tip = frames.back().back();
+  pt.tip_W = tip.r_W;
+  pt.tip_rotation = Eigen::AngleAxisd(tip.q * p.beams().back().q_ref.back().conjugate()).angle();
+  for (int k = 0; k < p.num_joints(); ++k) {
+    double angle = 0, slide = 0;
+    const JointModel& j = p.joint(k);
+    for (int i = 0; i < j.NumCoordinates(); ++i) {
+      const double v = x[p.blocks()[p.joint_layout(k).coord_blocks[i]].offset];
+      (j.Kind(i) == CoordinateKind::kAngle ? angle : slide) = v;
+    }
+    pt.joint_coordinates.push_back(angle);
+    pt.joint_coordinates.push_back(slide);
+  }
+  return pt;
+}
+
+}  // namespace
+
+std::vector<PathPoint> FollowPath(const Scene& scene, const Solver& solver,
+                                  const SolverOptions& so, const PathOptions& po,
+                                  const std::function<void(const PathPoint&)>& on_point) {
+  std::vector<PathPoint> path;
+  Problem p0(scene, {po.elements_override, 0.0});
+  VecX x = p0.x_ref();
+  if (po.imperfection != 0) {
+    BucklingOptions bo;
+    bo.elements_override = po.elements_override;
+    const LinearBuckling lb = EstimateLinearBuckling(scene, solver, so, bo);
+    if (lb.ok) Retract(p0, p0.x_ref(), po.imperfection * p0.length_scale() * lb.mode_tangent, &x);
+  }
+  for (int k = 1; k <= po.steps; ++k) {
+    const double lambda = po.lambda_end * k / po.steps;
+    Problem p(scene, {po.elements_override, lambda});
+    const Report r = solver.Solve(p, so, &x);
+    path.push_back(Measure(p, x, k, lambda, r));
+    if (on_point) on_point(path.back());
+    if (!r.converged()) break;
+  }
+  return path;
+}
+
+std::string PathCsvHeader(const Scene& scene) {
+  std::string h = "step,lambda,status,iterations,residual,energy,tip_x,tip_y,tip_z,tip_rotation";
+  for (size_t k = 0; k < scene.joints.size(); ++k)
+    h += ",joint" + std::to_string(k + 1) + "_angle,joint" + std::to_string(k + 1) + "_slide";
+  return h;
+}
+
+std::string PathCsvRow(const PathPoint& p) {
+  std::ostringstream os;
+  os.precision(17);
+  os << p.step << "," << p.lambda << "," << ToString(p.report.status) << ","
+     << p.report.iterations << "," << p.report.residual << "," << p.report.energy << ","
+     << p.tip_W.x() << "," << p.tip_W.y() << "," << p.tip_W.z() << "," << p.tip_rotation;
+  for (double c : p.joint_coordinates) os << "," << c;
+  return os.str();
+}
+
+}  // namespace jb
