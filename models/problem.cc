@@ -177,6 +177,8 @@ void Problem::CollectLoads() {
         break;
     }
   }
+  for (const NodalForce& f : options_.extra_forces)
+    if (f.beam > 0 || f.node > 0) nodal_forces_.push_back({f.beam, f.node, lambda * f.F_W});
   length_scale_ = scene_.TotalLength();
   double stiff = 0;
   for (const auto& b : scene_.beams) stiff = std::max(stiff, b.section.D().maxCoeff());

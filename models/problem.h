@@ -93,6 +93,9 @@ struct EndMoment {
 struct AssemblyOptions {
   int elements_override = 0;  // > 0: every beam gets this many elements
   double load_factor = 1.0;   // lambda: the loads are lambda times the scene's
+  // Extra dead nodal forces, scaled by lambda like the scene's loads: a load imperfection
+  // (solvers/continuation.h). Node 0 of the first beam is fixed and takes none.
+  std::vector<NodalForce> extra_forces;
 };
 
 class Problem {

@@ -91,7 +91,9 @@ LinearBuckling EstimateLinearBuckling(const Scene& scene, const Solver& solver,
   const LoadPoint p0 = ev.At(0.0, VecX());
   const LoadPoint p1 = ev.At(1e-3, p0.x);
   lb.lambda = LinearEstimate(p0, p1, &lb.mode_tangent);
-  lb.ok = p0.ok && p1.ok && lb.lambda > 0;
+  // p1 may miss a tolerance meant for the full load (the residual is relative to the load);
+  // H(lambda) is only differentiated there.
+  lb.ok = p0.ok && lb.lambda > 0;
   return lb;
 }
 

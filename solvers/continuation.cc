@@ -31,23 +31,43 @@ PathPoint Measure(const Problem& p, const VecX& x, int step, double lambda, cons
   return pt;
 }
 
+// Nodal forces along the displacements of the linearised buckling mode, summing in magnitude
+// to imperfection * F_s.
+std::vector<NodalForce> ImperfectionForces(const Scene& scene, const Solver& solver,
+                                           const SolverOptions& so, const PathOptions& po,
+                                           const Problem& p0) {
+  BucklingOptions bo;
+  bo.elements_override = po.elements_override;
+  const LinearBuckling lb = EstimateLinearBuckling(scene, solver, so, bo);
+  std::vector<NodalForce> forces;
+  if (!lb.ok) return forces;
+  double total = 0;
+  for (size_t b = 0; b < p0.beams().size(); ++b)
+    for (int n = 1; n <= p0.beams()[b].elements; ++n) {
+      const Block& blk = p0.blocks()[p0.beams()[b].PositionBlock(n)];
+      const Vec3 d = lb.mode_tangent.segment<3>(blk.tangent_offset);
+      forces.push_back({int(b), n, d});
+      total += d.norm();
+    }
+  const double F_s = Problem(scene, {po.elements_override, 1.0, {}}).force_scale();
+  for (NodalForce& f : forces) f.F_W *= po.imperfection * F_s / total;
+  return forces;
+}
+
 }  // namespace
 
 std::vector<PathPoint> FollowPath(const Scene& scene, const Solver& solver,
                                   const SolverOptions& so, const PathOptions& po,
                                   const std::function<void(const PathPoint&)>& on_point) {
   std::vector<PathPoint> path;
-  Problem p0(scene, {po.elements_override, 0.0});
+  AssemblyOptions ao{po.elements_override, 0.0, {}};
+  Problem p0(scene, ao);
   VecX x = p0.x_ref();
-  if (po.imperfection != 0) {
-    BucklingOptions bo;
-    bo.elements_override = po.elements_override;
-    const LinearBuckling lb = EstimateLinearBuckling(scene, solver, so, bo);
-    if (lb.ok) Retract(p0, p0.x_ref(), po.imperfection * p0.length_scale() * lb.mode_tangent, &x);
-  }
+  if (po.imperfection != 0) ao.extra_forces = ImperfectionForces(scene, solver, so, po, p0);
   for (int k = 1; k <= po.steps; ++k) {
     const double lambda = po.lambda_end * k / po.steps;
-    Problem p(scene, {po.elements_override, lambda});
+    ao.load_factor = lambda;
+    Problem p(scene, ao);
     const Report r = solver.Solve(p, so, &x);
     path.push_back(Measure(p, x, k, lambda, r));
     if (on_point) on_point(path.back());

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Load stepping (continuation) wrapping any solver (DESIGN.md §3, §5 `jointbench path`): the
 // equilibria under lambda_k * loads, lambda_k = k lambda / K, each warm-started from the last,
-// from an optional imperfect start (the reference state moved along the linearised buckling
-// mode by `imperfection` times the chain length).
+// with an optional load imperfection: dead nodal forces along the linearised buckling mode's
+// displacements, of total size `imperfection` times the load magnitude F_s, scaled by lambda
+// with the loads (a perturbed start would decay back to the fundamental path below lambda_cr).
 #pragma once
 
 #include <functional>
@@ -18,7 +19,7 @@ struct PathOptions {
   double lambda_end = 1.0;
   int steps = 10;
   int elements_override = 0;
-  double imperfection = 0;  // amplitude of the buckling-mode imperfection, relative to L
+  double imperfection = 0;  // size of the buckling-mode load imperfection, relative to F_s
 };
 
 struct PathPoint {
