@@ -34,10 +34,12 @@ ceres::Solver::Options CeresOptions(const Problem& problem, const SolverOptions&
   o.trust_region_strategy_type =
       options.trust_region == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
   const bool dense = options.linear_solver == "dense-qr" ||
-                     (options.linear_solver == "auto" && problem.tangent_size() <= 240);
+                     (options.linear_solver == "auto" && problem.tangent_size() <= 24);
   o.linear_solver_type = dense ? ceres::DENSE_QR : ceres::SPARSE_NORMAL_CHOLESKY;
   o.max_num_iterations = options.max_iterations;
   o.max_solver_time_in_seconds = options.max_seconds;
+  // Dense QR only for tiny problems: measured 166 ms against 13 ms for sparse normal Cholesky
+  // on the two-link pivot at N = 16 (tangent size 192; bench/micro/solve_benchmark.cc).
   // Convergence is decided by the shared residual (ResidualCallback); Ceres' own tests only
   // stop a solve that cannot make progress any more.
   o.function_tolerance = 1e-18;

@@ -34,6 +34,8 @@ class AnalyticCase {
   virtual std::string ErrorMeasure() const = 0; // e.g. "relative tip position error |dr|/L"
   virtual Scene BuildScene(int elements) const = 0;
   virtual double ExpectedOrder() const { return 2.0; }
+  // Meshes above this are not run by the harness (e.g. dense eigenproblems of buckling cases).
+  virtual int MaxElements() const { return 1 << 30; }
   // Error of a solved state x of the problem assembled from BuildScene.
   virtual double Error(const Problem& problem, const VecX& x) const = 0;
   // The starting point of the solve (default: the reference state).

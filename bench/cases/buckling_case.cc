@@ -13,7 +13,9 @@
 // P' = P (1 - P/EA + P/GA), the first root of
 //   cos(lambda L) = (EI lambda / kappa) cos(lambda a) sin(lambda (L - a))
 // (root-spring limit a -> 0: lambda L tan(lambda L) = kappa L / EI).
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <functional>
 
 #include "bench/cases/analytic_case.h"
@@ -58,6 +60,8 @@ class ColumnBucklingCase : public AnalyticCase {
                  "sin(l(L-a)), l^2 EI = P(1 - P/EA + P/GA)";
   }
   std::string ErrorMeasure() const override { return "relative critical load error"; }
+  // The reduced Hessian is dense (solvers/hessian.h): O((6N)^3) per eigen-decomposition.
+  int MaxElements() const override { return 128; }
 
   Scene BuildScene(int elements) const override {
     Scene sc;
@@ -112,7 +116,12 @@ class ColumnBucklingCase : public AnalyticCase {
                   int elements) const override {
     CaseOutcome out;
     BucklingOptions bo;
+    const auto wall0 = std::chrono::steady_clock::now();
+    const std::clock_t cpu0 = std::clock();
     const BucklingResult r = FindCriticalLoad(BuildScene(elements), solver, options, bo);
+    out.report.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    out.report.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     out.report.solver = solver.Name();
     out.report.iterations = r.solver_iterations;
     out.report.status = r.found ? SolverStatus::kConverged : SolverStatus::kFailed;

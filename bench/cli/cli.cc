@@ -17,6 +17,9 @@ int RunCli(int argc, char** argv) {
   RegisterSolveCommand(app);
   RegisterSolversCommand(app);
   RegisterAnalysisCommands(app);
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  RegisterRunCommand(app, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -17,6 +17,7 @@ int& CommandStatus();
 void RegisterSolveCommand(CLI::App& app);
 void RegisterSolversCommand(CLI::App& app);
 void RegisterAnalysisCommands(CLI::App& app);  // critical, path
+void RegisterRunCommand(CLI::App& app, const std::string& command_line);  // run, cases
 
 // Solver name and options from the scene's `solver:` block, overridden by the flags given.
 struct SolverChoice {

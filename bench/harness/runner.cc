@@ -1,0 +1,210 @@
+// SPDX-License-Identifier: MIT
+#include "bench/harness/runner.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "bench/cases/analytic_case.h"
+#include "bench/cli/solution_json.h"
+#include "bench/harness/run_record.h"
+#include "models/scene/scene_reader.h"
+
+namespace jb {
+namespace {
+
+std::atomic<int> g_interrupts{0};
+
+void OnSigint(int) {
+  if (++g_interrupts >= 2) std::_Exit(130);  // rows already written stay valid
+}
+
+// One solve of the run (a case's Run, or a scene at N elements): report and error.
+CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
+  const SuiteSolver& ss = suite.solvers[spec.solver];
+  SolverOptions o = ss.options;
+  o.tolerance = spec.tolerance;
+  const auto solver = MakeSolver(ss.name);
+  if (!spec.scene) return MakeCase(spec.case_name)->Run(*solver, o, spec.elements);
+  const Scene scene = ReadSceneFile(spec.case_name);
+  Problem problem(scene, {spec.elements, 1.0, {}});
+  VecX x = problem.x_ref();
+  CaseOutcome out;
+  out.report = solver->Solve(problem, o, &x);
+  out.applicable = out.report.status != SolverStatus::kInvalidInput;
+  out.error = std::numeric_limits<double>::quiet_NaN();  // a scene has no exact solution
+  return out;
+}
+
+std::string StatusOf(const CaseOutcome& out) {
+  return out.applicable ? ToString(out.report.status) : "not_applicable";
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs) {
+  RunRow row;
+  row.case_name = spec.case_name;
+  row.solver = suite.solvers[spec.solver].label;
+  row.elements = spec.elements;
+  row.tolerance = spec.tolerance;
+  row.index = spec.index;
+  row.jobs = jobs;
+  const int reps = suite.repetitions;
+  if (reps > 1 && suite.warmup) SolveOnce(suite, spec);
+  std::vector<double> walls;
+  for (int r = 0; r < reps; ++r) {
+    CaseOutcome out;
+    try {
+      out = SolveOnce(suite, spec);
+    } catch (const std::exception& e) {  // bad scene file in a suite, etc.: recorded, not fatal
+      std::fprintf(stderr, "run %d (%s): %s\n", spec.index, spec.case_name.c_str(), e.what());
+      row.status = "error";
+      walls.push_back(0);
+      break;
+    }
+    walls.push_back(out.report.wall_seconds);
+    if (r > 0) continue;
+    row.status = StatusOf(out);
+    row.iterations = out.report.iterations;
+    row.error = out.error;
+    row.residual = out.report.residual;
+    row.energy = out.report.energy;
+    row.cpu_seconds = out.report.cpu_seconds;
+    row.energy_evaluations = out.report.energy_evaluations;
+    row.gradient_evaluations = out.report.gradient_evaluations;
+    row.jacobian_evaluations = out.report.jacobian_evaluations;
+    if (!out.applicable) break;  // nothing to time
+  }
+  row.repetitions = static_cast<int>(walls.size());
+  row.wall_seconds = Median(walls);
+  row.wall_seconds_min = *std::min_element(walls.begin(), walls.end());
+  row.wall_seconds_max = *std::max_element(walls.begin(), walls.end());
+  return row;
+}
+
+namespace {
+
+// Progress on standard error: a refreshed line on a terminal, else a line per finished case.
+class Progress {
+ public:
+  Progress(const std::vector<RunSpec>& todo) : total_(todo.size()) {
+    for (const auto& r : todo) ++remaining_[r.case_name];
+    tty_ = isatty(fileno(stderr));
+    start_ = std::chrono::steady_clock::now();
+  }
+  void Done(const RunRow& row) {
+    ++done_;
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = el / done_ * (total_ - done_);
+    case_seconds_[row.case_name] += row.wall_seconds;
+    if (tty_) {
+      std::fprintf(stderr, "\r\033[K[%zu/%zu] %s %s N=%d tol=%g: %s  elapsed %.0fs  ETA %.0fs",
+                   done_, total_, row.case_name.c_str(), row.solver.c_str(), row.elements,
+                   row.tolerance, row.status.c_str(), el, eta);
+      if (done_ == total_) std::fprintf(stderr, "\n");
+    } else if (--remaining_[row.case_name] == 0) {
+      std::fprintf(stderr, "[%zu/%zu] %s done (solver time %.2f s), elapsed %.0f s, ETA %.0f s\n",
+                   done_, total_, row.case_name.c_str(), case_seconds_[row.case_name], el, eta);
+    }
+  }
+
+ private:
+  size_t total_, done_ = 0;
+  bool tty_;
+  std::map<std::string, int> remaining_;
+  std::map<std::string, double> case_seconds_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+void WriteRecord(const Suite& suite, const RunnerOptions& o, const std::string& start,
+                 const std::string& end, const RunnerResult& r) {
+  nlohmann::json j = BuildEnvironmentRecord();
+  j["start_time"] = start;
+  j["end_time"] = end.empty() ? nlohmann::json(nullptr) : nlohmann::json(end);
+  j["command_line"] = o.command_line;
+  j["jobs"] = o.jobs;
+  j["shard"] = {{"index", o.shard_index}, {"count", o.shard_count}};
+  j["resumed"] = o.resume;
+  j["runs"] = {{"executed", r.executed}, {"skipped", r.skipped},
+               {"interrupted", r.interrupted}};
+  j["suite"] = suite.ToJson();
+  WriteJsonFile(o.out_dir + "/run.json", j);
+}
+
+}  // namespace
+
+RunnerResult RunSuite(const Suite& suite, const RunnerOptions& o) {
+  namespace fs = std::filesystem;
+  fs::create_directories(o.out_dir);
+  const std::string csv = o.out_dir + "/runs.csv";
+  std::set<std::string> done;
+  RunnerResult result;
+  if (o.resume && fs::exists(csv))
+    for (const RunRow& r : ReadRunsCsv(csv)) done.insert(r.Key());
+  std::vector<RunSpec> todo;
+  for (const RunSpec& r : ExpandSuite(suite)) {
+    if (r.index % o.shard_count != o.shard_index) continue;
+    RunRow key;
+    key.case_name = r.case_name;
+    key.solver = suite.solvers[r.solver].label;
+    key.elements = r.elements;
+    key.tolerance = r.tolerance;
+    if (done.count(key.Key())) {
+      ++result.skipped;
+      continue;
+    }
+    todo.push_back(r);
+  }
+  const bool append = o.resume && fs::exists(csv);
+  std::ofstream out(csv, append ? std::ios::app : std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write " + csv);
+  if (!append) out << RunCsvHeader() << "\n" << std::flush;
+  const std::string start = NowIso8601();
+  WriteRecord(suite, o, start, "", result);
+  g_interrupts = 0;
+  auto old_handler = std::signal(SIGINT, OnSigint);
+  Progress progress(todo);
+  std::mutex mu;
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; g_interrupts == 0 && (i = next++) < todo.size();) {
+      const RunRow row = ExecuteRun(suite, todo[i], o.jobs);
+      std::lock_guard<std::mutex> lock(mu);
+      out << ToCsvLine(row) << "\n" << std::flush;
+      ++result.executed;
+      progress.Done(row);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int k = 0; k < std::max(1, o.jobs); ++k) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  std::signal(SIGINT, old_handler);
+  out.close();
+  result.interrupted = g_interrupts > 0;
+  result.rows = ReadRunsCsv(csv);
+  std::sort(result.rows.begin(), result.rows.end(),
+            [](const RunRow& a, const RunRow& b) { return a.index < b.index; });
+  WriteRecord(suite, o, start, NowIso8601(), result);
+  return result;
+}
+
+}  // namespace jb

@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: MIT
+#include "bench/harness/suite.h"
+
+#include <cmath>
+
+#include "bench/cases/analytic_case.h"
+#include "models/scene/yaml_fields.h"
+
+namespace jb {
+namespace {
+
+using namespace yaml;
+
+const Keys kSuiteKeys = {"name",       "cases",  "scenes",     "solvers", "meshes",
+                         "tolerances", "repetitions", "warmup", "max_seconds"};
+const Keys kSolverKeys = {"name",           "label",       "trust_region", "linear_solver",
+                          "max_iterations", "max_seconds", "max_elements"};
+
+std::string DefaultLabel(const SuiteSolver& s) {
+  return s.options.trust_region == "dogleg" ? s.name + "-dogleg" : s.name;
+}
+
+SuiteSolver ReadSolver(const Field& f, double max_seconds) {
+  SuiteSolver s;
+  s.options.max_seconds = max_seconds;
+  Keys names = SolverNames();
+  if (f.node.IsScalar()) {
+    s.name = OneOf(f, names);
+  } else {
+    const MapView m(f, kSolverKeys, "a solver name or {name:, ...}");
+    s.name = OneOf(m.Required("name", "a solver name"), names);
+    if (auto v = m.Optional("label")) s.label = NonEmptyString(*v, "a column label");
+    if (auto v = m.Optional("trust_region")) s.options.trust_region = OneOf(*v, {"lm", "dogleg"});
+    if (auto v = m.Optional("linear_solver"))
+      s.options.linear_solver = OneOf(*v, {"auto", "dense-qr", "sparse-cholesky"});
+    if (auto v = m.Optional("max_iterations"))
+      s.options.max_iterations = PositiveInteger(*v, "an iteration cap");
+    if (auto v = m.Optional("max_seconds")) s.options.max_seconds = Positive(*v, "a time cap");
+    if (auto v = m.Optional("max_elements"))
+      s.max_elements = PositiveInteger(*v, "an element count");
+  }
+  if (s.label.empty()) s.label = DefaultLabel(s);
+  return s;
+}
+
+std::vector<std::string> ReadCases(const Field& f) {
+  if (f.node.IsScalar() && f.node.Scalar() == "all") return CaseNames();
+  std::vector<std::string> out;
+  for (const Field& item : Items(f, "`all` or a list of case names")) {
+    out.push_back(OneOf(item, CaseNames()));
+  }
+  return out;
+}
+
+Suite ReadSuite(const YAML::Node& root, const std::string& file) {
+  const Field rf{root, kRootKey, LineOf(root, 1), LineOf(root, 1), &file};
+  const MapView top(rf, kSuiteKeys, "a suite mapping with keys " + Join(kSuiteKeys));
+  Suite s;
+  s.file = file;
+  s.name = NonEmptyString(top.Required("name", "a suite name"), "a suite name");
+  if (auto f = top.Optional("cases")) s.cases = ReadCases(*f);
+  if (auto f = top.Optional("scenes"))
+    for (const Field& item : Items(*f, "a list of scene files"))
+      s.scenes.push_back(NonEmptyString(item, "a scene file path"));
+  double max_seconds = 30;
+  if (auto f = top.Optional("max_seconds")) max_seconds = Positive(*f, "a time cap in seconds");
+  if (auto f = top.Optional("solvers")) {
+    for (const Field& item : Items(*f, "a list of solvers"))
+      s.solvers.push_back(ReadSolver(item, max_seconds));
+  } else {
+    for (const auto& n : SolverNames()) {
+      SuiteSolver ss{n, n, {}, 1 << 30};
+      ss.options.max_seconds = max_seconds;
+      s.solvers.push_back(ss);
+    }
+  }
+  for (const Field& item : Items(top.Required("meshes", "a list of element counts"),
+                                 "a list of element counts"))
+    s.meshes.push_back(PositiveInteger(item, "an element count"));
+  for (const Field& item : Items(top.Required("tolerances", "a list of tolerances"),
+                                 "a list of tolerances"))
+    s.tolerances.push_back(Positive(item, "a tolerance"));
+  if (auto f = top.Optional("repetitions")) s.repetitions = PositiveInteger(*f, "a count");
+  if (auto f = top.Optional("warmup")) s.warmup = Bool(*f);
+  if (s.cases.empty() && s.scenes.empty())
+    throw InputError(file, rf.line, "cases", "the suite has no case and no scene, expected one");
+  return s;
+}
+
+SuiteSolver Builtin(const std::string& name, int max_elements, double max_seconds,
+                    int max_iterations = 2000) {
+  SuiteSolver s{name, name, {}, max_elements};
+  s.options.max_seconds = max_seconds;
+  s.options.max_iterations = max_iterations;
+  return s;
+}
+
+}  // namespace
+
+Suite ReadSuiteString(const std::string& text, const std::string& file_label) {
+  const YAML::Node root = LoadSingleDocument(text, file_label, "suite");
+  try {
+    return ReadSuite(root, file_label);
+  } catch (const YAML::Exception& e) {
+    FailYaml(file_label, e);
+  }
+}
+
+Suite ReadSuiteFile(const std::string& path) {
+  return ReadSuiteString(ReadTextFile(path, "a readable YAML suite file"), path);
+}
+
+// Every case with every solver. The gradient flows are capped in mesh (their iteration counts
+// grow with N: L2 like N^2) and every run in time, so that the suite fits in 25 minutes on
+// two cores; a capped run is recorded with its status (max_time), not dropped.
+Suite DefaultSuite() {
+  Suite s;
+  s.name = "default";
+  s.cases = CaseNames();
+  for (const auto& n : SolverNames()) {
+    if (n == "gradient-flow-l2") s.solvers.push_back(Builtin(n, 64, 5, 200000));
+    else if (n == "gradient-flow-h1") s.solvers.push_back(Builtin(n, 256, 5, 200000));
+    else s.solvers.push_back(Builtin(n, 1024, 10));
+  }
+  s.meshes = {8, 16, 32, 64, 128, 256, 512, 1024};
+  s.tolerances = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
+  s.repetitions = 1;
+  s.warmup = false;
+  return s;
+}
+
+Suite QuickSuite() {
+  Suite s;
+  s.name = "quick";
+  for (const char* c : {"pure-bending-quarter", "euler-column", "rigid-links-pivot-cosine",
+                        "prismatic-stop-active"})
+    if (MakeCase(c)) s.cases.push_back(c);
+  for (const auto& n : SolverNames()) {
+    const bool flow = n.rfind("gradient-flow", 0) == 0;
+    s.solvers.push_back(Builtin(n, flow ? 16 : 64, 5, flow ? 100000 : 2000));
+  }
+  s.meshes = {8, 16, 32};
+  s.tolerances = {1e-6, 1e-9};
+  s.repetitions = 3;
+  s.warmup = true;
+  return s;
+}
+
+std::vector<RunSpec> ExpandSuite(const Suite& suite) {
+  std::vector<RunSpec> runs;
+  auto add = [&](const std::string& name, bool scene, int max_case_elements) {
+    for (size_t si = 0; si < suite.solvers.size(); ++si)
+      for (int n : suite.meshes) {
+        if (n > suite.solvers[si].max_elements || n > max_case_elements) continue;
+        for (double tol : suite.tolerances) {
+          RunSpec r{static_cast<int>(runs.size()), name, scene, static_cast<int>(si), n, tol};
+          runs.push_back(r);
+        }
+      }
+  };
+  for (const auto& c : suite.cases) add(c, false, MakeCase(c)->MaxElements());
+  for (const auto& sc : suite.scenes) add(sc, true, 1 << 30);
+  return runs;
+}
+
+nlohmann::json Suite::ToJson() const {
+  nlohmann::json solvers_json = nlohmann::json::array();
+  for (const auto& s : solvers)
+    solvers_json.push_back({{"name", s.name},
+                            {"label", s.label},
+                            {"trust_region", s.options.trust_region},
+                            {"linear_solver", s.options.linear_solver},
+                            {"max_iterations", s.options.max_iterations},
+                            {"max_seconds", s.options.max_seconds},
+                            {"max_elements", s.max_elements}});
+  return {{"name", name},         {"file", file},           {"cases", cases},
+          {"scenes", scenes},     {"solvers", solvers_json}, {"meshes", meshes},
+          {"tolerances", tolerances}, {"repetitions", repetitions}, {"warmup", warmup}};
+}
+
+}  // namespace jb

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+// A benchmark suite (DESIGN.md §6): which cases and scenes, which solvers with which options, a
+// mesh ladder, a tolerance ladder, repetitions. Read from YAML with the scene files' error
+// style (FILE:LINE: key 'x': ...), or built in (DefaultSuite, QuickSuite).
+//
+// YAML keys:
+//   name: my-suite
+//   cases: all | [case names]          (see `jointbench cases`)
+//   scenes: [scene files]              (optional; no exact solution: error = nan)
+//   solvers: [NAME | {name, label, trust_region, linear_solver, max_iterations, max_seconds,
+//                     max_elements}]    (all when omitted)
+//   meshes: [8, 16, ...]               elements per beam (scenes: --elements)
+//   tolerances: [1.0e-4, ...]
+//   repetitions: 1                     timed repetitions; the median is reported
+//   warmup: true                       an untimed run first (when repetitions > 1)
+//   max_seconds: 30                    per run, unless a solver entry says otherwise
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "solvers/solver.h"
+
+namespace jb {
+
+struct SuiteSolver {
+  std::string name;   // registry name
+  std::string label;  // the `solver` column (default: name, plus "-dogleg" for dogleg)
+  SolverOptions options;
+  int max_elements = 1 << 30;  // meshes above this are not run with this solver
+};
+
+struct Suite {
+  std::string name;
+  std::string file;  // "" when built in
+  std::vector<std::string> cases;
+  std::vector<std::string> scenes;
+  std::vector<SuiteSolver> solvers;
+  std::vector<int> meshes;
+  std::vector<double> tolerances;
+  int repetitions = 1;
+  bool warmup = true;
+
+  nlohmann::json ToJson() const;
+};
+
+Suite ReadSuiteFile(const std::string& path);  // throws InputError
+Suite ReadSuiteString(const std::string& yaml, const std::string& file_label);
+Suite DefaultSuite();  // every case x every solver, meshes 8..1024, tolerances 1e-4..1e-12
+Suite QuickSuite();    // small, for CI (under 2 minutes)
+
+// One run of the expanded suite, in a deterministic order (index).
+struct RunSpec {
+  int index = 0;
+  std::string case_name;   // a case name, or a scene path when scene = true
+  bool scene = false;
+  int solver = 0;          // into Suite::solvers
+  int elements = 0;
+  double tolerance = 0;
+};
+std::vector<RunSpec> ExpandSuite(const Suite& suite);
+
+}  // namespace jb
