@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// The harness: records, reproducibility, shards, resume, and suite files in the scene files'
+// error style.
+#include "bench/harness/runner.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "bench/harness/summary.h"
+#include "models/scene/scene_error.h"
+
+namespace jb {
+namespace {
+
+Suite TinySuite() {
+  Suite s;
+  s.name = "tiny";
+  s.cases = {"pure-bending-quarter", "euler-column"};
+  SuiteSolver ss{"ceres-energy", "ceres-energy", {}, 1 << 30};
+  s.solvers = {ss};
+  s.meshes = {8, 16};
+  s.tolerances = {1e-6, 1e-8};
+  s.repetitions = 2;
+  s.warmup = true;
+  return s;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "jb_runner_" + name;
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+void ExpectSameAccuracy(const RunRow& a, const RunRow& b) {
+  EXPECT_EQ(a.Key(), b.Key());
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.error, b.error) << a.Key();
+  EXPECT_EQ(a.residual, b.residual);
+  EXPECT_EQ(a.energy, b.energy);
+  EXPECT_EQ(a.energy_evaluations, b.energy_evaluations);
+}
+
+TEST(Runner, WritesRowsAndRecordAndIsReproducible) {
+  RunnerOptions o;
+  o.out_dir = TempDir("a");
+  const RunnerResult r1 = RunSuite(TinySuite(), o);
+  ASSERT_EQ(r1.rows.size(), 8u);
+  for (const RunRow& row : r1.rows) {
+    EXPECT_EQ(row.repetitions, 2);
+    EXPECT_LE(row.wall_seconds_min, row.wall_seconds);
+    EXPECT_LE(row.wall_seconds, row.wall_seconds_max);
+  }
+  std::ifstream in(o.out_dir + "/run.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k : {"machine", "compiler", "libraries", "git", "start_time", "end_time",
+                        "suite"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"ceres", "eigen", "gsl", "yaml-cpp"})
+    EXPECT_TRUE(j["libraries"].contains(k)) << k;
+  EXPECT_TRUE(j["git"].contains("dirty"));
+  EXPECT_FALSE(j["end_time"].is_null());
+  o.out_dir = TempDir("b");
+  o.jobs = 2;  // parallel runs give the same accuracy columns
+  const RunnerResult r2 = RunSuite(TinySuite(), o);
+  ASSERT_EQ(r2.rows.size(), r1.rows.size());
+  for (size_t i = 0; i < r1.rows.size(); ++i) ExpectSameAccuracy(r1.rows[i], r2.rows[i]);
+  EXPECT_EQ(r2.rows[0].jobs, 2);
+}
+
+TEST(Runner, ShardsPartitionTheSuiteAndResumeSkipsFinishedRows) {
+  RunnerOptions o;
+  o.out_dir = TempDir("full");
+  const RunnerResult full = RunSuite(TinySuite(), o);
+  std::vector<RunRow> shards;
+  for (int i = 0; i < 3; ++i) {
+    RunnerOptions os;
+    os.out_dir = TempDir("shard" + std::to_string(i));
+    os.shard_index = i;
+    os.shard_count = 3;
+    const RunnerResult r = RunSuite(TinySuite(), os);
+    for (const RunRow& row : r.rows) EXPECT_EQ(row.index % 3, i);
+    shards.insert(shards.end(), r.rows.begin(), r.rows.end());
+  }
+  std::sort(shards.begin(), shards.end(),
+            [](const RunRow& a, const RunRow& b) { return a.index < b.index; });
+  ASSERT_EQ(shards.size(), full.rows.size());
+  for (size_t i = 0; i < shards.size(); ++i) ExpectSameAccuracy(shards[i], full.rows[i]);
+  // Resume shard 0's folder with the whole suite: its rows are skipped, the rest run.
+  RunnerOptions orr;
+  orr.out_dir = ::testing::TempDir() + "jb_runner_shard0";
+  orr.resume = true;
+  const RunnerResult resumed = RunSuite(TinySuite(), orr);
+  EXPECT_EQ(resumed.skipped, 3);  // indices 0, 3, 6
+  EXPECT_EQ(resumed.executed, 5);
+  ASSERT_EQ(resumed.rows.size(), full.rows.size());
+  for (size_t i = 0; i < full.rows.size(); ++i) ExpectSameAccuracy(resumed.rows[i], full.rows[i]);
+}
+
+TEST(Runner, SummaryReportsFastestSolverAndOrder) {
+  RunnerOptions o;
+  o.out_dir = TempDir("summary");
+  const RunnerResult r = RunSuite(TinySuite(), o);
+  const OrderEstimate e = ObservedOrder(r.rows, "pure-bending-quarter", "ceres-energy");
+  EXPECT_EQ(e.points, 2);
+  EXPECT_NEAR(e.order, 2.0, 0.2);  // the midpoint rule
+  const std::string table = SummaryTable(r.rows);
+  EXPECT_NE(table.find("pure-bending-quarter"), std::string::npos);
+  EXPECT_NE(table.find("observed order"), std::string::npos);
+}
+
+TEST(Suite, FileErrorsNameFileLineAndKey) {
+  const std::string ok = "name: s\ncases: [euler-column]\nmeshes: [8]\ntolerances: [1.0e-6]\n";
+  EXPECT_EQ(ReadSuiteString(ok, "s.yaml").cases.size(), 1u);
+  auto expect_error = [](const std::string& text, int line, const std::string& key) {
+    try {
+      ReadSuiteString(text, "s.yaml");
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "s.yaml");
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_EQ(e.key(), key) << e.what();
+    }
+  };
+  expect_error(ok + "bogus: 1\n", 5, "bogus");
+  expect_error("name: s\ncases: [no-such-case]\nmeshes: [8]\ntolerances: [1.0e-6]\n", 2,
+               "cases[0]");
+  expect_error("name: s\ncases: all\nmeshes: [8, -2]\ntolerances: [1.0e-6]\n", 3, "meshes[1]");
+  expect_error("name: s\ncases: all\nmeshes: [8]\ntolerances: [0.0]\n", 4, "tolerances[0]");
+  expect_error("name: s\ncases: all\nsolvers: [nope]\nmeshes: [8]\ntolerances: [1.0e-6]\n", 3,
+               "solvers[0]");
+  expect_error("name: s\ncases: all\ntolerances: [1.0e-6]\n", 1, "meshes");
+}
+
+TEST(Suite, ExpansionIsDeterministicAndHonoursMeshCaps) {
+  Suite s = TinySuite();
+  s.solvers[0].max_elements = 8;
+  const auto runs = ExpandSuite(s);
+  ASSERT_EQ(runs.size(), 4u);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    EXPECT_EQ(runs[i].index, int(i));
+    EXPECT_EQ(runs[i].elements, 8);
+  }
+}
+
+}  // namespace
+}  // namespace jb
