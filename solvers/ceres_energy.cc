@@ -49,7 +49,7 @@ int PolishByGaussNewton(const Problem& problem, const EnergyModel& energy,
   }
   double r0 = EquilibriumResidual(energy, *x);
   int accepted = 0;
-  for (int k = 0; k < 10 && r0 > options.tolerance; ++k) {
+  for (int k = 0; k < 200 && r0 > options.tolerance; ++k) {  // while the residual falls
     std::vector<double> res;
     ceres::CRSMatrix crs;
     cp->Evaluate(eo, nullptr, &res, nullptr, &crs);

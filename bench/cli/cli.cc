@@ -20,6 +20,7 @@ int RunCli(int argc, char** argv) {
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   RegisterRunCommand(app, command_line);
+  RegisterHarnessCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

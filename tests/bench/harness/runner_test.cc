@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bench/harness/merge.h"
 #include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
 
@@ -85,10 +86,15 @@ TEST(Runner, ShardsPartitionTheSuiteAndResumeSkipsFinishedRows) {
     for (const RunRow& row : r.rows) EXPECT_EQ(row.index % 3, i);
     shards.insert(shards.end(), r.rows.begin(), r.rows.end());
   }
-  std::sort(shards.begin(), shards.end(),
-            [](const RunRow& a, const RunRow& b) { return a.index < b.index; });
-  ASSERT_EQ(shards.size(), full.rows.size());
-  for (size_t i = 0; i < shards.size(); ++i) ExpectSameAccuracy(shards[i], full.rows[i]);
+  // `jointbench merge` of the shard folders equals the unsharded run in every accuracy column.
+  const std::string merged = TempDir("merged");
+  MergeShards(merged,
+              {::testing::TempDir() + "jb_runner_shard0",
+               ::testing::TempDir() + "jb_runner_shard1", ::testing::TempDir() + "jb_runner_shard2"},
+              MergeOptions{});
+  const std::vector<RunRow> m = ReadRunsCsv(merged + "/runs.csv");
+  ASSERT_EQ(m.size(), full.rows.size());
+  for (size_t i = 0; i < m.size(); ++i) ExpectSameAccuracy(m[i], full.rows[i]);
   // Resume shard 0's folder with the whole suite: its rows are skipped, the rest run.
   RunnerOptions orr;
   orr.out_dir = ::testing::TempDir() + "jb_runner_shard0";
