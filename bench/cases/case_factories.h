@@ -13,6 +13,13 @@ namespace jb {
 using CaseList = std::vector<std::unique_ptr<AnalyticCase>>;
 
 void AddPureBendingCases(CaseList* cases);
+void AddCantileverTipLoadCases(CaseList* cases);
+void AddRigidLinksPivotCases(CaseList* cases);
+void AddPivotSpringEndMomentCases(CaseList* cases);
+void AddPrismaticStopCases(CaseList* cases);
+void AddCylindricalJointCases(CaseList* cases);
+void AddCurvedCantileverCases(CaseList* cases);
 void AddBucklingCases(CaseList* cases);
+void AddElasticaCases(CaseList* cases);
 
 }  // namespace jb

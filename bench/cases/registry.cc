@@ -8,7 +8,14 @@ namespace jb {
 std::vector<std::unique_ptr<AnalyticCase>> AllCases() {
   std::vector<std::unique_ptr<AnalyticCase>> cases;
   AddPureBendingCases(&cases);
+  AddCantileverTipLoadCases(&cases);
+  AddRigidLinksPivotCases(&cases);
+  AddPivotSpringEndMomentCases(&cases);
+  AddPrismaticStopCases(&cases);
+  AddCylindricalJointCases(&cases);
+  AddCurvedCantileverCases(&cases);
   AddBucklingCases(&cases);
+  AddElasticaCases(&cases);
   return cases;
 }
 

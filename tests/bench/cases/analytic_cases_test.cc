@@ -24,6 +24,7 @@ std::vector<Param> Params() {
 }
 
 class AnalyticCaseTest : public ::testing::TestWithParam<Param> {};
+bool IsLong(const Param& p);
 
 TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   const auto c = MakeCase(GetParam().case_name);
@@ -31,7 +32,8 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   SolverOptions o;
   // Exact cases need a residual well below their 1e-10 error bound.
   o.tolerance = c->ExpectedOrder() == 0 ? 1e-11 : 1e-9;
-  o.max_iterations = 20000;
+  o.max_iterations = IsLong(GetParam()) ? 2000000 : 20000;
+  o.max_seconds = 3600;
   const int meshes[2] = {16, 32};
   double err[2];
   for (int i = 0; i < 2; ++i) {
@@ -53,9 +55,18 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   EXPECT_LT(err[1], 1e-2);
 }
 
+// The L2 gradient flow needs 1e5+ iterations on these stiff cases (its count grows like N^2),
+// and the H1 flow ~1e5 on the 45-degree bend: those runs carry "Long" in their name and the
+// `long` label, which CI does not run (ctest -L long runs them).
+bool IsLong(const Param& p) {
+  return p.solver == "gradient-flow-l2" ||
+         (p.solver == "gradient-flow-h1" && p.case_name.rfind("curved-cantilever", 0) == 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllCasesAllSolvers, AnalyticCaseTest, ::testing::ValuesIn(Params()),
                          [](const auto& info) {
-                           std::string n = info.param.case_name + "_" + info.param.solver;
+                           std::string n = info.param.case_name + "_" + info.param.solver +
+                                           (IsLong(info.param) ? "_Long" : "");
                            for (char& ch : n)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
