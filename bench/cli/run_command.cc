@@ -2,6 +2,7 @@
 // `jointbench run [SUITE.yaml] [--out DIR] [--resume [DIR]] [--jobs K] [--quick] [--shard i/n]`
 // and `jointbench cases` (the registered analytic cases).
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -82,6 +83,17 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
   cmd->callback([a, cmd] {
     if (cmd->count("--resume") > 0) a->resume = true;
     CommandStatus() = RunRun(*a);
+  });
+
+  auto dir = std::make_shared<std::string>();
+  CLI::App* fig = app.add_subcommand("figures", "DIR/figures/*.pdf|png and DIR/tables/*.tex");
+  fig->add_option("dir", *dir, "results folder (runs.csv)")->required();
+  fig->callback([dir] {
+    // paper/figures.py with Debian's python3 (which sees python3-matplotlib).
+    const std::string cmd = std::string("/usr/bin/python3 '") + JB_SOURCE_DIR +
+                            "/paper/figures.py' '" + *dir + "'";
+    const int rc = std::system(cmd.c_str());
+    CommandStatus() = rc == 0 ? 0 : 2;
   });
 
   CLI::App* cases = app.add_subcommand("cases", "list the analytic cases");
