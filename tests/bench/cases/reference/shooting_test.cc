@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The shooting reference solver against independent closed forms (DESIGN.md §4).
+#include "bench/cases/elliptic.h"
 #include "bench/cases/reference/shooting.h"
 
 #include <gsl/gsl_errno.h>
@@ -62,22 +63,10 @@ double RotationAngleError(const Mat3& R, const Mat3& R_exact) {
   return Eigen::AngleAxisd(R_exact.transpose() * R).angle();
 }
 
-// Root of f on [a, b] by Brent's method (GSL), to 1e-15.
+// Brent's method and the Bisshopp-Drucker evaluation are bench/cases/elliptic.h's.
+using cases::BrentRoot;
 double Root(const std::function<double(double)>& f, double a, double b) {
-  gsl_function F{[](double x, void* p) { return (*static_cast<decltype(&f)>(p))(x); },
-                 const_cast<void*>(static_cast<const void*>(&f))};
-  gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  gsl_root_fsolver_set(s, &F, a, b);
-  double x = 0.5 * (a + b);
-  for (int i = 0; i < 200; ++i) {
-    gsl_root_fsolver_iterate(s);
-    x = gsl_root_fsolver_root(s);
-    if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 1e-15,
-                               0) == GSL_SUCCESS)
-      break;
-  }
-  gsl_root_fsolver_free(s);
-  return x;
+  return BrentRoot(f, a, b);
 }
 
 // ---------------------------------------------------------------- 1. pure bending
@@ -333,17 +322,8 @@ struct ElasticaTip {
 };
 
 ElasticaTip BisshoppDrucker(double alpha) {
-  auto phi1 = [](double k) { return std::asin(1 / (k * M_SQRT2)); };
-  auto g = [&](double k) {
-    return gsl_sf_ellint_Kcomp(k, GSL_PREC_DOUBLE) - gsl_sf_ellint_F(phi1(k), k, GSL_PREC_DOUBLE) -
-           std::sqrt(alpha);
-  };
-  const double k = Root(g, M_SQRT1_2 * (1 + 1e-15), 1 - 1e-15);
-  const double E =
-      gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE) - gsl_sf_ellint_E(phi1(k), k, GSL_PREC_DOUBLE);
-  const double sin_theta0 = 2 * k * k - 1;
-  return {1 - 2 * E / std::sqrt(alpha), 1 - std::sqrt(2 * sin_theta0 / alpha),
-          std::asin(sin_theta0)};
+  const cases::ElasticaTip t = cases::BisshoppDrucker(alpha);
+  return {t.deflection, t.shortening, t.theta0};
 }
 
 TEST(ShootingElastica, BisshoppDruckerPublishedValues) {
