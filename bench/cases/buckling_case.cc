@@ -61,7 +61,7 @@ class ColumnBucklingCase : public AnalyticCase {
   }
   std::string ErrorMeasure() const override { return "relative critical load error"; }
   // The reduced Hessian is dense (solvers/hessian.h): O((6N)^3) per eigen-decomposition.
-  int MaxElements() const override { return 128; }
+  int MaxElements() const override { return 64; }
 
   Scene BuildScene(int elements) const override {
     Scene sc;

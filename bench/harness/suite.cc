@@ -111,16 +111,17 @@ Suite ReadSuiteFile(const std::string& path) {
 }
 
 // Every case with every solver. The gradient flows are capped in mesh (their iteration counts
-// grow with N: L2 like N^2) and every run in time, so that the suite fits in 25 minutes on
-// two cores; a capped run is recorded with its status (max_time), not dropped.
+// grow with N: L2 like N^2, and with the stiffness ratio EA L^2 / EI) and by iteration counts,
+// which keep the accuracy columns reproducible; a time cap of 20 s per run is only a safety net
+// (a run it stops is recorded as max_time). Sized to finish in 25 minutes on two cores.
 Suite DefaultSuite() {
   Suite s;
   s.name = "default";
   s.cases = CaseNames();
   for (const auto& n : SolverNames()) {
-    if (n == "gradient-flow-l2") s.solvers.push_back(Builtin(n, 64, 5, 200000));
-    else if (n == "gradient-flow-h1") s.solvers.push_back(Builtin(n, 256, 5, 200000));
-    else s.solvers.push_back(Builtin(n, 1024, 10));
+    if (n == "gradient-flow-l2") s.solvers.push_back(Builtin(n, 16, 20, 10000));
+    else if (n == "gradient-flow-h1") s.solvers.push_back(Builtin(n, 64, 20, 20000));
+    else s.solvers.push_back(Builtin(n, 1024, 20, 500));
   }
   s.meshes = {8, 16, 32, 64, 128, 256, 512, 1024};
   s.tolerances = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
@@ -136,12 +137,13 @@ Suite QuickSuite() {
                         "prismatic-stop-active"})
     if (MakeCase(c)) s.cases.push_back(c);
   for (const auto& n : SolverNames()) {
-    const bool flow = n.rfind("gradient-flow", 0) == 0;
-    s.solvers.push_back(Builtin(n, flow ? 16 : 64, 5, flow ? 100000 : 2000));
+    if (n == "gradient-flow-l2") s.solvers.push_back(Builtin(n, 8, 60, 5000));
+    else if (n == "gradient-flow-h1") s.solvers.push_back(Builtin(n, 16, 60, 20000));
+    else s.solvers.push_back(Builtin(n, 32, 60, 500));
   }
   s.meshes = {8, 16, 32};
   s.tolerances = {1e-6, 1e-9};
-  s.repetitions = 3;
+  s.repetitions = 2;
   s.warmup = true;
   return s;
 }

@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 
+#include "bench/cases/analytic_case.h"
+
 namespace jb {
 namespace {
 
@@ -33,6 +35,12 @@ std::string Line(const char* fmt, ...) {
   return buf;
 }
 
+std::string Sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0e", v);
+  return buf;
+}
+
 }  // namespace
 
 OrderEstimate ObservedOrder(const std::vector<RunRow>& rows, const std::string& case_name,
@@ -49,6 +57,7 @@ OrderEstimate ObservedOrder(const std::vector<RunRow>& rows, const std::string& 
   bool any = false, all_exact = true;
   for (const auto& [n, r] : best) {
     any = true;
+    e.max_error = std::max(e.max_error, r->error);
     if (r->error <= kErrorFloor) continue;
     all_exact = false;
     const double x = std::log(double(n)), y = std::log(r->error);
@@ -86,9 +95,12 @@ std::string SummaryTable(const std::vector<RunRow>& rows) {
   s += "\n";
   for (const std::string& c : Ordered(rows, true)) {
     s += Line("%-34s", c.c_str());
+    const auto the_case = MakeCase(c);
+    const bool exact_case = the_case && the_case->ExpectedOrder() == 0;
     for (const auto& sv : solvers) {
       const OrderEstimate e = ObservedOrder(rows, c, sv);
-      if (e.exact) s += Line(" %18s", "exact");
+      if (exact_case && e.max_error >= 0) s += Line(" %18s", ("exact, err " + Sci(e.max_error)).c_str());
+      else if (e.exact) s += Line(" %18s", "exact");
       else if (e.points >= 2) s += Line(" %7.2f (N%4d-%4d)", e.order, e.n_min, e.n_max);
       else s += Line(" %18s", "-");
     }

@@ -17,6 +17,7 @@ struct OrderEstimate {
   int points = 0;
   int n_min = 0, n_max = 0;
   bool exact = false;  // every error below 1e-12
+  double max_error = -1;  // over the meshes used (-1: none)
 };
 
 // Over the converged rows of one case and one solver.
