@@ -2,14 +2,19 @@
 // The solver registry: one line per solver.
 #include "solvers/ceres_energy.h"
 #include "solvers/ceres_equilibrium.h"
+#include "solvers/gradient_flow.h"
 
 namespace jb {
 
-std::vector<std::string> SolverNames() { return {"ceres-energy", "ceres-equilibrium"}; }
+std::vector<std::string> SolverNames() {
+  return {"ceres-energy", "ceres-equilibrium", "gradient-flow-l2", "gradient-flow-h1"};
+}
 
 std::unique_ptr<Solver> MakeSolver(const std::string& name) {
   if (name == "ceres-energy") return std::make_unique<CeresEnergySolver>();
   if (name == "ceres-equilibrium") return std::make_unique<CeresEquilibriumSolver>();
+  if (name == "gradient-flow-l2") return std::make_unique<GradientFlowSolver>(FlowMetric::kL2);
+  if (name == "gradient-flow-h1") return std::make_unique<GradientFlowSolver>(FlowMetric::kH1);
   return nullptr;
 }
 

@@ -34,7 +34,9 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   o.tolerance = c->ExpectedOrder() == 0 ? 1e-11 : 1e-9;
   o.max_iterations = IsLong(GetParam()) ? 2000000 : 20000;
   o.max_seconds = 3600;
-  const int meshes[2] = {16, 32};
+  // The long L2 runs take 8 and 16 elements: at N = 32 they need ~2e6 steps (N^2 growth).
+  const bool coarse = GetParam().solver == "gradient-flow-l2";
+  const int meshes[2] = {coarse ? 8 : 16, coarse ? 16 : 32};
   double err[2];
   for (int i = 0; i < 2; ++i) {
     const CaseOutcome out = c->Run(*solver, o, meshes[i]);
