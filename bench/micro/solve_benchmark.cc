@@ -46,21 +46,16 @@ constexpr double kTolerance = 1e-8;
 // the whole run.
 constexpr double kMaxSeconds = 20;
 
-// Combinations left out because one solve takes well over the budget, measured with
-// `jointbench solve data/scenes/two_link_pivot.yaml --elements N --tolerance 1e-8` on the 2-core
-// reference machine (2026-12-13; default max_iterations = 2000):
-//   ceres-equilibrium  N = 16: 11.7 s (1535 iterations), N = 64: 26 s (max_iterations),
-//                      N = 256: > 60 s;
-//   gradient-flow-l2   2000 iterations (max_iterations) cost 0.4, 1.5, 6.7 s at N = 16, 64,
-//                      256, about linear in N, so about 27 s at N = 1024;
-//   gradient-flow-h1   likewise 0.4, 1.5, 6.2 s.
-// These solvers are new; measure again and update this list when they change.
+// Combinations left out because one solve takes well over the budget: gradient-flow-l2, whose
+// step count grows like N^2 (22,720 steps at 4 elements per beam; tests/solvers/
+// gradient_flow_test.cc measures the exponent), from N = 64 on. The flows get 200,000 steps
+// (the shared default of 2,000 is a Ceres-sized cap). Re-measured 2026-12-13 after the
+// ceres-equilibrium Newton iteration and the Barzilai-Borwein flows landed.
 struct Skip {
   const char* solver;
   int min_elements;  // skipped for N >= min_elements
 };
-constexpr Skip kSkipped[] = {
-    {"ceres-equilibrium", 256}, {"gradient-flow-l2", 1024}, {"gradient-flow-h1", 1024}};
+constexpr Skip kSkipped[] = {{"gradient-flow-l2", 64}};
 
 bool IsSkipped(const std::string& solver, int n) {
   for (const Skip& s : kSkipped)
@@ -87,6 +82,7 @@ void BM_Solve(benchmark::State& state, const std::string& name) {
   SolverOptions options;
   options.tolerance = kTolerance;
   options.max_seconds = kMaxSeconds;
+  if (name.rfind("gradient-flow", 0) == 0) options.max_iterations = 200000;
   VecX x = problem.x_ref();
   double iterations = 0, residual = 0, converged = 0, wall_seconds = 0, cpu_seconds = 0;
   Report report;
