@@ -228,7 +228,16 @@ std::vector<BeamSpec> ReadBeams(const Field& f) {
 // ---------------------------------------------------------------------------------------------
 // Support, joints, loads, solver.
 
-SupportSpec ReadSupport(const Field& f) {
+// (9): d_{j0}(0) = u_0 for one reference director of the first beam; otherwise the reference
+// configuration would not be admissible.
+void CheckPivotAxis(const Field& f, const Vec3& u0, const Mat3& R_ref) {
+  const double best = (R_ref.transpose() * u0).cwiseAbs().maxCoeff();
+  if (best < 1 - kRotationTolerance)
+    Fail(f, "is not parallel to a reference director of the first beam (max |u_0 . d_j| = " +
+                Fmt(best) + "), expected u_0 = +-d_j (9)");
+}
+
+SupportSpec ReadSupport(const Field& f, const Mat3& R_ref) {
   const MapView m(f, {"type", "axis"}, "a support mapping such as {type: clamp}");
   SupportSpec s;
   s.line = f.line;
@@ -238,7 +247,9 @@ SupportSpec ReadSupport(const Field& f) {
     m.Restrict({"type"}, "a clamp support");
     return s;
   }
-  s.axis_W = UnitVector(m.Required("axis", "the pivot axis u_0 of (9), a 3-vector"));
+  const Field axis = m.Required("axis", "the pivot axis u_0 of (9), a 3-vector");
+  s.axis_W = UnitVector(axis);
+  CheckPivotAxis(axis, s.axis_W, R_ref);
   return s;
 }
 
@@ -383,7 +394,7 @@ Scene ReadScene(const YAML::Node& root, const std::string& file) {
   scene.file = file;
   scene.name = NonEmptyString(top.Required("name", "a scene name"), "a scene name");
   scene.beams = ReadBeams(top.Required("beams", "a sequence of beams"));
-  if (auto f = top.Optional("support")) scene.support = ReadSupport(*f);
+  if (auto f = top.Optional("support")) scene.support = ReadSupport(*f, scene.beams[0].rotation);
   scene.joints = ReadJoints(top, scene.beams);
   scene.loads = ReadLoads(top.Optional("loads"), scene);
   if (auto f = top.Optional("solver")) scene.solver = ReadSolver(*f);

@@ -18,7 +18,7 @@
 // - in a section {EA, GA, EI, GJ}, `GA` may be left out when both GA1 and GA2 are given, and
 //   `EI` when both EI1 and EI2 are given; {E, G, S, I} needs all four, and GJ belongs to the
 //   first form only (the second one gives GJ = 2 G I);
-// - the pivot support's axis is not required to coincide with a reference director.
+// - the pivot support's axis must be parallel to a reference director of the first beam, (9).
 #pragma once
 
 #include <string>

@@ -471,3 +471,25 @@ TEST(SceneReader, RejectsNonRotationMatrix) {
 
 }  // namespace
 }  // namespace jb
+
+namespace jb {
+namespace {
+
+// (9): the pivot support's axis u_0 must be one of the first beam's reference directors.
+TEST(SceneReaderPivotSupport, AxisMustBeAReferenceDirector) {
+  const std::string head =
+      "name: s\nbeams:\n  - id: b1\n    length: 1.0\n    elements: 4\n"
+      "    section: {EA: 1, GA: 1, EI: 1, GJ: 1}\n    direction: [1, 0, 0]\n";
+  const Scene ok = ReadSceneString(head + "support: {type: pivot, axis: [0, 0, -1]}\n", "p.yaml");
+  EXPECT_EQ(ok.support.type, SupportType::kPivot);
+  try {
+    ReadSceneString(head + "support: {type: pivot, axis: [0, 1, 1]}\n", "p.yaml");
+    ADD_FAILURE() << "an oblique pivot axis was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 8);
+    EXPECT_EQ(e.key(), "support.axis");
+  }
+}
+
+}  // namespace
+}  // namespace jb
