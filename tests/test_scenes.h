@@ -2,7 +2,10 @@
 // Small scenes built inline for the tests (STYLE rule 9).
 #pragma once
 
+#include <ostream>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "models/problem.h"
 #include "models/scene/scene.h"
@@ -81,6 +84,38 @@ inline VecX RandomConfiguration(const Problem& p, double scale, unsigned seed) {
   for (const Block& b : p.blocks())
     if (b.kind == BlockKind::kSlide) x[b.offset] = std::clamp(x[b.offset], b.lower, b.upper);
   return x;
+}
+
+struct NamedScene {
+  std::string name;
+  Scene scene;
+};
+inline void PrintTo(const NamedScene& c, std::ostream* os) { *os << c.name; }
+
+// Two-beam chains with every joint type and law, and a pivot support under an end moment, each
+// with `elements` elements per beam and a tip force: the joint-coverage set of the invariant
+// tests (tests/models/problem_test.cc and the solver tests).
+inline std::vector<NamedScene> JointScenes(int elements) {
+  std::vector<NamedScene> cases;
+  auto two = [elements](const JointSpec& j) {
+    Scene s = Chain(2, elements, IsoSection(1e3, 5e2, 2.0, 1.5));
+    s.joints[0] = j;
+    s.loads = {Load(LoadType::kTipForce, 1, Vec3(0.3, -1.0, 0.2))};
+    return s;
+  };
+  cases.push_back({"CosinePivot", two(Pivot(0, 2.0, PivotLaw::kCosine))});
+  cases.push_back({"LinearPivot", two(Pivot(0, 2.0, PivotLaw::kLinear))});
+  cases.push_back({"PrismaticFixed", two(Prismatic(Vec3(1, 0.2, 0), 50, 0.3, false))});
+  cases.push_back({"PrismaticConvected", two(Prismatic(Vec3(1, 0, 0.1), 50, 0.3, true))});
+  cases.push_back(
+      {"Cylindrical", two(Cylindrical(2, 3.0, Vec3(1, 0, 0), 40, 0.2, PivotLaw::kCosine))});
+  cases.push_back({"Rigid", two(JointSpec{})});
+  Scene s = two(Pivot(0, 2.0, PivotLaw::kLinear));
+  s.support.type = SupportType::kPivot;
+  s.support.axis_W = Vec3(0, 0, -1);  // -d1: a reversed axis
+  s.loads.push_back(Load(LoadType::kTipMoment, 1, Vec3(0.4, 0.1, 0)));
+  cases.push_back({"PivotSupportMomentLinear", s});
+  return cases;
 }
 
 }  // namespace jb::testing

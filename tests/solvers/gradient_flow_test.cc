@@ -174,34 +174,9 @@ TEST(GradientFlow, TwoLinkPivotReachesTheEquilibriumOfCeresEnergy) {
 }
 
 // Cross-validation on every joint type, law and support: h1 reaches the nodes of ceres-energy.
-struct Case {
-  std::string name;
-  Scene scene;
-};
-void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+using Case = NamedScene;
 
-std::vector<Case> JointCases() {
-  std::vector<Case> cases;
-  auto two = [](const JointSpec& j) {
-    Scene s = Chain(2, 3, IsoSection(1e3, 5e2, 2.0, 1.5));
-    s.joints[0] = j;
-    s.loads = {Load(LoadType::kTipForce, 1, Vec3(0.3, -1.0, 0.2))};
-    return s;
-  };
-  cases.push_back({"CosinePivot", two(Pivot(0, 2.0, PivotLaw::kCosine))});
-  cases.push_back({"LinearPivot", two(Pivot(0, 2.0, PivotLaw::kLinear))});
-  cases.push_back({"PrismaticFixed", two(Prismatic(Vec3(1, 0.2, 0), 50, 0.3, false))});
-  cases.push_back({"PrismaticConvected", two(Prismatic(Vec3(1, 0, 0.1), 50, 0.3, true))});
-  cases.push_back(
-      {"Cylindrical", two(Cylindrical(2, 3.0, Vec3(1, 0, 0), 40, 0.2, PivotLaw::kCosine))});
-  cases.push_back({"Rigid", two(JointSpec{})});
-  Scene s = two(Pivot(0, 2.0, PivotLaw::kLinear));
-  s.support.type = SupportType::kPivot;
-  s.support.axis_W = Vec3(0, 0, -1);
-  s.loads.push_back(Load(LoadType::kTipMoment, 1, Vec3(0.4, 0.1, 0)));
-  cases.push_back({"PivotSupportMomentLinear", s});
-  return cases;
-}
+std::vector<Case> JointCases() { return JointScenes(3); }
 
 class H1OnEveryJoint : public ::testing::TestWithParam<Case> {};
 
