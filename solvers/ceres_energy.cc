@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/ceres_energy.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/SparseCholesky>
@@ -12,7 +14,8 @@
 namespace jb {
 namespace {
 
-// Sets constant every slide at its stop whose energy gradient pushes it outward; true if any.
+// Holds (sets constant, on the stop) every slide near its stop whose energy gradient pushes it
+// outward, and releases held slides pulled inward; true if anything changed.
 bool HoldSlidesAtStops(const Problem& problem, const EnergyModel& energy, VecX* x,
                        ceres::Problem* cp) {
   VecX g;
@@ -20,9 +23,20 @@ bool HoldSlidesAtStops(const Problem& problem, const EnergyModel& energy, VecX* 
   bool changed = false;
   for (const Block& b : problem.blocks()) {
     double* p = x->data() + b.offset;
-    if (!AtBound(b, *p) || cp->IsParameterBlockConstant(p)) continue;
-    const double gi = g[b.tangent_offset];
-    if ((*p > 0 && gi < 0) || (*p < 0 && gi > 0)) {
+    // Ceres' projected steps approach a stop without reaching it (e.g. 0.00999 for B = 0.01):
+    // within kNearStop of it counts, and the slide is moved onto the stop.
+    constexpr double kNearStop = 1e-2;
+    if (b.kind != BlockKind::kSlide || !std::isfinite(b.upper)) continue;
+    const double g_out = *p > 0 ? -g[b.tangent_offset] : g[b.tangent_offset];  // > 0: outward
+    if (cp->IsParameterBlockConstant(p)) {
+      if (g_out < 0) {  // held, but now pulled off the stop: release it
+        cp->SetParameterBlockVariable(p);
+        changed = true;
+      }
+      continue;
+    }
+    if (std::min(b.upper - *p, *p - b.lower) > kNearStop * b.upper) continue;
+    if (g_out > 0) {
       *p = *p > 0 ? b.upper : b.lower;
       cp->SetParameterBlockConstant(p);
       changed = true;
@@ -112,13 +126,27 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
   // slide presses on its stop. A slide found at its bound with an outward gradient is held
   // there and the solve resumed; the shared residual is the KKT residual, so the result is
   // checked as a whole either way.
+  // With stops, the first pass is short (kStopProbeIterations): a slide pressing on its stop
+  // shows within a few steps, and Ceres' projected steps would otherwise crawl along the bound
+  // (measured: 148 iterations on data/scenes/prismatic_stop.yaml).
+  constexpr int kStopProbeIterations = 15;
+  const bool stops = std::any_of(problem.blocks().begin(), problem.blocks().end(), [](auto& b) {
+    return b.kind == BlockKind::kSlide && std::isfinite(b.upper);
+  });
   int iterations = 0;
-  for (int pass = 0; pass <= problem.num_joints(); ++pass) {
+  for (int pass = 0; pass <= problem.num_joints() + (stops ? 1 : 0); ++pass) {
+    const bool probe = stops && pass == 0 && options.max_iterations > kStopProbeIterations;
+    co.max_num_iterations = probe ? kStopProbeIterations : options.max_iterations - iterations;
+    if (co.max_num_iterations <= 0) break;
     ceres::Solver::Summary summary;
     ceres::Solve(co, &cp, &summary);
     FillFromCeresSummary(summary, report);
     iterations += report->iterations;
     if (report->converged()) break;
+    if (probe && report->status == SolverStatus::kMaxIterations) {
+      HoldSlidesAtStops(problem, energy, x, &cp);
+      continue;  // resume (held or not) with the remaining iterations
+    }
     if (report->status == SolverStatus::kFailed) {
       const int polished = PolishByGaussNewton(problem, energy, options, x, &cp);
       iterations += polished;
