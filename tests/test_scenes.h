@@ -7,16 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "bench/cases/case_scenes.h"
 #include "models/problem.h"
 #include "models/scene/scene.h"
 
 namespace jb::testing {
 
-inline Section IsoSection(double EA, double GA, double EI, double GJ) {
-  Section s;
-  s.EA = EA; s.GA1 = GA; s.GA2 = GA; s.EI1 = EI; s.EI2 = EI; s.GJ = GJ;
-  return s;
-}
+// The section and load builders of the case files (bench/cases/case_scenes.h), one copy.
+using cases::IsoSection;
+using cases::Load;
 
 // A chain of `n_beams` beams of length 1 along x (d1 = z, d2 = -y, d3 = x), clamped.
 inline Scene Chain(int n_beams, int elements, const Section& section) {
@@ -64,13 +63,6 @@ inline JointSpec Cylindrical(int axis, double kappa, const Vec3& c, double kappa
   return j;
 }
 
-inline LoadSpec Load(LoadType type, int beam, const Vec3& v) {
-  LoadSpec l;
-  l.type = type;
-  l.beam = beam;
-  l.value_W = v;
-  return l;
-}
 
 // x_ref perturbed on the manifold by a random tangent vector of size `scale`, slides kept
 // inside their bounds.
