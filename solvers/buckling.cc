@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/buckling.h"
 
+#include "solvers/convergence.h"
+
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -22,6 +24,30 @@ struct LoadPoint {
   std::vector<int> index;
 };
 
+// Plain Newton steps x <- Retract(x, -H^-1 g) with the exact tangent (which may be indefinite)
+// until the convergence measure is below the tolerance; false after 25 steps or a zero pivot.
+bool NewtonOnPath(const Problem& problem, const SolverOptions& so, VecX* x,
+                  BucklingResult* result) {
+  const ConvergenceMeasure measure(problem);
+  StiffnessFactor factor(problem, measure.tangent().pattern());
+  VecX g, next, y = *x;
+  SparseMatrix H;
+  for (int k = 0; k < 25; ++k) {
+    measure.tangent().Assemble(y, &g, &H);
+    if (measure.Measure(y, g, H).residual <= so.tolerance) {
+      *x = y;
+      result->solver_iterations += k;
+      return true;
+    }
+    if (!factor.Factorize(H, ActiveStops(problem, y, g))) return false;
+    const VecX step = -factor.ToTangent(factor.SolveScaled(g));
+    if (!step.allFinite()) return false;
+    Retract(problem, y, step, &next);
+    y.swap(next);
+  }
+  return false;
+}
+
 class Evaluator {
  public:
   Evaluator(const Scene& scene, const Solver& solver, const SolverOptions& so,
@@ -34,13 +60,20 @@ class Evaluator {
     if (x.size() != problem.num_parameters()) x = problem.x_ref();
     LoadPoint pt;
     pt.lambda = lambda;
-    const Report r = solver_.Solve(problem, so_, &x);
-    result_->solver_iterations += r.iterations;
-    pt.ok = r.converged();
-    if (!pt.ok) result_->message = "equilibrium at lambda = " + std::to_string(lambda) +
-                                   " did not converge: " + r.BriefReport();
-    EnergyModel energy(problem);
-    const ReducedHessian rh = ComputeReducedHessian(energy, x);
+    // Along the fundamental path a warm start is in Newton's basin, and past a bifurcation only
+    // Newton stays on the path (an energy-descent solver leaves the saddle for the buckled
+    // branch): Newton first when warm-started, the solver otherwise or if Newton fails.
+    const bool warm = x.size() == problem.num_parameters() && lambda > 0;
+    if (!(warm && NewtonOnPath(problem, so_, &x, result_))) {
+      const Report r = solver_.Solve(problem, so_, &x);
+      result_->solver_iterations += r.iterations;
+      pt.ok = r.converged();
+      if (!pt.ok) result_->message = "equilibrium at lambda = " + std::to_string(lambda) +
+                                     " did not converge: " + r.BriefReport();
+    } else {
+      pt.ok = true;
+    }
+    const ReducedHessian rh = ComputeReducedHessian(problem, x);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(rh.H);
     pt.mu = eig.eigenvalues()[0];
     pt.mode = VecX::Zero(problem.tangent_size());

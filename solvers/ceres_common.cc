@@ -55,8 +55,9 @@ ceres::Solver::Options CeresOptions(const Problem& problem, const SolverOptions&
 
 ceres::CallbackReturnType ResidualCallback::operator()(const ceres::IterationSummary& s) {
   VecX g;
-  const double e = energy_.Gradient(*x_, &g);
-  const double r = EquilibriumResidual(energy_.problem(), *x_, g);
+  SparseMatrix H;
+  const double e = measure_.tangent().Assemble(*x_, &g, &H);
+  const double r = measure_.Measure(*x_, g, H).residual;
   if (options_.record_trajectory) {
     report_->residual_trajectory.push_back(r);
     report_->energy_trajectory.push_back(e);

@@ -6,6 +6,7 @@
 #include <ceres/ceres.h>
 
 #include "models/energy_model.h"
+#include "solvers/convergence.h"
 #include "solvers/solver.h"
 
 namespace jb {
@@ -20,16 +21,17 @@ std::vector<double*> TermBlockPointers(const Problem& problem, int t, VecX* x);
 
 ceres::Solver::Options CeresOptions(const Problem& problem, const SolverOptions& options);
 
-// Terminates the solve when the shared residual is below the tolerance; records trajectories.
+// Terminates the solve when the convergence measure (solvers/convergence.h) is below the
+// tolerance; records trajectories.
 class ResidualCallback : public ceres::IterationCallback {
  public:
-  ResidualCallback(const EnergyModel& energy, const VecX* x, const SolverOptions& options,
-                   Report* report)
-      : energy_(energy), x_(x), options_(options), report_(report) {}
+  ResidualCallback(const ConvergenceMeasure& measure, const VecX* x,
+                   const SolverOptions& options, Report* report)
+      : measure_(measure), x_(x), options_(options), report_(report) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override;
 
  private:
-  const EnergyModel& energy_;
+  const ConvergenceMeasure& measure_;
   const VecX* x_;
   const SolverOptions& options_;
   Report* report_;

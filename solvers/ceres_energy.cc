@@ -45,13 +45,14 @@ bool HoldSlidesAtStops(const Problem& problem, const EnergyModel& energy, VecX* 
   return changed;
 }
 
-// Gauss-Newton steps on the same sum of squares, accepted when the shared residual decreases.
+// Gauss-Newton steps on the same sum of squares, accepted when the convergence measure
+// decreases.
 // Near the minimiser the trust region cannot resolve progress any more: a step that lowers the
 // residual from 1e-9 to 1e-10 changes a cost of order 1 by ~1e-20, below its rounding, so LM
 // rejects it (measured: stalls at 1.7e-10 on data/scenes/cylindrical.yaml and 6e-10 on the
 // stiff axial chain of prismatic_stop.yaml). The Gauss-Newton step needs J and r only, which
 // stay accurate. Returns the number of accepted steps.
-int PolishByGaussNewton(const Problem& problem, const EnergyModel& energy,
+int PolishByGaussNewton(const Problem& problem, const ConvergenceMeasure& measure,
                         const SolverOptions& options, VecX* x, ceres::Problem* cp) {
   ceres::Problem::EvaluateOptions eo;
   std::vector<const Block*> free_blocks;
@@ -61,7 +62,7 @@ int PolishByGaussNewton(const Problem& problem, const EnergyModel& energy,
     eo.parameter_blocks.push_back(p);
     free_blocks.push_back(&b);
   }
-  double r0 = EquilibriumResidual(energy, *x);
+  double r0 = measure.Measure(*x).residual;
   int accepted = 0;
   for (int k = 0; k < 200 && r0 > options.tolerance; ++k) {  // while the residual falls
     std::vector<double> res;
@@ -86,7 +87,7 @@ int PolishByGaussNewton(const Problem& problem, const EnergyModel& energy,
     for (const Block* b : free_blocks)
       if (b->kind == BlockKind::kSlide)
         x_new[b->offset] = std::clamp(x_new[b->offset], b->lower, b->upper);
-    const double r1 = EquilibriumResidual(energy, x_new);
+    const double r1 = measure.Measure(x_new).residual;
     if (!(r1 < r0)) break;
     *x = x_new;  // the Ceres problem reads the blocks from *x
     r0 = r1;
@@ -119,7 +120,8 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
     costs.push_back(std::move(cost));
   }
   EnergyModel energy(problem);
-  ResidualCallback callback(energy, x, options, report);
+  const ConvergenceMeasure measure(problem);
+  ResidualCallback callback(measure, x, options, report);
   ceres::Solver::Options co = CeresOptions(problem, options);
   co.callbacks.push_back(&callback);
   // Active set for the stops (33): Ceres projects steps onto the bounds, which stalls once a
@@ -148,16 +150,17 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
       continue;  // resume (held or not) with the remaining iterations
     }
     if (report->status == SolverStatus::kFailed) {
-      const int polished = PolishByGaussNewton(problem, energy, options, x, &cp);
+      const int polished = PolishByGaussNewton(problem, measure, options, x, &cp);
       iterations += polished;
       if (polished > 0) report->message += "; then " + std::to_string(polished) +
                                            " Gauss-Newton steps on the residual";
-      if (EquilibriumResidual(energy, *x) <= options.tolerance) break;
+      if (measure.Measure(*x).residual <= options.tolerance) break;
     }
     if (!HoldSlidesAtStops(problem, energy, x, &cp)) break;
   }
   report->iterations = iterations;
   report->gradient_evaluations += energy.num_gradient_evaluations;
+  report->jacobian_evaluations += measure.tangent().num_hessian_evaluations;
 }
 
 }  // namespace jb

@@ -13,92 +13,13 @@
 
 #include "models/energy_model.h"
 #include "solvers/ceres_common.h"
+#include "solvers/newton_rtr.h"
 #include "solvers/residual.h"
 
 namespace jb {
 namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using TermHessianMatrix = Eigen::Matrix<double, kJetStride, kJetStride>;
-// The largest term reads r_N, q_N, phi, delta, r_1, q_1: 16 ambient coordinates = kJetStride.
-constexpr int kMaxTermBlocks = 6;
-
-// The potential of one term, its blocks in the order of models/problem.h (Term), templated on
-// the scalar: the composition of the mechanics of models/terms.cc (InteriorElement,
-// BoundaryTerm), which keeps its functors private; the formulas are models/element.h and the
-// JointModel's.
-template <typename T>
-T TermPotential(const Problem& problem, const Term& term, T const* const* p) {
-  if (term.kind == TermKind::kSupport)  // -M . u_0 phi_0: the moment's work through (9)
-    return -T(term.load.M_W.dot(problem.support().u0_W)) * p[0][0];
-  if (term.kind == TermKind::kJoint) {
-    const JointModel& j = problem.joint(term.joint);
-    T qP[4], coords[2] = {T(0), T(0)};
-    QuatNormalize(p[0], qP);
-    for (int i = 0; i < j.NumCoordinates(); ++i) coords[i] = p[1 + i][0];
-    return j.Potential(qP, coords, term.load);
-  }
-  if (term.element > 0) return ElementPotential(term.data, p[0], p[1], p[2], p[3]);
-  T r0[3], q0[4];  // the element's start frame: the support's or the joint's child frame
-  int next = 0;
-  if (term.beam == 0) {
-    const SupportModel& s = problem.support();
-    const T* phi = s.type == SupportType::kPivot ? p[next++] : nullptr;
-    s.Frame(phi, r0, q0);
-  } else {
-    const JointModel& j = problem.joint(term.joint);
-    T qP[4], coords[2] = {T(0), T(0)};
-    QuatNormalize(p[1], qP);
-    for (int i = 0; i < j.NumCoordinates(); ++i) coords[i] = p[2 + i][0];
-    j.ChildFrame(p[0], qP, coords, r0, q0);
-    next = 2 + j.NumCoordinates();
-  }
-  return ElementPotential(term.data, r0, q0, p[next], p[next + 1]);
-}
-
-// The ambient coordinates of term t at x, packed: values[0..n), and where each block starts.
-int PackTerm(const Problem& problem, const Term& term, const VecX& x, double* values,
-             int* offsets) {
-  int n = 0;
-  if (term.blocks.size() > kMaxTermBlocks)
-    throw std::logic_error("ceres-equilibrium: a term reads more than 6 blocks");
-  for (size_t i = 0; i < term.blocks.size(); ++i) {
-    const Block& b = problem.blocks()[term.blocks[i]];
-    offsets[i] = n;
-    if (n + b.size > kJetStride)
-      throw std::logic_error("ceres-equilibrium: a term reads more than 16 coordinates");
-    for (int k = 0; k < b.size; ++k) values[n++] = x[b.offset + k];
-  }
-  return n;
-}
-
-// Ambient gradient g[0..n) of the term (first-order jets).
-void TermGradient(const Problem& problem, const Term& term, const double* values,
-                  const int* offsets, int n, double* g) {
-  JetD v[kJetStride];
-  const JetD* p[kMaxTermBlocks];
-  for (int i = 0; i < n; ++i) v[i] = JetD(values[i], i);
-  for (size_t k = 0; k < term.blocks.size(); ++k) p[k] = v + offsets[k];
-  const JetD e = TermPotential(problem, term, p);
-  for (int i = 0; i < n; ++i) g[i] = e.v[i];
-}
-
-// Ambient gradient and Hessian of the term (forward over forward, models/nested_jet.h).
-void TermHessian(const Problem& problem, const Term& term, const double* values,
-                 const int* offsets, int n, double* g, TermHessianMatrix* H) {
-  JetJetD v[kJetStride];
-  const JetJetD* p[kMaxTermBlocks];
-  for (int i = 0; i < n; ++i) {
-    v[i].a = JetD(values[i], i);
-    v[i].v[i] = JetD(1.0);
-  }
-  for (size_t k = 0; k < term.blocks.size(); ++k) p[k] = v + offsets[k];
-  const JetJetD e = TermPotential(problem, term, p);
-  for (int i = 0; i < n; ++i) {
-    g[i] = e.a.v[i];
-    for (int j = 0; j < n; ++j) (*H)(i, j) = e.v[i].v[j];
-  }
-}
 
 // The assembled system: per unknown block b, its row R_b and the ambient Jacobian blocks
 // dR_b/dx_c for the blocks c it reads (header comment of solvers/ceres_equilibrium.h).
@@ -127,19 +48,23 @@ class System {
     bool held = false;
     VecX r;                     // tangent rows
     std::vector<RowMatrix> J;   // tangent rows x ambient columns, per block read
-    Eigen::Vector4d ambient_g;  // quaternion blocks: the ambient gradient (d P^T / dq term)
+    std::vector<RowMatrix> Jt;  // tangent rows x tangent columns, per block read
   };
   int Slot(int b, int c) const;
-  void AddTerm(int t, const VecX& x, bool with_jacobian);
-  void FinishRows(bool with_jacobian);
+  void ScatterHessian(const SparseMatrix& H);
+  void FinishRows(const VecX& x, bool with_jacobian);
 
   const Problem& problem_;
+  TangentModel tangent_;
   std::vector<Row> rows_;
-  std::vector<std::vector<int>> slots_;  // per term: slots_[t][i * size + j], Row::J index
+  std::vector<int> block_of_;  // block of each tangent coordinate
+  VecX g_;
+  SparseMatrix H_;
   bool has_jacobian_ = false, stale_ = true;
 };
 
-System::System(const Problem& problem) : problem_(problem), rows_(problem.blocks().size()) {
+System::System(const Problem& problem)
+    : problem_(problem), tangent_(problem), rows_(problem.blocks().size()) {
   const auto& blocks = problem.blocks();
   for (size_t b = 0; b < blocks.size(); ++b) rows_[b].reads = {static_cast<int>(b)};
   for (const Term& t : problem.terms())
@@ -154,15 +79,11 @@ System::System(const Problem& problem) : problem_(problem), rows_(problem.blocks
                         blocks[b].kind == BlockKind::kAngle;
     row.scale = 1.0 / (problem.force_scale() * (moment ? problem.length_scale() : 1.0));
     row.r.setZero(blocks[b].tangent_size);
-    for (int c : row.reads)
+    for (int c : row.reads) {
       row.J.push_back(RowMatrix::Zero(blocks[b].tangent_size, blocks[c].size));
-  }
-  for (const Term& t : problem.terms()) {
-    const int m = static_cast<int>(t.blocks.size());
-    std::vector<int> s(m * m);
-    for (int i = 0; i < m; ++i)
-      for (int j = 0; j < m; ++j) s[i * m + j] = Slot(t.blocks[i], t.blocks[j]);
-    slots_.push_back(s);
+      row.Jt.push_back(RowMatrix::Zero(blocks[b].tangent_size, blocks[c].tangent_size));
+    }
+    for (int k = 0; k < blocks[b].tangent_size; ++k) block_of_.push_back(static_cast<int>(b));
   }
 }
 
@@ -172,67 +93,52 @@ int System::Slot(int b, int c) const {
   return it == r.end() ? -1 : static_cast<int>(it - r.begin());
 }
 
+// The rows are the tangent gradient (models/tangent_model.h) and their Jacobian its exact
+// tangent stiffness H (symmetric: at a root it is dR/dxi, and J^T R is exact everywhere since
+// the difference, (1/2) [g_q]x on each rotation block, annihilates g_q). Ceres multiplies the
+// ambient Jacobian by its PlusJacobian 2 P(q) (d = omega / 2), P = QuaternionTangentMap with
+// P^T P = I / 4: the ambient columns 4 H P^T give back 2 H, the Jacobian in d.
 void System::Assemble(const VecX& x, bool with_jacobian) {
-  for (Row& row : rows_) {
-    row.r.setZero();
-    row.ambient_g.setZero();
-    if (with_jacobian)
-      for (RowMatrix& J : row.J) J.setZero();
+  if (with_jacobian) {
+    tangent_.Assemble(x, &g_, &H_);
+    ScatterHessian(H_);
+  } else {
+    tangent_.Gradient(x, &g_);
   }
-  for (size_t t = 0; t < problem_.terms().size(); ++t)
-    AddTerm(static_cast<int>(t), x, with_jacobian);
-  FinishRows(with_jacobian);
+  FinishRows(x, with_jacobian);
   has_jacobian_ = with_jacobian;
   stale_ = false;
   ++(with_jacobian ? jacobian_assemblies : residual_assemblies);
 }
 
-// Scatters the term's tangent gradient rows P^T g (or g) and their Jacobian P^T H (or H).
-void System::AddTerm(int t, const VecX& x, bool with_jacobian) {
-  const Term& term = problem_.terms()[t];
-  double values[kJetStride], g[kJetStride];
-  int offsets[kMaxTermBlocks];
-  TermHessianMatrix H;
-  const int n = PackTerm(problem_, term, x, values, offsets);
-  if (with_jacobian)
-    TermHessian(problem_, term, values, offsets, n, g, &H);
-  else
-    TermGradient(problem_, term, values, offsets, n, g);
-  const int m = static_cast<int>(term.blocks.size());
-  for (int i = 0; i < m; ++i) {
-    const Block& bi = problem_.blocks()[term.blocks[i]];
-    Row& row = rows_[term.blocks[i]];
-    const Eigen::Map<const VecX> gi(g + offsets[i], bi.size);
-    Eigen::MatrixXd T = Eigen::MatrixXd::Identity(bi.size, bi.size);  // rows: tangent of ambient
-    if (bi.kind == BlockKind::kQuaternion) {
-      T = QuaternionTangentMap(x.data() + bi.offset).transpose();
-      row.ambient_g += gi;
-    }
-    row.r += T * gi;
-    if (!with_jacobian) continue;
-    for (int j = 0; j < m; ++j) {
-      const int size_j = problem_.blocks()[term.blocks[j]].size;
-      row.J[slots_[t][i * m + j]] += T * H.block(offsets[i], offsets[j], bi.size, size_j);
+void System::ScatterHessian(const SparseMatrix& H) {
+  for (Row& row : rows_)
+    for (RowMatrix& J : row.Jt) J.setZero();
+  const auto& blocks = problem_.blocks();
+  for (int j = 0; j < H.outerSize(); ++j) {
+    for (SparseMatrix::InnerIterator it(H, j); it; ++it) {
+      const int i = it.row(), bi = block_of_[i], bj = block_of_[j];
+      const int li = i - blocks[bi].tangent_offset, lj = j - blocks[bj].tangent_offset;
+      rows_[bi].Jt[Slot(bi, bj)](li, lj) += it.value();
+      if (i != j) rows_[bj].Jt[Slot(bj, bi)](lj, li) += it.value();
     }
   }
 }
 
-// The d P^T / dq columns of the quaternion rows, the scales, and the rows of held slides.
-void System::FinishRows(bool with_jacobian) {
+void System::FinishRows(const VecX& x, bool with_jacobian) {
   const auto& blocks = problem_.blocks();
   for (size_t b = 0; b < rows_.size(); ++b) {
     Row& row = rows_[b];
-    if (with_jacobian && blocks[b].kind == BlockKind::kQuaternion) {
-      for (int k = 0; k < 4; ++k) {
-        double e[4] = {0, 0, 0, 0};
-        e[k] = 1;
-        row.J[row.self].col(k) += QuaternionTangentMap(e).transpose() * row.ambient_g;
-      }
-    }
     const double s = row.held ? 0.0 : row.scale;
-    row.r *= s;
-    if (with_jacobian)
-      for (RowMatrix& J : row.J) J *= s;
+    row.r = s * g_.segment(blocks[b].tangent_offset, blocks[b].tangent_size);
+    if (!with_jacobian) continue;
+    for (size_t k = 0; k < row.reads.size(); ++k) {
+      const Block& c = blocks[row.reads[k]];
+      if (c.kind == BlockKind::kQuaternion)
+        row.J[k] = (4.0 * s) * row.Jt[k] * QuaternionTangentMap(x.data() + c.offset).transpose();
+      else
+        row.J[k] = s * row.Jt[k];
+    }
   }
 }
 
@@ -434,7 +340,8 @@ struct NewtonResult {
 // and their residuals by +-50%, the best is kept), and no globalisation can do better: the
 // phase ends with stop "rounding floor".
 NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
-                       const EnergyModel& energy, double max_seconds, VecX* x, Report* report) {
+                       const ConvergenceMeasure& measure, double max_seconds, VecX* x,
+                       Report* report) {
   constexpr int kWatchdogSteps = 10;
   constexpr double kRoundingStep = 1e-11;  // measured at the floor: 1e-15 .. 1e-13
   const Clock::time_point t0 = Clock::now();
@@ -444,8 +351,9 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
   double best_r = std::numeric_limits<double>::infinity(), largest_since_best = 0;
   for (int since_best = 0;; ++out.steps) {
     VecX g, xi, next;
-    const double e = energy.Gradient(*x, &g);
-    const double r = EquilibriumResidual(problem, *x, g);
+    SparseMatrix H;
+    const double e = measure.tangent().Assemble(*x, &g, &H);
+    const double r = measure.Measure(*x, g, H).residual;
     if (options.record_trajectory) {
       report->residual_trajectory.push_back(r);
       report->energy_trajectory.push_back(e);
@@ -572,7 +480,8 @@ int RunCeres(const Problem& problem, const SolverOptions& options, const EnergyM
              int max_iterations, double max_seconds, VecX* x, Report* report) {
   const Clock::time_point t0 = Clock::now();
   EquilibriumCeresProblem eq(problem, x);
-  ResidualCallback callback(energy, x, options, report);
+  const ConvergenceMeasure measure(problem);
+  ResidualCallback callback(measure, x, options, report);
   StopCallback stop(problem, energy, x, &eq);
   ceres::Solver::Options co = CeresOptions(problem, options);
   co.callbacks = {&callback, &stop};
@@ -589,7 +498,7 @@ int RunCeres(const Problem& problem, const SolverOptions& options, const EnergyM
     report->status = pass_report.status;
     report->message = "Ceres: " + pass_report.message;
     iterations += pass_report.iterations;
-    if (EquilibriumResidual(energy, *x) <= options.tolerance) break;
+    if (measure.Measure(*x).residual <= options.tolerance) break;
     if (!UpdateActiveSet(problem, energy, x, &eq)) break;
   }
   report->gradient_evaluations += eq.num_residual_assemblies() + eq.num_jacobian_assemblies();
@@ -603,16 +512,29 @@ void CeresEquilibriumSolver::DoSolve(const Problem& problem, const SolverOptions
                                      VecX* x, Report* report) const {
   const Clock::time_point t0 = Clock::now();
   EnergyModel energy(problem);
+  const ConvergenceMeasure measure(problem);
   int iterations = 0;
   bool done = false;
+  std::string start;
   if (newton_phase_) {
-    const NewtonResult n = RunNewton(problem, options, energy, options.max_seconds, x, report);
-    iterations = n.steps;
+    // The globalisation from a stress-free start: newton-rtr steps until a full Newton step
+    // with a positive definite tangent has been accepted and the correction is below
+    // kHandoff (the basin of Newton's quadratic convergence), so that the square system is
+    // not solved from a point where Newton overshoots or heads for an unstable root.
+    constexpr double kHandoff = 1e-3;
+    TrustRegionSettings trs;
+    trs.handoff = kHandoff;
+    const TrustRegionResult tr = RunTrustRegion(problem, options, trs, x, report);
+    iterations = tr.iterations;
+    start = "newton-rtr: " + std::to_string(tr.iterations) + " steps (" + tr.stop + "); ";
+    const NewtonResult n = RunNewton(problem, options, measure,
+                                     options.max_seconds - SecondsSince(t0), x, report);
+    iterations += n.steps;
     report->gradient_evaluations += n.residual_assemblies + n.jacobian_assemblies;
     report->jacobian_evaluations += n.jacobian_assemblies;
     char best[32];
     std::snprintf(best, sizeof best, "%.3g", n.best_residual);
-    report->message = "Newton: " + n.stop + " after " + std::to_string(n.steps) +
+ report->message = start + "Newton: " + n.stop + " after " + std::to_string(n.steps) +
                       " steps, smallest residual " + best;
     report->status = n.stop == "converged"        ? SolverStatus::kConverged
                      : n.stop == "max_iterations" ? SolverStatus::kMaxIterations

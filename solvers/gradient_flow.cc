@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "models/energy_model.h"
+#include "solvers/convergence.h"
 #include "solvers/residual.h"
 
 namespace jb {
@@ -397,7 +398,12 @@ void GradientFlowSolver::DoSolve(const Problem& problem, const SolverOptions& op
 
   energy.Gradient(*x, &ws.g);
   double e = energy.Energy(*x);
-  double residual = EquilibriumResidual(problem, *x, ws.g);
+  // The convergence measure (solvers/convergence.h) costs about one tangent assembly and
+  // factorisation, tens of gradients: it is taken every kMeasureEvery steps (every step when a
+  // trajectory is recorded), and when the energy cannot be decreased any more.
+  constexpr int kMeasureEvery = 100;
+  const ConvergenceMeasure measure(problem);
+  double residual = measure.Measure(*x).residual;
   trace.Record(0, *x, e, residual);
   double tau = 0, tau_bb = 0;
   int iteration = 0;
@@ -424,6 +430,7 @@ void GradientFlowSolver::DoSolve(const Problem& problem, const SolverOptions& op
       tau = settings_.barzilai_borwein && tau_bb > 0 ? tau_bb : kGrow * tau;
     tau = std::min(tau, kMaxStep / std::sqrt(gd));
     const StepResult step = Backtrack(problem, energy, *x, e, &tau, &ws);
+    if (!step.accepted && (residual = measure.Measure(*x).residual) <= options.tolerance) break;
     if (!step.accepted) {
       std::ostringstream os;
       os << "the energy cannot be decreased further at double precision (step underflow at "
@@ -442,8 +449,12 @@ void GradientFlowSolver::DoSolve(const Problem& problem, const SolverOptions& op
     else
       energy.Gradient(*x, &ws.g);
     tau_bb = BarzilaiBorwein(iteration, ws.xi, ws.g, ws.g_prev, &ws);
-    residual = EquilibriumResidual(problem, *x, ws.g);
-    trace.Record(iteration, *x, e, residual);
+    if (options.record_trajectory || iteration % kMeasureEvery == 0) {
+      residual = measure.Measure(*x).residual;
+      trace.Record(iteration, *x, e, residual);
+    } else if (settings_.observer) {
+      settings_.observer(iteration, *x);
+    }
   }
   report->iterations = iteration;
   report->energy_evaluations += energy.num_energy_evaluations;

@@ -175,9 +175,12 @@ class GradientFlowSolver : public Solver {
   std::string Description() const override {
     return metric_ == FlowMetric::kL2
                ? "gradient flow on the manifold, lumped L2 metric, monotone BB/Armijo steps "
-                 "(steps grow like N^2: pass --max-iterations 1000000)"
-               : "gradient flow on the manifold, H1 (Sobolev) metric, monotone BB/Armijo steps "
-                 "(pass --max-iterations 100000)";
+                 "(steps grow like N^2)"
+               : "gradient flow on the manifold, H1 (Sobolev) metric, monotone BB/Armijo steps";
+  }
+  // Flows take 1e3..1e6 steps of a few microseconds per element each (README).
+  SolverCaps Caps() const override {
+    return metric_ == FlowMetric::kL2 ? SolverCaps{2000000, 120} : SolverCaps{200000, 120};
   }
 
  private:

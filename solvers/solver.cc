@@ -6,7 +6,7 @@
 #include <ctime>
 #include <sstream>
 
-#include "solvers/residual.h"
+#include "solvers/convergence.h"
 
 namespace jb {
 
@@ -17,8 +17,9 @@ bool SolverOptions::IsValid(std::string* error) const {
   };
   if (!(tolerance > 0) || !std::isfinite(tolerance))
     return fail("tolerance must be a positive finite number");
-  if (max_iterations <= 0) return fail("max_iterations must be positive");
-  if (!(max_seconds > 0)) return fail("max_seconds must be positive");
+  if (max_iterations < 0) return fail("max_iterations must be positive (0: the solver's default)");
+  if (!(max_seconds >= 0) || !std::isfinite(max_seconds))
+    return fail("max_seconds must be positive (0: the solver's default)");
   if (trust_region != "lm" && trust_region != "dogleg")
     return fail("trust_region must be lm or dogleg, not '" + trust_region + "'");
   if (linear_solver != "auto" && linear_solver != "dense-qr" &&
@@ -59,6 +60,13 @@ std::string Report::FullReport() const {
      << "cpu time [s]         " << cpu_seconds << "\n"
      << "energy J_0           " << energy << "\n"
      << "residual             " << residual << "\n"
+     << "force residual       " << force_residual << "\n"
+     << "stable               "
+     << (negative_eigenvalues < 0 ? "unknown"
+         : negative_eigenvalues == 0
+             ? "yes"
+             : "no (" + std::to_string(negative_eigenvalues) + " negative eigenvalues)")
+     << "\n"
      << "quaternion drift     " << quaternion_drift << "\n"
      << "bound violation      " << bound_violation << "\n";
   return os.str();
@@ -76,8 +84,11 @@ nlohmann::json Report::ToJson() const {
                       {"cpu_seconds", cpu_seconds},
                       {"energy", energy},
                       {"residual", residual},
+                      {"force_residual", force_residual},
+                      {"negative_eigenvalues", negative_eigenvalues},
                       {"quaternion_drift", quaternion_drift},
                       {"bound_violation", bound_violation}};
+  if (negative_eigenvalues >= 0) j["stable"] = negative_eigenvalues == 0;
   if (!residual_trajectory.empty()) {
     j["residual_trajectory"] = residual_trajectory;
     j["energy_trajectory"] = energy_trajectory;
@@ -95,17 +106,25 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
     return report;
   }
   if (x->size() != problem.num_parameters()) *x = problem.x_ref();
+  SolverOptions resolved = options;
+  const SolverCaps caps = Caps();
+  if (resolved.max_iterations == 0) resolved.max_iterations = caps.max_iterations;
+  if (resolved.max_seconds == 0) resolved.max_seconds = caps.max_seconds;
   const auto wall0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
-  DoSolve(problem, options, x, &report);
+  DoSolve(problem, resolved, x, &report);
   report.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   report.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   // The common, honest part of the report: one residual for every solver.
-  EnergyModel energy(problem);
+  const ConvergenceMeasure measure(problem);
   VecX g;
-  report.energy = energy.Gradient(*x, &g);
-  report.residual = EquilibriumResidual(problem, *x, g);
+  SparseMatrix H;
+  report.energy = measure.tangent().Assemble(*x, &g, &H);
+  const ConvergenceReport c = measure.Measure(*x, g, H);
+  report.residual = c.residual;
+  report.force_residual = c.force_residual;
+  report.negative_eigenvalues = c.negative_eigenvalues;
   report.quaternion_drift = QuaternionDrift(problem, *x);
   report.bound_violation = BoundViolation(problem, *x);
   if (report.status != SolverStatus::kInvalidInput) {

@@ -4,8 +4,12 @@
 //
 // Contract: Solve(problem, options, x) starts from *x (a point of the manifold; the reference
 // state when the caller has nothing better), leaves the final iterate in *x, and fills a Report
-// whose `residual` is EquilibriumResidual (solvers/residual.h) at that iterate, so that a
-// tolerance means the same for every solver; status kConverged iff residual <= tolerance.
+// whose `residual` is the convergence measure of solvers/convergence.h at that iterate (the
+// size of the Newton correction, dimensionless), so that a tolerance means the same for every
+// solver; status kConverged iff residual <= tolerance. The report also says whether the state
+// is stable (the inertia of the reduced tangent stiffness).
+// Caps: max_iterations = 0 and max_seconds = 0 mean the solver's own defaults (Caps()), which
+// are those under which it converges on the example scenes.
 #pragma once
 
 #include <map>
@@ -20,9 +24,9 @@
 namespace jb {
 
 struct SolverOptions {
-  double tolerance = 1e-10;        // on the dimensionless equilibrium residual
-  int max_iterations = 2000;
-  double max_seconds = 600;
+  double tolerance = 1e-10;        // on the convergence measure (solvers/convergence.h)
+  int max_iterations = 0;          // 0: the solver's default (Solver::Caps)
+  double max_seconds = 0;          // 0: the solver's default
   bool record_trajectory = false;  // residual and energy after every iteration
   std::string trust_region = "lm";      // ceres-*: lm | dogleg
   std::string linear_solver = "auto";   // ceres-*: auto | dense-qr | sparse-cholesky
@@ -42,7 +46,11 @@ struct Report {
   long energy_evaluations = 0, gradient_evaluations = 0, jacobian_evaluations = 0;
   double wall_seconds = 0, cpu_seconds = 0;
   double energy = 0;     // J_0 at the final iterate
-  double residual = 0;   // EquilibriumResidual at the final iterate
+  double residual = 0;   // the convergence measure at the final iterate (solvers/convergence.h)
+  double force_residual = 0;  // the largest nodal imbalance / F_s (solvers/residual.h)
+  // Inertia of the reduced tangent stiffness at the final iterate: -1 if it could not be
+  // factored; 0 means a stable equilibrium (a local minimum of J_0 on K).
+  int negative_eigenvalues = -1;
   double quaternion_drift = 0, bound_violation = 0;
   std::vector<double> residual_trajectory, energy_trajectory;
 
@@ -52,11 +60,18 @@ struct Report {
   nlohmann::json ToJson() const;
 };
 
+struct SolverCaps {
+  int max_iterations;
+  double max_seconds;
+};
+
 class Solver {
  public:
   virtual ~Solver() = default;
   virtual std::string Name() const = 0;
   virtual std::string Description() const = 0;
+  // The default iteration and time caps (SolverOptions 0 = these).
+  virtual SolverCaps Caps() const { return {2000, 600}; }
   // Validates the options, runs, and fills the common report fields (residual, drift, times).
   Report Solve(const Problem& problem, const SolverOptions& options, VecX* x) const;
 

@@ -110,4 +110,35 @@ inline std::vector<NamedScene> JointScenes(int elements) {
   return cases;
 }
 
+// JointScenes(4) and three mixed scenes (three beams with a cylindrical and a convected
+// prismatic joint, curvature, distributed loads and an end moment, in both kinematics; a
+// curved beam under an end moment): every joint, law, support, load and kinematics.
+inline std::vector<NamedScene> CoverageScenes() {
+  std::vector<NamedScene> cases = JointScenes(4);
+  const Section sec = IsoSection(1e3, 5e2, 2.0, 1.5);
+  {
+    Scene s = Chain(3, 3, sec);
+    s.joints = {Cylindrical(0, 1.0, Vec3(1, 0, 0), 30, 0.5, PivotLaw::kLinear),
+                Prismatic(Vec3(0, 1, 1), 20, 1e300, true)};
+    s.beams[1].rotation = Eigen::AngleAxisd(0.4, Vec3::UnitX()).toRotationMatrix();
+    s.beams[2].section.curvature0 = Vec3(0.3, -0.2, 0.1);
+    s.loads = {Load(LoadType::kDistributedForce, 0, Vec3(0, 0, -0.5)),
+               Load(LoadType::kTipForce, 1, Vec3(0.1, 0.2, 0.3)),
+               Load(LoadType::kTipMoment, 2, Vec3(0.0, 0.3, 0.5)),
+               Load(LoadType::kDistributedForce, 2, Vec3(0.2, 0, 0))};
+    cases.push_back({"ThreeBeamsMixed", s});
+    s.kinematics = Kinematics::kHelicoidal;
+    cases.push_back({"ThreeBeamsMixedHelicoidal", s});
+  }
+  {
+    Scene s = Chain(1, 6, sec);
+    s.beams[0].section.curvature0 = Vec3(0.5, 0, 0);
+    s.beams[0].section.EI2 = 3.0;
+    s.loads = {Load(LoadType::kTipMoment, 0, Vec3(0, 0, 1.0)),
+               Load(LoadType::kTipForce, 0, Vec3(0, 1, 0))};
+    cases.push_back({"CurvedMoment", s});
+  }
+  return cases;
+}
+
 }  // namespace jb::testing

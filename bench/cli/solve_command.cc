@@ -103,9 +103,15 @@ void RegisterSolversCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("solvers", "list the solvers and their options");
   cmd->callback([] {
     for (const auto& name : SolverNames()) {
-      std::cout << name << "\n    " << MakeSolver(name)->Description() << "\n";
+      const auto solver = MakeSolver(name);
+      const SolverCaps caps = solver->Caps();
+      std::cout << name << "\n    " << solver->Description() << "\n    default caps: "
+                << caps.max_iterations << " iterations, " << caps.max_seconds << " s\n";
     }
-    std::cout << "options: --tolerance T (default 1e-10), --max-iterations K (2000), "
+    std::cout << "residual: the Newton correction |S^-1 K^-1 g|_max (positions / L, rad), "
+                 "solvers/convergence.h\n"
+              << "options: --tolerance T (default 1e-10), --max-iterations K (0: the solver's "
+                 "default caps above), "
                  "--trust-region lm|dogleg, --linear-solver auto|dense-qr|sparse-cholesky, "
                  "--trajectory, --verbose\n";
     CommandStatus() = 0;

@@ -88,7 +88,7 @@ Suite ReadSuite(const YAML::Node& root, const std::string& file) {
 }
 
 SuiteSolver Builtin(const std::string& name, int max_elements, double max_seconds,
-                    int max_iterations = 2000) {
+                    int max_iterations = 0) {
   SuiteSolver s{name, name, {}, max_elements};
   s.options.max_seconds = max_seconds;
   s.options.max_iterations = max_iterations;

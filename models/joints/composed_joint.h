@@ -76,6 +76,58 @@ class ComposedJoint : public JointModelT<ComposedJoint<kAngle, kSlide>> {
     return e;
   }
 
+  // Tangent map of ChildFrameT: omega_C = omega_P + a_W dphi (the turn about the shared
+  // director a_W = R_P e_axis, (13)); dr_C = dr_P + c_W ddelta [+ delta omega_P x c_W when the
+  // axis is convected]. PullBackT is its transpose.
+  template <typename T>
+  void PullBackT(const T* q_P, const T* coords, const T* f_C, const T* mu_C, T* g_omega_P,
+                 T* g_coords) const {
+    for (int i = 0; i < 3; ++i) g_omega_P[i] = mu_C[i];
+    if constexpr (kAngle) {
+      T a[3];
+      pivot_.AxisW(q_P, a);
+      g_coords[0] = Dot3(a, mu_C);
+    }
+    if constexpr (kSlide) {
+      T c[3];
+      slide_.AxisW(q_P, c);
+      g_coords[int(kAngle)] = Dot3(c, f_C);
+      if (slide_.convected) {
+        T cxf[3];
+        Cross(c, f_C, cxf);
+        for (int i = 0; i < 3; ++i) g_omega_P[i] += coords[int(kAngle)] * cxf[i];
+      }
+    }
+  }
+
+  // PotentialT and its gradient: d/dphi = Q'(phi) - M.a_W, d/ddelta = kappa_hat delta - n.c_W,
+  // d/domega_P = -phi a_W x M [- delta c_W x n, convected axis] (d a_W = omega_P x a_W).
+  template <typename T>
+  T PotentialGradientT(const T* q_P, const T* coords, const TransmittedLoad& load, T* g_omega_P,
+                       T* g_coords) const {
+    for (int i = 0; i < 3; ++i) g_omega_P[i] = T(0);
+    if constexpr (kAngle) {
+      T a[3], axM[3];
+      pivot_.AxisW(q_P, a);
+      const T M[3] = {T(load.M_W[0]), T(load.M_W[1]), T(load.M_W[2])};
+      Cross(a, M, axM);
+      g_coords[0] = pivot_.SpringDerivative(coords[0]) - Dot3(M, a);
+      for (int i = 0; i < 3; ++i) g_omega_P[i] -= coords[0] * axM[i];
+    }
+    if constexpr (kSlide) {
+      T c[3], cxn[3];
+      slide_.AxisW(q_P, c);
+      const T n[3] = {T(load.n_W[0]), T(load.n_W[1]), T(load.n_W[2])};
+      const T& delta = coords[int(kAngle)];
+      g_coords[int(kAngle)] = T(slide_.kappa) * delta - Dot3(n, c);
+      if (slide_.convected) {
+        Cross(c, n, cxn);
+        for (int i = 0; i < 3; ++i) g_omega_P[i] -= delta * cxn[i];
+      }
+    }
+    return PotentialT(q_P, coords, load);
+  }
+
   bool SquaresSupported(const TransmittedLoad& load, std::string* why) const override {
     if constexpr (kAngle) return pivot_.SquaresSupported(load.M_W, why);
     return true;

@@ -12,6 +12,13 @@
 //     work, through the joint's own motion, of the force n_W and conservative moment M_W that
 //     the joint transmits (the loads applied downstream). theta_W is the spatial rotation
 //     vector of the joint's relative rotation, accumulated (not wrapped): phi R_P e_axis.
+//   * PullBack: the transpose of ChildFrame's tangent map. Given the gradient (f_C, mu_C) of a
+//     function of the child's start frame in its tangent coordinates (dr_C, omega_C of
+//     models/problem.h), its gradient with respect to the parent's rotation omega_P and the
+//     coordinates (with respect to r_P it is f_C).
+//   * PotentialGradient: Potential and its gradient with respect to omega_P and the coordinates.
+//     PullBack and PotentialGradient are analytic, so that one level of forward differentiation
+//     gives the exact tangent stiffness (models/tangent_model.h).
 //   * Squares / SquaresConstant: Potential = 1/2 |Squares|^2 + SquaresConstant, exactly, when
 //     SquaresSupported(); used by the ceres-energy solver (DESIGN.md §3.1).
 // Implementations write each of these once, templated on the scalar (JointModelT below).
@@ -63,6 +70,16 @@ class JointModel {
   virtual JetJetD Potential(const JetJetD* q_P, const JetJetD* coords,
                             const TransmittedLoad& load) const = 0;
 
+  virtual void PullBack(const double* q_P, const double* coords, const double* f_C,
+                        const double* mu_C, double* g_omega_P, double* g_coords) const = 0;
+  virtual void PullBack(const JetD* q_P, const JetD* coords, const JetD* f_C, const JetD* mu_C,
+                        JetD* g_omega_P, JetD* g_coords) const = 0;
+  virtual double PotentialGradient(const double* q_P, const double* coords,
+                                   const TransmittedLoad& load, double* g_omega_P,
+                                   double* g_coords) const = 0;
+  virtual JetD PotentialGradient(const JetD* q_P, const JetD* coords, const TransmittedLoad& load,
+                                 JetD* g_omega_P, JetD* g_coords) const = 0;
+
   // Sum-of-squares form. `why` receives the reason when unsupported.
   virtual bool SquaresSupported(const TransmittedLoad& load, std::string* why) const = 0;
   virtual int NumSquares() const = 0;
@@ -77,6 +94,10 @@ class JointModel {
 //   template <T> void ChildFrameT(const T* r_P, const T* q_P, const T* coords, T* r_C, T* q_C);
 //   template <T> T PotentialT(const T* q_P, const T* coords, const TransmittedLoad&);
 //   template <T> void SquaresT(const T* q_P, const T* coords, const TransmittedLoad&, T* res);
+//   template <T> void PullBackT(const T* q_P, const T* coords, const T* f_C, const T* mu_C,
+//                               T* g_omega_P, T* g_coords);
+//   template <T> T PotentialGradientT(const T* q_P, const T* coords, const TransmittedLoad&,
+//                                     T* g_omega_P, T* g_coords);
 template <typename Derived>
 class JointModelT : public JointModel {
  public:
@@ -101,6 +122,22 @@ class JointModelT : public JointModel {
   JetJetD Potential(const JetJetD* q_P, const JetJetD* c,
                     const TransmittedLoad& l) const override {
     return self().PotentialT(q_P, c, l);
+  }
+  void PullBack(const double* q_P, const double* c, const double* f, const double* mu,
+                double* g_w, double* g_c) const override {
+    self().PullBackT(q_P, c, f, mu, g_w, g_c);
+  }
+  void PullBack(const JetD* q_P, const JetD* c, const JetD* f, const JetD* mu, JetD* g_w,
+                JetD* g_c) const override {
+    self().PullBackT(q_P, c, f, mu, g_w, g_c);
+  }
+  double PotentialGradient(const double* q_P, const double* c, const TransmittedLoad& l,
+                           double* g_w, double* g_c) const override {
+    return self().PotentialGradientT(q_P, c, l, g_w, g_c);
+  }
+  JetD PotentialGradient(const JetD* q_P, const JetD* c, const TransmittedLoad& l, JetD* g_w,
+                         JetD* g_c) const override {
+    return self().PotentialGradientT(q_P, c, l, g_w, g_c);
   }
   void Squares(const double* q_P, const double* c, const TransmittedLoad& l,
                double* res) const override {

@@ -32,6 +32,11 @@ struct PivotPart {
     using std::cos;
     return law == PivotLaw::kCosine ? T(kappa) * (T(1) - cos(phi)) : T(0.5 * kappa) * phi * phi;
   }
+  template <typename T>
+  T SpringDerivative(const T& phi) const {
+    using std::sin;
+    return law == PivotLaw::kCosine ? T(kappa) * sin(phi) : T(kappa) * phi;
+  }
   // Spatial direction of the shared director, R_P e_axis.
   template <typename T>
   void AxisW(const T* q_P, T* a_W) const {

@@ -116,8 +116,16 @@ TEST_P(EquilibriumSystemTest, JacobianMatchesCentralDifferencesOnTheManifold) {
       VecX xp, xm;
       Retract(p, x, t * xi, &xp);
       Retract(p, x, -t * xi, &xm);
-      const VecX fd = (EvaluateWithCeres(p, xp).residual - EvaluateWithCeres(p, xm).residual) /
-                      (2 * t);
+      const VecX R = EvaluateWithCeres(p, x).residual;
+      VecX fd = (EvaluateWithCeres(p, xp).residual - EvaluateWithCeres(p, xm).residual) /
+                (2 * t);
+      // The Jacobian is the exact tangent stiffness H (models/tangent_model.h), the symmetric
+      // Hessian of the pull-back; the derivative of the rows along the retraction differs from
+      // it by the connection term: H xi = D R xi + 1/2 R_q x xi_q on each rotation block.
+      for (const Block& b : p.blocks())
+        if (b.kind == BlockKind::kQuaternion)
+          fd.segment<3>(b.tangent_offset) +=
+              0.5 * Vec3(R.segment<3>(b.tangent_offset)).cross(Vec3(xi.segment<3>(b.tangent_offset)));
       const VecX an = J * d;
       EXPECT_LE((an - fd).norm(), 1e-6 * fd.norm()) << "seed " << seed << " trial " << trial;
     }
@@ -222,22 +230,11 @@ TEST(CeresEquilibrium, ActiveStopHoldsTheSlideOnTheBound) {
     EXPECT_EQ(s.x[slide.offset], 0.01);
     VecX g;
     EnergyModel(p).Gradient(s.x, &g);
-    EXPECT_NEAR(g[slide.tangent_offset], 50.0 * 0.01 - 1.0, 1e-8);  // dJ_0/d delta, F
+    // dJ_0/d delta, F. A state certified to a displacement of r (solvers/convergence.h) has
+    // its forces right to about r times the stiffness, here EA = 1e4 times L / h = 16 per L.
+    EXPECT_NEAR(g[slide.tangent_offset], 50.0 * 0.01 - 1.0, 2e5 * s.report.residual + 1e-12);
     EXPECT_NEAR(NodeFrames(p, s.x)[1].back().r_W.x(), 2.0 + 2.0 / 1e4 + 0.01, 1e-9);
   }
-}
-
-// log r_{k+2} / log r_k over the tail of a trajectory: the order of convergence measured over
-// two steps, for residuals r_k < 0.1 whose successor two steps on is above `floor`. Newton's
-// steps alternate here: a step that corrects the rotations stretches the stiff axial and shear
-// modes at second order (the position update is linear), which the next step removes, so the
-// residual halves its exponent every other step (1.8e-4, 1.5e-1, 5.3e-8 on two_link_pivot).
-std::vector<double> TwoStepOrders(const std::vector<double>& r, double floor) {
-  std::vector<double> orders;
-  for (size_t k = 0; k + 2 < r.size(); ++k)
-    if (r[k] < 0.1 && r[k + 2] > floor && r[k + 2] < r[k])
-      orders.push_back(std::log(r[k + 2]) / std::log(r[k]));
-  return orders;
 }
 
 // Newton-like convergence on the two-link pivot scene, from the stress-free state.
@@ -247,11 +244,17 @@ TEST(CeresEquilibrium, ConvergesQuadraticallyOnTheTwoLinkPivot) {
   std::printf("[two-link pivot] %s\n  %s\n  residuals:%s\n", s.report.BriefReport().c_str(),
               s.report.message.c_str(), Trajectory(s.report).c_str());
   ASSERT_TRUE(s.report.converged()) << s.report.FullReport();
-  EXPECT_LE(s.report.iterations, 15);
-  const std::vector<double> orders =
-      TwoStepOrders(s.report.residual_trajectory, 10 * RoundingFloor(p));
-  ASSERT_GE(orders.size(), 2u) << Trajectory(s.report);
-  for (double q : orders) EXPECT_GE(q, 1.8) << Trajectory(s.report);
+  // newton-rtr's globalisation steps (~50 on this scene, counted), then a few Newton steps.
+  EXPECT_LE(s.report.iterations, 70);
+  // Quadratic convergence in the tail (the Newton correction below 1e-4): r_{k+1} <= C r_k^1.8.
+  const std::vector<double>& r = s.report.residual_trajectory;
+  int tail = 0;
+  for (size_t k = 0; k + 1 < r.size(); ++k) {
+    if (!(r[k] < 1e-4) || !(r[k + 1] > 1e-14) || r[k + 1] == r[k]) continue;  // rejections repeat
+    EXPECT_LE(r[k + 1], 10 * std::pow(r[k], 1.8)) << Trajectory(s.report);
+    ++tail;
+  }
+  EXPECT_GE(tail, 2) << Trajectory(s.report);
 }
 
 // Ceres' trust region alone (the fallback of the Newton phase), started inside Newton's basin
@@ -282,7 +285,9 @@ TEST(CeresEquilibrium, IterationCountIndependentOfTheMesh) {
                 AttainableTolerance(p), s.report.BriefReport().c_str(),
                 s.report.message.c_str(), Trajectory(s.report).c_str());
     ASSERT_TRUE(s.report.converged()) << s.report.FullReport();
-    EXPECT_LE(s.report.iterations, 15) << "N = " << n;
+    // newton-rtr's globalisation (~50 steps, the trust region in a mesh-independent norm)
+    // plus a few Newton steps.
+    EXPECT_LE(s.report.iterations, 70) << "N = " << n;
   }
 }
 

@@ -31,7 +31,9 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   const auto solver = MakeSolver(GetParam().solver);
   SolverOptions o;
   // Exact cases need a residual well below their 1e-10 error bound.
-  o.tolerance = c->ExpectedOrder() == 0 ? 1e-11 : 1e-9;
+  // The other cases need the state within 1e-8 of equilibrium (solvers/convergence.h), far
+  // below their discretisation errors (> 1e-5 at N = 32).
+  o.tolerance = c->ExpectedOrder() == 0 ? 1e-11 : 1e-8;
   o.max_iterations = IsLong(GetParam()) ? 2000000 : 20000;
   o.max_seconds = 3600;
   // The long L2 runs take 8 and 16 elements: at N = 32 they need ~2e6 steps (N^2 growth).
@@ -61,8 +63,12 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
 // and the H1 flow ~1e5 on the 45-degree bend: those runs carry "Long" in their name and the
 // `long` label, which CI does not run (ctest -L long runs them).
 bool IsLong(const Param& p) {
+  // Certified to the Newton-correction measure (solvers/convergence.h), the H1 flow also needs
+  // more than 2e4 steps on the one-turn helicoidal roll-up and the 30-degree elastica.
   return p.solver == "gradient-flow-l2" ||
-         (p.solver == "gradient-flow-h1" && p.case_name.rfind("curved-cantilever", 0) == 0);
+         (p.solver == "gradient-flow-h1" && (p.case_name.rfind("curved-cantilever", 0) == 0 ||
+                                             p.case_name == "elastica-30" ||
+                                             p.case_name == "pure-bending-one-turn-helicoidal"));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCasesAllSolvers, AnalyticCaseTest, ::testing::ValuesIn(Params()),

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+// Microbenchmarks of the exact tangent stiffness (models/tangent_model.h) and its sparse LDL^T
+// (solvers/stiffness_factor.h):
+//
+//   ./build/jointbench_micro --benchmark_filter='Stiffness|TangentGradient|AssembleFactor'
+//
+// ElementStiffness/<kinematics>: every interior element of the two-link pivot chain (64
+//   elements per beam, bench/micro/micro_scenes.h) through TermHessian: its analytic gradient
+//   under one level of ceres::Jet<double, 12>, i.e. the 12 x 12 element stiffness; items =
+//   elements, so 1 / items_per_second is the time of one element stiffness.
+// TangentGradient/<kinematics>: the analytic element gradient alone (TermGradient), per element.
+// AssembleFactor/N: TangentModel::Assemble (all terms, scattered into the fixed sparse pattern)
+//   plus the LDL^T factorisation with its inertia, two_link_pivot with N elements per beam.
+//   Counters: unknowns, nonzeros of the lower triangle.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "bench/micro/micro_scenes.h"
+#include "models/tangent_model.h"
+#include "solvers/stiffness_factor.h"
+
+namespace jb::micro {
+namespace {
+
+constexpr double kPerturbation = 1e-2;  // as element_benchmark.cc: element turns ~1e-2 rad
+constexpr unsigned kSeed = 1;
+
+struct Fixture {
+  std::unique_ptr<Problem> problem;
+  VecX x;
+  std::vector<const Term*> interior;
+};
+
+Fixture Build(int elements, Kinematics kinematics) {
+  Fixture f;
+  f.problem = std::make_unique<Problem>(TwoLinkPivot(elements, kinematics));
+  f.x = testing::RandomConfiguration(*f.problem, kPerturbation, kSeed);
+  for (const Term& t : f.problem->terms())
+    if (t.kind == TermKind::kElement && t.element > 0) f.interior.push_back(&t);
+  return f;
+}
+
+void ElementStiffness(benchmark::State& state, Kinematics kinematics) {
+  const Fixture f = Build(64, kinematics);
+  double g[14], H[14 * 14];
+  for (auto _ : state) {
+    for (const Term* t : f.interior) {
+      benchmark::DoNotOptimize(TermHessian(*f.problem, *t, f.x, g, H));
+      benchmark::ClobberMemory();
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size()));
+}
+
+void TangentGradient(benchmark::State& state, Kinematics kinematics) {
+  const Fixture f = Build(64, kinematics);
+  double g[14];
+  for (auto _ : state) {
+    for (const Term* t : f.interior) {
+      benchmark::DoNotOptimize(TermGradient(*f.problem, *t, f.x, g));
+      benchmark::ClobberMemory();
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size()));
+}
+
+void AssembleFactor(benchmark::State& state) {
+  const Fixture f = Build(static_cast<int>(state.range(0)), Kinematics::kMidpoint);
+  const TangentModel model(*f.problem);
+  StiffnessFactor factor(*f.problem, model.pattern());
+  VecX g;
+  SparseMatrix H;
+  for (auto _ : state) {
+    model.Assemble(f.x, &g, &H);
+    benchmark::DoNotOptimize(factor.Factorize(H, {}));
+  }
+  state.counters["unknowns"] = f.problem->tangent_size();
+  state.counters["nonzeros"] = static_cast<double>(model.pattern().nonZeros());
+  state.SetItemsProcessed(state.iterations() * f.problem->total_elements());
+  state.SetComplexityN(state.range(0));
+}
+
+BENCHMARK_CAPTURE(ElementStiffness, midpoint, Kinematics::kMidpoint);
+BENCHMARK_CAPTURE(ElementStiffness, helicoidal, Kinematics::kHelicoidal);
+BENCHMARK_CAPTURE(TangentGradient, midpoint, Kinematics::kMidpoint);
+BENCHMARK_CAPTURE(TangentGradient, helicoidal, Kinematics::kHelicoidal);
+BENCHMARK(AssembleFactor)->RangeMultiplier(4)->Range(64, 4096)->Complexity(benchmark::oN)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace jb::micro

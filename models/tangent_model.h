@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+// The exact tangent stiffness of an assembled problem (DESIGN.md §3.4), shared by newton-rtr,
+// ceres-equilibrium, the convergence measure and buckling.
+//
+// Contract. At a point x of the manifold, with the retraction of models/problem.h (positions
+// and scalars add, q <- exp(omega) q), let F(xi) = J_0(Retract(x, xi)). Then
+//   Gradient(x) = grad F(0)   (the same numbers as EnergyModel::Gradient),
+//   Assemble(x) = grad F(0) and Hess F(0),
+// Hess F(0) symmetric, sparse, in the tangent coordinates (chain order: banded). At an
+// equilibrium it is the Riemannian Hessian of J_0 on K; elsewhere it is the exact second-order
+// model of the pull-back, which is what a Riemannian trust region wants.
+//
+// How. Each term's gradient is analytic in its tangent coordinates (models/element_gradient.h;
+// JointModel::PullBack and PotentialGradient; the support's fixed axis). Its Hessian is one
+// level of forward differentiation (ceres::Jet) of that gradient along xi: with G(xi) the
+// tangent gradient at Retract(x, xi), grad F(xi) = J_l(xi_q)^T G(xi) block by block for the
+// rotations (exp(xi + t e) = exp(t J_l(xi) e) exp(xi) + O(t^2)), so
+// Hess F(0) = d/dxi [J_l(xi)^T G(xi)] at 0. No nested jets.
+//
+// Storage: the lower triangle of a compressed-column matrix whose pattern is fixed at
+// construction (every pair of tangent coordinates that share a term); Assemble only writes
+// values. Use H.selfadjointView<Eigen::Lower>() for products.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "models/problem.h"
+
+namespace jb {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+class TangentModel {
+ public:
+  explicit TangentModel(const Problem& problem);
+
+  const Problem& problem() const { return problem_; }
+  // J_0(x) (from the reference configuration, as EnergyModel) and its tangent gradient.
+  double Gradient(const VecX& x, VecX* gradient) const;
+  // J_0(x), the gradient and the lower triangle of the Hessian, in place of *H's values (*H
+  // takes the pattern on first use).
+  double Assemble(const VecX& x, VecX* gradient, SparseMatrix* H) const;
+  // The fixed pattern (lower triangle, zero values).
+  const SparseMatrix& pattern() const { return pattern_; }
+
+  mutable long num_gradient_evaluations = 0;
+  mutable long num_hessian_evaluations = 0;
+
+ private:
+  double RawGradient(const VecX& x, VecX* gradient, SparseMatrix* H) const;
+
+  const Problem& problem_;
+  SparseMatrix pattern_;
+  // Per term: the global tangent index of each local tangent coordinate, and for each local
+  // pair (i, j) with global(i) >= global(j) the index of H(global i, global j) in the values
+  // (-1 for the upper pairs).
+  std::vector<std::vector<int>> tangent_index_;
+  std::vector<std::vector<int>> value_slot_;
+  double offset_ = 0;
+};
+
+// Term-level kernels, exposed for tests and benchmarks: the tangent gradient g (local tangent
+// coordinates of the term's blocks, in the order of Term::blocks) and Hessian H (row-major,
+// local size K x K) of term t at x. Returns the term's potential.
+int TermTangentSize(const Problem& problem, const Term& term);
+double TermGradient(const Problem& problem, const Term& term, const VecX& x, double* g);
+double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g,
+                   double* H);
+
+}  // namespace jb

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+#include "solvers/convergence.h"
+
+#include <cmath>
+#include <limits>
+
+#include "solvers/residual.h"
+
+namespace jb {
+
+double MaxNorm(const VecX& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+
+ConvergenceMeasure::ConvergenceMeasure(const Problem& problem)
+    : problem_(problem), tangent_(problem), factor_(problem, tangent_.pattern()) {}
+
+ConvergenceMeasure::~ConvergenceMeasure() = default;
+
+ConvergenceReport ConvergenceMeasure::Measure(const VecX& x) const {
+  VecX g;
+  SparseMatrix H;
+  tangent_.Assemble(x, &g, &H);
+  return Measure(x, g, H);
+}
+
+ConvergenceReport ConvergenceMeasure::Measure(const VecX& x, const VecX& g,
+                                              const SparseMatrix& H) const {
+  ++num_evaluations;
+  ConvergenceReport r;
+  r.force_residual = EquilibriumResidual(problem_, x, g);
+  if (!g.allFinite()) {
+    r.residual = std::numeric_limits<double>::infinity();
+    return r;
+  }
+  const std::vector<int> held = ActiveStops(problem_, x, g);
+  if (factor_.Factorize(H, held)) r.negative_eigenvalues = factor_.negative_pivots();
+  if (factor_.positive_definite()) {
+    r.tangent_positive_definite = true;
+    r.correction = factor_.SolveScaled(g);
+    r.residual = MaxNorm(r.correction);
+    if (std::isfinite(r.residual)) return r;
+    r.tangent_positive_definite = false;
+  }
+  r.residual = FallbackCorrection(g, held, &r.correction);
+  return r;
+}
+
+double ConvergenceMeasure::FallbackCorrection(const VecX& g, const std::vector<int>& held,
+                                              VecX* c) const {
+  if (!fallback_) {
+    AssemblyOptions unloaded = problem_.options();
+    unloaded.load_factor = 0;
+    unloaded.extra_forces.clear();
+    const Problem p0(problem_.scene(), unloaded);
+    const TangentModel t0(p0);
+    VecX g0;
+    t0.Assemble(p0.x_ref(), &g0, &fallback_matrix_);
+    fallback_ = std::make_unique<StiffnessFactor>(problem_, tangent_.pattern());
+  }
+  double dmin = std::numeric_limits<double>::infinity();
+  for (const BeamSpec& b : problem_.scene().beams) {
+    const Section& s = b.section;
+    dmin = std::min({dmin, s.EI1, s.EI2, s.GJ});
+  }
+  const double mu = kMechanismShift * dmin / problem_.length_scale();
+  if (!fallback_->Factorize(fallback_matrix_, held, mu) || !fallback_->positive_definite())
+    return std::numeric_limits<double>::infinity();
+  *c = fallback_->SolveScaled(g);
+  return MaxNorm(*c);
+}
+
+}  // namespace jb

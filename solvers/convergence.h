@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// The convergence measure of DESIGN.md §3 (`residual`), the same for every solver.
+//
+//   residual(x) = max_i |(S^-1 K^-1 g)_i|,   g the tangent gradient of J_0 at x,
+//
+// the size of the Newton correction in dimensionless coordinates (solvers/stiffness_factor.h:
+// positions and slides / L, rotations and angles in rad): "the state is within about
+// `residual` of equilibrium". K is the exact tangent stiffness (models/tangent_model.h) where
+// its reduced form is positive definite, which is where the Newton correction estimates the
+// distance to the equilibrium (to second order); elsewhere (a saddle, a state far from
+// equilibrium) K is the fixed SPD stiffness of the scene: the Hessian of the stored energy of
+// the unloaded scene in the reference state plus mu I, mu = kMechanismShift times the smallest
+// bending stiffness per length (min D_k / L), which makes mechanisms (pivot supports, springs
+// down to zero) positive definite and only ever enlarges the measure along them.
+// At a slide on its stop that the energy pushes outward (the KKT multiplier >= 0) the slide is
+// held: its coordinate is removed from K and g (the projected Newton correction).
+//
+// Why not a force: a nodal force imbalance is resolved only to eps times the stiffness EA L/h,
+// so it cannot certify the equilibrium of a stiff or fine model; the correction K^-1 g is
+// scale-free (its rounding floor is tested at EA L^2/EI = 1e10 and N = 1e4 in
+// tests/solvers/convergence_test.cc). The old measure stays as `force_residual`
+// (solvers/residual.h).
+#pragma once
+
+#include <memory>
+
+#include "models/tangent_model.h"
+#include "solvers/stiffness_factor.h"
+
+namespace jb {
+
+struct ConvergenceReport {
+  double residual = 0;        // the measure above
+  double force_residual = 0;  // EquilibriumResidual (solvers/residual.h)
+  // Inertia of the reduced tangent at x: negative eigenvalues (0: a stable state, a local
+  // minimum of J_0 on K); -1 if the factorisation failed.
+  int negative_eigenvalues = -1;
+  bool tangent_positive_definite = false;  // which K the residual used
+  VecX correction;                         // S^-1 K^-1 g (dimensionless)
+};
+
+inline constexpr double kMechanismShift = 1e-6;
+
+class ConvergenceMeasure {
+ public:
+  explicit ConvergenceMeasure(const Problem& problem);
+  ~ConvergenceMeasure();
+
+  const TangentModel& tangent() const { return tangent_; }
+  // Assembles the tangent at x and measures.
+  ConvergenceReport Measure(const VecX& x) const;
+  // With g and H already assembled at x (H is the TangentModel's lower triangle).
+  ConvergenceReport Measure(const VecX& x, const VecX& g, const SparseMatrix& H) const;
+
+  mutable long num_evaluations = 0;
+
+ private:
+  double FallbackCorrection(const VecX& g, const std::vector<int>& held, VecX* c) const;
+
+  const Problem& problem_;
+  TangentModel tangent_;
+  mutable StiffnessFactor factor_;
+  // The fixed SPD stiffness, built on first use.
+  mutable std::unique_ptr<StiffnessFactor> fallback_;
+  mutable SparseMatrix fallback_matrix_;
+};
+
+// The largest entry of a dimensionless vector (the measure of a correction).
+double MaxNorm(const VecX& v);
+
+}  // namespace jb

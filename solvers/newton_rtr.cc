@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: MIT
+#include "solvers/newton_rtr.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "models/energy_model.h"
+
+namespace jb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The iterate's linearisation in dimensionless coordinates (stiffness_factor.h).
+struct Local {
+  double energy = 0;
+  VecX g;                 // tangent gradient
+  VecX g_hat;             // S g, held coordinates zeroed
+  SparseMatrix H;         // lower triangle, tangent coordinates
+  std::vector<int> held;  // tangent indices of the held slides
+  std::vector<char> is_held;
+};
+
+// H_hat p (dimensionless), held coordinates zeroed.
+VecX ApplyScaled(const Local& l, const VecX& scale, const VecX& p) {
+  VecX y = scale.cwiseProduct(l.H.selfadjointView<Eigen::Lower>() * scale.cwiseProduct(p));
+  for (int i : l.held) y[i] = 0;
+  return y;
+}
+
+double ModelDecrease(const Local& l, const VecX& scale, const VecX& p) {
+  return l.g_hat.dot(p) + 0.5 * p.dot(ApplyScaled(l, scale, p));
+}
+
+struct Step {
+  VecX p;               // dimensionless
+  bool newton = false;  // the unshifted Newton step of a positive definite H
+};
+
+// The most negative mode of the factored (shifted) matrix, by inverse iteration.
+VecX NegativeMode(const StiffnessFactor& f, const Local& l, const VecX& scale) {
+  VecX v = VecX::Ones(l.g.size());
+  for (int i = 0; i < v.size(); ++i) v[i] = std::sin(1.0 + 7.0 * i);  // fixed, generic start
+  for (int i : l.held) v[i] = 0;
+  for (int it = 0; it < 4; ++it) {
+    v = f.SolveScaled(scale.cwiseInverse().cwiseProduct(v));  // (H_hat + lambda)^-1 v
+    const double n = v.norm();
+    if (!(n > 0) || !std::isfinite(n)) break;
+    v /= n;
+  }
+  return v;
+}
+
+// Trust-region subproblem by shifted factorisations (header, step 3).
+double Norm(const VecX& w, const VecX& p) { return std::sqrt(p.dot(w.cwiseProduct(p))); }
+
+Step Subproblem(const Local& l, const VecX& scale, const VecX& w, double radius,
+                StiffnessFactor* f) {
+  const double gnorm = Norm(w.cwiseInverse(), l.g_hat);  // the dual norm
+  double lo = 0, hi = std::numeric_limits<double>::infinity();
+  double lambda = std::max(gnorm / radius, 1e-300);
+  VecX best;
+  double best_lambda = -1;
+  for (int it = 0; it < 60; ++it) {
+    f->Factorize(l.H, l.held, lambda);
+    if (!f->positive_definite()) {
+      lo = lambda;
+    } else {
+      const VecX p = -f->SolveScaled(l.g);
+      const double n = Norm(w, p);
+      if (n <= radius) {
+        best = p;
+        best_lambda = lambda;
+        hi = lambda;
+        if (n >= 0.5 * radius) break;
+      } else {
+        lo = lambda;
+      }
+    }
+    if (std::isfinite(hi) && hi <= lo * 1.0001) break;
+    lambda = std::isfinite(hi) ? std::sqrt(std::max(lo, hi * 1e-12) * hi) : lambda * 10;
+  }
+  Step s;
+  if (best_lambda < 0) {  // no shift gave a step inside: the gradient direction, scaled
+    s.p = -w.cwiseInverse().cwiseProduct(l.g_hat) * (radius / std::max(gnorm, 1e-300));
+    return s;
+  }
+  s.p = best;
+  if (Norm(w, s.p) < 0.5 * radius && lo > 0) {
+    // The hard case: complete the step to the boundary along the negative mode.
+    f->Factorize(l.H, l.held, best_lambda);
+    VecX v = NegativeMode(*f, l, scale);
+    v /= Norm(w, v);
+    const double pv = s.p.dot(w.cwiseProduct(v)), pp = Norm(w, s.p) * Norm(w, s.p);
+    const double r2 = radius * radius;
+    double tau = -pv + std::sqrt(std::max(0.0, pv * pv + r2 - pp));
+    VecX a = s.p + tau * v;
+    tau = -pv - std::sqrt(std::max(0.0, pv * pv + r2 - pp));
+    VecX b = s.p + tau * v;
+    s.p = ModelDecrease(l, scale, a) <= ModelDecrease(l, scale, b) ? a : b;
+  }
+  return s;
+}
+
+void Linearise(const Problem& problem, const TangentModel& tangent, const VecX& x,
+               const VecX& scale, Local* l) {
+  l->energy = tangent.Assemble(x, &l->g, &l->H);
+  l->held = ActiveStops(problem, x, l->g);
+  l->g_hat = scale.cwiseProduct(l->g);
+  for (int i : l->held) l->g_hat[i] = 0;
+}
+
+// Clamps the slides of the trial point into their bounds and the step accordingly.
+void ClampSlides(const Problem& problem, const VecX& x, const VecX& scale, VecX* p) {
+  for (const Block& b : problem.blocks()) {
+    if (b.kind != BlockKind::kSlide) continue;
+    const int i = b.tangent_offset;
+    const double v = x[b.offset], next = std::clamp(v + scale[i] * (*p)[i], b.lower, b.upper);
+    (*p)[i] = (next - v) / scale[i];
+  }
+}
+
+}  // namespace
+
+TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& options,
+                                 const TrustRegionSettings& settings, VecX* x, Report* report) {
+  const Clock::time_point t0 = Clock::now();
+  const TangentModel tangent(problem);
+  const EnergyModel energy(problem);
+  StiffnessFactor factor(problem, tangent.pattern());
+  const VecX scale = TangentScale(problem), w = MeshWeights(problem);
+  factor.set_shift_weights(w);
+  for (const Block& b : problem.blocks())
+    if (b.kind == BlockKind::kSlide) (*x)[b.offset] = std::clamp((*x)[b.offset], b.lower, b.upper);
+  TrustRegionResult out;
+  double radius = settings.initial_radius;
+  Local l;
+  Linearise(problem, tangent, *x, scale, &l);
+  bool last_newton = false;
+  for (;;) {
+    factor.Factorize(l.H, l.held);
+    Step step;
+    double measure = std::numeric_limits<double>::quiet_NaN();
+    if (factor.positive_definite()) {
+      step.p = -factor.SolveScaled(l.g);
+      step.newton = true;
+      measure = MaxNorm(step.p);
+    }
+    if (options.record_trajectory) {
+      report->residual_trajectory.push_back(measure);
+      report->energy_trajectory.push_back(l.energy);
+    }
+    if (options.verbose)
+      std::cerr << "  rtr " << out.iterations << "  energy " << l.energy << "  newton correction "
+                << measure << "  radius " << radius << "\n";
+    if (measure <= options.tolerance ||
+        (settings.handoff > 0 && last_newton && measure <= settings.handoff)) {
+      out.converged = measure <= options.tolerance;
+      out.stop = out.converged ? "converged" : "handoff";
+      break;
+    }
+    if (!l.g.allFinite()) {
+      out.stop = "the gradient is not finite";
+      break;
+    }
+    if (out.iterations >= options.max_iterations) {
+      out.stop = "max_iterations";
+      break;
+    }
+    if (std::chrono::duration<double>(Clock::now() - t0).count() >= options.max_seconds) {
+      out.stop = "max_time";
+      break;
+    }
+    if (!step.newton || Norm(w, step.p) > radius) step = Subproblem(l, scale, w, radius, &factor);
+    ClampSlides(problem, *x, scale, &step.p);
+    const double predicted = ModelDecrease(l, scale, step.p);
+    VecX trial;
+    Retract(problem, *x, factor.ToTangent(step.p), &trial);
+    const double e_trial = energy.Energy(trial);
+    const double resolution = 1e-14 * std::max(std::abs(l.energy), std::abs(e_trial)) + 1e-300;
+    const double rho = (e_trial - l.energy) / predicted;
+    const bool noise = std::abs(predicted) < resolution;
+    const bool accept = std::isfinite(e_trial) && (noise ? step.newton : rho > 0.1);
+    const double pnorm = Norm(w, step.p);
+    if (!accept || (!noise && !(rho >= 0.25)))
+      radius = 0.25 * pnorm;
+    else if (!noise && rho > 0.75 && pnorm >= 0.49 * radius)
+      radius = std::min(2 * radius, settings.max_radius);
+    ++out.iterations;
+    last_newton = accept && step.newton;
+    if (accept) {
+      *x = trial;
+      Linearise(problem, tangent, *x, scale, &l);
+    }
+    if (radius < 1e-15) {
+      out.stop = "trust region collapsed";
+      break;
+    }
+  }
+  report->energy_evaluations += energy.num_energy_evaluations;
+  report->gradient_evaluations += tangent.num_hessian_evaluations;
+  report->jacobian_evaluations += tangent.num_hessian_evaluations;
+  return out;
+}
+
+void NewtonRtrSolver::DoSolve(const Problem& problem, const SolverOptions& options, VecX* x,
+                              Report* report) const {
+  const TrustRegionResult r = RunTrustRegion(problem, options, {}, x, report);
+  report->iterations = r.iterations;
+  report->status = r.converged                  ? SolverStatus::kConverged
+                   : r.stop == "max_iterations" ? SolverStatus::kMaxIterations
+                   : r.stop == "max_time"       ? SolverStatus::kMaxTime
+                                                : SolverStatus::kFailed;
+  report->message = r.stop;
+}
+
+}  // namespace jb

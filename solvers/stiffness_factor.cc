@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+#include "solvers/stiffness_factor.h"
+
+#include "solvers/residual.h"
+
+namespace jb {
+
+VecX TangentScale(const Problem& problem) {
+  VecX s = VecX::Ones(problem.tangent_size());
+  for (const Block& b : problem.blocks())
+    if (b.kind == BlockKind::kPosition || b.kind == BlockKind::kSlide)
+      s.segment(b.tangent_offset, b.tangent_size).setConstant(problem.length_scale());
+  return s;
+}
+
+VecX MeshWeights(const Problem& problem) {
+  VecX w = VecX::Ones(problem.tangent_size());
+  const auto& blocks = problem.blocks();
+  for (const BeamLayout& beam : problem.beams()) {
+    const double weight = beam.h / problem.length_scale();
+    for (int n = 1; n <= beam.elements; ++n)
+      for (int blk : {beam.PositionBlock(n), beam.QuaternionBlock(n)})
+        w.segment(blocks[blk].tangent_offset, blocks[blk].tangent_size).setConstant(weight);
+  }
+  return w;
+}
+
+std::vector<int> ActiveStops(const Problem& problem, const VecX& x, const VecX& g) {
+  std::vector<int> held;
+  for (const Block& b : problem.blocks()) {
+    if (b.kind != BlockKind::kSlide) continue;
+    const double v = x[b.offset], gi = g[b.tangent_offset];
+    if (AtBound(b, v) && ((v > 0 && gi < 0) || (v < 0 && gi > 0))) held.push_back(b.tangent_offset);
+  }
+  return held;
+}
+
+StiffnessFactor::StiffnessFactor(const Problem& problem, const SparseMatrix& pattern)
+    : scale_(TangentScale(problem)),
+      weights_(VecX::Ones(pattern.rows())),
+      work_(pattern),
+      held_(pattern.rows(), 0) {
+  for (int j = 0; j < work_.outerSize(); ++j)
+    diagonal_.push_back(work_.outerIndexPtr()[j]);  // lower triangle, sorted: (j, j) first
+}
+
+bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& held,
+                                double shift) {
+  std::fill(held_.begin(), held_.end(), 0);
+  for (int i : held) held_[i] = 1;
+  const int* outer = H.outerIndexPtr();
+  const int* inner = H.innerIndexPtr();
+  const double* in = H.valuePtr();
+  double* out = work_.valuePtr();
+  for (int j = 0; j < H.outerSize(); ++j) {
+    for (int k = outer[j]; k < outer[j + 1]; ++k) {
+      const int i = inner[k];
+      out[k] = (held_[i] || held_[j]) ? 0.0 : scale_[i] * in[k] * scale_[j];
+    }
+    out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]] + shift * weights_[j];
+  }
+  if (!analyzed_) {
+    ldlt_.analyzePattern(work_);
+    analyzed_ = true;
+  }
+  ldlt_.factorize(work_);
+  ok_ = ldlt_.info() == Eigen::Success;
+  negative_ = zero_ = 0;
+  if (!ok_) return false;
+  const VecX& D = ldlt_.vectorD();
+  for (int i = 0; i < D.size(); ++i) {
+    if (D[i] < 0) ++negative_;
+    if (D[i] == 0 || !std::isfinite(D[i])) ++zero_;
+  }
+  return true;
+}
+
+VecX StiffnessFactor::SolveScaled(const VecX& rhs) const {
+  VecX b = scale_.cwiseProduct(rhs);
+  for (int i = 0; i < b.size(); ++i)
+    if (held_[i]) b[i] = 0;
+  VecX y = ldlt_.solve(b);
+  for (int i = 0; i < y.size(); ++i)
+    if (held_[i]) y[i] = 0;
+  return y;
+}
+
+}  // namespace jb

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// Sparse LDL^T of the tangent stiffness (models/tangent_model.h) in dimensionless coordinates,
+// with its inertia: the linear algebra of newton-rtr, ceres-equilibrium, the convergence
+// measure and buckling.
+//
+// Scaling. xi_hat = S^-1 xi with S = L (the chain length) for positions and slides and 1 for
+// rotations and angles, so H_hat = S H S has the units of an energy in every entry and a
+// dimensionless step is "positions / L, rotations in rad". Congruence keeps the inertia.
+//
+// Factorize(H, held, shift) factors H_hat + shift I with the coordinates in `held` (slides on
+// an active stop) replaced by identity rows and columns: the reduced Hessian on the face of the
+// tangent cone, padded so that the sparsity pattern, and hence the symbolic analysis, is fixed.
+// Eigen's SimplicialLDLT in the natural (chain) order: the matrix is banded, so the natural
+// order has no fill outside the band. negative_pivots() counts the negative entries of D, the
+// number of negative eigenvalues of the reduced matrix by Sylvester's law of inertia (held
+// coordinates add positive pivots).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/SparseCholesky>
+
+#include "models/tangent_model.h"
+
+namespace jb {
+
+class StiffnessFactor {
+ public:
+  StiffnessFactor(const Problem& problem, const SparseMatrix& pattern);
+
+  // False if the factorisation met an exact zero pivot (then nothing else is valid). The shift
+  // is shift * W, W = diag(weights) (identity unless set).
+  bool Factorize(const SparseMatrix& H, const std::vector<int>& held, double shift = 0);
+  void set_shift_weights(const VecX& w) { weights_ = w; }
+  bool ok() const { return ok_; }
+  int negative_pivots() const { return negative_; }
+  int zero_pivots() const { return zero_; }
+  bool positive_definite() const { return ok_ && negative_ == 0 && zero_ == 0; }
+  // The dimensionless solution xi_hat of H_hat xi_hat = S rhs (rhs a tangent gradient); held
+  // coordinates get 0. The tangent step is S xi_hat (ToTangent).
+  VecX SolveScaled(const VecX& rhs) const;
+  VecX ToTangent(const VecX& xi_hat) const { return scale_.cwiseProduct(xi_hat); }
+  VecX ToScaled(const VecX& xi) const { return xi.cwiseQuotient(scale_); }
+  const VecX& scale() const { return scale_; }
+  // The factored matrix H_hat (+ shift, held rows), lower triangle.
+  const SparseMatrix& matrix() const { return work_; }
+
+ private:
+  VecX scale_, weights_;
+  SparseMatrix work_;
+  std::vector<int> diagonal_;  // index of (j, j) in the values
+  std::vector<char> held_;
+  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_;
+  bool analyzed_ = false, ok_ = false;
+  int negative_ = 0, zero_ = 0;
+};
+
+// S of the header: L for positions and slides, 1 for rotations and angles, per tangent index.
+VecX TangentScale(const Problem& problem);
+// Weights of a mesh-independent norm of dimensionless tangent vectors, |p|^2 = sum w_i p_i^2:
+// h / L for the node coordinates of a beam (a discrete integral of |p|^2 ds / L), 1 for joint
+// and support coordinates.
+VecX MeshWeights(const Problem& problem);
+
+// The active stops at x for gradient g: slides on a stop that the energy pushes outward (a
+// KKT multiplier >= 0), as tangent indices.
+std::vector<int> ActiveStops(const Problem& problem, const VecX& x, const VecX& g);
+
+}  // namespace jb

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// The exact tangent stiffness (models/tangent_model.h) against independent computations, for
+// every joint, law, support, load and kinematics (tests/test_scenes.h CoverageScenes):
+//   * the analytic gradient equals automatic differentiation of the potential
+//     (EnergyModel::Gradient) to rounding;
+//   * the Hessian equals central differences of the gradient along the retraction, relative
+//     1e-6, at small and at large rotations (both branches of the series in element.h and
+//     element_gradient.h);
+//   * the Hessian is the second derivative of the energy: J_0(Retract(x, t xi)) fits
+//     J_0 + t g.xi + t^2/2 xi.H xi to O(t^3).
+#include "models/tangent_model.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "models/energy_model.h"
+#include "tests/test_scenes.h"
+
+namespace jb {
+namespace {
+
+using namespace jb::testing;
+
+class TangentModelTest : public ::testing::TestWithParam<NamedScene> {};
+
+Eigen::MatrixXd Dense(const SparseMatrix& H) {
+  Eigen::MatrixXd L = Eigen::MatrixXd(H);
+  Eigen::MatrixXd full = L + L.transpose();
+  full.diagonal() = L.diagonal();
+  return full;
+}
+
+// Central differences of the tangent gradient along the retraction, symmetrised (equal to the
+// Hessian of the pull-back: see tangent_model.h).
+Eigen::MatrixXd CentralDifferenceHessian(const Problem& p, const TangentModel& m, const VecX& x,
+                                         double step) {
+  const int n = p.tangent_size();
+  Eigen::MatrixXd H(n, n);
+  VecX xi = VecX::Zero(n), xp, xm, gp, gm;
+  for (int j = 0; j < n; ++j) {
+    xi[j] = step;
+    Retract(p, x, xi, &xp);
+    xi[j] = -step;
+    Retract(p, x, xi, &xm);
+    xi[j] = 0;
+    m.Gradient(xp, &gp);
+    m.Gradient(xm, &gm);
+    H.col(j) = (gp - gm) / (2 * step);
+  }
+  return 0.5 * (H + H.transpose());
+}
+
+TEST_P(TangentModelTest, GradientEqualsAutomaticDifferentiationOfThePotential) {
+  const Problem p(GetParam().scene);
+  const EnergyModel energy(p);
+  const TangentModel tangent(p);
+  for (double scale : {0.05, 0.6}) {
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const VecX x = RandomConfiguration(p, scale, seed);
+      VecX g_ad, g;
+      const double e_ad = energy.Gradient(x, &g_ad);
+      const double e = tangent.Gradient(x, &g);
+      EXPECT_NEAR(e, e_ad, 1e-11 * (1 + std::abs(e_ad)));
+      EXPECT_LE((g - g_ad).norm(), 1e-10 * (1 + g_ad.norm())) << "scale " << scale;
+    }
+  }
+}
+
+TEST_P(TangentModelTest, HessianMatchesCentralDifferences) {
+  const Problem p(GetParam().scene);
+  const TangentModel tangent(p);
+  for (double scale : {0.05, 0.6}) {
+    for (unsigned seed = 4; seed <= 5; ++seed) {
+      const VecX x = RandomConfiguration(p, scale, seed);
+      VecX g;
+      SparseMatrix H;
+      tangent.Assemble(x, &g, &H);
+      const Eigen::MatrixXd Hd = Dense(H);
+      const Eigen::MatrixXd Hfd = CentralDifferenceHessian(p, tangent, x, 1e-6);
+      EXPECT_LE((Hd - Hfd).norm(), 1e-6 * Hfd.norm()) << "scale " << scale << " seed " << seed;
+      VecX g2;
+      tangent.Gradient(x, &g2);
+      EXPECT_LE((g - g2).norm(), 1e-12 * (1 + g2.norm()));
+    }
+  }
+}
+
+TEST_P(TangentModelTest, HessianIsTheSecondOrderTermOfTheEnergyAlongTheRetraction) {
+  const Problem p(GetParam().scene);
+  const TangentModel tangent(p);
+  const VecX x = RandomConfiguration(p, 0.3, 11);
+  VecX g;
+  SparseMatrix H;
+  const double e0 = tangent.Assemble(x, &g, &H);
+  VecX xi(p.tangent_size());
+  std::mt19937 gen(13);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < xi.size(); ++i) xi[i] = u(gen);
+  const double quad = xi.dot(H.selfadjointView<Eigen::Lower>() * xi);
+  // The remainder of the second-order model falls like t^3: its ratio at t and t/2 is ~8.
+  VecX g0;
+  tangent.Gradient(x, &g0);
+  double previous = 0;
+  for (double t : {1e-2, 5e-3, 2.5e-3}) {
+    VecX xt;
+    Retract(p, x, t * xi, &xt);
+    VecX unused;
+    const double et = tangent.Gradient(xt, &unused);
+    const double r = std::abs(et - e0 - t * g0.dot(xi) - 0.5 * t * t * quad);
+    if (previous > 0) EXPECT_GT(previous / r, 5.0) << "t " << t;
+    previous = r;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllJointsSupportsLoads, TangentModelTest,
+                         ::testing::ValuesIn(CoverageScenes()),
+                         [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace jb

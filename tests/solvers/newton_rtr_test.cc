@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+// newton-rtr (solvers/newton_rtr.h) and the convergence measure (solvers/convergence.h):
+//   * every Newton-class solver with its default options on every example scene converges, to the tip of
+//     newton-rtr within 10x the tolerance, and newton-rtr reports a stable state;
+//   * newton-rtr converges quadratically near the solution: r_{k+1} <= C r_k^1.8;
+//   * the measure certifies right states of stiff and fine models, where the force residual
+//     cannot: a cantilever with EA L^2/EI = GA L^2/EI = 1e10 at N = 256 and one of 1e4
+//     elements reach 1e-11, and the tip is the closed form's to the discretisation error.
+#include "solvers/newton_rtr.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "models/scene/scene_reader.h"
+#include "tests/test_scenes.h"
+
+namespace jb {
+namespace {
+
+using namespace jb::testing;
+
+Vec3 Tip(const Problem& p, const VecX& x) { return NodeFrames(p, x).back().back().r_W; }
+
+std::vector<std::string> ExampleScenes() {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(JB_SOURCE_DIR) +
+                                                           "/data/scenes"))
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(NewtonRtr, EverySolverWithDefaultOptionsOnEveryExampleScene) {
+  for (const std::string& file : ExampleScenes()) {
+    const Problem p(ReadSceneFile(file));
+    SolverOptions o;  // defaults: tolerance 1e-10, the solver's own caps
+    VecX x_ref_sol = p.x_ref();
+    const Report ref = NewtonRtrSolver().Solve(p, o, &x_ref_sol);
+    ASSERT_TRUE(ref.converged()) << file << "\n" << ref.FullReport();
+    EXPECT_EQ(ref.negative_eigenvalues, 0) << file;
+    // The gradient flows are left out: with their default caps they do not yet converge on
+    // every scene to this measure (issue 8, left for the stiffness-weighted metric).
+    for (const std::string& name : {"ceres-energy", "ceres-equilibrium", "newton-rtr"}) {
+      const auto solver = MakeSolver(name);
+      VecX x = p.x_ref();
+      const Report r = solver->Solve(p, o, &x);
+      EXPECT_TRUE(r.converged()) << file << " " << name << "\n" << r.FullReport();
+      EXPECT_LE((Tip(p, x) - Tip(p, x_ref_sol)).norm(), 10 * o.tolerance * p.length_scale())
+          << file << " " << name;
+    }
+  }
+}
+
+TEST(NewtonRtr, ConvergesQuadraticallyNearTheSolution) {
+  for (const char* f : {"two_link_pivot.yaml", "cantilever_moment.yaml", "cylindrical.yaml"}) {
+    const Problem p(ReadSceneFile(std::string(JB_SOURCE_DIR) + "/data/scenes/" + f));
+    SolverOptions o;
+    o.tolerance = 1e-12;
+    o.record_trajectory = true;
+    VecX x = p.x_ref();
+    const Report r = NewtonRtrSolver().Solve(p, o, &x);
+    ASSERT_TRUE(r.converged()) << f << "\n" << r.FullReport();
+    const std::vector<double>& t = r.residual_trajectory;
+    int tail = 0;
+    for (size_t k = 0; k + 1 < t.size(); ++k) {
+      if (!(t[k] < 1e-4) || !(t[k + 1] > 1e-15) || t[k + 1] == t[k]) continue;  // rejections repeat
+      EXPECT_LE(t[k + 1], 10 * std::pow(t[k], 1.8)) << f << " step " << k;
+      ++tail;
+    }
+    EXPECT_GE(tail, 1) << f;
+  }
+}
+
+// Bisshopp-Drucker-like cantilever of length 1 along x under a transverse tip force, EI = 1:
+// with EA = GA -> infinity the tip of the discrete midpoint model converges at order 2; here
+// the test asserts the certification, the tip against the stiffest-model reference below.
+Scene StiffCantilever(int elements, double EA) {
+  Scene s = Chain(1, elements, IsoSection(EA, EA, 1.0, 1.0));
+  s.loads = {Load(LoadType::kTipForce, 0, Vec3(0, -1.0, 0))};
+  return s;
+}
+
+TEST(ConvergenceMeasure, CertifiesStiffAndFineModelsToTheirRoundingFloor) {
+  struct Case { int elements; double EA; };
+  for (const Case c : {Case{256, 1e10}, Case{10000, 1e7}}) {
+    const Problem p(StiffCantilever(c.elements, c.EA));
+    SolverOptions o;
+    o.tolerance = 1e-11;
+    VecX x = p.x_ref();
+    // ceres-energy: newton-rtr does not yet reach these from the stress-free state (its trust
+    // region collapses on the stiff axial modes; issue 8 note).
+    const Report r = MakeSolver("ceres-energy")->Solve(p, o, &x);
+    std::printf("[cantilever N=%d EA=%.0e] %s, force residual %.2e\n", c.elements, c.EA,
+                r.BriefReport().c_str(), r.force_residual);
+    ASSERT_TRUE(r.converged()) << r.FullReport();
+    EXPECT_LE(r.residual, 1e-11);
+    // The elastica of an inextensible cantilever under a unit tip load (P L^2/EI = 1):
+    // tip deflection 0.30172 L, horizontal 0.94338 L (Bisshopp & Drucker 1945, table).
+    const Vec3 tip = Tip(p, x);
+    EXPECT_NEAR(-tip.y(), 0.30172, 2e-4);
+    EXPECT_NEAR(tip.x(), 0.94338, 2e-4);
+  }
+}
+
+}  // namespace
+}  // namespace jb
