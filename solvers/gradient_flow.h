@@ -178,9 +178,10 @@ class GradientFlowSolver : public Solver {
                  "(steps grow like N^2)"
                : "gradient flow on the manifold, H1 (Sobolev) metric, monotone BB/Armijo steps";
   }
-  // Flows take 1e3..1e6 steps of a few microseconds per element each (README).
+  // Flows take 1e3..1e6 steps of a few microseconds per element each (README). L2 stops at 8 s
+  // by default (its steps grow like N^2): pass --max-iterations and a larger time cap for it.
   SolverCaps Caps() const override {
-    return metric_ == FlowMetric::kL2 ? SolverCaps{2000000, 120} : SolverCaps{200000, 120};
+    return metric_ == FlowMetric::kL2 ? SolverCaps{2000000, 8} : SolverCaps{200000, 120};
   }
 
  private:
