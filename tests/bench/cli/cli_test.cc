@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -17,11 +19,15 @@ struct CliRun {
 };
 
 CliRun Jointbench(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "jb_cli_err.txt";
+  // One file per test process: ctest runs the tests of this file in parallel.
+  const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string err_file = ::testing::TempDir() + "jb_cli_err_" + (t ? t->name() : "x") + "_" +
+                               std::to_string(::getpid()) + ".txt";
   const std::string cmd = std::string(JB_BINARY) + " " + args + " 2>" + err_file + " >/dev/null";
   const int rc = std::system(cmd.c_str());
   std::ifstream in(err_file);
   std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(err_file.c_str());
   return {WEXITSTATUS(rc), err};
 }
 
