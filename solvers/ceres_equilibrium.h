@@ -93,8 +93,8 @@ class CeresEquilibriumSolver : public Solver {
   explicit CeresEquilibriumSolver(bool newton_phase = true) : newton_phase_(newton_phase) {}
   std::string Name() const override { return "ceres-equilibrium"; }
   std::string Description() const override {
-    return "Newton on the discrete weak form (tangent stiffness by automatic differentiation), "
-           "then Ceres trust region (lm|dogleg) on the residual if Newton stalls";
+    return "Newton on the discrete weak form (the exact sparse tangent) after a newton-rtr "
+           "start, then Ceres trust region (lm|dogleg) on the residual if Newton stalls";
   }
 
  private:

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/convergence.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -44,25 +45,34 @@ ConvergenceReport ConvergenceMeasure::Measure(const VecX& x, const VecX& g,
   return r;
 }
 
-double ConvergenceMeasure::FallbackCorrection(const VecX& g, const std::vector<int>& held,
-                                              VecX* c) const {
-  if (!fallback_) {
-    AssemblyOptions unloaded = problem_.options();
-    unloaded.load_factor = 0;
-    unloaded.extra_forces.clear();
-    const Problem p0(problem_.scene(), unloaded);
-    const TangentModel t0(p0);
-    VecX g0;
-    t0.Assemble(p0.x_ref(), &g0, &fallback_matrix_);
-    fallback_ = std::make_unique<StiffnessFactor>(problem_, tangent_.pattern());
-  }
+SparseMatrix ReferenceStiffness(const Problem& problem) {
+  AssemblyOptions unloaded = problem.options();
+  unloaded.load_factor = 0;
+  unloaded.extra_forces.clear();
+  const Problem p0(problem.scene(), unloaded);
+  const TangentModel t0(p0);
+  VecX g0;
+  SparseMatrix K;
+  t0.Assemble(p0.x_ref(), &g0, &K);
   double dmin = std::numeric_limits<double>::infinity();
-  for (const BeamSpec& b : problem_.scene().beams) {
+  for (const BeamSpec& b : problem.scene().beams) {
     const Section& s = b.section;
     dmin = std::min({dmin, s.EI1, s.EI2, s.GJ});
   }
-  const double mu = kMechanismShift * dmin / problem_.length_scale();
-  if (!fallback_->Factorize(fallback_matrix_, held, mu) || !fallback_->positive_definite())
+  const double mu = kMechanismShift * dmin / problem.length_scale();
+  const VecX S = TangentScale(problem);
+  for (int j = 0; j < K.outerSize(); ++j)  // lower triangle, sorted: (j, j) first
+    K.valuePtr()[K.outerIndexPtr()[j]] += mu / (S[j] * S[j]);
+  return K;
+}
+
+double ConvergenceMeasure::FallbackCorrection(const VecX& g, const std::vector<int>& held,
+                                              VecX* c) const {
+  if (!fallback_) {
+    fallback_matrix_ = ReferenceStiffness(problem_);
+    fallback_ = std::make_unique<StiffnessFactor>(problem_, tangent_.pattern());
+  }
+  if (!fallback_->Factorize(fallback_matrix_, held) || !fallback_->positive_definite())
     return std::numeric_limits<double>::infinity();
   *c = fallback_->SolveScaled(g);
   return MaxNorm(*c);

@@ -65,6 +65,13 @@ class ConvergenceMeasure {
   mutable SparseMatrix fallback_matrix_;
 };
 
+// The fixed SPD stiffness of the scene of the header, in tangent coordinates, lower triangle on
+// the TangentModel pattern: the Hessian of the stored energy of the unloaded scene at the
+// reference state plus mu S^-2 (mu = kMechanismShift min D_k / L, S of
+// solvers/stiffness_factor.h), positive definite on every free coordinate. Also the
+// `stiffness` metric of gradient-flow-h1.
+SparseMatrix ReferenceStiffness(const Problem& problem);
+
 // The largest entry of a dimensionless vector (the measure of a correction).
 double MaxNorm(const VecX& v);
 

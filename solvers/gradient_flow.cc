@@ -7,9 +7,11 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "models/energy_model.h"
 #include "solvers/convergence.h"
+#include "solvers/implicit_flow.h"
 #include "solvers/residual.h"
 
 namespace jb {
@@ -28,6 +30,43 @@ FlowMetricWorkspace::FlowMetricWorkspace(const Problem& problem, FlowMetric metr
   Factor();
   buf_.resize(6, static_cast<int>(nodes_.size()));
   rel_.resize(problem.tangent_size());
+  if (metric_ == FlowMetric::kStiffness) {
+    stiffness_ = ReferenceStiffness(problem);
+    stiffness_factor_ = std::make_unique<StiffnessFactor>(problem, stiffness_);
+    FactorStiffness({});
+  }
+}
+
+void FlowMetricWorkspace::FactorStiffness(const std::vector<int>& held) {
+  stiffness_held_ = held;
+  if (!stiffness_factor_->Factorize(stiffness_, held) || !stiffness_factor_->positive_definite())
+    throw std::logic_error("the reference stiffness is not positive definite");
+}
+
+SparseMatrix FlowMetricWorkspace::Matrix(const SparseMatrix& pattern) const {
+  if (metric_ == FlowMetric::kStiffness) return stiffness_;
+  SparseMatrix G = pattern;
+  G.coeffs().setZero();
+  auto add = [&](int i, int j, double v) {  // G(i, j) += v, lower triangle
+    if (i < j) std::swap(i, j);
+    const int* begin = G.innerIndexPtr() + G.outerIndexPtr()[j];
+    const int* end = G.innerIndexPtr() + G.outerIndexPtr()[j + 1];
+    const int* it = std::lower_bound(begin, end, i);
+    if (it == end || *it != i) throw std::logic_error("flow metric entry outside the tangent pattern");
+    G.valuePtr()[it - G.innerIndexPtr()] += v;
+  };
+  const int n = static_cast<int>(nodes_.size());
+  for (int k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) {
+      add(nodes_[k].pos + c, nodes_[k].pos + c, w_pos_ * diag_[k]);
+      add(nodes_[k].rot + c, nodes_[k].rot + c, w_rot_ * diag_[k]);
+      if (k + 1 < n && off_[k] != 0) {
+        add(nodes_[k + 1].pos + c, nodes_[k].pos + c, w_pos_ * off_[k]);
+        add(nodes_[k + 1].rot + c, nodes_[k].rot + c, w_rot_ * off_[k]);
+      }
+    }
+  for (const Coordinate& c : coordinates_) add(c.tangent, c.tangent, c.weight);
+  return G;
 }
 
 // Unknown nodes in chain order, the tridiagonal A and the scalar coordinates.
@@ -142,15 +181,23 @@ void FlowMetricWorkspace::ChildFrameTangent(const VecX& x, Coordinate* c) const 
 }
 
 void FlowMetricWorkspace::SetPoint(const VecX& x, const std::vector<bool>& held) {
+  std::vector<int> held_tangent;
   for (size_t i = 0; i < coordinates_.size(); ++i) {
     Coordinate& c = coordinates_[i];
     c.held = held[i];
+    if (c.held) held_tangent.push_back(c.tangent);
     if (metric_ == FlowMetric::kH1 && c.joint >= 0) ChildFrameTangent(x, &c);  // l2: J = I
   }
+  if (metric_ == FlowMetric::kStiffness && held_tangent != stiffness_held_)
+    FactorStiffness(held_tangent);
 }
 
 void FlowMetricWorkspace::RelativeInverse(const VecX& w, VecX* z) {
   z->resize(w.size());
+  if (metric_ == FlowMetric::kStiffness) {  // J = I; held coordinates get 0
+    *z = stiffness_factor_->ToTangent(stiffness_factor_->SolveScaled(w));
+    return;
+  }
   const int n = static_cast<int>(nodes_.size());
   for (int k = 0; k < n; ++k) {
     buf_.col(k).head<3>() = w.segment<3>(nodes_[k].pos);
@@ -194,6 +241,11 @@ void FlowMetricWorkspace::ApplyInverse(const VecX& w, VecX* v) {
 }
 
 void FlowMetricWorkspace::Apply(const VecX& v, VecX* w) {
+  if (metric_ == FlowMetric::kStiffness) {
+    *w = stiffness_.selfadjointView<Eigen::Lower>() * v;
+    for (int i : stiffness_held_) (*w)[i] = 0;
+    return;
+  }
   const int n = static_cast<int>(nodes_.size());
   w->setZero(v.size());
   // J: psi_k = xi_k - shift_k.
@@ -384,9 +436,24 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 
 void GradientFlowSolver::DoSolve(const Problem& problem, const SolverOptions& options, VecX* x,
                                  Report* report) const {
+  FlowMetric metric = metric_;
+  if (options.metric == "stiffness") {
+    if (metric_ != FlowMetric::kH1) {
+      report->status = SolverStatus::kInvalidInput;
+      report->message = "the stiffness metric is an option of gradient-flow-h1";
+      return;
+    }
+    metric = FlowMetric::kStiffness;
+  }
+  if (options.integrator == "implicit") {
+    const FlowMetricWorkspace workspace(problem, metric);
+    RunImplicitFlow(problem, workspace.Matrix(TangentModel(problem).pattern()),
+                    options, settings_.observer, x, report);
+    return;
+  }
   const auto start = std::chrono::steady_clock::now();
   EnergyModel energy(problem);
-  FlowWorkspace ws(problem, metric_);
+  FlowWorkspace ws(problem, metric);
   const FlowTrace trace{options, settings_, report};
   if (options.record_trajectory) {
     const size_t n = static_cast<size_t>(std::min(options.max_iterations, 1 << 16)) + 1;

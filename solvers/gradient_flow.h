@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // gradient-flow-l2 and gradient-flow-h1 (DESIGN.md §3.3): the gradient flow
 //   x' = -grad_G J_0(x)
-// on the configuration manifold K, integrated by explicit steps with a retraction,
+// on the configuration manifold K. The default integrator is linearly implicit
+// (solvers/implicit_flow.h, `integrator: implicit`); this file holds the metrics and the explicit
+// integrator (`integrator: explicit`), steps with a retraction,
 //   x_{k+1} = P( Retract(x_k, -tau_k G^{-1} dJ_0(x_k)) ),
 // P the projection of the slides onto their stops [-B, B] (33), and adaptive step control that
 // accepts a step only if it decreases the energy, so that J_0 never increases over the
@@ -87,19 +89,24 @@
 // Newton-like solvers take tens. The h1 count does not grow with N (cantilever, tip force,
 // residual 1e-8: 282, 454, 522, 413, 347, 289 steps at N = 8 ... 256), but it grows with the
 // slenderness EA L^2 / EI (an isotropic metric does not see the near-inextensibility); the l2
-// count grows like N^2 (12346, 51711, 239089 at N = 8, 16, 32). The shared default
-// SolverOptions::max_iterations (2000) is left alone: pass --max-iterations (for example
-// 100000 for h1, 10^6 for l2) on the command line.
+// count grows like N^2 (12346, 51711, 239089 at N = 8, 16, 32). Its caps (CapsFor) are
+// 200000 steps or 120 s for h1, 2000000 steps or 8 s for l2.
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "solvers/solver.h"
+#include "solvers/stiffness_factor.h"
 
 namespace jb {
 
-enum class FlowMetric { kL2, kH1 };
+// kStiffness: the stiffness-weighted Sobolev metric of gradient-flow-h1 (`metric: stiffness`),
+// G = the fixed SPD stiffness of the scene (solvers/convergence.h, ReferenceStiffness): every
+// component of (24) weighted by its section stiffness (GA, EA on r', EI, GJ on the rotation
+// gradient) and the springs on the joint coordinates, made positive definite along mechanisms.
+enum class FlowMetric { kL2, kH1, kStiffness };
 
 // Settings of one solver instance (not of a solve): what is specific to the gradient flows and
 // not part of the shared SolverOptions.
@@ -135,6 +142,14 @@ class FlowMetricWorkspace {
   // Blocks of the scalar coordinates (support angle, joint coordinates), in chain order.
   std::vector<int> coordinate_blocks() const;
 
+  // G as a sparse matrix in tangent coordinates, lower triangle on `pattern` (the TangentModel
+  // pattern), for the implicit integrator (solvers/implicit_flow.h). l2: the diagonal above.
+  // h1: A (+) W with the joints rigid in the metric (a joint's coordinates carry their diagonal
+  // weight, and node 1 of a child beam is coupled to the parent's last node), the sparse form;
+  // the relative coordinates of the explicit steps make G dense in the joint columns.
+  // kStiffness: the reference stiffness.
+  SparseMatrix Matrix(const SparseMatrix& pattern) const;
+
  private:
   struct Node {            // one unknown node of the chain, in chain order
     int pos = 0, rot = 0;  // tangent offsets of dr and omega
@@ -152,6 +167,7 @@ class FlowMetricWorkspace {
   void Factor();
   void SolveA(double* y, int stride) const;  // A^{-1} in place on y[k * stride], k over nodes
   void ChildFrameTangent(const VecX& x, Coordinate* c) const;
+  void FactorStiffness(const std::vector<int>& held);
 
   const Problem& problem_;
   FlowMetric metric_;
@@ -163,6 +179,10 @@ class FlowMetricWorkspace {
   // Scratch, sized once.
   Eigen::Matrix<double, 6, Eigen::Dynamic> buf_;
   VecX rel_;
+  // kStiffness: G and its factorisation (refactored when the held slides change).
+  SparseMatrix stiffness_;
+  std::unique_ptr<StiffnessFactor> stiffness_factor_;
+  std::vector<int> stiffness_held_;
 };
 
 class GradientFlowSolver : public Solver {
@@ -174,13 +194,16 @@ class GradientFlowSolver : public Solver {
   }
   std::string Description() const override {
     return metric_ == FlowMetric::kL2
-               ? "gradient flow on the manifold, lumped L2 metric, monotone BB/Armijo steps "
-                 "(steps grow like N^2)"
-               : "gradient flow on the manifold, H1 (Sobolev) metric, monotone BB/Armijo steps";
+               ? "gradient flow on the manifold, lumped L2 metric; linearly implicit steps "
+                 "(--integrator explicit: BB/Armijo steps, which grow like N^2)"
+               : "gradient flow on the manifold, H1 (Sobolev) metric (24) or --metric stiffness; "
+                 "linearly implicit steps (--integrator explicit: BB/Armijo steps)";
   }
-  // Flows take 1e3..1e6 steps of a few microseconds per element each (README). L2 stops at 8 s
-  // by default (its steps grow like N^2): pass --max-iterations and a larger time cap for it.
-  SolverCaps Caps() const override {
+  // The defaults are the implicit integrator's; the explicit one takes 1e3..1e6 steps of a few
+  // microseconds per element (l2 stops at 8 s: its steps grow like N^2).
+  SolverCaps Caps() const override { return {5000, 600}; }
+  SolverCaps CapsFor(const SolverOptions& options) const override {
+    if (options.integrator != "explicit") return Caps();
     return metric_ == FlowMetric::kL2 ? SolverCaps{2000000, 8} : SolverCaps{200000, 120};
   }
 

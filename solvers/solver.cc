@@ -26,6 +26,10 @@ bool SolverOptions::IsValid(std::string* error) const {
       linear_solver != "sparse-cholesky")
     return fail("linear_solver must be auto, dense-qr or sparse-cholesky, not '" +
                 linear_solver + "'");
+  if (integrator != "implicit" && integrator != "explicit")
+    return fail("integrator must be implicit or explicit, not '" + integrator + "'");
+  if (metric != "report" && metric != "stiffness")
+    return fail("metric must be report or stiffness, not '" + metric + "'");
   return true;
 }
 
@@ -107,7 +111,7 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
   }
   if (x->size() != problem.num_parameters()) *x = problem.x_ref();
   SolverOptions resolved = options;
-  const SolverCaps caps = Caps();
+  const SolverCaps caps = CapsFor(options);
   if (resolved.max_iterations == 0) resolved.max_iterations = caps.max_iterations;
   if (resolved.max_seconds == 0) resolved.max_seconds = caps.max_seconds;
   const auto wall0 = std::chrono::steady_clock::now();

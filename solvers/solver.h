@@ -30,6 +30,8 @@ struct SolverOptions {
   bool record_trajectory = false;  // residual and energy after every iteration
   std::string trust_region = "lm";      // ceres-*: lm | dogleg
   std::string linear_solver = "auto";   // ceres-*: auto | dense-qr | sparse-cholesky
+  std::string integrator = "implicit";  // gradient-flow-*: implicit | explicit
+  std::string metric = "report";        // gradient-flow-h1: report (24) | stiffness
   bool verbose = false;
 
   bool IsValid(std::string* error) const;
@@ -72,6 +74,9 @@ class Solver {
   virtual std::string Description() const = 0;
   // The default iteration and time caps (SolverOptions 0 = these).
   virtual SolverCaps Caps() const { return {2000, 600}; }
+  // The caps for these options (a solver whose options change its pace, e.g. the flows'
+  // integrator); Caps() by default.
+  virtual SolverCaps CapsFor(const SolverOptions& /*options*/) const { return Caps(); }
   // Validates the options, runs, and fills the common report fields (residual, drift, times).
   Report Solve(const Problem& problem, const SolverOptions& options, VecX* x) const;
 

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/stiffness_factor.h"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include "solvers/residual.h"
 
 namespace jb {
@@ -44,6 +47,18 @@ StiffnessFactor::StiffnessFactor(const Problem& problem, const SparseMatrix& pat
     diagonal_.push_back(work_.outerIndexPtr()[j]);  // lower triangle, sorted: (j, j) first
 }
 
+void StiffnessFactor::set_shift_metric(const SparseMatrix& M) {
+  if (M.rows() != work_.rows() || M.nonZeros() != work_.nonZeros() ||
+      !std::equal(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1,
+                  work_.outerIndexPtr()) ||
+      !std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), work_.innerIndexPtr()))
+    throw std::invalid_argument("StiffnessFactor: the metric is not on the tangent pattern");
+  metric_.resize(M.nonZeros());
+  for (int j = 0; j < M.outerSize(); ++j)
+    for (int k = M.outerIndexPtr()[j]; k < M.outerIndexPtr()[j + 1]; ++k)
+      metric_[k] = scale_[M.innerIndexPtr()[k]] * M.valuePtr()[k] * scale_[j];
+}
+
 bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& held,
                                 double shift) {
   std::fill(held_.begin(), held_.end(), 0);
@@ -56,8 +71,12 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
     for (int k = outer[j]; k < outer[j + 1]; ++k) {
       const int i = inner[k];
       out[k] = (held_[i] || held_[j]) ? 0.0 : scale_[i] * in[k] * scale_[j];
+      if (metric_.size() && !(held_[i] || held_[j])) out[k] += shift * metric_[k];
     }
-    out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]] + shift * weights_[j];
+    if (metric_.size())
+      out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]];
+    else
+      out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]] + shift * weights_[j];
   }
   if (!analyzed_) {
     ldlt_.analyzePattern(work_);

@@ -29,9 +29,12 @@ class StiffnessFactor {
   StiffnessFactor(const Problem& problem, const SparseMatrix& pattern);
 
   // False if the factorisation met an exact zero pivot (then nothing else is valid). The shift
-  // is shift * W, W = diag(weights) (identity unless set).
+  // is shift * W, W = diag(weights) (identity unless set), or shift * M_hat once a metric M is
+  // set (M_hat = S M S, M in tangent coordinates on the pattern of the constructor: the same
+  // column pointers and row indices; throws std::invalid_argument otherwise).
   bool Factorize(const SparseMatrix& H, const std::vector<int>& held, double shift = 0);
   void set_shift_weights(const VecX& w) { weights_ = w; }
+  void set_shift_metric(const SparseMatrix& M);
   bool ok() const { return ok_; }
   int negative_pivots() const { return negative_; }
   int zero_pivots() const { return zero_; }
@@ -47,6 +50,7 @@ class StiffnessFactor {
 
  private:
   VecX scale_, weights_;
+  VecX metric_;  // the values of M_hat on the pattern (empty: diagonal weights)
   SparseMatrix work_;
   std::vector<int> diagonal_;  // index of (j, j) in the values
   std::vector<char> held_;

@@ -2,6 +2,8 @@
 // Small scenes built inline for the tests (STYLE rule 9).
 #pragma once
 
+#include <algorithm>
+#include <filesystem>
 #include <ostream>
 #include <random>
 #include <string>
@@ -139,6 +141,16 @@ inline std::vector<NamedScene> CoverageScenes() {
     cases.push_back({"CurvedMoment", s});
   }
   return cases;
+}
+
+// The example scene files of data/scenes, sorted.
+inline std::vector<std::string> ExampleScenes() {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(JB_SOURCE_DIR) +
+                                                           "/data/scenes"))
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 }  // namespace jb::testing

@@ -26,7 +26,7 @@ struct SolverChoice {
   SolverOptions options;
 };
 struct SolverFlags {
-  std::string solver, trust_region, linear_solver;
+  std::string solver, trust_region, linear_solver, integrator, metric;
   double tolerance = 0;
   int max_iterations = 0;
   bool verbose = false, trajectory = false;

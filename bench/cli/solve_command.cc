@@ -21,6 +21,9 @@ void SolverFlags::Add(CLI::App* cmd) {
   cmd->add_option("--max-iterations", max_iterations, "iteration cap");
   cmd->add_option("--trust-region", trust_region, "ceres-*: lm | dogleg");
   cmd->add_option("--linear-solver", linear_solver, "ceres-*: auto | dense-qr | sparse-cholesky");
+  cmd->add_option("--integrator", integrator,
+                  "gradient-flow-*: implicit (linearly implicit Euler, default) | explicit");
+  cmd->add_option("--metric", metric, "gradient-flow-h1: report (the norm (24), default) | stiffness");
   cmd->add_flag("--verbose", verbose, "print the residual at every iteration on stderr");
   cmd->add_flag("--trajectory", trajectory, "record residual and energy per iteration");
 }
@@ -34,6 +37,8 @@ SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
     if (scene.solver->max_iterations) c.options.max_iterations = *scene.solver->max_iterations;
     if (scene.solver->trust_region) c.options.trust_region = *scene.solver->trust_region;
     if (scene.solver->linear_solver) c.options.linear_solver = *scene.solver->linear_solver;
+    if (scene.solver->integrator) c.options.integrator = *scene.solver->integrator;
+    if (scene.solver->metric) c.options.metric = *scene.solver->metric;
   }
   std::string where = "solver.name";
   if (!f.solver.empty()) c.name = f.solver, where = "--solver";
@@ -41,6 +46,8 @@ SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
   if (f.max_iterations != 0) c.options.max_iterations = f.max_iterations;
   if (!f.trust_region.empty()) c.options.trust_region = f.trust_region;
   if (!f.linear_solver.empty()) c.options.linear_solver = f.linear_solver;
+  if (!f.integrator.empty()) c.options.integrator = f.integrator;
+  if (!f.metric.empty()) c.options.metric = f.metric;
   c.options.verbose = f.verbose;
   c.options.record_trajectory = f.trajectory;
   if (!MakeSolver(c.name)) {
@@ -51,6 +58,9 @@ SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
   }
   std::string error;
   if (!c.options.IsValid(&error)) throw InputError(scene.file, line, "solver", error);
+  if (c.options.metric == "stiffness" && c.name != "gradient-flow-h1")
+    throw InputError(scene.file, line, "metric",
+                     "the stiffness metric is an option of gradient-flow-h1, not of " + c.name);
   return c;
 }
 
@@ -112,8 +122,10 @@ void RegisterSolversCommand(CLI::App& app) {
                  "solvers/convergence.h\n"
               << "options: --tolerance T (default 1e-10), --max-iterations K (0: the solver's "
                  "default caps above), "
-                 "--trust-region lm|dogleg, --linear-solver auto|dense-qr|sparse-cholesky, "
-                 "--trajectory, --verbose\n";
+                 "--trust-region lm|dogleg, --linear-solver auto|dense-qr|sparse-cholesky "
+                 "(ceres-*), --integrator implicit|explicit (gradient-flow-*, explicit: caps "
+                 "2000000 iterations, 8 s for l2, 200000, 120 s for h1), --metric "
+                 "report|stiffness (gradient-flow-h1), --trajectory, --verbose\n";
     CommandStatus() = 0;
   });
 }

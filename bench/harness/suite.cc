@@ -13,11 +13,16 @@ using namespace yaml;
 
 const Keys kSuiteKeys = {"name",       "cases",  "scenes",     "solvers", "meshes",
                          "tolerances", "repetitions", "warmup", "max_seconds"};
-const Keys kSolverKeys = {"name",           "label",       "trust_region", "linear_solver",
-                          "max_iterations", "max_seconds", "max_elements"};
+const Keys kSolverKeys = {"name",        "label",          "trust_region", "linear_solver",
+                          "integrator",  "metric",         "max_iterations", "max_seconds",
+                          "max_elements"};
 
 std::string DefaultLabel(const SuiteSolver& s) {
-  return s.options.trust_region == "dogleg" ? s.name + "-dogleg" : s.name;
+  std::string label = s.name;
+  if (s.options.trust_region == "dogleg") label += "-dogleg";
+  if (s.options.integrator == "explicit") label += "-explicit";
+  if (s.options.metric == "stiffness") label += "-stiffness";
+  return label;
 }
 
 SuiteSolver ReadSolver(const Field& f, double max_seconds) {
@@ -33,6 +38,9 @@ SuiteSolver ReadSolver(const Field& f, double max_seconds) {
     if (auto v = m.Optional("trust_region")) s.options.trust_region = OneOf(*v, {"lm", "dogleg"});
     if (auto v = m.Optional("linear_solver"))
       s.options.linear_solver = OneOf(*v, {"auto", "dense-qr", "sparse-cholesky"});
+    if (auto v = m.Optional("integrator"))
+      s.options.integrator = OneOf(*v, {"implicit", "explicit"});
+    if (auto v = m.Optional("metric")) s.options.metric = OneOf(*v, {"report", "stiffness"});
     if (auto v = m.Optional("max_iterations"))
       s.options.max_iterations = PositiveInteger(*v, "an iteration cap");
     if (auto v = m.Optional("max_seconds")) s.options.max_seconds = Positive(*v, "a time cap");
@@ -172,6 +180,8 @@ nlohmann::json Suite::ToJson() const {
                             {"label", s.label},
                             {"trust_region", s.options.trust_region},
                             {"linear_solver", s.options.linear_solver},
+                            {"integrator", s.options.integrator},
+                            {"metric", s.options.metric},
                             {"max_iterations", s.options.max_iterations},
                             {"max_seconds", s.options.max_seconds},
                             {"max_elements", s.max_elements}});

@@ -91,6 +91,8 @@ struct SolverSpec {
   std::optional<int> max_iterations;    // > 0
   std::optional<std::string> trust_region;   // "lm" | "dogleg" (Ceres solvers)
   std::optional<std::string> linear_solver;  // "auto" | "dense-qr" | "sparse-cholesky"
+  std::optional<std::string> integrator;     // "implicit" | "explicit" (gradient flows)
+  std::optional<std::string> metric;         // "report" | "stiffness" (gradient-flow-h1)
   int line = 0;
 };
 

@@ -373,7 +373,8 @@ std::vector<LoadSpec> ReadLoads(const std::optional<Field>& f, const Scene& scen
 }
 
 SolverSpec ReadSolver(const Field& f) {
-  const MapView m(f, {"name", "tolerance", "max_iterations", "trust_region", "linear_solver"},
+  const MapView m(f, {"name", "tolerance", "max_iterations", "trust_region", "linear_solver",
+                      "integrator", "metric"},
                   "a solver mapping such as {name: ceres-energy, tolerance: 1.0e-10}");
   SolverSpec s;
   s.line = f.line;
@@ -384,6 +385,8 @@ SolverSpec ReadSolver(const Field& f) {
   if (auto g = m.Optional("trust_region")) s.trust_region = OneOf(*g, {"lm", "dogleg"});
   if (auto g = m.Optional("linear_solver"))
     s.linear_solver = OneOf(*g, {"auto", "dense-qr", "sparse-cholesky"});
+  if (auto g = m.Optional("integrator")) s.integrator = OneOf(*g, {"implicit", "explicit"});
+  if (auto g = m.Optional("metric")) s.metric = OneOf(*g, {"report", "stiffness"});
   return s;
 }
 

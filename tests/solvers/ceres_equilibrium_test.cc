@@ -181,15 +181,6 @@ double RoundingFloor(const Problem& p) {
 // 1e-10, or three times the rounding floor where 1e-10 is below it.
 double AttainableTolerance(const Problem& p) { return std::max(1e-10, 3 * RoundingFloor(p)); }
 
-std::vector<std::string> ExampleScenes() {
-  std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(JB_SOURCE_DIR) +
-                                                           "/data/scenes"))
-    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 TEST(CeresEquilibrium, ExampleScenesAgreeWithCeresEnergy) {
   const std::vector<std::string> files = ExampleScenes();
   ASSERT_GE(files.size(), 4u);

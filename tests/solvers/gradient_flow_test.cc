@@ -69,22 +69,33 @@ struct Outcome {
 };
 
 Outcome Solve(const Problem& p, const Solver& solver, double tolerance, int max_iterations,
-              bool trajectory = false) {
+              bool trajectory = false, const std::string& integrator = "implicit",
+              const std::string& metric = "report") {
   Outcome r{p.x_ref(), {}};
   SolverOptions o;
   o.tolerance = tolerance;
   o.max_iterations = max_iterations;
+  o.max_seconds = 600;  // the explicit l2 default (8 s) is for users, not for a loaded CI
   o.record_trajectory = trajectory;
+  o.integrator = integrator;
+  o.metric = metric;
   r.report = solver.Solve(p, o, &r.x);
   return r;
 }
 
+// kStiffness is gradient-flow-h1 with `metric: stiffness`.
 Outcome SolveFlow(const Problem& p, FlowMetric m, double tolerance, int max_iterations,
-                  bool trajectory = false) {
-  return Solve(p, GradientFlowSolver(m), tolerance, max_iterations, trajectory);
+                  bool trajectory = false, const std::string& integrator = "implicit") {
+  const FlowMetric solver = m == FlowMetric::kL2 ? FlowMetric::kL2 : FlowMetric::kH1;
+  return Solve(p, GradientFlowSolver(solver), tolerance, max_iterations, trajectory, integrator,
+               m == FlowMetric::kStiffness ? "stiffness" : "report");
 }
 
-const char* Name(FlowMetric m) { return m == FlowMetric::kL2 ? "l2" : "h1"; }
+const char* Name(FlowMetric m) {
+  return m == FlowMetric::kL2 ? "l2" : m == FlowMetric::kH1 ? "h1" : "h1-stiffness";
+}
+constexpr FlowMetric kAllMetrics[] = {FlowMetric::kL2, FlowMetric::kH1, FlowMetric::kStiffness};
+const char* const kIntegrators[] = {"implicit", "explicit"};
 
 class FlowMetricTest : public ::testing::TestWithParam<FlowMetric> {};
 
@@ -157,20 +168,26 @@ TEST(GradientFlow, TwoLinkPivotReachesTheEquilibriumOfCeresEnergy) {
   ASSERT_TRUE(ref.report.converged()) << ref.report.FullReport();
   const Vec3 tip_ref = NodeFrames(p, ref.x)[1].back().r_W;
   ASSERT_GT(std::abs(tip_ref.y()), 0.3);  // a large deflection, not the reference state
-  for (FlowMetric m : {FlowMetric::kL2, FlowMetric::kH1}) {
-    const Outcome r = SolveFlow(p, m, 1e-8, 200000);
-    ASSERT_TRUE(r.report.converged()) << Name(m) << "\n" << r.report.FullReport();
-    EXPECT_LE(r.report.residual, 1e-8);
-    const Vec3 tip = NodeFrames(p, r.x)[1].back().r_W;
-    EXPECT_LT((tip - tip_ref).norm(), 1e-6) << Name(m);
-    EXPECT_GE(r.report.energy_evaluations, 1);
-    EXPECT_GE(r.report.gradient_evaluations, r.report.iterations);
-    EXPECT_LT(r.report.quaternion_drift, 1e-14);
-    std::printf(
-        "two-link pivot, 4 + 4 elements, %s: %d iterations, %ld energy and %ld gradient "
-        "evaluations\n",
-        Name(m), r.report.iterations, r.report.energy_evaluations, r.report.gradient_evaluations);
-  }
+  for (const char* integrator : kIntegrators)
+    for (FlowMetric m : kAllMetrics) {
+      // The explicit flow in the fixed reference stiffness is not objective: under the large
+      // rotation of this chain it stalls (see the header of solvers/gradient_flow.h).
+      if (m == FlowMetric::kStiffness && std::string(integrator) == "explicit") continue;
+      const Outcome r = SolveFlow(p, m, 1e-8, 200000, false, integrator);
+      ASSERT_TRUE(r.report.converged()) << Name(m) << " " << integrator << "\n"
+                                        << r.report.FullReport();
+      EXPECT_LE(r.report.residual, 1e-8);
+      const Vec3 tip = NodeFrames(p, r.x)[1].back().r_W;
+      EXPECT_LT((tip - tip_ref).norm(), 1e-6) << Name(m) << " " << integrator;
+      EXPECT_GE(r.report.energy_evaluations, 1);
+      EXPECT_GE(r.report.gradient_evaluations, r.report.iterations);
+      EXPECT_LT(r.report.quaternion_drift, 1e-14);
+      std::printf(
+          "two-link pivot, 4 + 4 elements, %s, %s: %d iterations, %ld energy and %ld gradient "
+          "evaluations\n",
+          Name(m), integrator, r.report.iterations, r.report.energy_evaluations,
+          r.report.gradient_evaluations);
+    }
 }
 
 // Cross-validation on every joint type, law and support: h1 reaches the nodes of ceres-energy.
@@ -184,14 +201,16 @@ TEST_P(H1OnEveryJoint, ReachesTheNodesOfCeresEnergy) {
   Problem p(GetParam().scene);
   const Outcome ref = Solve(p, *MakeSolver("ceres-energy"), 1e-11, 2000);
   ASSERT_TRUE(ref.report.converged());
-  const Outcome r = SolveFlow(p, FlowMetric::kH1, 1e-9, 100000);
-  ASSERT_TRUE(r.report.converged()) << r.report.FullReport();
-  const auto f = NodeFrames(p, r.x), f_ref = NodeFrames(p, ref.x);
-  for (size_t b = 0; b < f.size(); ++b)
-    for (size_t n = 0; n < f[b].size(); ++n) {
-      EXPECT_LT((f[b][n].r_W - f_ref[b][n].r_W).norm(), 1e-7) << b << " " << n;
-      EXPECT_LT(f[b][n].q.angularDistance(f_ref[b][n].q), 1e-7) << b << " " << n;
-    }
+  for (const char* integrator : kIntegrators) {
+    const Outcome r = SolveFlow(p, FlowMetric::kH1, 1e-9, 100000, false, integrator);
+    ASSERT_TRUE(r.report.converged()) << integrator << "\n" << r.report.FullReport();
+    const auto f = NodeFrames(p, r.x), f_ref = NodeFrames(p, ref.x);
+    for (size_t b = 0; b < f.size(); ++b)
+      for (size_t n = 0; n < f[b].size(); ++n) {
+        EXPECT_LT((f[b][n].r_W - f_ref[b][n].r_W).norm(), 1e-7) << integrator << " " << b << " " << n;
+        EXPECT_LT(f[b][n].q.angularDistance(f_ref[b][n].q), 1e-7) << integrator << " " << b << " " << n;
+      }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Joints, H1OnEveryJoint, ::testing::ValuesIn(JointCases()),
@@ -199,9 +218,10 @@ INSTANTIATE_TEST_SUITE_P(Joints, H1OnEveryJoint, ::testing::ValuesIn(JointCases(
 
 // 2. The energy never increases over accepted steps, down to the residual 1e-8.
 TEST(GradientFlow, EnergyNeverIncreases) {
+  for (const char* integrator : kIntegrators)
   for (FlowMetric m : {FlowMetric::kL2, FlowMetric::kH1}) {
     Problem p(TwoLinkPivot(4));
-    const Outcome r = SolveFlow(p, m, 1e-8, 200000, true);
+    const Outcome r = SolveFlow(p, m, 1e-8, 200000, true, integrator);
     ASSERT_TRUE(r.report.converged()) << Name(m);
     const auto& e = r.report.energy_trajectory;
     ASSERT_EQ(e.size(), static_cast<size_t>(r.report.iterations) + 1);
@@ -221,6 +241,7 @@ TEST(GradientFlow, SlideStaysWithinItsStopAndEndsOnIt) {
   const Block& slide = p.blocks()[p.joint_layout(0).coord_blocks[0]];
   const Outcome ref = Solve(p, *MakeSolver("ceres-energy"), 1e-10, 2000);
   ASSERT_TRUE(ref.report.converged());
+  for (const char* integrator : kIntegrators)
   for (FlowMetric m : {FlowMetric::kL2, FlowMetric::kH1}) {
     GradientFlowSettings settings;
     double worst = 0, largest_slide = 0;
@@ -230,7 +251,7 @@ TEST(GradientFlow, SlideStaysWithinItsStopAndEndsOnIt) {
       worst = std::max(worst, BoundViolation(p, x));
       largest_slide = std::max(largest_slide, x[slide.offset]);
     };
-    const Outcome r = Solve(p, GradientFlowSolver(m, settings), 1e-8, 200000);
+    const Outcome r = Solve(p, GradientFlowSolver(m, settings), 1e-8, 200000, false, integrator);
     ASSERT_TRUE(r.report.converged()) << Name(m) << "\n" << r.report.FullReport();
     EXPECT_EQ(calls, r.report.iterations + 1);
     EXPECT_EQ(worst, 0.0) << Name(m);
@@ -247,7 +268,7 @@ TEST(GradientFlow, SlideStaysWithinItsStopAndEndsOnIt) {
 TEST(GradientFlow, H1IterationCountIsMeshIndependentL2IsNot) {
   auto count = [](int elements, FlowMetric m, double tolerance) {
     Problem p(Cantilever(elements));
-    const Outcome r = SolveFlow(p, m, tolerance, 400000);
+    const Outcome r = SolveFlow(p, m, tolerance, 400000, false, "explicit");
     EXPECT_TRUE(r.report.converged()) << Name(m) << " N = " << elements;
     std::printf("cantilever, tip force, %s, N = %d, tolerance %g: %d iterations\n", Name(m),
                 elements, tolerance, r.report.iterations);
@@ -262,6 +283,32 @@ TEST(GradientFlow, H1IterationCountIsMeshIndependentL2IsNot) {
   std::printf("observed growth of l2: N^%.2f; h1: N^%.2f\n",
               std::log(double(l2_32) / l2_8) / std::log(4.0),
               std::log(double(h1_64) / h1_16) / std::log(4.0));
+}
+
+// 4b. The implicit integrator (solvers/implicit_flow.h): the number of steps does not grow with
+// N for any metric, and the tail is Newton's (1 / tau = O(|dJ_0|)): quadratic.
+TEST(GradientFlow, ImplicitStepsAreMeshIndependentAndEndQuadratically) {
+  for (FlowMetric m : kAllMetrics) {
+    int counts[2];
+    for (int i = 0; i < 2; ++i) {
+      const int n = i == 0 ? 8 : 128;
+      Problem p(TwoLinkPivot(n));
+      const Outcome r = SolveFlow(p, m, 1e-12, 5000, true);
+      ASSERT_TRUE(r.report.converged()) << Name(m) << " N = " << n;
+      counts[i] = r.report.iterations;
+      const auto& t = r.report.residual_trajectory;
+      ASSERT_GE(t.size(), 3u);
+      // From the first residual below 1e-2 to the tolerance 1e-12 in at most 5 steps (order 2
+      // with a constant up to 100 needs 4; a linear rate of 0.1 would need 10).
+      size_t first = 0;
+      while (first < t.size() && !(t[first] < 1e-2)) ++first;
+      const int tail = static_cast<int>(t.size() - 1 - first);
+      EXPECT_LE(tail, 5) << Name(m) << " N = " << n;
+      std::printf("two-link pivot, implicit %s, N = %d + %d: %d steps, %d from 1e-2 to 1e-12\n",
+                  Name(m), n, n, counts[i], tail);
+    }
+    EXPECT_LT(counts[1], 2 * counts[0]) << Name(m);
+  }
 }
 
 // 5. Options are validated before anything runs.
@@ -282,7 +329,7 @@ TEST(GradientFlow, InvalidOptionsAreRejected) {
 
 TEST(GradientFlow, StopsOnIterationAndTimeLimits) {
   Problem p(Cantilever(8));
-  const Outcome r = SolveFlow(p, FlowMetric::kL2, 1e-10, 7);
+  const Outcome r = SolveFlow(p, FlowMetric::kL2, 1e-10, 7, false, "explicit");
   EXPECT_EQ(r.report.status, SolverStatus::kMaxIterations);
   EXPECT_EQ(r.report.iterations, 7);
   VecX x = p.x_ref();
@@ -296,12 +343,14 @@ TEST(GradientFlow, StopsOnIterationAndTimeLimits) {
 // stops, having got as far as double precision allows.
 TEST(GradientFlow, ReportsTheDoublePrecisionFloor) {
   Problem p(Cantilever(4));
-  const Outcome r = SolveFlow(p, FlowMetric::kH1, 1e-300, 100000);
-  EXPECT_EQ(r.report.status, SolverStatus::kFailed);
-  EXPECT_NE(r.report.message.find("cannot be decreased further at double precision"),
-            std::string::npos)
-      << r.report.message;
-  EXPECT_LT(r.report.residual, 1e-11);
+  for (const char* integrator : kIntegrators) {
+    const Outcome r = SolveFlow(p, FlowMetric::kH1, 1e-300, 100000, false, integrator);
+    EXPECT_EQ(r.report.status, SolverStatus::kFailed) << integrator;
+    EXPECT_NE(r.report.message.find("cannot be decreased further at double precision"),
+              std::string::npos)
+        << integrator << ": " << r.report.message;
+    EXPECT_LT(r.report.residual, 1e-11) << integrator;
+  }
 }
 
 TEST(GradientFlow, RegisteredUnderTheDesignNames) {

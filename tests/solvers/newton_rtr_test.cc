@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // newton-rtr (solvers/newton_rtr.h) and the convergence measure (solvers/convergence.h):
-//   * every Newton-class solver with its default options on every example scene converges, to the tip of
+//   * every solver with its default options on every example scene converges, to the tip of
 //     newton-rtr within 10x the tolerance, and newton-rtr reports a stable state;
 //   * newton-rtr converges quadratically near the solution: r_{k+1} <= C r_k^1.8;
 //   * the measure certifies right states of stiff and fine models, where the force residual
@@ -23,15 +23,6 @@ using namespace jb::testing;
 
 Vec3 Tip(const Problem& p, const VecX& x) { return NodeFrames(p, x).back().back().r_W; }
 
-std::vector<std::string> ExampleScenes() {
-  std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(JB_SOURCE_DIR) +
-                                                           "/data/scenes"))
-    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 TEST(NewtonRtr, EverySolverWithDefaultOptionsOnEveryExampleScene) {
   for (const std::string& file : ExampleScenes()) {
     const Problem p(ReadSceneFile(file));
@@ -40,9 +31,7 @@ TEST(NewtonRtr, EverySolverWithDefaultOptionsOnEveryExampleScene) {
     const Report ref = NewtonRtrSolver().Solve(p, o, &x_ref_sol);
     ASSERT_TRUE(ref.converged()) << file << "\n" << ref.FullReport();
     EXPECT_EQ(ref.negative_eigenvalues, 0) << file;
-    // The gradient flows are left out: with their default caps they do not yet converge on
-    // every scene to this measure (issue 8, left for the stiffness-weighted metric).
-    for (const std::string& name : {"ceres-energy", "ceres-equilibrium", "newton-rtr"}) {
+    for (const std::string& name : SolverNames()) {
       const auto solver = MakeSolver(name);
       VecX x = p.x_ref();
       const Report r = solver->Solve(p, o, &x);

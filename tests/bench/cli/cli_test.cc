@@ -85,6 +85,20 @@ TEST(Cli, UnknownSolverIsBadInput) {
   EXPECT_NE(r.err.find("unknown solver 'nope'"), std::string::npos) << r.err;
 }
 
+TEST(Cli, FlowOptionsAreValidatedAndTheStiffnessMetricIsH1s) {
+  const std::string scene = JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 4 ";
+  EXPECT_EQ(Jointbench("solve " + scene + "--solver gradient-flow-h1 --metric stiffness").status, 0);
+  EXPECT_EQ(Jointbench("solve " + scene + "--solver gradient-flow-l2 --integrator explicit "
+                       "--tolerance 1e-6").status, 0);
+  const CliRun l2 = Jointbench("solve " + scene + "--solver gradient-flow-l2 --metric stiffness");
+  EXPECT_EQ(l2.status, 2);
+  EXPECT_NE(l2.err.find("option of gradient-flow-h1"), std::string::npos) << l2.err;
+  const CliRun bad = Jointbench("solve " + scene + "--solver gradient-flow-h1 --integrator rk4");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("integrator must be implicit or explicit, not 'rk4'"), std::string::npos)
+      << bad.err;
+}
+
 TEST(Cli, MissingFileIsBadInput) {
   EXPECT_EQ(Jointbench("solve /nonexistent/scene.yaml").status, 2);
 }

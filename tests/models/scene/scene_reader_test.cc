@@ -101,7 +101,8 @@ TEST(SceneReader, ReadsFullScene) {
           "  - {type: distributed_force, beam: b1, value: [0, 0, -9.81]}",  // 25
           "  - {type: tip_moment, beam: b2, value: [0, 0, 6.2832]}",
           "solver: {name: ceres-equilibrium, tolerance: 1.0e-8, max_iterations: 50,",
-          "         trust_region: dogleg, linear_solver: dense-qr}",
+          "         trust_region: dogleg, linear_solver: dense-qr, integrator: explicit,",
+          "         metric: stiffness}",
           "kinematics: helicoidal",
       }),
       kLabel);
@@ -176,6 +177,8 @@ TEST(SceneReader, ReadsFullScene) {
   EXPECT_EQ(s.solver->max_iterations, 50);
   EXPECT_EQ(s.solver->trust_region, "dogleg");
   EXPECT_EQ(s.solver->linear_solver, "dense-qr");
+  EXPECT_EQ(s.solver->integrator, "explicit");
+  EXPECT_EQ(s.solver->metric, "stiffness");
   EXPECT_EQ(s.kinematics, Kinematics::kHelicoidal);
 }
 

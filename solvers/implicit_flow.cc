@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: MIT
+#include "solvers/implicit_flow.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "solvers/convergence.h"
+#include "solvers/residual.h"
+#include "solvers/stiffness_factor.h"
+
+namespace jb {
+namespace {
+
+constexpr double kArmijo = 1e-4;
+constexpr double kFirstStep = 0.1;  // metric length of the first step
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kRoundingRegime = 1024;  // as the explicit flow (solvers/gradient_flow.h)
+constexpr double kLargestInverseStep = 1e300;
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void ClampSlides(const Problem& problem, VecX* x) {
+  for (const Block& b : problem.blocks())
+    if (b.kind == BlockKind::kSlide) (*x)[b.offset] = std::clamp((*x)[b.offset], b.lower, b.upper);
+}
+
+}  // namespace
+
+void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const SolverOptions& options,
+                     const std::function<void(int, const VecX&)>& observer, VecX* x,
+                     Report* report) {
+  const auto start = std::chrono::steady_clock::now();
+  const ConvergenceMeasure measure(problem);
+  const TangentModel& tangent = measure.tangent();
+  StiffnessFactor factor(problem, tangent.pattern());
+  factor.set_shift_metric(G);
+  ClampSlides(problem, x);
+
+  VecX g, g_new, xi, x_new(x->size());
+  SparseMatrix H;
+  double e = tangent.Assemble(*x, &g, &H);
+  double residual = measure.Measure(*x, g, H).residual;
+  double inv_tau = 0;
+  auto record = [&](int iteration) {
+    if (options.record_trajectory) {
+      report->residual_trajectory.push_back(residual);
+      report->energy_trajectory.push_back(e);
+    }
+    if (observer) observer(iteration, *x);
+    if (options.verbose)
+      std::cerr << "  iteration " << iteration << "  energy " << e << "  residual " << residual
+                << "  1/tau " << inv_tau << "\n";
+  };
+  record(0);
+
+  // 1 / tau from the metric length of the gradient, |dJ_0|_{G^-1}^2 = (S g) . G_hat^-1 (S g): the
+  // first step, and a cap on 1 / tau at every step, so that 1 / tau = O(|dJ_0|) and the
+  // perturbation of Newton's step is O(|xi|^2): the tail is quadratic (Levenberg-Marquardt
+  // with mu proportional to the residual, Yamashita and Fukushima 2001).
+  StiffnessFactor metric_only(problem, tangent.pattern());
+  metric_only.set_shift_metric(G);
+  const SparseMatrix zero = tangent.pattern();
+  std::vector<int> metric_held = {-1};
+  auto inverse_step_cap = [&](const std::vector<int>& held) {
+    if (held != metric_held) {
+      metric_only.Factorize(zero, held, 1.0);
+      metric_held = held;
+    }
+    const VecX z = metric_only.SolveScaled(g);
+    const double gd = metric_only.scale().cwiseProduct(g).dot(z);
+    return std::isfinite(gd) && gd > 0 ? std::sqrt(gd) / kFirstStep : 0.0;
+  };
+  inv_tau = inverse_step_cap(ActiveStops(problem, *x, g));
+  if (!(inv_tau > 0)) inv_tau = 1.0;
+
+  int iteration = 0;
+  report->status = SolverStatus::kConverged;
+  while (residual > options.tolerance) {
+    if (iteration >= options.max_iterations) {
+      report->status = SolverStatus::kMaxIterations;
+      break;
+    }
+    if (Seconds(start) >= options.max_seconds) {
+      report->status = SolverStatus::kMaxTime;
+      break;
+    }
+    if (!(inv_tau < kLargestInverseStep)) {
+      std::ostringstream os;
+      os << "the energy cannot be decreased further at double precision (step underflow at "
+            "residual "
+         << residual << ")";
+      report->status = SolverStatus::kFailed;
+      report->message = os.str();
+      break;
+    }
+    const std::vector<int> held = ActiveStops(problem, *x, g);
+    ++report->jacobian_evaluations;
+    if (!factor.Factorize(H, held, inv_tau) || !factor.positive_definite()) {
+      inv_tau *= 8;
+      continue;
+    }
+    xi = -factor.ToTangent(factor.SolveScaled(g));
+    for (const Block& b : problem.blocks()) {  // slides stop at their stops
+      if (b.kind != BlockKind::kSlide) continue;
+      const double v = (*x)[b.offset];
+      double& d = xi[b.tangent_offset];
+      d = std::clamp(v + d, b.lower, b.upper) - v;
+    }
+    const double slope = g.dot(xi);
+    const double model = slope + 0.5 * xi.dot(H.selfadjointView<Eigen::Lower>() * xi);
+    Retract(problem, *x, xi, &x_new);
+    ClampSlides(problem, &x_new);
+    const double rounding = kRoundingRegime * kEps *
+                            std::max(std::abs(e), problem.force_scale() * problem.length_scale());
+    double e_new = tangent.Gradient(x_new, &g_new);
+    ++report->energy_evaluations;
+    bool accepted = false;
+    double rho = 0;
+    if (-slope > rounding) {
+      accepted = std::isfinite(e_new) && e_new <= e + kArmijo * std::min(slope, 0.0);
+      rho = model < 0 ? (e_new - e) / model : 0;
+    } else {
+      const double de = 0.5 * (slope + g_new.dot(xi));
+      accepted = std::isfinite(de) && g_new.allFinite() && de < 0 && de <= kArmijo * slope;
+      if (accepted) e_new = e + de;
+      rho = 1;  // in the rounding regime only the gradients speak: a Newton-like step
+    }
+    if (!accepted) {
+      inv_tau *= 8;
+      continue;
+    }
+    inv_tau *= rho > 0.75 ? 0.125 : rho > 0.25 ? 0.5 : 2.0;
+    ++iteration;
+    x->swap(x_new);
+    e = tangent.Assemble(*x, &g, &H);
+    const double cap = inverse_step_cap(ActiveStops(problem, *x, g));
+    if (cap > 0) inv_tau = std::min(inv_tau, cap);
+    residual = measure.Measure(*x, g, H).residual;
+    record(iteration);
+  }
+  report->iterations = iteration;
+  report->gradient_evaluations += tangent.num_gradient_evaluations;
+}
+
+}  // namespace jb
