@@ -19,6 +19,18 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# The tangent stiffness is forward-mode AD over 12 directions (models/tangent_model.h): with the
+# machine's vector units (AVX2/AVX-512 here) an element stiffness takes 1.9 us instead of 5.2 us
+# (bench/micro/stiffness_benchmark.cc). The binaries then run on machines of the same kind only;
+# -DJB_NATIVE=OFF builds portable ones.
+option(JB_NATIVE "compile for the build machine's instruction set (-march=native)" ON)
+if(JB_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native JB_HAS_MARCH_NATIVE)
+  if(JB_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 # Sources are globbed per folder so that adding a joint, a solver or a case is adding one file.
 # The library holds everything but the command-line entry point and the microbenchmarks.
@@ -36,7 +48,7 @@ find_package(Git QUIET)
 target_compile_definitions(jointbench_lib PUBLIC
   JB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   JB_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  JB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}"
+  JB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} $<$<BOOL:${JB_NATIVE}>:-march=native>"
   JB_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   JB_CERES_VERSION="${Ceres_VERSION}"
   JB_GSL_VERSION="${GSL_VERSION}"

@@ -43,7 +43,7 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
   ClampSlides(problem, x);
 
   VecX g, g_new, xi, x_new(x->size());
-  SparseMatrix H;
+  SparseMatrix H, H_new;
   double e = tangent.Assemble(*x, &g, &H);
   double residual = measure.Measure(*x, g, H).residual;
   double inv_tau = 0;
@@ -126,10 +126,37 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
       accepted = std::isfinite(e_new) && e_new <= e + kArmijo * std::min(slope, 0.0);
       rho = model < 0 ? (e_new - e) / model : 0;
     } else {
+      // The rounding regime: J_0 differences are noise and the trapezoidal rule on the
+      // gradients decides, with one more condition: the step must shrink the convergence
+      // measure. At its rounding floor no step does, and the flow says so instead of taking
+      // noise steps until a cap.
       const double de = 0.5 * (slope + g_new.dot(xi));
       accepted = std::isfinite(de) && g_new.allFinite() && de < 0 && de <= kArmijo * slope;
-      if (accepted) e_new = e + de;
-      rho = 1;  // in the rounding regime only the gradients speak: a Newton-like step
+      if (accepted) {
+        const double e_trial = tangent.Assemble(x_new, &g_new, &H_new);
+        const double r_trial = measure.Measure(x_new, g_new, H_new).residual;
+        if (!(r_trial < residual)) {
+          std::ostringstream os;
+          os << "the energy cannot be decreased further at double precision (the measure "
+                "stays at its rounding floor, residual "
+             << residual << ")";
+          report->status = SolverStatus::kFailed;
+          report->message = os.str();
+          break;
+        }
+        e_new = std::isfinite(e_trial) ? e + de : e_trial;
+        ++iteration;
+        x->swap(x_new);
+        e = e_new;
+        std::swap(g, g_new);
+        std::swap(H, H_new);
+        residual = r_trial;
+        inv_tau *= 0.125;
+        const double cap = inverse_step_cap(ActiveStops(problem, *x, g));
+        if (cap > 0) inv_tau = std::min(inv_tau, cap);
+        record(iteration);
+        continue;
+      }
     }
     if (!accepted) {
       inv_tau *= 8;

@@ -226,7 +226,7 @@ TEST(GradientFlow, EnergyNeverIncreases) {
     const auto& e = r.report.energy_trajectory;
     ASSERT_EQ(e.size(), static_cast<size_t>(r.report.iterations) + 1);
     ASSERT_EQ(r.report.residual_trajectory.size(), e.size());
-    EXPECT_EQ(e.front(), 0.0);  // J_0(x_ref) = 0
+    EXPECT_NEAR(e.front(), 0.0, 1e-15);  // J_0(x_ref) = 0, to the rounding of the offset
     for (size_t k = 1; k < e.size(); ++k) ASSERT_LE(e[k], e[k - 1]) << Name(m) << " step " << k;
     EXPECT_LT(e.back(), -0.9);
     // The recorded energy is the evaluated J_0 up to its rounding (see Backtrack).

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "bench/cases/analytic_case.h"
 #include "models/scene/scene_reader.h"
 #include "tests/test_scenes.h"
 
@@ -59,6 +60,67 @@ TEST(NewtonRtr, ConvergesQuadraticallyNearTheSolution) {
       ++tail;
     }
     EXPECT_GE(tail, 1) << f;
+  }
+}
+
+// The scenes on which ceres-equilibrium got lost (issue 8), from the stress-free state without
+// load stepping, to the tolerance 1e-12: newton-rtr and ceres-equilibrium reach a stable
+// equilibrium, the minimum that ceres-energy (a descent method) finds, and on the 45-degree bend
+// the tip of the shooting reference to the discretisation error.
+TEST(NewtonRtr, ConvergesWhereCeresEquilibriumGotLost) {
+  struct Named {
+    std::string name;
+    Scene scene;
+    const AnalyticCase* exact = nullptr;
+  };
+  const auto bend = MakeCase("curved-cantilever-45-600");
+  std::vector<Named> scenes;
+  scenes.push_back({"bend45", bend->BuildScene(64), bend.get()});
+  {
+    Scene s = Chain(2, 64, IsoSection(1e4, 1e4, 1.0, 1.0));  // linear pivot, kappa 3, force 4
+    s.joints[0] = Pivot(0, 3.0, PivotLaw::kLinear);
+    s.loads = {Load(LoadType::kTipForce, 1, Vec3(0, -4.0, 0))};
+    scenes.push_back({"linear-pivot-chain", s});
+  }
+  for (int n : {16, 64}) {  // a pin: no stiffness at all in the reference state
+    Scene s = Chain(1, n, IsoSection(1e4, 1e4, 1.0, 1.0));
+    s.support.type = SupportType::kPivot;
+    s.support.axis_W = Vec3(0, 0, 1);
+    s.loads = {Load(LoadType::kDistributedForce, 0, Vec3(0, -1.0, 0)),
+               Load(LoadType::kTipForce, 0, Vec3(0.5, 0, 0))};
+    scenes.push_back({"pivot-support-" + std::to_string(n), s});
+  }
+  for (const Named& c : scenes) {
+    const Problem p(c.scene);
+    SolverOptions o;
+    o.tolerance = 1e-12;
+    VecX x_energy = p.x_ref();
+    const Report energy = MakeSolver("ceres-energy")->Solve(p, SolverOptions{}, &x_energy);
+    ASSERT_TRUE(energy.converged()) << c.name << "\n" << energy.FullReport();
+    for (const char* name : {"newton-rtr", "ceres-equilibrium"}) {
+      VecX x = p.x_ref();
+      const Report r = MakeSolver(name)->Solve(p, o, &x);
+      std::printf("[%s] %s\n", c.name.c_str(), r.BriefReport().c_str());
+      ASSERT_TRUE(r.converged()) << c.name << " " << name << "\n" << r.FullReport();
+      EXPECT_EQ(r.negative_eigenvalues, 0) << c.name << " " << name;
+      EXPECT_LT(r.energy, 0.0) << c.name << " " << name;
+      EXPECT_NEAR(r.energy, energy.energy, 1e-9 * std::max(1.0, std::abs(energy.energy)))
+          << c.name << " " << name;
+      EXPECT_LT((Tip(p, x) - Tip(p, x_energy)).norm(), 1e-8 * p.length_scale())
+          << c.name << " " << name;
+      // The 45-degree bend: the tip error against the shooting reference falls at the
+      // midpoint rule's order 2 (pre-asymptotic at N = 32 -> 64).
+      if (c.exact) {
+        const Problem coarse(bend->BuildScene(32));
+        VecX xc = coarse.x_ref();
+        ASSERT_TRUE(MakeSolver(name)->Solve(coarse, o, &xc).converged());
+        const double e32 = c.exact->Error(coarse, xc), e64 = c.exact->Error(p, x);
+        std::printf("  45-degree bend, %s: tip error %.3g (N = 32), %.3g (N = 64), order %.2f\n",
+                    name, e32, e64, std::log2(e32 / e64));
+        EXPECT_GT(std::log2(e32 / e64), 1.6) << name;
+        EXPECT_LT(std::log2(e32 / e64), 2.4) << name;
+      }
+    }
   }
 }
 
