@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // ceres-equilibrium (DESIGN.md §3.2): solves the square system R(x) = 0 of the discrete weak
 // form [P] (Theoreme 4.1), the Riemannian gradient of J_0 = J + Q - L (29), one row per tangent
-// coordinate, on the product manifold of ceres-energy; the Jacobian is the tangent stiffness,
-// by automatic differentiation of the same templated mechanics. It can land on unstable
-// equilibria (a saddle of J_0 is a root too).
+// coordinate, on the product manifold of ceres-energy; the Jacobian is the exact tangent
+// stiffness of models/tangent_model.h. It can land on unstable equilibria (a saddle of J_0 is
+// a root too); the report says so (its inertia).
 //
 // Residual (dimensionless, so that the Ceres cost 1/2 |R|^2 compares across scenes): per unknown
 // block b, R_b = grad_b J_0 / s_b in the tangent coordinates of models/energy_model.h:
@@ -11,37 +11,27 @@
 //   quaternion q_n:  d J_0 / d omega    (moment imbalance, F L)  s_b = F_s L,  q <- exp(omega) q
 //   angle phi:       d J_0 / d phi      (F L)                    s_b = F_s L
 //   slide delta:     d J_0 / d delta    (F)                      s_b = F_s
-// with F_s = Problem::force_scale(), L = Problem::length_scale(): max_b |R_b| is the shared
-// EquilibriumResidual (solvers/residual.h). A slide held at its stop (33) keeps its value and
-// its row is dropped (the KKT condition: its imbalance is the stop's reaction).
+// with F_s = Problem::force_scale(), L = Problem::length_scale(). A slide held at its stop (33)
+// keeps its value and its row is dropped (the KKT condition: its imbalance is the stop's
+// reaction). Convergence is the shared measure (solvers/convergence.h), not |R|.
 //
-// Two phases (measured on data/scenes/two_link_pivot.yaml, the reason for the first):
-//   1. Newton: full steps x <- Retract(x, -J_t^-1 R), sparse LU, the active set of the stops
-//      updated at every step; no merit function. From the stress-free state the first steps of
-//      a large deflection overshoot through the stiff axial and shear modes (a rotation applied
-//      to positions linearly stretches the links at second order): the residual goes 1, 2.6e4,
-//      0.15, 1.0e4, 1.3e-2, 2.0e2, 1.8e-4, 0.15, 5.3e-8, 3.9e-10 (N = 32, 9 steps; N = 16: 10,
-//      N = 256: 9). A watchdog ends the phase when the smallest residual has not decreased
-//      for 10 steps, or at the rounding floor of the residual (~ eps EA/h L / F_s).
-//   2. Ceres' trust region (Levenberg-Marquardt, or dogleg with SolverOptions::trust_region ==
-//      "dogleg") on 1/2 |R|^2, from the best Newton iterate, only when the watchdog trips: the
-//      globalisation. Alone it is a poor solver of this system: it rejects exactly the
-//      overshooting steps above, and from the stress-free state it needed 1536 iterations at
-//      N = 16 and did not converge in 2000 at N = 256 (LM); from Newton's iterate at residual
-//      1.8e-4 (three Newton steps from the end) LM took 76 iterations and dogleg stalled.
+// Three phases:
+//   1. newton-rtr steps (solvers/newton_rtr.h, RunTrustRegion with a handoff) from the start
+//      point until the Newton correction is below 1e-3: the globalisation. Plain Newton from the
+//      stress-free state overshoots through the stiff axial and shear modes (a rotation applied
+//      to positions linearly stretches the links at second order) and, on a pin or under large
+//      loads, lands on an upside-down or far equilibrium.
+//   2. Newton: full steps x <- Retract(x, -K^-1 g) on the exact tangent (sparse LDL^T), the
+//      active set of the stops updated at every step, until the measure reaches the tolerance;
+//      a watchdog ends the phase when the measure has not decreased for 10 steps.
+//   3. Ceres' trust region (Levenberg-Marquardt, or dogleg with SolverOptions::trust_region ==
+//      "dogleg") on 1/2 |R|^2 from the best iterate, only when the watchdog trips.
 //      Slides carry Ceres box bounds; a slide pressing on its stop is held there between passes.
 //
-// Assembly (one structure for both phases). Ceres sums the squared norms of residual blocks, so
-// a row must be the nodal SUM of the terms touching the block. Rather than one functor per node
-// that re-differentiates every term touching it (each element 2-4 times, with outer jets as
-// large as the union of the blocks read, up to 23), the system is assembled ONCE per
-// evaluation point: each term's ambient gradient g_t and Hessian H_t by forward-over-forward
-// automatic differentiation (NestedJet, models/nested_jet.h; the JointModel has a JetJetD
-// overload for it), scattered into one row block per unknown block, whose parameter blocks are
-// the blocks sharing a term with it. For Ceres, a ceres::EvaluationCallback (Ceres' mechanism
-// for computation shared between residual blocks) assembles, and one CostFunction per unknown
-// block copies its rows, so that Ceres keeps the block-sparse structure of the stiffness (a
-// single cost function would make it dense). Residual-only evaluations use first-order jets.
+// Assembly for Ceres. Ceres sums the squared norms of residual blocks, so a row must be the
+// nodal SUM of the terms touching the block: the tangent g and K are assembled ONCE per
+// evaluation point (a ceres::EvaluationCallback), and one CostFunction per unknown block copies
+// its rows, so that Ceres keeps the block-sparse structure of the stiffness.
 // The mechanics stay in models/: the term potentials are models/element.h and the JointModel,
 // composed as in models/terms.cc.
 //

@@ -29,7 +29,6 @@
 
 #include <ceres/jet.h>
 
-#include "models/nested_jet.h"
 #include "models/scene/scene.h"
 
 namespace jb {
@@ -39,8 +38,6 @@ enum class CoordinateKind { kAngle, kSlide };
 // Stride of the dynamic automatic differentiation of the terms that involve joints.
 inline constexpr int kJetStride = 16;
 using JetD = ceres::Jet<double, kJetStride>;
-// Second-order jets (models/nested_jet.h): the tangent stiffness of ceres-equilibrium.
-using JetJetD = NestedJet<JetD, kJetStride>;
 
 // The transmitted load through a joint (sums of the loads applied downstream of it).
 struct TransmittedLoad {
@@ -61,14 +58,10 @@ class JointModel {
                           double* r_C, double* q_C) const = 0;
   virtual void ChildFrame(const JetD* r_P, const JetD* q_P, const JetD* coords, JetD* r_C,
                           JetD* q_C) const = 0;
-  virtual void ChildFrame(const JetJetD* r_P, const JetJetD* q_P, const JetJetD* coords,
-                          JetJetD* r_C, JetJetD* q_C) const = 0;
   virtual double Potential(const double* q_P, const double* coords,
                            const TransmittedLoad& load) const = 0;
   virtual JetD Potential(const JetD* q_P, const JetD* coords,
                          const TransmittedLoad& load) const = 0;
-  virtual JetJetD Potential(const JetJetD* q_P, const JetJetD* coords,
-                            const TransmittedLoad& load) const = 0;
 
   virtual void PullBack(const double* q_P, const double* coords, const double* f_C,
                         const double* mu_C, double* g_omega_P, double* g_coords) const = 0;
@@ -109,18 +102,10 @@ class JointModelT : public JointModel {
                   JetD* q_C) const override {
     self().ChildFrameT(r_P, q_P, c, r_C, q_C);
   }
-  void ChildFrame(const JetJetD* r_P, const JetJetD* q_P, const JetJetD* c, JetJetD* r_C,
-                  JetJetD* q_C) const override {
-    self().ChildFrameT(r_P, q_P, c, r_C, q_C);
-  }
   double Potential(const double* q_P, const double* c, const TransmittedLoad& l) const override {
     return self().PotentialT(q_P, c, l);
   }
   JetD Potential(const JetD* q_P, const JetD* c, const TransmittedLoad& l) const override {
-    return self().PotentialT(q_P, c, l);
-  }
-  JetJetD Potential(const JetJetD* q_P, const JetJetD* c,
-                    const TransmittedLoad& l) const override {
     return self().PotentialT(q_P, c, l);
   }
   void PullBack(const double* q_P, const double* c, const double* f, const double* mu,
