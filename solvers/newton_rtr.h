@@ -58,7 +58,9 @@ class NewtonRtrSolver : public Solver {
     return "Riemannian trust-region Newton, exact sparse tangent stiffness, inertia-corrected "
            "steps (More-Sorensen shifts of the LDL^T)";
   }
-  SolverCaps Caps() const override { return {500, 600}; }
+  // 5000: its steps grow with the slenderness EA L^2 / EI (43, 187, 926 on two_link_pivot.yaml
+  // with EA = GA = 1e4, 1e6, 1e8), the second-order stretch of the additive retraction.
+  SolverCaps Caps() const override { return {5000, 600}; }
 
  private:
   void DoSolve(const Problem& problem, const SolverOptions& options, VecX* x,
