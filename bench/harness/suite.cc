@@ -95,11 +95,9 @@ Suite ReadSuite(const YAML::Node& root, const std::string& file) {
   return s;
 }
 
-SuiteSolver Builtin(const std::string& name, int max_elements, double max_seconds,
-                    int max_iterations = 0) {
+SuiteSolver Builtin(const std::string& name, int max_elements, double max_seconds) {
   SuiteSolver s{name, name, {}, max_elements};
   s.options.max_seconds = max_seconds;
-  s.options.max_iterations = max_iterations;
   return s;
 }
 
@@ -118,19 +116,14 @@ Suite ReadSuiteFile(const std::string& path) {
   return ReadSuiteString(ReadTextFile(path, "a readable YAML suite file"), path);
 }
 
-// Every case with every solver. The gradient flows are capped in mesh (their iteration counts
-// grow with N: L2 like N^2, and with the stiffness ratio EA L^2 / EI) and by iteration counts,
-// which keep the accuracy columns reproducible; a time cap of 20 s per run is only a safety net
-// (a run it stops is recorded as max_time). Sized to finish in 25 minutes on two cores.
+// Every case with every solver, each with its own default iteration caps (Solver::Caps), which
+// keep the accuracy columns reproducible; a time cap of 20 s per run is only a safety net (a
+// run it stops is recorded as max_time).
 Suite DefaultSuite() {
   Suite s;
   s.name = "default";
   s.cases = CaseNames();
-  for (const auto& n : SolverNames()) {
-    if (n == "gradient-flow-l2") s.solvers.push_back(Builtin(n, 16, 20, 10000));
-    else if (n == "gradient-flow-h1") s.solvers.push_back(Builtin(n, 64, 20, 20000));
-    else s.solvers.push_back(Builtin(n, 1024, 20, 500));
-  }
+  for (const auto& n : SolverNames()) s.solvers.push_back(Builtin(n, 1024, 20));
   s.meshes = {8, 16, 32, 64, 128, 256, 512, 1024};
   s.tolerances = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
   s.repetitions = 1;
@@ -144,11 +137,7 @@ Suite QuickSuite() {
   for (const char* c : {"pure-bending-quarter", "euler-column", "rigid-links-pivot-cosine",
                         "prismatic-stop-active"})
     if (MakeCase(c)) s.cases.push_back(c);
-  for (const auto& n : SolverNames()) {
-    if (n == "gradient-flow-l2") s.solvers.push_back(Builtin(n, 8, 60, 5000));
-    else if (n == "gradient-flow-h1") s.solvers.push_back(Builtin(n, 16, 60, 20000));
-    else s.solvers.push_back(Builtin(n, 32, 60, 500));
-  }
+  for (const auto& n : SolverNames()) s.solvers.push_back(Builtin(n, 32, 60));
   s.meshes = {8, 16, 32};
   s.tolerances = {1e-6, 1e-9};
   s.repetitions = 2;
