@@ -45,15 +45,17 @@ bool HoldSlidesAtStops(const Problem& problem, const EnergyModel& energy, VecX* 
   return changed;
 }
 
-// Gauss-Newton steps on the same sum of squares, accepted when the convergence measure
-// decreases.
+// Polishing steps, accepted while the convergence measure decreases: the Newton correction of
+// the measure itself (x <- Retract(x, -K^-1 g) on the exact tangent, solvers/convergence.h)
+// where the tangent is positive definite, else a Gauss-Newton step on the same sum of squares.
 // Near the minimiser the trust region cannot resolve progress any more: a step that lowers the
 // residual from 1e-9 to 1e-10 changes a cost of order 1 by ~1e-20, below its rounding, so LM
 // rejects it (measured: stalls at 1.7e-10 on data/scenes/cylindrical.yaml and 6e-10 on the
-// stiff axial chain of prismatic_stop.yaml). The Gauss-Newton step needs J and r only, which
-// stay accurate. Returns the number of accepted steps.
-int PolishByGaussNewton(const Problem& problem, const ConvergenceMeasure& measure,
-                        const SolverOptions& options, VecX* x, ceres::Problem* cp) {
+// stiff axial chain of prismatic_stop.yaml). Gauss-Newton alone converges only linearly where
+// the residuals stay large (the compressed elastica: it stalled at 1e-9 on elastica-30), the
+// Newton correction quadratically. Returns the number of accepted steps.
+int Polish(const Problem& problem, const ConvergenceMeasure& measure,
+           const SolverOptions& options, VecX* x, ceres::Problem* cp) {
   ceres::Problem::EvaluateOptions eo;
   std::vector<const Block*> free_blocks;
   for (const Block& b : problem.blocks()) {
@@ -62,35 +64,43 @@ int PolishByGaussNewton(const Problem& problem, const ConvergenceMeasure& measur
     eo.parameter_blocks.push_back(p);
     free_blocks.push_back(&b);
   }
-  double r0 = measure.Measure(*x).residual;
+  const VecX scale = TangentScale(problem);
+  ConvergenceReport m = measure.Measure(*x);
   int accepted = 0;
-  for (int k = 0; k < 200 && r0 > options.tolerance; ++k) {  // while the residual falls
-    std::vector<double> res;
-    ceres::CRSMatrix crs;
-    cp->Evaluate(eo, nullptr, &res, nullptr, &crs);
-    Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> J(
-        crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(),
-        crs.cols.data(), crs.values.data());
-    const Eigen::SparseMatrix<double> JtJ = Eigen::SparseMatrix<double>(J.transpose()) * J;
-    const VecX rhs = -(J.transpose() * Eigen::Map<const VecX>(res.data(), res.size()));
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(JtJ);
-    if (ldlt.info() != Eigen::Success) break;
-    const VecX d = ldlt.solve(rhs);
+  for (int k = 0; k < 200 && m.residual > options.tolerance; ++k) {  // while the residual falls
     VecX xi = VecX::Zero(problem.tangent_size());
-    int col = 0;
-    for (const Block* b : free_blocks) {  // Ceres' quaternion tangent is omega / 2
-      const double f = b->kind == BlockKind::kQuaternion ? 2.0 : 1.0;
-      for (int i = 0; i < b->tangent_size; ++i) xi[b->tangent_offset + i] = f * d[col++];
+    if (m.tangent_positive_definite) {
+      xi = -scale.cwiseProduct(m.correction);
+      for (const Block& b : problem.blocks())  // held (constant) blocks stay
+        if (cp->IsParameterBlockConstant(x->data() + b.offset))
+          xi.segment(b.tangent_offset, b.tangent_size).setZero();
+    } else {
+      std::vector<double> res;
+      ceres::CRSMatrix crs;
+      cp->Evaluate(eo, nullptr, &res, nullptr, &crs);
+      Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> J(
+          crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(),
+          crs.cols.data(), crs.values.data());
+      const Eigen::SparseMatrix<double> JtJ = Eigen::SparseMatrix<double>(J.transpose()) * J;
+      const VecX rhs = -(J.transpose() * Eigen::Map<const VecX>(res.data(), res.size()));
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(JtJ);
+      if (ldlt.info() != Eigen::Success) break;
+      const VecX d = ldlt.solve(rhs);
+      int col = 0;
+      for (const Block* b : free_blocks) {  // Ceres' quaternion tangent is omega / 2
+        const double f = b->kind == BlockKind::kQuaternion ? 2.0 : 1.0;
+        for (int i = 0; i < b->tangent_size; ++i) xi[b->tangent_offset + i] = f * d[col++];
+      }
     }
     VecX x_new;
     Retract(problem, *x, xi, &x_new);
     for (const Block* b : free_blocks)
       if (b->kind == BlockKind::kSlide)
         x_new[b->offset] = std::clamp(x_new[b->offset], b->lower, b->upper);
-    const double r1 = measure.Measure(x_new).residual;
-    if (!(r1 < r0)) break;
+    const ConvergenceReport m1 = measure.Measure(x_new);
+    if (!(m1.residual < m.residual)) break;
     *x = x_new;  // the Ceres problem reads the blocks from *x
-    r0 = r1;
+    m = m1;
     ++accepted;
   }
   return accepted;
@@ -150,10 +160,10 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
       continue;  // resume (held or not) with the remaining iterations
     }
     if (report->status == SolverStatus::kFailed) {
-      const int polished = PolishByGaussNewton(problem, measure, options, x, &cp);
+      const int polished = Polish(problem, measure, options, x, &cp);
       iterations += polished;
       if (polished > 0) report->message += "; then " + std::to_string(polished) +
-                                           " Gauss-Newton steps on the residual";
+                                           " Newton (or Gauss-Newton) polishing steps";
       if (measure.Measure(*x).residual <= options.tolerance) break;
     }
     if (!HoldSlidesAtStops(problem, energy, x, &cp)) break;

@@ -181,7 +181,14 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     VecX trial;
     Retract(problem, *x, factor.ToTangent(step.p), &trial);
     const double e_trial = energy.Energy(trial);
-    const double resolution = 1e-14 * std::max(std::abs(l.energy), std::abs(e_trial)) + 1e-300;
+    // The rounding of J_0: a sum of terms that nearly cancel (stored energy against the work of
+    // the loads) is resolved to a few eps times their size, F_s L, not eps |J_0| (measured on
+    // elastica-30 at N = 512: |J_0| = 3.3e-3, the trust region collapsed on noise at a
+    // correction of 3.4e-8). The same rule as the flows' rounding regime.
+    const double resolution =
+        1024 * std::numeric_limits<double>::epsilon() *
+        std::max({std::abs(l.energy), std::abs(e_trial),
+                  problem.force_scale() * problem.length_scale()});
     const double rho = (e_trial - l.energy) / predicted;
     const bool noise = std::abs(predicted) < resolution;
     const bool accept = std::isfinite(e_trial) && (noise ? step.newton : rho > 0.1);

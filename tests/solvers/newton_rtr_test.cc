@@ -124,6 +124,31 @@ TEST(NewtonRtr, ConvergesWhereCeresEquilibriumGotLost) {
   }
 }
 
+// The compressed elastica of the default suite, where right answers were called failures:
+// newton-rtr's trust region collapsed on the rounding of J_0 (|J_0| = 3.3e-3 is a near-
+// cancellation of terms of size F_s L) at N = 512, 1024, and ceres-energy's Gauss-Newton
+// polish stalled at 1e-9 at every N. Both now reach 1e-12, and the error is the discretisation
+// error: order 2 between N = 64 and 512.
+TEST(NewtonRtr, CompressedElasticaConvergesToTheRoundingFloor) {
+  const auto c = MakeCase("elastica-30");
+  for (const char* name : {"newton-rtr", "ceres-energy"}) {
+    double error[2];
+    for (int i = 0; i < 2; ++i) {
+      const Problem p(c->BuildScene(i == 0 ? 64 : 512));
+      VecX x = c->InitialGuess(p);
+      SolverOptions o;
+      o.tolerance = 1e-12;
+      const Report r = MakeSolver(name)->Solve(p, o, &x);
+      ASSERT_TRUE(r.converged()) << name << "\n" << r.FullReport();
+      error[i] = c->Error(p, x);
+    }
+    const double order = std::log(error[0] / error[1]) / std::log(8.0);
+    std::printf("elastica-30, %s: error %.3g (N = 64), %.3g (N = 512), order %.3f\n", name,
+                error[0], error[1], order);
+    EXPECT_NEAR(order, 2.0, 0.05) << name;
+  }
+}
+
 // Bisshopp-Drucker-like cantilever of length 1 along x under a transverse tip force, EI = 1:
 // with EA = GA -> infinity the tip of the discrete midpoint model converges at order 2; here
 // the test asserts the certification, the tip against the stiffest-model reference below.
