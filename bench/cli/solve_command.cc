@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `jointbench solve SCENE.yaml [--solver NAME] [--tolerance T] [--elements N] [--json OUT]`.
+// `jointbench solve SCENE.yaml [--solver NAME] [--tolerance T] [--elements N] [--json OUT]
+// [--extrapolate]`.
 #include <iostream>
 #include <memory>
 
@@ -7,6 +8,7 @@
 #include "bench/cli/solution_json.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
+#include "solvers/extrapolation.h"
 
 namespace jb {
 
@@ -70,8 +72,51 @@ struct SolveArgs {
   std::string scene_path, json_path;
   int elements = 0;
   double load_factor = 1.0;
+  bool extrapolate = false;
   SolverFlags flags;
 };
+
+nlohmann::json Vec3Json(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
+// DESIGN.md §3: "extrapolated": {"beams": [{"id", "tip": {"position", "directors"}}],
+// "joints": [{"angle", "slide"}], "error_estimate": e}.
+nlohmann::json ExtrapolatedJson(const ExtrapolationResult& r) {
+  nlohmann::json beams = nlohmann::json::array(), joints = nlohmann::json::array();
+  for (const ExtrapolatedBeam& b : r.beams) {
+    const Mat3& D = b.tip_directors;
+    beams.push_back({{"id", b.id},
+                     {"tip",
+                      {{"position", Vec3Json(b.tip_position)},
+                       {"directors", {Vec3Json(D.col(0)), Vec3Json(D.col(1)), Vec3Json(D.col(2))}}}}});
+  }
+  for (const ExtrapolatedJoint& j : r.joints) joints.push_back({{"angle", j.angle}, {"slide", j.slide}});
+  return {{"beams", beams}, {"joints", joints}, {"error_estimate", r.error_estimate}};
+}
+
+// --extrapolate: the solves at N and 2N; the JSON is the 2N solution plus "extrapolated", with
+// solver.wall_seconds the total.
+int RunExtrapolated(const SolveArgs& a, const Scene& scene, const SolverChoice& choice) {
+  const auto solver = MakeSolver(choice.name);
+  const ExtrapolationResult r =
+      SolveExtrapolated(scene, {a.elements, a.load_factor}, *solver, choice.options);
+  if (r.coarse.status == SolverStatus::kInvalidInput) {
+    std::cerr << a.scene_path << ":" << (scene.solver ? scene.solver->line : 0)
+              << ": key 'solver.name': " << r.coarse.message << "\n";
+    return 2;
+  }
+  std::cerr << "N:  " << r.coarse.BriefReport() << "\n2N: " << r.fine.BriefReport()
+            << "\nextrapolated, error estimate " << r.error_estimate << "\n";
+  if (!a.json_path.empty()) {
+    const Problem fine(RefinedScene(scene, a.elements), {0, a.load_factor});
+    Report report = r.fine;
+    report.wall_seconds = r.wall_seconds;
+    report.cpu_seconds += r.coarse.cpu_seconds;
+    nlohmann::json j = SolutionToJson(fine, r.x_fine, report);
+    j["extrapolated"] = ExtrapolatedJson(r);
+    WriteJsonFile(a.json_path, j);
+  }
+  return r.converged() ? 0 : 1;
+}
 
 int RunSolve(const SolveArgs& a) {
   try {
@@ -79,6 +124,7 @@ int RunSolve(const SolveArgs& a) {
     const SolverChoice choice = ChooseSolver(scene, a.flags);
     if (a.elements < 0)
       throw InputError(a.scene_path, 0, "--elements", "must be a positive integer");
+    if (a.extrapolate) return RunExtrapolated(a, scene, choice);
     Problem problem(scene, {a.elements, a.load_factor});
     VecX x = problem.x_ref();
     const Report report = MakeSolver(choice.name)->Solve(problem, choice.options, &x);
@@ -105,6 +151,9 @@ void RegisterSolveCommand(CLI::App& app) {
   cmd->add_option("--elements", args->elements, "override every beam's element count");
   cmd->add_option("--json", args->json_path, "write the solution as JSON");
   cmd->add_option("--load-factor", args->load_factor, "scale every load by this factor");
+  cmd->add_flag("--extrapolate", args->extrapolate,
+                "solve at N and 2N and add Richardson-extrapolated tips, directors, joint "
+                "coordinates and an error estimate to the JSON (solvers/extrapolation.h)");
   args->flags.Add(cmd);
   cmd->callback([args] { CommandStatus() = RunSolve(*args); });
 }
