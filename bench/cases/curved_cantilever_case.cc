@@ -8,13 +8,10 @@
 // No closed form: the exact solution is the shooting reference of the same scene (bending,
 // twisting and shear together; tolerance 1e-12). closed_form_cases_test.cc checks it against
 // the published tip positions (Simo & Vu-Quoc 1986).
-// Ten load steps. Measured at N = 32, P = 600 (iterations summed over the steps): ceres-energy
-// converges in one step (42 iterations; 250 in ten), but ceres-equilibrium needs ~2100
-// iterations (10 s) from the reference arc with 1 to 6 steps and 54-69 with 8 to 12 steps;
-// ten steps are in that window for P = 300, 450 and 600 (56, 59, 61 iterations).
-// Residual floor eps (EA / h) L / P = 2.2e-16 * 1e7 * 32 / 300 = 2.3e-10 at N = 32 (measured
-// below 1e-10 with ceres-energy; 1.2e-10 to 2.1e-10 at N = 64). It scales with 1/P: the first
-// load steps may stop above a 1e-9 tolerance, which is harmless (only the last step counts).
+// One load step: every solver converges from the reference arc under the full load, at
+// N = 8 ... 1024 for P = 300 and 600 (42-78 iterations, default options; the Solve/bend45 rows
+// of bench/micro/solve_benchmark.cc up to N = 4096), so the timings of the suite are those of
+// a single solve.
 #include <cmath>
 #include <cstdio>
 
@@ -62,7 +59,7 @@ class CurvedCantileverCase : public AnalyticCase {
 
  private:
   static constexpr double kRadius = 100.0, kE = 1e7;  // L; F / L^2 (unit section: EA = E)
-  static constexpr int kLoadSteps = 10;
+  static constexpr int kLoadSteps = 1;
   // Continuation of the reference (it converges in one step too; three cost < 1 ms).
   static constexpr int kShootingSteps = 3;
   double P_;

@@ -24,7 +24,6 @@ std::vector<Param> Params() {
 }
 
 class AnalyticCaseTest : public ::testing::TestWithParam<Param> {};
-bool IsLong(const Param& p);
 
 TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   const auto c = MakeCase(GetParam().case_name);
@@ -34,11 +33,8 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   // The other cases need the state within 1e-8 of equilibrium (solvers/convergence.h), far
   // below their discretisation errors (> 1e-5 at N = 32).
   o.tolerance = c->ExpectedOrder() == 0 ? 1e-11 : 1e-8;
-  o.max_iterations = IsLong(GetParam()) ? 2000000 : 20000;
-  o.max_seconds = 3600;
-  // The long L2 runs take 8 and 16 elements: at N = 32 they need ~2e6 steps (N^2 growth).
-  const bool coarse = GetParam().solver == "gradient-flow-l2";
-  const int meshes[2] = {coarse ? 8 : 16, coarse ? 16 : 32};
+  // Every solver with its own default caps, at N = 16 and 32.
+  const int meshes[2] = {16, 32};
   double err[2];
   for (int i = 0; i < 2; ++i) {
     const CaseOutcome out = c->Run(*solver, o, meshes[i]);
@@ -59,22 +55,9 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   EXPECT_LT(err[1], 1e-2);
 }
 
-// The L2 gradient flow needs 1e5+ iterations on these stiff cases (its count grows like N^2),
-// and the H1 flow ~1e5 on the 45-degree bend: those runs carry "Long" in their name and the
-// `long` label, which CI does not run (ctest -L long runs them).
-bool IsLong(const Param& p) {
-  // Certified to the Newton-correction measure (solvers/convergence.h), the H1 flow also needs
-  // more than 2e4 steps on the one-turn helicoidal roll-up and the 30-degree elastica.
-  return p.solver == "gradient-flow-l2" ||
-         (p.solver == "gradient-flow-h1" && (p.case_name.rfind("curved-cantilever", 0) == 0 ||
-                                             p.case_name == "elastica-30" ||
-                                             p.case_name == "pure-bending-one-turn-helicoidal"));
-}
-
 INSTANTIATE_TEST_SUITE_P(AllCasesAllSolvers, AnalyticCaseTest, ::testing::ValuesIn(Params()),
                          [](const auto& info) {
-                           std::string n = info.param.case_name + "_" + info.param.solver +
-                                           (IsLong(info.param) ? "_Long" : "");
+                           std::string n = info.param.case_name + "_" + info.param.solver;
                            for (char& ch : n)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
