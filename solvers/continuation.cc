@@ -80,7 +80,7 @@ std::string PathCsvHeader(const Scene& scene) {
   std::string h = "step,lambda,status,iterations,residual,energy,tip_x,tip_y,tip_z,tip_rotation";
   for (size_t k = 0; k < scene.joints.size(); ++k)
     h += ",joint" + std::to_string(k + 1) + "_angle,joint" + std::to_string(k + 1) + "_slide";
-  return h;
+  return h + ",negative_eigenvalues,stable";
 }
 
 std::string PathCsvRow(const PathPoint& p) {
@@ -90,6 +90,10 @@ std::string PathCsvRow(const PathPoint& p) {
      << p.report.iterations << "," << p.report.residual << "," << p.report.energy << ","
      << p.tip_W.x() << "," << p.tip_W.y() << "," << p.tip_W.z() << "," << p.tip_rotation;
   for (double c : p.joint_coordinates) os << "," << c;
+  // The inertia of the reduced tangent at the point (Report::negative_eigenvalues; -1 and an
+  // empty `stable` when it could not be factored): where the path loses stability.
+  const int neg = p.report.negative_eigenvalues;
+  os << "," << neg << "," << (neg < 0 ? "" : neg == 0 ? "1" : "0");
   return os.str();
 }
 

@@ -38,7 +38,8 @@ std::vector<PathPoint> FollowPath(const Scene& scene, const Solver& solver,
                                   const std::function<void(const PathPoint&)>& on_point = {});
 
 // CSV header and row of a path point (columns: step, lambda, status, iterations, residual,
-// energy, tip_x, tip_y, tip_z, tip_rotation, then joint<k>_angle, joint<k>_slide).
+// energy, tip_x, tip_y, tip_z, tip_rotation, then joint<k>_angle, joint<k>_slide, then
+// negative_eigenvalues and stable (1/0) of the reduced tangent at the point).
 std::string PathCsvHeader(const Scene& scene);
 std::string PathCsvRow(const PathPoint& p);
 
