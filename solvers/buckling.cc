@@ -4,12 +4,10 @@
 #include "solvers/convergence.h"
 
 #include <cmath>
+#include <limits>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include "models/energy_model.h"
-#include "solvers/hessian.h"
 
 namespace jb {
 namespace {
@@ -19,29 +17,72 @@ namespace {
 struct LoadPoint {
   double lambda = 0, mu = 0;
   bool ok = false;
-  VecX x, mode;
-  Eigen::MatrixXd H;
-  std::vector<int> index;
+  int negative = 0;  // negative pivots of the LDL^T of the reduced tangent (its inertia)
+  double mu_floor = 0;  // |mu| below this is a zero: 1e-12 |mu(0)|
+  VecX x, mode;      // mode: tangent coordinates
+  SparseMatrix H_hat;  // S H S with the held slides as identity rows (StiffnessFactor::matrix)
+  std::vector<int> held;
 };
 
+// The eigenvalue of H_hat nearest 0 and its eigenvector, by inverse iteration on the factored
+// matrix (held coordinates stay 0), started from `start` (the previous mode) when it has the
+// right size. The Rayleigh quotient is returned; at the crossing it is the critical eigenvalue.
+double NearestEigenvalue(const StiffnessFactor& factor, const std::vector<int>& held,
+                         const VecX& start, double scale, VecX* v_hat) {
+  const int n = factor.matrix().rows();
+  VecX v = start.size() == n ? start : VecX::Ones(n);
+  for (int i = 0; i < n; ++i)
+    if (start.size() != n) v[i] = 1.0 + 0.1 * std::sin(1.0 + i);  // deterministic, generic
+  for (int i : held) v[i] = 0;
+  v.normalize();
+  // mu = 1 / (v . H_hat^-1 v) for the normalised iterate v: near a crossing the Rayleigh
+  // quotient v^T H_hat v is pure rounding (measured: it alternates between 1.4e-11 and 1.7e-11
+  // at N = 1024, where |H_hat^-1 v| = 6.5e10), while the solve resolves mu to its relative
+  // precision.
+  const auto H = factor.matrix().selfadjointView<Eigen::Lower>();
+  double mu = v.dot(H * v);
+  for (int k = 0; k < 200; ++k) {
+    VecX w = factor.SolveScaledRaw(v);
+    for (int i : held) w[i] = 0;
+    const double vw = v.dot(w), norm = w.norm();
+    if (!(norm > 0) || !std::isfinite(norm) || vw == 0) break;
+    const double mu_new = 1.0 / vw;
+    v = w / norm;
+    const double change = std::abs(mu_new - mu);
+    mu = mu_new;
+    if (k > 2 && change <= 1e-13 * std::max(std::abs(mu), scale)) break;
+  }
+  *v_hat = v;
+  return mu;
+}
+
 // Plain Newton steps x <- Retract(x, -H^-1 g) with the exact tangent (which may be indefinite)
-// until the convergence measure is below the tolerance; false after 25 steps or a zero pivot.
+// down to the rounding floor of the convergence measure: the geometric stiffness enters H
+// through the stress of the state x, so mu(lambda) is resolved only as well as x(lambda) is
+// (with the solver's tolerance 1e-10 alone, a warm start from a load 1e-7 lambda away already
+// passes and mu does not move). Succeeds when the measure is below the tolerance and no longer
+// decreases (or is below 1e-3 of it); false after 25 steps or a zero pivot.
 bool NewtonOnPath(const Problem& problem, const SolverOptions& so, VecX* x,
                   BucklingResult* result) {
   const ConvergenceMeasure measure(problem);
   StiffnessFactor factor(problem, measure.tangent().pattern());
   VecX g, next, y = *x;
   SparseMatrix H;
+  double last = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 25; ++k) {
     measure.tangent().Assemble(y, &g, &H);
-    if (measure.Measure(y, g, H).residual <= so.tolerance) {
-      *x = y;
+    const double r = measure.Measure(y, g, H).residual;
+    if (r <= so.tolerance && (r <= 1e-3 * so.tolerance || !(r < 0.5 * last))) {
+      if (!(r < last) && k > 0) y = *x;  // the last step did not help: keep the one before
+      else *x = y;
       result->solver_iterations += k;
       return true;
     }
     if (!factor.Factorize(H, ActiveStops(problem, y, g))) return false;
     const VecX step = -factor.ToTangent(factor.SolveScaled(g));
     if (!step.allFinite()) return false;
+    if (r <= so.tolerance) *x = y;  // a converged state to fall back on
+    last = r;
     Retract(problem, y, step, &next);
     y.swap(next);
   }
@@ -73,13 +114,36 @@ class Evaluator {
     } else {
       pt.ok = true;
     }
-    const ReducedHessian rh = ComputeReducedHessian(problem, x);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(rh.H);
-    pt.mu = eig.eigenvalues()[0];
-    pt.mode = VecX::Zero(problem.tangent_size());
-    for (size_t i = 0; i < rh.index.size(); ++i) pt.mode[rh.index[i]] = eig.eigenvectors()(i, 0);
-    pt.H = rh.H;
-    pt.index = rh.index;
+    // The exact sparse tangent, its LDL^T and inertia (Sylvester: the number of negative
+    // pivots is the number of negative eigenvalues), and the eigenvalue nearest 0.
+    const TangentModel tangent(problem);
+    VecX g;
+    SparseMatrix H;
+    tangent.Assemble(x, &g, &H);
+    StiffnessFactor factor(problem, tangent.pattern());
+    pt.held = ActiveStops(problem, x, g);
+    if (!factor.Factorize(H, pt.held)) {
+      pt.ok = false;
+      result_->message = "the tangent at lambda = " + std::to_string(lambda) + " is singular";
+      return pt;
+    }
+    pt.negative = factor.negative_pivots();
+    const VecX start = previous_mode_.size() == problem.tangent_size()
+                           ? factor.ToScaled(previous_mode_)
+                           : VecX();
+    VecX v_hat;
+    // Resolved relative to the unloaded eigenvalue mu(0): the crossing is found to about
+    // 1e-12 lambda_cr.
+    pt.mu = NearestEigenvalue(factor, pt.held, start, mu_scale_, &v_hat);
+    if (mu_scale_ == 0) mu_scale_ = std::abs(pt.mu);
+    pt.mu_floor = 1e-12 * mu_scale_;
+    // The bracket follows the inertia: a point past a crossing has mu < 0 even where the
+    // eigenvalue nearest 0 is another (positive) one.
+    if (pt.negative > 0 && pt.mu > 0) pt.mu = -pt.mu;
+    if (pt.negative == 0 && pt.mu < 0) pt.mu = -pt.mu;
+    pt.mode = factor.ToTangent(v_hat);
+    previous_mode_ = pt.mode;
+    pt.H_hat = factor.matrix();
     pt.x = x;
     return pt;
   }
@@ -90,25 +154,46 @@ class Evaluator {
   const SolverOptions& so_;
   const BucklingOptions& bo_;
   BucklingResult* result_;
+  VecX previous_mode_;
+  double mu_scale_ = 0;
 };
 
 // Linearised buckling: H(lambda) ~ H0 + lambda H1; the smallest positive lambda with
-// det(H0 + lambda H1) = 0 is 1 / (largest eigenvalue of L^-1 (-H1) L^-T), H0 = L L^T.
-double LinearEstimate(const LoadPoint& p0, const LoadPoint& p1, VecX* mode = nullptr) {
-  if (p0.index != p1.index) return 0;
-  Eigen::LLT<Eigen::MatrixXd> llt(p0.H);
-  if (llt.info() != Eigen::Success) return 0;
-  const Eigen::MatrixXd H1 = (p1.H - p0.H) / p1.lambda;
-  const Eigen::MatrixXd Linv = llt.matrixL().solve(
-      Eigen::MatrixXd::Identity(p0.H.rows(), p0.H.cols()));
-  const Eigen::MatrixXd A = -(Linv * H1 * Linv.transpose());
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (A + A.transpose()));
-  const int k = static_cast<int>(eig.eigenvalues().size()) - 1;  // ascending order
-  const double nu = eig.eigenvalues()[k];
-  if (mode && nu > 0) {  // A y = nu y with y = L^T v
-    const VecX v = llt.matrixU().solve(VecX(eig.eigenvectors().col(k)));
-    *mode = VecX::Zero(p0.mode.size());
-    for (size_t i = 0; i < p0.index.size(); ++i) (*mode)[p0.index[i]] = v[i];
+// det(H0 + lambda H1) = 0 is 1 / nu, nu the largest eigenvalue of -H1 v = nu H0 v (H0 positive
+// definite), by power iteration on H0^-1 (-H1) with the sparse LDL^T of H0 (scaled coordinates:
+// a congruence, the same lambda).
+double LinearEstimate(const Problem& p0, const LoadPoint& a, const LoadPoint& b,
+                      VecX* mode = nullptr) {
+  if (a.held != b.held || a.H_hat.nonZeros() != b.H_hat.nonZeros()) return 0;
+  StiffnessFactor factor(p0, a.H_hat);
+  // H_hat is already scaled: factor it with unit scale by undoing S (Factorize scales).
+  const VecX S = factor.scale();
+  SparseMatrix H0 = a.H_hat;
+  for (int j = 0; j < H0.outerSize(); ++j)
+    for (int k = H0.outerIndexPtr()[j]; k < H0.outerIndexPtr()[j + 1]; ++k)
+      H0.valuePtr()[k] /= S[H0.innerIndexPtr()[k]] * S[j];
+  if (!factor.Factorize(H0, a.held) || !factor.positive_definite()) return 0;
+  const SparseMatrix H1 = (b.H_hat - a.H_hat) / b.lambda;
+  const auto H1s = H1.selfadjointView<Eigen::Lower>();
+  const auto H0s = a.H_hat.selfadjointView<Eigen::Lower>();
+  const int n = a.H_hat.rows();
+  VecX v(n);
+  for (int i = 0; i < n; ++i) v[i] = 1.0 + 0.1 * std::sin(1.0 + i);
+  for (int i : a.held) v[i] = 0;
+  double nu = 0;
+  for (int k = 0; k < 500; ++k) {
+    VecX w = factor.SolveScaledRaw(-(H1s * v));
+    for (int i : a.held) w[i] = 0;
+    const double norm = w.norm();
+    if (!(norm > 0) || !std::isfinite(norm)) return 0;
+    v = w / norm;
+    const double nu_new = -v.dot(H1s * v) / v.dot(H0s * v);
+    const bool done = k > 2 && std::abs(nu_new - nu) <= 1e-13 * std::abs(nu_new);
+    nu = nu_new;
+    if (done) break;
+  }
+  if (mode && nu > 0) {
+    *mode = factor.ToTangent(v);
     *mode /= mode->lpNorm<Eigen::Infinity>();
   }
   return nu > 0 ? 1.0 / nu : 0;
@@ -123,7 +208,8 @@ LinearBuckling EstimateLinearBuckling(const Scene& scene, const Solver& solver,
   LinearBuckling lb;
   const LoadPoint p0 = ev.At(0.0, VecX());
   const LoadPoint p1 = ev.At(1e-3, p0.x);
-  lb.lambda = LinearEstimate(p0, p1, &lb.mode_tangent);
+  const Problem problem(scene, {bo.elements_override, 0.0});
+  lb.lambda = LinearEstimate(problem, p0, p1, &lb.mode_tangent);
   // p1 may miss a tolerance meant for the full load (the residual is relative to the load);
   // H(lambda) is only differentiated there.
   lb.ok = p0.ok && lb.lambda > 0;
@@ -135,13 +221,14 @@ BucklingResult FindCriticalLoad(const Scene& scene, const Solver& solver,
   BucklingResult res;
   Evaluator ev(scene, solver, so, bo, &res);
   LoadPoint p0 = ev.At(0.0, VecX());
-  if (!(p0.mu > 0)) {
+  if (!(p0.mu > 0) || p0.negative > 0) {
     res.message = "the reduced Hessian is not positive definite without load (mu = " +
                   std::to_string(p0.mu) + "): the scene has a free mechanism";
     return res;
   }
   LoadPoint p1 = ev.At(1e-3, p0.x);
-  res.linear_estimate = LinearEstimate(p0, p1);
+  const Problem problem(scene, {bo.elements_override, 0.0});
+  res.linear_estimate = LinearEstimate(problem, p0, p1);
   double step = res.linear_estimate > 0 ? 0.5 * res.linear_estimate : 1.0;
   // March until mu changes sign (steps grow by 1.5 when the estimate was too small).
   LoadPoint lo = p1, hi;
@@ -185,7 +272,7 @@ BucklingResult FindCriticalLoad(const Scene& scene, const Solver& solver,
       if (side == +1) fl *= 0.5;
       side = +1;
     }
-    if (std::abs(p.mu) == 0) break;
+    if (std::abs(p.mu) <= p.mu_floor) break;  // a zero of mu to 1e-12 of its unloaded value
   }
   res.found = true;
   res.message.clear();

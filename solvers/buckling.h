@@ -4,9 +4,18 @@
 // eigenvalue mu(lambda) of the reduced Hessian at the equilibrium under lambda * loads crosses
 // zero, and the buckling mode (its eigenvector).
 //
-// Algorithm: (1) the linearised estimate from H(0) and dH/dlambda at a small load; (2) march
-// lambda from 0 towards the estimate, warm-starting each equilibrium, until mu changes sign;
-// (3) refine the bracket by the Illinois (regula falsi) method on mu(lambda).
+// Algorithm: (1) the linearised estimate from H(0) and dH/dlambda at a small load (power
+// iteration on H0^-1 (-H1)); (2) march lambda from 0 towards the estimate, warm-starting each
+// equilibrium (Newton on the exact tangent to its rounding floor: H depends on lambda only
+// through the stress of x(lambda)), until the inertia changes; (3) refine the bracket by the
+// Illinois (regula falsi) method on mu(lambda).
+// Linear algebra: the exact sparse tangent (models/tangent_model.h), its LDL^T in the scaled
+// coordinates of solvers/stiffness_factor.h (a congruence: the same inertia and the same
+// crossing); the number of negative pivots is the number of negative eigenvalues (Sylvester's
+// law of inertia, the Sturm-sequence check of finite element codes); mu is the eigenvalue
+// nearest 0, 1 / (v . H^-1 v) by inverse iteration on the factored matrix (warm-started from the
+// previous mode), whose iterate is the mode. About linear in N (bench/micro/
+// buckling_benchmark.cc).
 #pragma once
 
 #include <string>

@@ -104,4 +104,14 @@ VecX StiffnessFactor::SolveScaled(const VecX& rhs) const {
   return y;
 }
 
+VecX StiffnessFactor::SolveScaledRaw(const VecX& rhs) const {
+  VecX b = rhs;
+  for (int i = 0; i < b.size(); ++i)
+    if (held_[i]) b[i] = 0;
+  VecX y = ldlt_.solve(b);
+  for (int i = 0; i < y.size(); ++i)
+    if (held_[i]) y[i] = 0;
+  return y;
+}
+
 }  // namespace jb

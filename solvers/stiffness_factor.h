@@ -42,6 +42,8 @@ class StiffnessFactor {
   // The dimensionless solution xi_hat of H_hat xi_hat = S rhs (rhs a tangent gradient); held
   // coordinates get 0. The tangent step is S xi_hat (ToTangent).
   VecX SolveScaled(const VecX& rhs) const;
+  // H_hat^-1 b for b already in dimensionless coordinates (no S applied); held entries 0.
+  VecX SolveScaledRaw(const VecX& b) const;
   VecX ToTangent(const VecX& xi_hat) const { return scale_.cwiseProduct(xi_hat); }
   VecX ToScaled(const VecX& xi) const { return xi.cwiseQuotient(scale_); }
   const VecX& scale() const { return scale_; }

@@ -60,8 +60,8 @@ class ColumnBucklingCase : public AnalyticCase {
                  "sin(l(L-a)), l^2 EI = P(1 - P/EA + P/GA)";
   }
   std::string ErrorMeasure() const override { return "relative critical load error"; }
-  // The reduced Hessian is dense (solvers/hessian.h): O((6N)^3) per eigen-decomposition.
-  int MaxElements() const override { return 64; }
+  // critical: sparse LDL^T and inverse iteration (solvers/buckling.h), linear in N.
+  int MaxElements() const override { return 4096; }
 
   Scene BuildScene(int elements) const override {
     Scene sc;
