@@ -19,16 +19,20 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
-# The tangent stiffness is forward-mode AD over 12 directions (models/tangent_model.h): with the
-# machine's vector units (AVX2/AVX-512 here) an element stiffness takes 1.9 us instead of 5.2 us
-# (bench/micro/stiffness_benchmark.cc). The binaries then run on machines of the same kind only;
-# -DJB_NATIVE=OFF builds portable ones.
-option(JB_NATIVE "compile for the build machine's instruction set (-march=native)" ON)
-if(JB_NATIVE)
+# The tangent stiffness is forward-mode AD over 12 directions (models/tangent_model.h), whose
+# Jet arithmetic wants vector units: an element stiffness takes 5.2 us without, 3.1 us with
+# x86-64-v3 (AVX2, FMA: any x86-64 from about 2015 on), 2.6 us with -march=native on this
+# AVX-512 machine kind (bench/micro/stiffness_benchmark.cc, paired runs). The default stays
+# portable across machines of that level; -DJB_ARCH=native for the build machine's own, and
+# -DJB_ARCH= for the compiler's default.
+set(JB_ARCH "x86-64-v3" CACHE STRING "-march= level (x86-64-v3, native, or empty)")
+if(JB_ARCH)
   include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=native JB_HAS_MARCH_NATIVE)
-  if(JB_HAS_MARCH_NATIVE)
-    add_compile_options(-march=native)
+  check_cxx_compiler_flag(-march=${JB_ARCH} JB_HAS_MARCH)
+  if(JB_HAS_MARCH)
+    add_compile_options(-march=${JB_ARCH})
+  else()
+    message(STATUS "jointbench: -march=${JB_ARCH} not supported by the compiler; not used")
   endif()
 endif()
 
@@ -48,7 +52,7 @@ find_package(Git QUIET)
 target_compile_definitions(jointbench_lib PUBLIC
   JB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   JB_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  JB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} $<$<BOOL:${JB_NATIVE}>:-march=native>"
+  JB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} $<$<BOOL:${JB_HAS_MARCH}>:-march=${JB_ARCH}>"
   JB_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   JB_CERES_VERSION="${Ceres_VERSION}"
   JB_GSL_VERSION="${GSL_VERSION}"
