@@ -25,6 +25,15 @@ double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The stop at double precision: status kFailed with the residual reached.
+void AtFloor(const char* why, double residual, Report* report) {
+  std::ostringstream os;
+  os << "the energy cannot be decreased further at double precision (" << why << " " << residual
+     << ")";
+  report->status = SolverStatus::kFailed;
+  report->message = os.str();
+}
+
 void ClampSlides(const Problem& problem, VecX* x) {
   for (const Block& b : problem.blocks())
     if (b.kind == BlockKind::kSlide) (*x)[b.offset] = std::clamp((*x)[b.offset], b.lower, b.upper);
@@ -91,12 +100,7 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
       break;
     }
     if (!(inv_tau < kLargestInverseStep)) {
-      std::ostringstream os;
-      os << "the energy cannot be decreased further at double precision (step underflow at "
-            "residual "
-         << residual << ")";
-      report->status = SolverStatus::kFailed;
-      report->message = os.str();
+      AtFloor("step underflow at residual", residual, report);
       break;
     }
     const std::vector<int> held = ActiveStops(problem, *x, g);
@@ -136,12 +140,7 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
         const double e_trial = tangent.Assemble(x_new, &g_new, &H_new);
         const double r_trial = measure.Measure(x_new, g_new, H_new).residual;
         if (!(r_trial < residual)) {
-          std::ostringstream os;
-          os << "the energy cannot be decreased further at double precision (the measure "
-                "stays at its rounding floor, residual "
-             << residual << ")";
-          report->status = SolverStatus::kFailed;
-          report->message = os.str();
+          AtFloor("the measure stays at its rounding floor, residual", residual, report);
           break;
         }
         e_new = std::isfinite(e_trial) ? e + de : e_trial;

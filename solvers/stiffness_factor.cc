@@ -95,13 +95,7 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
 }
 
 VecX StiffnessFactor::SolveScaled(const VecX& rhs) const {
-  VecX b = scale_.cwiseProduct(rhs);
-  for (int i = 0; i < b.size(); ++i)
-    if (held_[i]) b[i] = 0;
-  VecX y = ldlt_.solve(b);
-  for (int i = 0; i < y.size(); ++i)
-    if (held_[i]) y[i] = 0;
-  return y;
+  return SolveScaledRaw(scale_.cwiseProduct(rhs));
 }
 
 VecX StiffnessFactor::SolveScaledRaw(const VecX& rhs) const {

@@ -29,25 +29,8 @@ using namespace jb::testing;
 
 using Case = NamedScene;
 
-// Small scenes with every joint type, law and support (as tests/models/problem_test.cc).
-std::vector<Case> Cases() {
-  std::vector<Case> cases = JointScenes(3);
-  const Section sec = IsoSection(1e3, 5e2, 2.0, 1.5);
-  {
-    Scene s = Chain(3, 2, sec);
-    s.joints = {Cylindrical(0, 1.0, Vec3(1, 0, 0), 30, 0.5, PivotLaw::kLinear),
-                Prismatic(Vec3(0, 1, 1), 20, 1e300, true)};
-    s.beams[1].rotation = Eigen::AngleAxisd(0.4, Vec3::UnitX()).toRotationMatrix();
-    s.beams[2].section.curvature0 = Vec3(0.3, -0.2, 0.1);
-    s.loads = {Load(LoadType::kDistributedForce, 0, Vec3(0, 0, -0.5)),
-               Load(LoadType::kTipForce, 1, Vec3(0.1, 0.2, 0.3)),
-               Load(LoadType::kTipMoment, 2, Vec3(0.0, 0.3, 0.5))};
-    cases.push_back({"ThreeBeamsMixed", s});
-    s.kinematics = Kinematics::kHelicoidal;
-    cases.push_back({"ThreeBeamsMixedHelicoidal", s});
-  }
-  return cases;
-}
+// Every joint type, law, support, load and kinematics (tests/test_scenes.h).
+std::vector<Case> Cases() { return CoverageScenes(); }
 
 // Residual and Jacobian (CRS, Ceres' tangent columns) that Ceres sees at x.
 struct CeresEvaluation {
