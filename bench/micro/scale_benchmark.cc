@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: MIT
+// Time and peak memory against N up to 1e5 elements (issue 9, "Scale"): a cantilever of length
+// 1 under a unit tip force (EA = GA = 1e4, EI = GJ = 1, a Bisshopp-Drucker elastica), solved by
+// each solver with default options from the reference state, one solve per size, sizes in
+// increasing order:
+//
+//   ./build/jointbench_micro --benchmark_filter='Scale/newton-rtr'
+//
+// Counters: iterations, converged, peak_rss_mb (getrusage ru_maxrss of the process: the sizes
+// run in increasing order, so each row's value is that size's peak or an earlier, smaller one),
+// us_per_element_iteration (wall time / (N iterations)).
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include "models/problem.h"
+#include "solvers/solver.h"
+#include "tests/test_scenes.h"
+
+namespace jb::micro {
+namespace {
+
+double PeakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // kB on Linux
+}
+
+void Scale(benchmark::State& state, const std::string& name) {
+  const int n = static_cast<int>(state.range(0));
+  Scene s = testing::Chain(1, n, testing::IsoSection(1e4, 1e4, 1.0, 1.0));
+  s.loads = {testing::Load(LoadType::kTipForce, 0, Vec3(0, -1, 0))};
+  const Problem problem(s);
+  Report r;
+  for (auto _ : state) {
+    VecX x = problem.x_ref();
+    r = MakeSolver(name)->Solve(problem, SolverOptions{}, &x);
+  }
+  state.counters["iterations"] = r.iterations;
+  state.counters["converged"] = r.converged();
+  state.counters["peak_rss_mb"] = PeakRssMb();
+  state.counters["us_per_element_iteration"] =
+      r.iterations > 0 ? 1e6 * r.wall_seconds / (double(n) * r.iterations) : 0;
+}
+
+bool Register() {
+  for (const std::string& name : SolverNames())
+    benchmark::RegisterBenchmark(("Scale/" + name).c_str(), Scale, name)
+        ->Arg(1000)
+        ->Arg(10000)
+        ->Arg(100000)
+        ->Iterations(1)
+        ->Unit(benchmark::kSecond);
+  return true;
+}
+[[maybe_unused]] const bool kRegistered = Register();
+
+}  // namespace
+}  // namespace jb::micro
