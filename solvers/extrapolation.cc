@@ -104,6 +104,44 @@ VecX ProlongToRefinedMesh(const Problem& coarse, const VecX& x_coarse, const Pro
   return x;
 }
 
+VecX ExtrapolateState(const Problem& coarse, const VecX& x_coarse, const Problem& fine,
+                      const VecX& x_fine) {
+  VecX x = x_fine;
+  const auto fc = NodeFrames(coarse, x_coarse), ff = NodeFrames(fine, x_fine);
+  const auto& blocks = fine.blocks();
+  for (size_t b = 0; b < ff.size(); ++b) {
+    const BeamLayout& bl = fine.beams()[b];
+    const int n = bl.elements;
+    // Corrections at the shared nodes 0, 2, ..., n (node 0 of a later beam is the joint's frame).
+    std::vector<Vec3> dr(n / 2 + 1);
+    std::vector<Mat3> dR(n / 2 + 1);
+    for (int k = 0; k <= n / 2; ++k) {
+      dr[k] = (ff[b][2 * k].r_W - fc[b][k].r_W) / 3;
+      dR[k] = (ff[b][2 * k].q.toRotationMatrix() - fc[b][k].q.toRotationMatrix()) / 3;
+    }
+    for (int m = 1; m <= n; ++m) {
+      const Vec3 r_corr = m % 2 == 0 ? dr[m / 2] : 0.5 * (dr[m / 2] + dr[m / 2 + 1]);
+      const Mat3 R_corr = m % 2 == 0 ? dR[m / 2] : Mat3(0.5 * (dR[m / 2] + dR[m / 2 + 1]));
+      x.segment<3>(blocks[bl.PositionBlock(m)].offset) = ff[b][m].r_W + r_corr;
+      const Quat q(NearestRotation(ff[b][m].q.toRotationMatrix() + R_corr));
+      StoreQuat(q, x.data() + blocks[bl.QuaternionBlock(m)].offset);
+    }
+  }
+  auto extrapolate = [&](int fine_block, int coarse_block) {
+    const double a = x_fine[blocks[fine_block].offset];
+    const double c = x_coarse[coarse.blocks()[coarse_block].offset];
+    x[blocks[fine_block].offset] = (4 * a - c) / 3;
+  };
+  for (int k = 0; k < fine.num_joints(); ++k)
+    for (size_t i = 0; i < fine.joint_layout(k).coord_blocks.size(); ++i)
+      extrapolate(fine.joint_layout(k).coord_blocks[i], coarse.joint_layout(k).coord_blocks[i]);
+  if (fine.support().block >= 0) extrapolate(fine.support().block, coarse.support().block);
+  for (const Block& blk : blocks)  // an extrapolated slide stays within its stops
+    if (blk.kind == BlockKind::kSlide)
+      x[blk.offset] = std::clamp(x[blk.offset], blk.lower, blk.upper);
+  return x;
+}
+
 ExtrapolationResult SolveExtrapolated(const Scene& scene, const AssemblyOptions& options,
                                       const Solver& solver, const SolverOptions& solver_options,
                                       const std::function<VecX(const Problem&)>& start) {

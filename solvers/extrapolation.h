@@ -47,6 +47,14 @@ Scene RefinedScene(const Scene& scene, int elements_override);
 // quaternions; joint coordinates and the support angle are copied.
 VecX ProlongToRefinedMesh(const Problem& coarse, const VecX& x_coarse, const Problem& fine);
 
+// The whole extrapolated state on the fine mesh: at the nodes the two meshes share (fine node
+// 2k = coarse node k) positions (4 r_2N - r_N) / 3 and rotations the nearest rotation to
+// (4 R_2N - R_N) / 3; at the fine nodes between them the 2N values plus the mean of their
+// neighbours' corrections (an O(h^4) interpolation of an O(h^2) correction); joint coordinates
+// and the support angle extrapolated. Any case's error measure can then be taken on it.
+VecX ExtrapolateState(const Problem& coarse, const VecX& x_coarse, const Problem& fine,
+                      const VecX& x_fine);
+
 // Solves `scene` at N (the scene's counts, or options.elements_override) and at 2N with the
 // same solver and options, and extrapolates. The N solve starts from `start(problem)` when
 // given (a branch selector, e.g. a buckled mode shape), else from the reference state.

@@ -1,19 +1,19 @@
 // SPDX-License-Identifier: MIT
 #include "bench/cases/analytic_case.h"
 
+#include "solvers/extrapolation.h"
+
 namespace jb {
 
-CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options,
-                              int elements) const {
-  const Scene scene = BuildScene(elements);
+CaseOutcome AnalyticCase::SolveInSteps(const Solver& solver, const SolverOptions& options,
+                                       const Scene& scene, VecX* x) const {
   const int steps = LoadSteps();
   CaseOutcome out;
-  VecX x;
   Report total;
   for (int k = 1; k <= steps; ++k) {
-    Problem problem(scene, {0, double(k) / steps});
-    if (k == 1) x = InitialGuess(problem);
-    out.report = solver.Solve(problem, options, &x);
+    Problem problem(scene, {0, double(k) / steps, {}});
+    if (k == 1) *x = InitialGuess(problem);
+    out.report = solver.Solve(problem, options, x);
     total.iterations += out.report.iterations;
     total.energy_evaluations += out.report.energy_evaluations;
     total.gradient_evaluations += out.report.gradient_evaluations;
@@ -24,7 +24,6 @@ CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options
       out.applicable = false;
       return out;
     }
-    if (k == steps) out.error = Error(problem, x);
   }
   out.report.iterations = total.iterations;
   out.report.energy_evaluations = total.energy_evaluations;
@@ -32,6 +31,38 @@ CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options
   out.report.jacobian_evaluations = total.jacobian_evaluations;
   out.report.wall_seconds = total.wall_seconds;
   out.report.cpu_seconds = total.cpu_seconds;
+  return out;
+}
+
+CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options,
+                              int elements) const {
+  const Scene scene = BuildScene(elements);
+  VecX x;
+  CaseOutcome out = SolveInSteps(solver, options, scene, &x);
+  if (out.applicable) out.error = Error(Problem(scene), x);
+  return out;
+}
+
+CaseOutcome AnalyticCase::RunExtrapolated(const Solver& solver, const SolverOptions& options,
+                                          int elements) const {
+  const Scene scene = BuildScene(elements);
+  VecX x_coarse;
+  CaseOutcome out = SolveInSteps(solver, options, scene, &x_coarse);
+  if (!out.applicable) return out;
+  const Problem coarse(scene), fine(RefinedScene(scene, 0));
+  VecX x_fine = ProlongToRefinedMesh(coarse, x_coarse, fine);
+  const Report r = solver.Solve(fine, options, &x_fine);
+  const Report& c = out.report;
+  Report total = r;
+  total.iterations += c.iterations;
+  total.energy_evaluations += c.energy_evaluations;
+  total.gradient_evaluations += c.gradient_evaluations;
+  total.jacobian_evaluations += c.jacobian_evaluations;
+  total.wall_seconds += c.wall_seconds;
+  total.cpu_seconds += c.cpu_seconds;
+  if (!c.converged()) total.status = c.status;
+  out.report = total;
+  out.error = Error(fine, ExtrapolateState(coarse, x_coarse, fine, x_fine));
   return out;
 }
 

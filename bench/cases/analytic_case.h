@@ -23,6 +23,7 @@ namespace jb {
 struct CaseOutcome {
   Report report;
   double error = 0;        // the case's own error measure (dimensionless)
+  double signed_error = 0;  // cases with a scalar result (buckling): (value - exact) / exact
   bool applicable = true;  // false when the solver cannot treat this case (report says why)
 };
 
@@ -45,6 +46,18 @@ class AnalyticCase {
   // Solve and measure; cases that are not equilibria (buckling) override this.
   virtual CaseOutcome Run(const Solver& solver, const SolverOptions& options,
                           int elements) const;
+  // Richardson extrapolation (solvers/extrapolation.h): solve at N (as Run) and at 2N (every
+  // element halved, from the prolonged N solution, the full load at once), and measure Error
+  // on the extrapolated state (ExtrapolateState). The report sums both solves (iterations,
+  // evaluations, times); its status is the worse of the two.
+  virtual CaseOutcome RunExtrapolated(const Solver& solver, const SolverOptions& options,
+                                      int elements) const;
+
+ private:
+  // Solves `scene` in LoadSteps() warm-started steps from InitialGuess into *x and returns the
+  // summed report.
+  CaseOutcome SolveInSteps(const Solver& solver, const SolverOptions& options,
+                           const Scene& scene, VecX* x) const;
 };
 
 // Registry (bench/cases/registry.cc).

@@ -112,6 +112,20 @@ class ColumnBucklingCase : public AnalyticCase {
 
   double Error(const Problem&, const VecX&) const override { return 0; }  // see Run
 
+  // lambda_cr itself is extrapolated: (4 lambda_2N - lambda_N) / 3.
+  CaseOutcome RunExtrapolated(const Solver& solver, const SolverOptions& options,
+                              int elements) const override {
+    CaseOutcome coarse = Run(solver, options, elements), fine = Run(solver, options, 2 * elements);
+    CaseOutcome out = fine;
+    out.report.iterations += coarse.report.iterations;
+    out.report.wall_seconds += coarse.report.wall_seconds;
+    out.report.cpu_seconds += coarse.report.cpu_seconds;
+    if (!coarse.report.converged()) out.report.status = coarse.report.status;
+    const double l_c = Exact() * (1 + coarse.signed_error), l_f = Exact() * (1 + fine.signed_error);
+    out.error = std::abs((4 * l_f - l_c) / 3 - Exact()) / Exact();
+    return out;
+  }
+
   CaseOutcome Run(const Solver& solver, const SolverOptions& options,
                   int elements) const override {
     CaseOutcome out;
@@ -127,6 +141,7 @@ class ColumnBucklingCase : public AnalyticCase {
     out.report.status = r.found ? SolverStatus::kConverged : SolverStatus::kFailed;
     out.report.message = r.message;
     out.error = r.found ? std::abs(r.lambda_cr - Exact()) / Exact() : NAN;
+    out.signed_error = r.found ? (r.lambda_cr - Exact()) / Exact() : NAN;
     return out;
   }
 

@@ -9,7 +9,7 @@
 namespace jb {
 namespace {
 
-constexpr int kColumns = 19;
+constexpr int kColumns = 20;  // the 19 of earlier files (no `extrapolate`) are read too
 
 std::string Num(double v) {
   char buf[40];
@@ -35,7 +35,7 @@ std::string RunRow::Key() const {
 std::string RunCsvHeader() {
   return "case,solver,elements,tolerance,status,iterations,wall_seconds,error,residual,energy,"
          "cpu_seconds,wall_seconds_min,wall_seconds_max,repetitions,energy_evaluations,"
-         "gradient_evaluations,jacobian_evaluations,jobs,index";
+         "gradient_evaluations,jacobian_evaluations,jobs,index,extrapolate";
 }
 
 std::string ToCsvLine(const RunRow& r) {
@@ -45,7 +45,7 @@ std::string ToCsvLine(const RunRow& r) {
      << "," << Num(r.residual) << "," << Num(r.energy) << "," << Num(r.cpu_seconds) << ","
      << Num(r.wall_seconds_min) << "," << Num(r.wall_seconds_max) << "," << r.repetitions << ","
      << r.energy_evaluations << "," << r.gradient_evaluations << "," << r.jacobian_evaluations
-     << "," << r.jobs << "," << r.index;
+     << "," << r.jobs << "," << r.index << "," << (r.extrapolate ? 1 : 0);
   return os.str();
 }
 
@@ -65,7 +65,7 @@ std::vector<RunRow> ReadRunsCsv(const std::string& path) {
     }
     if (line.empty()) continue;
     const auto f = Split(line);
-    if (static_cast<int>(f.size()) != kColumns) {
+    if (static_cast<int>(f.size()) != kColumns && static_cast<int>(f.size()) != kColumns - 1) {
       pending_error.push_back(path + ":" + std::to_string(lineno) + ": expected " +
                               std::to_string(kColumns) + " columns, found " +
                               std::to_string(f.size()));
@@ -93,6 +93,7 @@ std::vector<RunRow> ReadRunsCsv(const std::string& path) {
       r.jacobian_evaluations = std::stol(f[16]);
       r.jobs = std::stoi(f[17]);
       r.index = std::stoi(f[18]);
+      r.extrapolate = f.size() > 19 && f[19] == "1";
       rows.push_back(r);
     } catch (const std::exception& e) {
       throw std::runtime_error(path + ":" + std::to_string(lineno) + ": bad number (" +

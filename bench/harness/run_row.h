@@ -30,6 +30,7 @@ struct RunRow {
   long energy_evaluations = 0, gradient_evaluations = 0, jacobian_evaluations = 0;
   int jobs = 1;
   int index = 0;
+  bool extrapolate = false;  // a Richardson row (N and 2N; `elements` is N)
 
   // The identity of a run: case, solver, elements, tolerance.
   std::string Key() const;

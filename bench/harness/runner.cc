@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "bench/harness/runner.h"
 
+#include "solvers/extrapolation.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -36,11 +38,24 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
   SolverOptions o = ss.options;
   o.tolerance = spec.tolerance;
   const auto solver = MakeSolver(ss.name);
-  if (!spec.scene) return MakeCase(spec.case_name)->Run(*solver, o, spec.elements);
+  if (!spec.scene)
+    return ss.extrapolate ? MakeCase(spec.case_name)->RunExtrapolated(*solver, o, spec.elements)
+                          : MakeCase(spec.case_name)->Run(*solver, o, spec.elements);
   const Scene scene = ReadSceneFile(spec.case_name);
+  CaseOutcome out;
+  if (ss.extrapolate) {  // both solves, total time; a scene has no exact solution to measure
+    const ExtrapolationResult r = SolveExtrapolated(scene, {spec.elements, 1.0, {}}, *solver, o);
+    out.report = r.fine;
+    out.report.iterations += r.coarse.iterations;
+    out.report.wall_seconds = r.wall_seconds;
+    out.report.cpu_seconds += r.coarse.cpu_seconds;
+    if (!r.coarse.converged()) out.report.status = r.coarse.status;
+    out.applicable = out.report.status != SolverStatus::kInvalidInput;
+    out.error = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
   Problem problem(scene, {spec.elements, 1.0, {}});
   VecX x = problem.x_ref();
-  CaseOutcome out;
   out.report = solver->Solve(problem, o, &x);
   out.applicable = out.report.status != SolverStatus::kInvalidInput;
   out.error = std::numeric_limits<double>::quiet_NaN();  // a scene has no exact solution
@@ -67,6 +82,7 @@ RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs) {
   row.tolerance = spec.tolerance;
   row.index = spec.index;
   row.jobs = jobs;
+  row.extrapolate = suite.solvers[spec.solver].extrapolate;
   const int reps = suite.repetitions;
   if (reps > 1 && suite.warmup) SolveOnce(suite, spec);
   std::vector<double> walls;

@@ -15,13 +15,14 @@ const Keys kSuiteKeys = {"name",       "cases",  "scenes",     "solvers", "meshe
                          "tolerances", "repetitions", "warmup", "max_seconds"};
 const Keys kSolverKeys = {"name",        "label",          "trust_region", "linear_solver",
                           "integrator",  "metric",         "max_iterations", "max_seconds",
-                          "max_elements"};
+                          "max_elements", "extrapolate"};
 
 std::string DefaultLabel(const SuiteSolver& s) {
   std::string label = s.name;
   if (s.options.trust_region == "dogleg") label += "-dogleg";
   if (s.options.integrator == "explicit") label += "-explicit";
   if (s.options.metric == "stiffness") label += "-stiffness";
+  if (s.extrapolate) label += "+extrapolate";
   return label;
 }
 
@@ -46,6 +47,7 @@ SuiteSolver ReadSolver(const Field& f, double max_seconds) {
     if (auto v = m.Optional("max_seconds")) s.options.max_seconds = Positive(*v, "a time cap");
     if (auto v = m.Optional("max_elements"))
       s.max_elements = PositiveInteger(*v, "an element count");
+    if (auto v = m.Optional("extrapolate")) s.extrapolate = Bool(*v);
   }
   if (s.label.empty()) s.label = DefaultLabel(s);
   return s;
@@ -173,7 +175,8 @@ nlohmann::json Suite::ToJson() const {
                             {"metric", s.options.metric},
                             {"max_iterations", s.options.max_iterations},
                             {"max_seconds", s.options.max_seconds},
-                            {"max_elements", s.max_elements}});
+                            {"max_elements", s.max_elements},
+                            {"extrapolate", s.extrapolate}});
   return {{"name", name},         {"file", file},           {"cases", cases},
           {"scenes", scenes},     {"solvers", solvers_json}, {"meshes", meshes},
           {"tolerances", tolerances}, {"repetitions", repetitions}, {"warmup", warmup}};

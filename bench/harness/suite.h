@@ -7,8 +7,11 @@
 //   name: my-suite
 //   cases: all | [case names]          (see `jointbench cases`)
 //   scenes: [scene files]              (optional; no exact solution: error = nan)
-//   solvers: [NAME | {name, label, trust_region, linear_solver, max_iterations, max_seconds,
-//                     max_elements}]    (all when omitted)
+//   solvers: [NAME | {name, label, trust_region, linear_solver, integrator, metric,
+//                     max_iterations, max_seconds, max_elements, extrapolate}]  (all when omitted)
+//   extrapolate: true gives Richardson rows (AnalyticCase::RunExtrapolated: N and 2N, the
+//   error of the extrapolated state, the time of both), labelled NAME+extrapolate, with
+//   extrapolate = 1 in runs.csv.
 //   meshes: [8, 16, ...]               elements per beam (scenes: --elements)
 //   tolerances: [1.0e-4, ...]
 //   repetitions: 1                     timed repetitions; the median is reported
@@ -30,6 +33,7 @@ struct SuiteSolver {
   std::string label;  // the `solver` column (default: name, plus "-dogleg" for dogleg)
   SolverOptions options;
   int max_elements = 1 << 30;  // meshes above this are not run with this solver
+  bool extrapolate = false;    // Richardson rows: N and 2N, the error of the extrapolated state
 };
 
 struct Suite {

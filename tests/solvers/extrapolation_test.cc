@@ -137,3 +137,32 @@ TEST(Extrapolation, CliWritesTheContractKeys) {
 
 }  // namespace
 }  // namespace jb
+
+namespace jb {
+namespace {
+
+// The harness path (AnalyticCase::RunExtrapolated): the case's own error measure on the whole
+// extrapolated state (ExtrapolateState) falls at order 4 for pure bending's max nodal error,
+// and the extrapolated critical load of the Euler column at order 4 as well.
+TEST(Extrapolation, CaseRunsMeasureTheExtrapolatedStateAtOrderFour) {
+  const auto solver = MakeSolver("newton-rtr");
+  SolverOptions o;
+  o.tolerance = 1e-13;
+  for (const char* name : {"pure-bending-quarter", "cantilever-tip-load-1", "euler-column"}) {
+    const auto c = MakeCase(name);
+    double e[2], plain[2];
+    for (int i = 0; i < 2; ++i) {
+      const CaseOutcome x = c->RunExtrapolated(*solver, o, 16 << i);
+      ASSERT_TRUE(x.report.converged()) << name << "\n" << x.report.FullReport();
+      e[i] = x.error;
+      plain[i] = c->Run(*solver, o, 32 << i).error;  // the 2N solve alone
+    }
+    std::printf("%s: extrapolated %.3g, %.3g (order %.2f); 2N alone %.3g, %.3g\n", name, e[0],
+                e[1], std::log2(e[0] / e[1]), plain[0], plain[1]);
+    EXPECT_GT(std::log2(e[0] / e[1]), 3.5) << name;
+    EXPECT_LT(e[1], 0.05 * plain[1]) << name;
+  }
+}
+
+}  // namespace
+}  // namespace jb

@@ -72,6 +72,43 @@ TEST(Runner, WritesRowsAndRecordAndIsReproducible) {
   EXPECT_EQ(r2.rows[0].jobs, 2);
 }
 
+// A suite solver entry with `extrapolate: true` gives its own rows (label "+extrapolate",
+// column extrapolate = 1), with the error of the extrapolated state, far below the plain row's
+// at the same N, and the time of both solves; runs.csv reads back with the column, and a file
+// of the 19 earlier columns still reads (extrapolate = 0).
+TEST(Runner, ExtrapolatedRowsAreTheirOwnAndReadBack) {
+  const Suite s = ReadSuiteString(
+      "name: x\ncases: [pure-bending-quarter]\nsolvers: [newton-rtr, {name: newton-rtr, "
+      "extrapolate: true}]\nmeshes: [16]\ntolerances: [1.0e-12]\n",
+      "x.yaml");
+  ASSERT_EQ(s.solvers.size(), 2u);
+  EXPECT_EQ(s.solvers[1].label, "newton-rtr+extrapolate");
+  RunnerOptions o;
+  o.out_dir = TempDir("extrapolate");
+  const RunnerResult r = RunSuite(s, o);
+  ASSERT_EQ(r.rows.size(), 2u);
+  const RunRow& plain = r.rows[0].extrapolate ? r.rows[1] : r.rows[0];
+  const RunRow& extra = r.rows[0].extrapolate ? r.rows[0] : r.rows[1];
+  EXPECT_TRUE(extra.extrapolate);
+  EXPECT_EQ(extra.solver, "newton-rtr+extrapolate");
+  EXPECT_EQ(extra.status, "converged");
+  EXPECT_LT(extra.error, 1e-3 * plain.error);
+  EXPECT_GT(extra.iterations, plain.iterations);  // both solves
+  const std::vector<RunRow> back = ReadRunsCsv(o.out_dir + "/runs.csv");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].extrapolate + back[1].extrapolate, 1);
+  const std::string old = o.out_dir + "/old.csv";
+  {
+    std::ofstream f(old);
+    std::string header = RunCsvHeader(), line = ToCsvLine(plain);
+    f << header.substr(0, header.rfind(',')) << "\n" << line.substr(0, line.rfind(',')) << "\n";
+  }
+  const std::vector<RunRow> old_rows = ReadRunsCsv(old);
+  ASSERT_EQ(old_rows.size(), 1u);
+  EXPECT_FALSE(old_rows[0].extrapolate);
+  EXPECT_EQ(old_rows[0].error, plain.error);
+}
+
 TEST(Runner, ShardsPartitionTheSuiteAndResumeSkipsFinishedRows) {
   RunnerOptions o;
   o.out_dir = TempDir("full");
