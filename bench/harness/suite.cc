@@ -118,7 +118,8 @@ Suite ReadSuiteFile(const std::string& path) {
   return ReadSuiteString(ReadTextFile(path, "a readable YAML suite file"), path);
 }
 
-// Every case with every solver, each with its own default iteration caps (Solver::Caps), which
+// Every case with every solver, plus Richardson rows of newton-rtr (N and 2N, N <= 512), each
+// with its own default iteration caps (Solver::Caps), which
 // keep the accuracy columns reproducible; a time cap of 20 s per run is only a safety net (a
 // run it stops is recorded as max_time).
 Suite DefaultSuite() {
@@ -126,6 +127,10 @@ Suite DefaultSuite() {
   s.name = "default";
   s.cases = CaseNames();
   for (const auto& n : SolverNames()) s.solvers.push_back(Builtin(n, 1024, 20));
+  SuiteSolver richardson = Builtin("newton-rtr", 512, 20);  // 2N <= 1024
+  richardson.extrapolate = true;
+  richardson.label = "newton-rtr+extrapolate";
+  s.solvers.push_back(richardson);
   s.meshes = {8, 16, 32, 64, 128, 256, 512, 1024};
   s.tolerances = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
   s.repetitions = 1;
