@@ -476,14 +476,7 @@ void GradientFlowSolver::DoSolve(const Problem& problem, const SolverOptions& op
   int iteration = 0;
   report->status = SolverStatus::kConverged;
   while (residual > options.tolerance) {
-    if (iteration >= options.max_iterations) {
-      report->status = SolverStatus::kMaxIterations;
-      break;
-    }
-    if (Seconds(start) >= options.max_seconds) {
-      report->status = SolverStatus::kMaxTime;
-      break;
-    }
+    if (CapReached(options, iteration, Seconds(start), report)) break;
     const double gd = Direction(problem, *x, &ws);
     if (!(gd > 0) || !std::isfinite(gd)) {
       report->status = SolverStatus::kFailed;

@@ -91,14 +91,7 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
   int iteration = 0;
   report->status = SolverStatus::kConverged;
   while (residual > options.tolerance) {
-    if (iteration >= options.max_iterations) {
-      report->status = SolverStatus::kMaxIterations;
-      break;
-    }
-    if (Seconds(start) >= options.max_seconds) {
-      report->status = SolverStatus::kMaxTime;
-      break;
-    }
+    if (CapReached(options, iteration, Seconds(start), report)) break;
     if (!(inv_tau < kLargestInverseStep)) {
       AtFloor("step underflow at residual", residual, report);
       break;

@@ -33,6 +33,27 @@ bool SolverOptions::IsValid(std::string* error) const {
   return true;
 }
 
+void Report::AddCounts(const Report& o) {
+  iterations += o.iterations;
+  energy_evaluations += o.energy_evaluations;
+  gradient_evaluations += o.gradient_evaluations;
+  jacobian_evaluations += o.jacobian_evaluations;
+  wall_seconds += o.wall_seconds;
+  cpu_seconds += o.cpu_seconds;
+}
+
+bool CapReached(const SolverOptions& options, int iteration, double seconds, Report* report) {
+  if (iteration >= options.max_iterations) {
+    report->status = SolverStatus::kMaxIterations;
+    return true;
+  }
+  if (seconds >= options.max_seconds) {
+    report->status = SolverStatus::kMaxTime;
+    return true;
+  }
+  return false;
+}
+
 std::string ToString(SolverStatus s) {
   switch (s) {
     case SolverStatus::kConverged: return "converged";

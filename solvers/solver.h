@@ -57,6 +57,8 @@ struct Report {
   std::vector<double> residual_trajectory, energy_trajectory;
 
   bool converged() const { return status == SolverStatus::kConverged; }
+  // Adds other's iterations, evaluation counts and times (a solve made of several solves).
+  void AddCounts(const Report& other);
   std::string BriefReport() const;
   std::string FullReport() const;
   nlohmann::json ToJson() const;
@@ -66,6 +68,10 @@ struct SolverCaps {
   int max_iterations;
   double max_seconds;
 };
+
+// The iteration and time caps of an iterative solver: true (and report->status set to
+// kMaxIterations or kMaxTime) when `iteration` or `seconds` has reached options' cap.
+bool CapReached(const SolverOptions& options, int iteration, double seconds, Report* report);
 
 class Solver {
  public:

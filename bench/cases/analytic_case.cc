@@ -9,28 +9,18 @@ CaseOutcome AnalyticCase::SolveInSteps(const Solver& solver, const SolverOptions
                                        const Scene& scene, VecX* x) const {
   const int steps = LoadSteps();
   CaseOutcome out;
-  Report total;
+  Report earlier;  // the counts of the steps before the last
   for (int k = 1; k <= steps; ++k) {
     Problem problem(scene, {0, double(k) / steps, {}});
     if (k == 1) *x = InitialGuess(problem);
+    if (k > 1) earlier.AddCounts(out.report);
     out.report = solver.Solve(problem, options, x);
-    total.iterations += out.report.iterations;
-    total.energy_evaluations += out.report.energy_evaluations;
-    total.gradient_evaluations += out.report.gradient_evaluations;
-    total.jacobian_evaluations += out.report.jacobian_evaluations;
-    total.wall_seconds += out.report.wall_seconds;
-    total.cpu_seconds += out.report.cpu_seconds;
     if (out.report.status == SolverStatus::kInvalidInput) {
       out.applicable = false;
       return out;
     }
   }
-  out.report.iterations = total.iterations;
-  out.report.energy_evaluations = total.energy_evaluations;
-  out.report.gradient_evaluations = total.gradient_evaluations;
-  out.report.jacobian_evaluations = total.jacobian_evaluations;
-  out.report.wall_seconds = total.wall_seconds;
-  out.report.cpu_seconds = total.cpu_seconds;
+  out.report.AddCounts(earlier);  // the last step's status and state, every step's counts
   return out;
 }
 
@@ -51,17 +41,10 @@ CaseOutcome AnalyticCase::RunExtrapolated(const Solver& solver, const SolverOpti
   if (!out.applicable) return out;
   const Problem coarse(scene), fine(RefinedScene(scene, 0));
   VecX x_fine = ProlongToRefinedMesh(coarse, x_coarse, fine);
-  const Report r = solver.Solve(fine, options, &x_fine);
-  const Report& c = out.report;
-  Report total = r;
-  total.iterations += c.iterations;
-  total.energy_evaluations += c.energy_evaluations;
-  total.gradient_evaluations += c.gradient_evaluations;
-  total.jacobian_evaluations += c.jacobian_evaluations;
-  total.wall_seconds += c.wall_seconds;
-  total.cpu_seconds += c.cpu_seconds;
-  if (!c.converged()) total.status = c.status;
-  out.report = total;
+  const Report coarse_report = out.report;
+  out.report = solver.Solve(fine, options, &x_fine);
+  out.report.AddCounts(coarse_report);
+  if (!coarse_report.converged()) out.report.status = coarse_report.status;
   out.error = Error(fine, ExtrapolateState(coarse, x_coarse, fine, x_fine));
   return out;
 }

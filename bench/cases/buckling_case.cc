@@ -117,9 +117,7 @@ class ColumnBucklingCase : public AnalyticCase {
                               int elements) const override {
     CaseOutcome coarse = Run(solver, options, elements), fine = Run(solver, options, 2 * elements);
     CaseOutcome out = fine;
-    out.report.iterations += coarse.report.iterations;
-    out.report.wall_seconds += coarse.report.wall_seconds;
-    out.report.cpu_seconds += coarse.report.cpu_seconds;
+    out.report.AddCounts(coarse.report);
     if (!coarse.report.converged()) out.report.status = coarse.report.status;
     const double l_c = Exact() * (1 + coarse.signed_error), l_f = Exact() * (1 + fine.signed_error);
     out.error = std::abs((4 * l_f - l_c) / 3 - Exact()) / Exact();

@@ -46,9 +46,8 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
   if (ss.extrapolate) {  // both solves, total time; a scene has no exact solution to measure
     const ExtrapolationResult r = SolveExtrapolated(scene, {spec.elements, 1.0, {}}, *solver, o);
     out.report = r.fine;
-    out.report.iterations += r.coarse.iterations;
-    out.report.wall_seconds = r.wall_seconds;
-    out.report.cpu_seconds += r.coarse.cpu_seconds;
+    out.report.AddCounts(r.coarse);
+    out.report.wall_seconds = r.wall_seconds;  // both solves and the prolongation
     if (!r.coarse.converged()) out.report.status = r.coarse.status;
     out.applicable = out.report.status != SolverStatus::kInvalidInput;
     out.error = std::numeric_limits<double>::quiet_NaN();
