@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include "models/chord_retraction.h"
 #include "solvers/buckling.h"
 
 #include "solvers/convergence.h"
@@ -56,7 +57,7 @@ double NearestEigenvalue(const StiffnessFactor& factor, const std::vector<int>& 
   return mu;
 }
 
-// Plain Newton steps x <- Retract(x, -H^-1 g) with the exact tangent (which may be indefinite)
+// Plain Newton steps x <- R(x, -H^-1 g) (models/chord_retraction.h) with the exact tangent (which may be indefinite)
 // down to the rounding floor of the convergence measure: the geometric stiffness enters H
 // through the stress of the state x, so mu(lambda) is resolved only as well as x(lambda) is
 // (with the solver's tolerance 1e-10 alone, a warm start from a load 1e-7 lambda away already
@@ -66,6 +67,7 @@ bool NewtonOnPath(const Problem& problem, const SolverOptions& so, VecX* x,
                   BucklingResult* result) {
   const ConvergenceMeasure measure(problem);
   StiffnessFactor factor(problem, measure.tangent().pattern());
+  const ChordRetraction retraction(problem, measure.tangent().pattern());
   VecX g, next, y = *x;
   SparseMatrix H;
   double last = std::numeric_limits<double>::infinity();
@@ -83,7 +85,7 @@ bool NewtonOnPath(const Problem& problem, const SolverOptions& so, VecX* x,
     if (!step.allFinite()) return false;
     if (r <= so.tolerance) *x = y;  // a converged state to fall back on
     last = r;
-    Retract(problem, y, step, &next);
+    retraction.Retract(y, step, &next);
     y.swap(next);
   }
   return false;

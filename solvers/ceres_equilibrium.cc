@@ -15,6 +15,8 @@
 #include "solvers/ceres_common.h"
 #include "solvers/newton_rtr.h"
 #include "solvers/residual.h"
+#include "solvers/slide_bounds.h"
+#include "models/chord_retraction.h"
 
 namespace jb {
 namespace {
@@ -255,12 +257,6 @@ bool PushedOutward(const Block& b, double value, double gradient) {
   return AtBound(b, value) && ((value > 0 && gradient < 0) || (value < 0 && gradient > 0));
 }
 
-void ClampSlides(const Problem& problem, VecX* x) {
-  for (const Block& b : problem.blocks())
-    if (b.kind == BlockKind::kSlide)
-      (*x)[b.offset] = std::clamp((*x)[b.offset], b.lower, b.upper);
-}
-
 // ---- Newton phase ----------------------------------------------------------------------------
 
 // The Newton step xi (tangent coordinates of Retract: omega for quaternions) at the point where
@@ -328,7 +324,8 @@ struct NewtonResult {
   std::string stop;  // why the phase ended
 };
 
-// Full Newton steps x <- Retract(x, xi), deliberately without a merit function: from a
+// Full Newton steps x <- R(x, xi) (the chord-rotating retraction, models/chord_retraction.h),
+// deliberately without a merit function: from a
 // stress-free start a large deflection makes the first steps overshoot through the stiff
 // (axial, shear) modes, the residual rising by 1e4 before falling (header comment), and any
 // monotone acceptance rejects exactly those steps. A watchdog ends the phase when the smallest
@@ -346,6 +343,7 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
   constexpr double kRoundingStep = 1e-11;  // measured at the floor: 1e-15 .. 1e-13
   const Clock::time_point t0 = Clock::now();
   System system(problem);
+  const ChordRetraction retraction(problem, measure.tangent().pattern());
   NewtonResult out;
   VecX best = *x;
   double best_r = std::numeric_limits<double>::infinity(), largest_since_best = 0;
@@ -382,7 +380,7 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
       break;
     }
     largest_since_best = std::max(largest_since_best, StepSize(problem, xi));
-    Retract(problem, *x, xi, &next);
+    retraction.Retract(*x, xi, &next);
     ClampSlides(problem, &next);
     *x = next;
   }

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "solvers/convergence.h"
+#include "solvers/slide_bounds.h"
+#include "models/chord_retraction.h"
 #include "solvers/residual.h"
 #include "solvers/stiffness_factor.h"
 
@@ -34,11 +36,6 @@ void AtFloor(const char* why, double residual, Report* report) {
   report->message = os.str();
 }
 
-void ClampSlides(const Problem& problem, VecX* x) {
-  for (const Block& b : problem.blocks())
-    if (b.kind == BlockKind::kSlide) (*x)[b.offset] = std::clamp((*x)[b.offset], b.lower, b.upper);
-}
-
 }  // namespace
 
 void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const SolverOptions& options,
@@ -49,12 +46,15 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
   const TangentModel& tangent = measure.tangent();
   StiffnessFactor factor(problem, tangent.pattern());
   factor.set_shift_metric(G);
+  const ChordRetraction retraction(problem, tangent.pattern());
   ClampSlides(problem, x);
 
   VecX g, g_new, xi, x_new(x->size());
   SparseMatrix H, H_new;
   double e = tangent.Assemble(*x, &g, &H);
   double residual = measure.Measure(*x, g, H).residual;
+  // The step's matrix is the pull-back Hessian for the chord retraction; the measure keeps K.
+  retraction.AddCurvature(*x, g, &H);
   double inv_tau = 0;
   auto record = [&](int iteration) {
     if (options.record_trajectory) {
@@ -96,22 +96,28 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
       AtFloor("step underflow at residual", residual, report);
       break;
     }
-    const std::vector<int> held = ActiveStops(problem, *x, g);
+    std::vector<int> held = ActiveStops(problem, *x, g);
     ++report->jacobian_evaluations;
     if (!factor.Factorize(H, held, inv_tau) || !factor.positive_definite()) {
       inv_tau *= 8;
       continue;
     }
     xi = -factor.ToTangent(factor.SolveScaled(g));
-    for (const Block& b : problem.blocks()) {  // slides stop at their stops
-      if (b.kind != BlockKind::kSlide) continue;
-      const double v = (*x)[b.offset];
-      double& d = xi[b.tangent_offset];
-      d = std::clamp(v + d, b.lower, b.upper) - v;
+    bool definite = true;
+    for (std::vector<int> blocked = BlockedSlides(problem, *x, xi, held);
+         definite && !blocked.empty(); blocked = BlockedSlides(problem, *x, xi, held)) {
+      held.insert(held.end(), blocked.begin(), blocked.end());
+      definite = factor.Factorize(H, held, inv_tau) && factor.positive_definite();
+      if (definite) xi = -factor.ToTangent(factor.SolveScaled(g));
     }
+    if (!definite) {
+      inv_tau *= 8;
+      continue;
+    }
+    xi *= FractionToBoundary(problem, *x, VecX::Ones(xi.size()), xi);  // slides stop at stops
     const double slope = g.dot(xi);
     const double model = slope + 0.5 * xi.dot(H.selfadjointView<Eigen::Lower>() * xi);
-    Retract(problem, *x, xi, &x_new);
+    retraction.Retract(*x, xi, &x_new);
     ClampSlides(problem, &x_new);
     const double rounding = kRoundingRegime * kEps *
                             std::max(std::abs(e), problem.force_scale() * problem.length_scale());
@@ -136,6 +142,7 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
           AtFloor("the measure stays at its rounding floor, residual", residual, report);
           break;
         }
+        retraction.AddCurvature(x_new, g_new, &H_new);
         e_new = std::isfinite(e_trial) ? e + de : e_trial;
         ++iteration;
         x->swap(x_new);
@@ -161,6 +168,7 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
     const double cap = inverse_step_cap(ActiveStops(problem, *x, g));
     if (cap > 0) inv_tau = std::min(inv_tau, cap);
     residual = measure.Measure(*x, g, H).residual;
+    retraction.AddCurvature(*x, g, &H);
     record(iteration);
   }
   report->iterations = iteration;

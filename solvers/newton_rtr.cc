@@ -8,7 +8,10 @@
 #include <limits>
 #include <sstream>
 
+#include "models/chord_retraction.h"
 #include "models/energy_model.h"
+#include "solvers/convergence.h"
+#include "solvers/slide_bounds.h"
 
 namespace jb {
 namespace {
@@ -106,22 +109,13 @@ Step Subproblem(const Local& l, const VecX& scale, const VecX& w, double radius,
   return s;
 }
 
-void Linearise(const Problem& problem, const TangentModel& tangent, const VecX& x,
-               const VecX& scale, Local* l) {
+void Linearise(const Problem& problem, const TangentModel& tangent,
+               const ChordRetraction& retraction, const VecX& x, const VecX& scale, Local* l) {
   l->energy = tangent.Assemble(x, &l->g, &l->H);
+  retraction.AddCurvature(x, l->g, &l->H);
   l->held = ActiveStops(problem, x, l->g);
   l->g_hat = scale.cwiseProduct(l->g);
   for (int i : l->held) l->g_hat[i] = 0;
-}
-
-// Clamps the slides of the trial point into their bounds and the step accordingly.
-void ClampSlides(const Problem& problem, const VecX& x, const VecX& scale, VecX* p) {
-  for (const Block& b : problem.blocks()) {
-    if (b.kind != BlockKind::kSlide) continue;
-    const int i = b.tangent_offset;
-    const double v = x[b.offset], next = std::clamp(v + scale[i] * (*p)[i], b.lower, b.upper);
-    (*p)[i] = (next - v) / scale[i];
-  }
 }
 
 }  // namespace
@@ -130,6 +124,8 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
                                  const TrustRegionSettings& settings, VecX* x, Report* report) {
   const Clock::time_point t0 = Clock::now();
   const TangentModel tangent(problem);
+  const ChordRetraction retraction(problem, tangent.pattern());
+  const ConvergenceMeasure conv(problem);
   const EnergyModel energy(problem);
   StiffnessFactor factor(problem, tangent.pattern());
   const VecX scale = TangentScale(problem), w = MeshWeights(problem);
@@ -139,7 +135,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   TrustRegionResult out;
   double radius = settings.initial_radius;
   Local l;
-  Linearise(problem, tangent, *x, scale, &l);
+  Linearise(problem, tangent, retraction, *x, scale, &l);
   bool last_newton = false;
   for (;;) {
     factor.Factorize(l.H, l.held);
@@ -150,6 +146,10 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
       step.newton = true;
       measure = MaxNorm(step.p);
     }
+    // The step is Newton's for H + C (the chord retraction's curvature); the stop is decided by
+    // the convergence measure itself (K alone), as Solver::Solve reports it.
+    if (measure <= std::max(10 * options.tolerance, settings.handoff))
+      measure = conv.Measure(*x).residual;
     if (options.record_trajectory) {
       report->residual_trajectory.push_back(measure);
       report->energy_trajectory.push_back(l.energy);
@@ -176,10 +176,30 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
       break;
     }
     if (!step.newton || Norm(w, step.p) > radius) step = Subproblem(l, scale, w, radius, &factor);
-    ClampSlides(problem, *x, scale, &step.p);
+    for (std::vector<int> blocked = BlockedSlides(problem, *x, step.p, l.held); !blocked.empty();
+         blocked = BlockedSlides(problem, *x, step.p, l.held)) {
+      for (int i : blocked) {
+        l.held.push_back(i);
+        l.g_hat[i] = 0;
+      }
+      factor.Factorize(l.H, l.held);
+      step = Step{};
+      if (factor.positive_definite()) {
+        step.p = -factor.SolveScaled(l.g);
+        step.newton = true;
+      }
+      if (!step.newton || Norm(w, step.p) > radius)
+        step = Subproblem(l, scale, w, radius, &factor);
+    }
+    const double alpha = FractionToBoundary(problem, *x, scale, step.p);
+    if (alpha < 1) {
+      step.p *= alpha;
+      step.newton = false;
+    }
     const double predicted = ModelDecrease(l, scale, step.p);
     VecX trial;
-    Retract(problem, *x, factor.ToTangent(step.p), &trial);
+    retraction.Retract(*x, factor.ToTangent(step.p), &trial);
+    ClampSlides(problem, &trial);
     const double e_trial = energy.Energy(trial);
     // The rounding of J_0: a sum of terms that nearly cancel (stored energy against the work of
     // the loads) is resolved to a few eps times their size, F_s L, not eps |J_0| (measured on
@@ -191,7 +211,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
                   problem.force_scale() * problem.length_scale()});
     const double rho = (e_trial - l.energy) / predicted;
     const bool noise = std::abs(predicted) < resolution;
-    const bool accept = std::isfinite(e_trial) && (noise ? step.newton : rho > 0.1);
+    const bool accept = std::isfinite(e_trial) && (noise ? step.newton : predicted < 0 && rho > 0.1);
     const double pnorm = Norm(w, step.p);
     if (!accept || (!noise && !(rho >= 0.25)))
       radius = 0.25 * pnorm;
@@ -201,7 +221,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     last_newton = accept && step.newton;
     if (accept) {
       *x = trial;
-      Linearise(problem, tangent, *x, scale, &l);
+      Linearise(problem, tangent, retraction, *x, scale, &l);
     }
     if (radius < 1e-15) {
       out.stop = "trust region collapsed";

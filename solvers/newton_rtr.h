@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // newton-rtr (DESIGN.md §3.4): Riemannian trust-region Newton on J_0 with the exact tangent
-// stiffness (models/tangent_model.h) and the retraction of models/problem.h.
+// stiffness (models/tangent_model.h) plus the curvature of the chord-rotating retraction
+// (models/chord_retraction.h), with which it steps.
 //
 // One iteration at x, in the dimensionless coordinates of solvers/stiffness_factor.h (the
 // trust region is a ball |p|_2 <= Delta in positions / L and radians):
@@ -15,7 +16,9 @@
 //      case (g nearly orthogonal to the negative mode: a compressed column on its straight
 //      path) the step is completed to the boundary along the negative mode, from inverse
 //      iteration with the last factorisation;
-//   4. slides are clamped into their bounds; rho = actual / predicted decrease of J_0; the
+//   4. a slide on its stop that the step pushes outward is held and the step recomputed; a
+//      step that would cross a stop is shortened to reach it (fraction to the boundary,
+//      solvers/slide_bounds.h); rho = actual / predicted decrease of J_0; the
 //      step is accepted when rho > 1/10, Delta shrinks to |p|/4 when rho < 1/4 and doubles
 //      when rho > 3/4 at the boundary. Where the predicted decrease is below the rounding of
 //      J_0 (~1e-14 |J_0|) a Newton step with a positive definite H is accepted as it is: there
@@ -58,8 +61,8 @@ class NewtonRtrSolver : public Solver {
     return "Riemannian trust-region Newton, exact sparse tangent stiffness, inertia-corrected "
            "steps (More-Sorensen shifts of the LDL^T)";
   }
-  // 5000: its steps grow with the slenderness EA L^2 / EI (43, 187, 926 on two_link_pivot.yaml
-  // with EA = GA = 1e4, 1e6, 1e8), the second-order stretch of the additive retraction.
+  // 5000 steps (it takes 5-6 on two_link_pivot.yaml with EA L^2/EI = 1e4 ... 1e10:
+  // docs/solver-performance.md), 600 s.
   SolverCaps Caps() const override { return {5000, 600}; }
 
  private:

@@ -218,13 +218,14 @@ TEST(CeresEquilibrium, ConvergesQuadraticallyOnTheTwoLinkPivot) {
   std::printf("[two-link pivot] %s\n  %s\n  residuals:%s\n", s.report.BriefReport().c_str(),
               s.report.message.c_str(), Trajectory(s.report).c_str());
   ASSERT_TRUE(s.report.converged()) << s.report.FullReport();
-  // newton-rtr's globalisation steps (~50 on this scene, counted), then a few Newton steps.
-  EXPECT_LE(s.report.iterations, 70);
-  // Quadratic convergence in the tail (the Newton correction below 1e-4): r_{k+1} <= C r_k^1.8.
+  // newton-rtr's globalisation steps (4 on this scene with the chord retraction, 50 with the
+  // additive one), then a few Newton steps.
+  EXPECT_LE(s.report.iterations, 12);
+  // Quadratic convergence in the tail (the Newton correction below 1e-2): r_{k+1} <= C r_k^1.8.
   const std::vector<double>& r = s.report.residual_trajectory;
   int tail = 0;
   for (size_t k = 0; k + 1 < r.size(); ++k) {
-    if (!(r[k] < 1e-4) || !(r[k + 1] > 1e-14) || r[k + 1] == r[k]) continue;  // rejections repeat
+    if (!(r[k] < 1e-2) || !(r[k + 1] > 1e-14) || r[k + 1] == r[k]) continue;  // rejections repeat
     EXPECT_LE(r[k + 1], 10 * std::pow(r[k], 1.8)) << Trajectory(s.report);
     ++tail;
   }

@@ -3,6 +3,8 @@
 //   * every solver with its default options on every example scene converges, to the tip of
 //     newton-rtr within 10x the tolerance, and newton-rtr reports a stable state;
 //   * newton-rtr converges quadratically near the solution: r_{k+1} <= C r_k^1.8;
+//   * its steps, and those of ceres-equilibrium and the implicit flows, do not grow with the
+//     slenderness (EA L^2/EI = 1e4 ... 1e8) or the mesh (N = 16, 256);
 //   * the measure certifies right states of stiff and fine models, where the force residual
 //     cannot: a cantilever with EA L^2/EI = GA L^2/EI = 1e10 at N = 256 and one of 1e4
 //     elements reach 1e-11, and the tip is the closed form's to the discretisation error.
@@ -43,6 +45,38 @@ TEST(NewtonRtr, EverySolverWithDefaultOptionsOnEveryExampleScene) {
   }
 }
 
+// The chord-rotating retraction (models/chord_retraction.h): a step that turns the links does
+// not stretch them, so Newton's step count does not grow with the slenderness EA L^2 / EI or
+// the mesh (with the additive retraction newton-rtr took 43, 187, 926 steps at EA = 1e4, 1e6,
+// 1e8, N = 32, and the implicit flows ~1400). Every Newton-class solver and both implicit flows
+// reach the tolerance 1e-10 of the measure within 12 steps, at the tip of newton-rtr.
+TEST(NewtonRtr, StepsDoNotGrowWithSlendernessOrMesh) {
+  const Scene base = ReadSceneFile(std::string(JB_SOURCE_DIR) + "/data/scenes/two_link_pivot.yaml");
+  for (double EA : {1e4, 1e6, 1e8}) {
+    Scene scene = base;
+    for (BeamSpec& b : scene.beams) {
+      b.section.EA = EA;
+      b.section.GA1 = b.section.GA2 = EA;
+    }
+    for (int N : {16, 256}) {
+      const Problem p(scene, {N});
+      SolverOptions o;
+      VecX x_rtr = p.x_ref();
+      const Report ref = NewtonRtrSolver().Solve(p, o, &x_rtr);
+      ASSERT_TRUE(ref.converged()) << EA << " " << N << "\n" << ref.FullReport();
+      for (const char* name : {"newton-rtr", "ceres-equilibrium", "gradient-flow-h1",
+                               "gradient-flow-l2"}) {
+        VecX x = p.x_ref();
+        const Report r = MakeSolver(name)->Solve(p, o, &x);
+        EXPECT_TRUE(r.converged()) << name << " EA " << EA << " N " << N << "\n" << r.FullReport();
+        EXPECT_LE(r.iterations, 12) << name << " EA " << EA << " N " << N;
+        EXPECT_LE((Tip(p, x) - Tip(p, x_rtr)).norm(), 10 * o.tolerance * p.length_scale())
+            << name << " EA " << EA << " N " << N;
+      }
+    }
+  }
+}
+
 TEST(NewtonRtr, ConvergesQuadraticallyNearTheSolution) {
   for (const char* f : {"two_link_pivot.yaml", "cantilever_moment.yaml", "cylindrical.yaml"}) {
     const Problem p(ReadSceneFile(std::string(JB_SOURCE_DIR) + "/data/scenes/" + f));
@@ -55,7 +89,7 @@ TEST(NewtonRtr, ConvergesQuadraticallyNearTheSolution) {
     const std::vector<double>& t = r.residual_trajectory;
     int tail = 0;
     for (size_t k = 0; k + 1 < t.size(); ++k) {
-      if (!(t[k] < 1e-4) || !(t[k + 1] > 1e-15) || t[k + 1] == t[k]) continue;  // rejections repeat
+      if (!(t[k] < 1e-3) || !(t[k + 1] > 1e-14) || t[k + 1] == t[k]) continue;  // rejections repeat
       EXPECT_LE(t[k + 1], 10 * std::pow(t[k], 1.8)) << f << " step " << k;
       ++tail;
     }

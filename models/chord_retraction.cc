@@ -1,0 +1,246 @@
+// SPDX-License-Identifier: MIT
+#include "models/chord_retraction.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "models/rotation.h"
+
+namespace jb {
+namespace {
+
+// exp(w) c - c - w x c (Rodrigues), without cancellation for small |w|.
+Vec3 SecondOrderTurn(const Vec3& w, const Vec3& c) {
+  const double t2 = w.squaredNorm();
+  double a, b;  // sin(t)/t - 1, (1 - cos t)/t^2
+  if (t2 < 1e-4) {
+    a = -t2 / 6 * (1 - t2 / 20 * (1 - t2 / 42));
+    b = 0.5 * (1 - t2 / 12 * (1 - t2 / 30 * (1 - t2 / 56)));
+  } else {
+    const double t = std::sqrt(t2);
+    a = std::sin(t) / t - 1;
+    b = (1 - std::cos(t)) / t2;
+  }
+  const Vec3 wc = w.cross(c);
+  return a * wc + b * w.cross(wc);
+}
+
+int Slot(const SparseMatrix& pattern, int row, int col) {
+  const int* begin = pattern.innerIndexPtr() + pattern.outerIndexPtr()[col];
+  const int* end = pattern.innerIndexPtr() + pattern.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(begin, end, row);
+  if (it == end || *it != row) throw std::logic_error("ChordRetraction: pair outside the pattern");
+  return static_cast<int>(it - pattern.innerIndexPtr());
+}
+
+}  // namespace
+
+ChordRetraction::ChordRetraction(const Problem& problem, const SparseMatrix& pattern)
+    : problem_(problem) {
+  const auto& blocks = problem.blocks();
+  for (size_t b = 0; b < problem.beams().size(); ++b) {
+    const BeamLayout& bl = problem.beams()[b];
+    for (int n = 1; n <= bl.elements; ++n) {
+      Chord c;
+      c.beam = static_cast<int>(b);
+      c.node = n;
+      c.position = blocks[bl.PositionBlock(n)].tangent_offset;
+      c.omega = blocks[bl.QuaternionBlock(n)].tangent_offset;
+      c.omega_prev = n > 1 ? blocks[bl.QuaternionBlock(n - 1)].tangent_offset : -1;
+      int index[6];
+      for (int i = 0; i < 3; ++i) {
+        index[i] = c.omega_prev >= 0 ? c.omega_prev + i : -1;
+        index[3 + i] = c.omega + i;
+      }
+      for (int a = 0; a < 6; ++a)
+        for (int e = 0; e < 6; ++e)
+          c.slots[a][e] = index[a] >= 0 && index[e] >= 0 && index[a] >= index[e]
+                              ? Slot(pattern, index[a], index[e])
+                              : -1;
+      chords_.push_back(c);
+    }
+  }
+}
+
+namespace {
+
+using Jet1 = ceres::Jet<double, 1>;
+
+// The chord of an element from its end rotations and its axial-shear strain v (unit length):
+// midpoint c = R_e v, helicoidal c = R_0 T(phi) v (models/element.h, (4)).
+template <typename T>
+void ChordFromStrain(Kinematics kin, const T* q0, const T* q1, const double* v, T* c) {
+  T q0c[4], q_rel[4], vt[3] = {T(v[0]), T(v[1]), T(v[2])};
+  QuatConj(q0, q0c);
+  QuatMul(q0c, q1, q_rel);
+  if (q_rel[0] < T(0))
+    for (int i = 0; i < 4; ++i) q_rel[i] = -q_rel[i];
+  if (kin == Kinematics::kMidpoint) {
+    T half[4], q_e[4];
+    QuatHalf(q_rel, half);
+    QuatMul(q0, half, q_e);
+    QuatRotate(q_e, vt, c);
+  } else {
+    T phi[3], minus[3], a[3];
+    QuatLog(q_rel, phi);
+    for (int i = 0; i < 3; ++i) minus[i] = -phi[i];
+    ApplyTransposeT(minus, vt, a);  // T(phi) v = T(-phi)^T v
+    QuatRotate(q0, a, c);
+  }
+}
+
+// The inverse map: v from the chord.
+void StrainFromChord(Kinematics kin, const double* q0, const double* q1, const double* c,
+                     double* v) {
+  double q0c[4], q_rel[4];
+  QuatConj(q0, q0c);
+  QuatMul(q0c, q1, q_rel);
+  if (q_rel[0] < 0)
+    for (int i = 0; i < 4; ++i) q_rel[i] = -q_rel[i];
+  if (kin == Kinematics::kMidpoint) {
+    double half[4], q_e[4];
+    QuatHalf(q_rel, half);
+    QuatMul(q0, half, q_e);
+    QuatRotateInverse(q_e, c, v);
+  } else {
+    double phi[3], a[3];
+    QuatLog(q_rel, phi);
+    QuatRotateInverse(q0, c, a);
+    ApplyInverseT(phi, a, v);
+  }
+}
+
+void PutQuat(const Quat& q, double* out) {
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
+
+// d/dt exp(t omega) q at t = 0: [0, omega / 2] q.
+void QuatRate(const double* omega, const double* q, double* dq) {
+  const double w[4] = {0, 0.5 * omega[0], 0.5 * omega[1], 0.5 * omega[2]};
+  QuatMul(w, q, dq);
+}
+
+}  // namespace
+
+void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const {
+  const Problem& p = problem_;
+  const auto& blocks = p.blocks();
+  const Kinematics kin = p.scene().kinematics;
+  // Rotations and scalars first (as models/problem.h); positions below, beam by beam.
+  jb::Retract(p, x, xi, x_out);
+  const std::vector<std::vector<NodeFrame>> old_frames = NodeFrames(p, x);
+  size_t k = 0;
+  for (size_t b = 0; b < p.beams().size(); ++b) {
+    const BeamLayout& bl = p.beams()[b];
+    // Start of the beam: the exact new frame, the first-order increments dr_0, dq_0.
+    Vec3 start_shift = Vec3::Zero();
+    double q0_new[4], dq0[4] = {0, 0, 0, 0};
+    PutQuat(old_frames[b][0].q, q0_new);
+    if (b == 0) {
+      const SupportModel& s = p.support();
+      if (s.block >= 0) {
+        double r_unused[3];
+        s.Frame(x_out->data() + blocks[s.block].offset, r_unused, q0_new);
+        Jet1 phi(x[blocks[s.block].offset], 0), r[3], q[4];
+        phi.v[0] = xi[blocks[s.block].tangent_offset];
+        s.Frame(&phi, r, q);
+        for (int i = 0; i < 4; ++i) dq0[i] = q[i].v[0];
+      }
+    } else {
+      const BeamLayout& pl = p.beams()[b - 1];
+      const int last = pl.elements;
+      const int jr = blocks[pl.PositionBlock(last)].offset;
+      const int jq = blocks[pl.QuaternionBlock(last)].offset;
+      const int tr = blocks[pl.PositionBlock(last)].tangent_offset;
+      const int tq = blocks[pl.QuaternionBlock(last)].tangent_offset;
+      const auto& cb = p.joint_layout(static_cast<int>(b) - 1).coord_blocks;
+      const JointModel& joint = p.joint(static_cast<int>(b) - 1);
+      double coords[2] = {0, 0}, r_new[3];
+      for (size_t i = 0; i < cb.size(); ++i) coords[i] = (*x_out)[blocks[cb[i]].offset];
+      joint.ChildFrame(x_out->data() + jr, x_out->data() + jq, coords, r_new, q0_new);
+      JetD rP[3], qP[4], cJ[2], rC[3], qC[4];
+      double dq[4];
+      QuatRate(xi.data() + tq, x.data() + jq, dq);
+      for (int i = 0; i < 3; ++i) {
+        rP[i] = JetD(x[jr + i]);
+        rP[i].v[0] = xi[tr + i];
+      }
+      for (int i = 0; i < 4; ++i) {
+        qP[i] = JetD(x[jq + i]);
+        qP[i].v[0] = dq[i];
+      }
+      for (int i = 0; i < 2; ++i) cJ[i] = JetD(0.0);
+      for (size_t i = 0; i < cb.size(); ++i) {
+        cJ[i] = JetD(x[blocks[cb[i]].offset]);
+        cJ[i].v[0] = xi[blocks[cb[i]].tangent_offset];
+      }
+      joint.ChildFrame(rP, qP, cJ, rC, qC);
+      const Vec3 r0 = old_frames[b][0].r_W;
+      for (int i = 0; i < 3; ++i) start_shift[i] = (r_new[i] - r0[i]) - rC[i].v[0];
+      for (int i = 0; i < 4; ++i) dq0[i] = qC[i].v[0];
+    }
+    // r'_n = r_n + dr_n + start_shift + sum_{j<=n} (c'_j - c_j - dc_j), c'_j the chord of
+    // the same strain v at the new rotations, dc_j its first-order part.
+    Vec3 acc = start_shift;
+    double qa_old[4], qa_new[4], dqa[4];
+    PutQuat(old_frames[b][0].q, qa_old);
+    for (int i = 0; i < 4; ++i) {
+      qa_new[i] = q0_new[i];
+      dqa[i] = dq0[i];
+    }
+    for (int n = 1; n <= bl.elements; ++n, ++k) {
+      const Chord& c = chords_[k];
+      const int oq = blocks[bl.QuaternionBlock(n)].offset;
+      double qb_old[4], qb_new[4], dqb[4];
+      for (int i = 0; i < 4; ++i) {
+        qb_old[i] = x[oq + i];
+        qb_new[i] = (*x_out)[oq + i];
+      }
+      QuatRate(xi.data() + c.omega, qb_old, dqb);
+      const Vec3 chord = old_frames[b][n].r_W - old_frames[b][n - 1].r_W;
+      double v[3], c_new[3];
+      StrainFromChord(kin, qa_old, qb_old, chord.data(), v);
+      ChordFromStrain(kin, qa_new, qb_new, v, c_new);
+      Jet1 ja[4], jb4[4], jc[3];
+      for (int i = 0; i < 4; ++i) {
+        ja[i] = Jet1(qa_old[i], 0);
+        ja[i].v[0] = dqa[i];
+        jb4[i] = Jet1(qb_old[i], 0);
+        jb4[i].v[0] = dqb[i];
+      }
+      ChordFromStrain(kin, ja, jb4, v, jc);
+      for (int i = 0; i < 3; ++i) acc[i] += (c_new[i] - jc[i].a) - jc[i].v[0];
+      const int o = blocks[bl.PositionBlock(n)].offset;
+      x_out->segment<3>(o) = x.segment<3>(o) + xi.segment<3>(c.position) + acc;
+      for (int i = 0; i < 4; ++i) {
+        qa_old[i] = qb_old[i];
+        qa_new[i] = qb_new[i];
+        dqa[i] = dqb[i];
+      }
+    }
+  }
+}
+
+void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H) const {
+  const std::vector<std::vector<NodeFrame>> frames = NodeFrames(problem_, x);
+  double* values = H->valuePtr();
+  // G_k: the position gradient carried by chord k, a suffix sum over the chain.
+  Vec3 G = Vec3::Zero();
+  for (size_t k = chords_.size(); k-- > 0;) {
+    const Chord& c = chords_[k];
+    G += g.segment<3>(c.position);
+    const Vec3 chord = frames[c.beam][c.node].r_W - frames[c.beam][c.node - 1].r_W;
+    Mat3 M = 0.5 * (G * chord.transpose() + chord * G.transpose());
+    M.diagonal().array() -= G.dot(chord);
+    // w = A (omega_prev, omega): A = [I/2 I/2], or [0 I] for the first chord of a beam.
+    const double f[2] = {c.omega_prev >= 0 ? 0.5 : 0.0, c.omega_prev >= 0 ? 0.5 : 1.0};
+    for (int a = 0; a < 6; ++a)
+      for (int e = 0; e < 6; ++e)
+        if (c.slots[a][e] >= 0) values[c.slots[a][e]] += f[a / 3] * f[e / 3] * M(a % 3, e % 3);
+  }
+}
+
+}  // namespace jb

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+// The chord-rotating retraction of the product manifold, for the solvers' steps, and the
+// second-order term it adds to the pull-back of J_0.
+//
+// Why. The retraction of models/problem.h adds position increments: a step that turns a chain
+// by omega moves its nodes along tangents, r + omega x r, and stretches every chord by
+// |c|(sqrt(1 + |omega|^2) - 1) ~ |omega|^2 |c| / 2. The strain energy of that stretch is
+// EA |omega|^4 |c| / 8 per element, absent from the quadratic model: with EA L^2 / EI large
+// a trust region can only take steps whose rotation is ~ (EI / EA)^(1/4) / L, and a 45-degree
+// bend of a slender beam took 43-57 Newton steps, two links with EA L^2 / EI = 1e8 926.
+//
+// What. Each chord c_k = r_k - r_{k-1} of a beam (element k, k = 1..N) is turned by the
+// element's mean rotation increment w_k (w_1 = omega_1, w_k = (omega_{k-1} + omega_k) / 2),
+// and the position increments keep only what the turn does not already give:
+//   r'_k = r'_0 + sum_{j<=k} [ exp(w_j) c_j + (dr_j - dr_{j-1}) - w_j x c_j ],
+// with r'_0 the exact start frame of the beam at the retracted parent and joint coordinates
+// (support: fixed) and dr_0 its first-order increment (the tangent map of ChildFrame). So
+//   * R(x, 0) = x and dR/dxi(0) = identity: a retraction, and Newton converges quadratically;
+//   * a rigid rotation of the chain (dr_k = omega x r_k, all omega equal) is exact: no stretch.
+// The sum is formed as r_k + dr_k + (small second-order terms), so that no rounding builds up
+// along long chains. Rotations, angles and slides retract as in models/problem.h.
+//
+// The pull-back F(xi) = J_0(R(x, xi)) then has the Hessian of the additive retraction
+// (models/tangent_model.h) plus the second derivative of the positions weighted by their
+// gradient g_r:  sum_k w_k^T M_k w_k,  M_k = sym(G_k c_k^T) - (G_k . c_k) I,
+// G_k = the sum of g_r over the nodes that chord k carries (nodes k..N of its beam and every
+// later beam). AddCurvature adds it. For a dead tip load P it is the load stiffness of finite
+// rotations, -P . (w x (w x c)). Not included: the second-order terms of the joints' own
+// kinematics (a convected slide's offset delta c turned by the parent); they vanish with the
+// slide and the trust region's ratio test absorbs them.
+#pragma once
+
+#include <vector>
+
+#include "models/problem.h"
+#include "models/tangent_model.h"
+
+namespace jb {
+
+class ChordRetraction {
+ public:
+  // `pattern`: the lower-triangular pattern of TangentModel::pattern().
+  ChordRetraction(const Problem& problem, const SparseMatrix& pattern);
+
+  // x_out = R(x, xi). x_out must not alias x.
+  void Retract(const VecX& x, const VecX& xi, VecX* x_out) const;
+  // H (lower triangle, the tangent model's pattern) += the curvature term above at x, for the
+  // tangent gradient g.
+  void AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H) const;
+
+ private:
+  struct Chord {
+    int beam = 0, node = 0;   // chord from node - 1 to node
+    int omega_prev = -1;      // tangent offset of omega_{node-1} (-1: node 0, not an unknown)
+    int omega = 0;            // tangent offset of omega_node
+    int position = 0;         // tangent offset of r_node
+    // Value slot of H(index[a], index[b]) for the local coordinates (omega_{node-1}, omega_node),
+    // -1 where index[a] < index[b] (the upper triangle) or the coordinate does not exist.
+    int slots[6][6];
+  };
+  const Problem& problem_;
+  std::vector<Chord> chords_;
+};
+
+}  // namespace jb
