@@ -26,7 +26,7 @@ CaseOutcome AnalyticCase::SolveInSteps(const Solver& solver, const SolverOptions
 
 CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options,
                               int elements) const {
-  const Scene scene = BuildScene(elements);
+  const Scene scene = SceneFor(elements);
   VecX x;
   CaseOutcome out = SolveInSteps(solver, options, scene, &x);
   if (out.applicable) out.error = Error(Problem(scene), x);
@@ -35,7 +35,7 @@ CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options
 
 CaseOutcome AnalyticCase::RunExtrapolated(const Solver& solver, const SolverOptions& options,
                                           int elements) const {
-  const Scene scene = BuildScene(elements);
+  const Scene scene = SceneFor(elements);
   VecX x_coarse;
   CaseOutcome out = SolveInSteps(solver, options, scene, &x_coarse);
   if (!out.applicable) return out;

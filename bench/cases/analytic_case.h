@@ -53,7 +53,18 @@ class AnalyticCase {
   virtual CaseOutcome RunExtrapolated(const Solver& solver, const SolverOptions& options,
                                       int elements) const;
 
+  // The kinematics of every scene this case solves (a suite's `kinematics:` key): the case's own
+  // (BuildScene's) unless set. SceneFor is BuildScene with it applied; Run uses SceneFor.
+  void set_kinematics(Kinematics k) { kinematics_ = k; has_kinematics_ = true; }
+  Scene SceneFor(int elements) const {
+    Scene s = BuildScene(elements);
+    if (has_kinematics_) s.kinematics = kinematics_;
+    return s;
+  }
+
  private:
+  Kinematics kinematics_ = Kinematics::kMidpoint;
+  bool has_kinematics_ = false;
   // Solves `scene` in LoadSteps() warm-started steps from InitialGuess into *x and returns the
   // summed report.
   CaseOutcome SolveInSteps(const Solver& solver, const SolverOptions& options,

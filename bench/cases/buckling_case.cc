@@ -130,7 +130,7 @@ class ColumnBucklingCase : public AnalyticCase {
     BucklingOptions bo;
     const auto wall0 = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();
-    const BucklingResult r = FindCriticalLoad(BuildScene(elements), solver, options, bo);
+    const BucklingResult r = FindCriticalLoad(SceneFor(elements), solver, options, bo);
     out.report.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     out.report.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;

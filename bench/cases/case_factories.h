@@ -21,5 +21,6 @@ void AddCylindricalJointCases(CaseList* cases);
 void AddCurvedCantileverCases(CaseList* cases);
 void AddBucklingCases(CaseList* cases);
 void AddElasticaCases(CaseList* cases);
+void AddTwoLinkPivotCases(CaseList* cases);
 
 }  // namespace jb

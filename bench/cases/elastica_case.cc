@@ -105,7 +105,7 @@ class ElasticaCase : public AnalyticCase {
 }  // namespace
 
 void AddElasticaCases(CaseList* cases) {
-  for (int deg : {30, 90, 150})
+  for (int deg : {30, 60, 90, 150})
     cases->push_back(
         std::make_unique<ElasticaCase>("elastica-" + std::to_string(deg), deg * M_PI / 180));
 }

@@ -16,6 +16,7 @@ std::vector<std::unique_ptr<AnalyticCase>> AllCases() {
   AddCurvedCantileverCases(&cases);
   AddBucklingCases(&cases);
   AddElasticaCases(&cases);
+  AddTwoLinkPivotCases(&cases);
   return cases;
 }
 

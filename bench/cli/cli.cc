@@ -21,6 +21,7 @@ int RunCli(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   RegisterRunCommand(app, command_line);
   RegisterHarnessCommands(app);
+  RegisterRaceCommand(app, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -19,6 +19,7 @@ void RegisterSolversCommand(CLI::App& app);
 void RegisterAnalysisCommands(CLI::App& app);  // critical, path
 void RegisterRunCommand(CLI::App& app, const std::string& command_line);  // run, cases
 void RegisterHarnessCommands(CLI::App& app);   // compare, merge
+void RegisterRaceCommand(CLI::App& app, const std::string& command_line);
 
 // Solver name and options from the scene's `solver:` block, overridden by the flags given.
 struct SolverChoice {

@@ -38,10 +38,16 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
   SolverOptions o = ss.options;
   o.tolerance = spec.tolerance;
   const auto solver = MakeSolver(ss.name);
-  if (!spec.scene)
-    return ss.extrapolate ? MakeCase(spec.case_name)->RunExtrapolated(*solver, o, spec.elements)
-                          : MakeCase(spec.case_name)->Run(*solver, o, spec.elements);
-  const Scene scene = ReadSceneFile(spec.case_name);
+  const Kinematics kin =
+      ss.kinematics == "helicoidal" ? Kinematics::kHelicoidal : Kinematics::kMidpoint;
+  if (!spec.scene) {
+    const auto c = MakeCase(spec.case_name);
+    if (!ss.kinematics.empty()) c->set_kinematics(kin);
+    return ss.extrapolate ? c->RunExtrapolated(*solver, o, spec.elements)
+                          : c->Run(*solver, o, spec.elements);
+  }
+  Scene scene = ReadSceneFile(spec.case_name);
+  if (!ss.kinematics.empty()) scene.kinematics = kin;
   CaseOutcome out;
   if (ss.extrapolate) {  // both solves, total time; a scene has no exact solution to measure
     const ExtrapolationResult r = SolveExtrapolated(scene, {spec.elements, 1.0, {}}, *solver, o);

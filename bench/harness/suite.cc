@@ -15,16 +15,21 @@ const Keys kSuiteKeys = {"name",       "cases",  "scenes",     "solvers", "meshe
                          "tolerances", "repetitions", "warmup", "max_seconds"};
 const Keys kSolverKeys = {"name",        "label",          "trust_region", "linear_solver",
                           "integrator",  "metric",         "max_iterations", "max_seconds",
-                          "max_elements", "extrapolate"};
+                          "max_elements", "extrapolate", "kinematics"};
 
-std::string DefaultLabel(const SuiteSolver& s) {
+}  // namespace
+
+std::string DefaultSolverLabel(const SuiteSolver& s) {
   std::string label = s.name;
   if (s.options.trust_region == "dogleg") label += "-dogleg";
   if (s.options.integrator == "explicit") label += "-explicit";
   if (s.options.metric == "stiffness") label += "-stiffness";
+  if (!s.kinematics.empty()) label += "+" + s.kinematics;
   if (s.extrapolate) label += "+extrapolate";
   return label;
 }
+
+namespace {
 
 SuiteSolver ReadSolver(const Field& f, double max_seconds) {
   SuiteSolver s;
@@ -48,8 +53,9 @@ SuiteSolver ReadSolver(const Field& f, double max_seconds) {
     if (auto v = m.Optional("max_elements"))
       s.max_elements = PositiveInteger(*v, "an element count");
     if (auto v = m.Optional("extrapolate")) s.extrapolate = Bool(*v);
+    if (auto v = m.Optional("kinematics")) s.kinematics = OneOf(*v, {"midpoint", "helicoidal"});
   }
-  if (s.label.empty()) s.label = DefaultLabel(s);
+  if (s.label.empty()) s.label = DefaultSolverLabel(s);
   return s;
 }
 
@@ -181,7 +187,8 @@ nlohmann::json Suite::ToJson() const {
                             {"max_iterations", s.options.max_iterations},
                             {"max_seconds", s.options.max_seconds},
                             {"max_elements", s.max_elements},
-                            {"extrapolate", s.extrapolate}});
+                            {"extrapolate", s.extrapolate},
+                            {"kinematics", s.kinematics}});
   return {{"name", name},         {"file", file},           {"cases", cases},
           {"scenes", scenes},     {"solvers", solvers_json}, {"meshes", meshes},
           {"tolerances", tolerances}, {"repetitions", repetitions}, {"warmup", warmup}};

@@ -8,10 +8,12 @@
 //   cases: all | [case names]          (see `jointbench cases`)
 //   scenes: [scene files]              (optional; no exact solution: error = nan)
 //   solvers: [NAME | {name, label, trust_region, linear_solver, integrator, metric,
-//                     max_iterations, max_seconds, max_elements, extrapolate}]  (all when omitted)
+//                     max_iterations, max_seconds, max_elements, extrapolate, kinematics}]
+//                                       (all when omitted)
 //   extrapolate: true gives Richardson rows (AnalyticCase::RunExtrapolated: N and 2N, the
 //   error of the extrapolated state, the time of both), labelled NAME+extrapolate, with
-//   extrapolate = 1 in runs.csv.
+//   extrapolate = 1 in runs.csv. kinematics: midpoint | helicoidal solves every case and scene
+//   with those kinematics (DESIGN.md §2) instead of its own, labelled NAME+helicoidal.
 //   meshes: [8, 16, ...]               elements per beam (scenes: --elements)
 //   tolerances: [1.0e-4, ...]
 //   repetitions: 1                     timed repetitions; the median is reported
@@ -34,6 +36,7 @@ struct SuiteSolver {
   SolverOptions options;
   int max_elements = 1 << 30;  // meshes above this are not run with this solver
   bool extrapolate = false;    // Richardson rows: N and 2N, the error of the extrapolated state
+  std::string kinematics;      // "" (each case's or scene's own), "midpoint" or "helicoidal"
 };
 
 struct Suite {
@@ -49,6 +52,9 @@ struct Suite {
 
   nlohmann::json ToJson() const;
 };
+
+// NAME, then -dogleg, -explicit, -stiffness, +KINEMATICS, +extrapolate as the entry sets them.
+std::string DefaultSolverLabel(const SuiteSolver& s);
 
 Suite ReadSuiteFile(const std::string& path);  // throws InputError
 Suite ReadSuiteString(const std::string& yaml, const std::string& file_label);

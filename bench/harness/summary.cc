@@ -72,7 +72,7 @@ OrderEstimate ObservedOrder(const std::vector<RunRow>& rows, const std::string& 
 
 std::string SummaryTable(const std::vector<RunRow>& rows) {
   std::string s;
-  s += Line("%-34s %-8s %-22s %6s %9s %11s\n", "case", "error<=", "fastest solver", "N",
+  s += Line("%-34s %-8s %-34s %6s %9s %11s\n", "case", "error<=", "fastest solver", "N",
             "tolerance", "time [s]");
   for (const std::string& c : Ordered(rows, true)) {
     for (double level : kLevels) {
@@ -82,10 +82,10 @@ std::string SummaryTable(const std::vector<RunRow>& rows) {
             (!best || r.wall_seconds < best->wall_seconds))
           best = &r;
       if (best)
-        s += Line("%-34s %-8.0e %-22s %6d %9.0e %11.3e\n", c.c_str(), level,
+        s += Line("%-34s %-8.0e %-34s %6d %9.0e %11.3e\n", c.c_str(), level,
                   best->solver.c_str(), best->elements, best->tolerance, best->wall_seconds);
       else
-        s += Line("%-34s %-8.0e %-22s\n", c.c_str(), level, "(none)");
+        s += Line("%-34s %-8.0e %-34s\n", c.c_str(), level, "(none)");
     }
   }
   s += "\nobserved order of convergence (slope of log error vs log N)\n";

@@ -11,7 +11,10 @@
 #include "bench/cases/analytic_case.h"
 #include "bench/cases/elliptic.h"
 #include "bench/cases/reference/shooting.h"
+#include "models/energy_model.h"
+#include "models/scene/scene_reader.h"
 #include "solvers/residual.h"
+#include "tests/test_scenes.h"
 #include "solvers/solver.h"
 
 namespace jb {
@@ -227,6 +230,31 @@ TEST(ClosedFormCases, CurvedCantileverReferenceArcTurnsTowardsPlusY) {
   const double R = 1 / scene.beams[0].section.curvature0.x(), c = M_SQRT1_2;
   EXPECT_LT((res.beams[0].tip_position_W - Vec3(R * c, R * (1 - c), 0)).norm(), 1e-8);
   EXPECT_LT((res.beams[0].tip_R_W.col(2) - Vec3(c, c, 0)).norm(), 1e-10);
+}
+
+}  // namespace
+}  // namespace jb
+
+namespace jb {
+namespace {
+
+// The race's two-link-pivot case is the example scene file: the same energy at the same
+// perturbed states (N = 32 per beam, the file's mesh), and its shooting tip is the tip of a
+// fine newton-rtr solve of the file (N = 512 per beam, midpoint rule: error ~ 1e-6).
+TEST(TwoLinkPivotCase, IsTheExampleSceneFile) {
+  const Scene file = ReadSceneFile(std::string(JB_SOURCE_DIR) + "/data/scenes/two_link_pivot.yaml");
+  const Problem from_file(file), from_case(CaseScene("two-link-pivot", 32));
+  ASSERT_EQ(from_file.num_parameters(), from_case.num_parameters());
+  const EnergyModel e_file(from_file), e_case(from_case);
+  for (unsigned seed : {1u, 2u}) {
+    const VecX x = testing::RandomConfiguration(from_file, 0.2, seed);
+    EXPECT_NEAR(e_file.Energy(x), e_case.Energy(x), 1e-12 * (1 + std::abs(e_file.Energy(x))));
+  }
+  const ShootingResult exact = Shoot(CaseScene("two-link-pivot"));
+  const Problem fine(file, {512});
+  VecX x = fine.x_ref();
+  ASSERT_TRUE(MakeSolver("newton-rtr")->Solve(fine, SolverOptions{}, &x).converged());
+  EXPECT_LE((TipPosition(fine, x, 1) - exact.beams[1].tip_position_W).norm() / 2.0, 1e-5);
 }
 
 }  // namespace
