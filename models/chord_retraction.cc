@@ -9,22 +9,6 @@
 namespace jb {
 namespace {
 
-// exp(w) c - c - w x c (Rodrigues), without cancellation for small |w|.
-Vec3 SecondOrderTurn(const Vec3& w, const Vec3& c) {
-  const double t2 = w.squaredNorm();
-  double a, b;  // sin(t)/t - 1, (1 - cos t)/t^2
-  if (t2 < 1e-4) {
-    a = -t2 / 6 * (1 - t2 / 20 * (1 - t2 / 42));
-    b = 0.5 * (1 - t2 / 12 * (1 - t2 / 30 * (1 - t2 / 56)));
-  } else {
-    const double t = std::sqrt(t2);
-    a = std::sin(t) / t - 1;
-    b = (1 - std::cos(t)) / t2;
-  }
-  const Vec3 wc = w.cross(c);
-  return a * wc + b * w.cross(wc);
-}
-
 int Slot(const SparseMatrix& pattern, int row, int col) {
   const int* begin = pattern.innerIndexPtr() + pattern.outerIndexPtr()[col];
   const int* end = pattern.innerIndexPtr() + pattern.outerIndexPtr()[col + 1];

@@ -79,12 +79,23 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
       out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]] + shift * weights_[j];
   }
   if (!analyzed_) {
-    ldlt_.analyzePattern(work_);
+    use_banded_ = BandedLdlt::HalfBandwidth(work_) <= kMaxBand;
+    if (use_banded_) banded_.Analyze(work_);
+    else ldlt_.analyzePattern(work_);
     analyzed_ = true;
+  }
+  negative_ = zero_ = 0;
+  if (use_banded_) {
+    ok_ = banded_.Factorize(work_);
+    if (!ok_) return false;
+    for (double d : banded_.D()) {
+      if (d < 0) ++negative_;
+      if (d == 0 || !std::isfinite(d)) ++zero_;
+    }
+    return true;
   }
   ldlt_.factorize(work_);
   ok_ = ldlt_.info() == Eigen::Success;
-  negative_ = zero_ = 0;
   if (!ok_) return false;
   const VecX& D = ldlt_.vectorD();
   for (int i = 0; i < D.size(); ++i) {
@@ -92,6 +103,15 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
     if (D[i] == 0 || !std::isfinite(D[i])) ++zero_;
   }
   return true;
+}
+
+void StiffnessFactor::SolveScaled(const VecX& rhs, VecX* out) const {
+  out->resize(rhs.size());
+  for (int i = 0; i < rhs.size(); ++i) (*out)[i] = held_[i] ? 0.0 : scale_[i] * rhs[i];
+  if (use_banded_) banded_.Solve(out->data());
+  else *out = ldlt_.solve(*out);
+  for (int i = 0; i < out->size(); ++i)
+    if (held_[i]) (*out)[i] = 0;
 }
 
 VecX StiffnessFactor::SolveScaled(const VecX& rhs) const {
@@ -102,7 +122,9 @@ VecX StiffnessFactor::SolveScaledRaw(const VecX& rhs) const {
   VecX b = rhs;
   for (int i = 0; i < b.size(); ++i)
     if (held_[i]) b[i] = 0;
-  VecX y = ldlt_.solve(b);
+  VecX y = b;
+  if (use_banded_) banded_.Solve(y.data());
+  else y = ldlt_.solve(b);
   for (int i = 0; i < y.size(); ++i)
     if (held_[i]) y[i] = 0;
   return y;

@@ -10,8 +10,10 @@
 // Factorize(H, held, shift) factors H_hat + shift I with the coordinates in `held` (slides on
 // an active stop) replaced by identity rows and columns: the reduced Hessian on the face of the
 // tangent cone, padded so that the sparsity pattern, and hence the symbolic analysis, is fixed.
-// Eigen's SimplicialLDLT in the natural (chain) order: the matrix is banded, so the natural
-// order has no fill outside the band. negative_pivots() counts the negative entries of D, the
+// In the natural (chain) order the matrix is banded, so there is no fill outside the band: a
+// banded LDL^T (solvers/banded_ldlt.h: contiguous columns, no allocation after the first
+// factorisation) when the half bandwidth is at most kMaxBand, Eigen's SimplicialLDLT in the
+// natural order otherwise; the same arithmetic, so the same inertia. negative_pivots() counts the negative entries of D, the
 // number of negative eigenvalues of the reduced matrix by Sylvester's law of inertia (held
 // coordinates add positive pivots).
 #pragma once
@@ -21,6 +23,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "models/tangent_model.h"
+#include "solvers/banded_ldlt.h"
 
 namespace jb {
 
@@ -42,8 +45,11 @@ class StiffnessFactor {
   // The dimensionless solution xi_hat of H_hat xi_hat = S rhs (rhs a tangent gradient); held
   // coordinates get 0. The tangent step is S xi_hat (ToTangent).
   VecX SolveScaled(const VecX& rhs) const;
+  // The same into *out (sized once, then no allocation); out may not alias rhs.
+  void SolveScaled(const VecX& rhs, VecX* out) const;
   // H_hat^-1 b for b already in dimensionless coordinates (no S applied); held entries 0.
   VecX SolveScaledRaw(const VecX& b) const;
+  static constexpr int kMaxBand = 64;
   VecX ToTangent(const VecX& xi_hat) const { return scale_.cwiseProduct(xi_hat); }
   VecX ToScaled(const VecX& xi) const { return xi.cwiseQuotient(scale_); }
   const VecX& scale() const { return scale_; }
@@ -57,6 +63,8 @@ class StiffnessFactor {
   std::vector<int> diagonal_;  // index of (j, j) in the values
   std::vector<char> held_;
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_;
+  BandedLdlt banded_;
+  bool use_banded_ = false;
   bool analyzed_ = false, ok_ = false;
   int negative_ = 0, zero_ = 0;
 };
