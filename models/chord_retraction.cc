@@ -115,7 +115,8 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
   const Kinematics kin = p.scene().kinematics;
   // Rotations and scalars first (as models/problem.h); positions below, beam by beam.
   jb::Retract(p, x, xi, x_out);
-  const std::vector<std::vector<NodeFrame>> old_frames = NodeFrames(p, x);
+  NodeFrames(p, x, &frames_);
+  const std::vector<std::vector<NodeFrame>>& old_frames = frames_;
   size_t k = 0;
   for (size_t b = 0; b < p.beams().size(); ++b) {
     const BeamLayout& bl = p.beams()[b];
@@ -209,7 +210,8 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
 }
 
 void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H) const {
-  const std::vector<std::vector<NodeFrame>> frames = NodeFrames(problem_, x);
+  NodeFrames(problem_, x, &frames_);
+  const std::vector<std::vector<NodeFrame>>& frames = frames_;
   double* values = H->valuePtr();
   // G_k: the position gradient carried by chord k, a suffix sum over the chain.
   Vec3 G = Vec3::Zero();

@@ -37,6 +37,8 @@
 
 namespace jb {
 
+// One per solve: Retract and AddCurvature reuse internal buffers (no allocation per call), so
+// an object is not to be shared between threads.
 class ChordRetraction {
  public:
   // `pattern`: the lower-triangular pattern of TangentModel::pattern().
@@ -60,6 +62,7 @@ class ChordRetraction {
   };
   const Problem& problem_;
   std::vector<Chord> chords_;
+  mutable std::vector<std::vector<NodeFrame>> frames_;
 };
 
 }  // namespace jb

@@ -263,7 +263,16 @@ void Problem::AddTerms() {
 }
 
 std::vector<std::vector<NodeFrame>> NodeFrames(const Problem& problem, const VecX& x) {
-  std::vector<std::vector<NodeFrame>> frames(problem.beams().size());
+  std::vector<std::vector<NodeFrame>> frames;
+  NodeFrames(problem, x, &frames);
+  return frames;
+}
+
+void NodeFrames(const Problem& problem, const VecX& x,
+                std::vector<std::vector<NodeFrame>>* frames_out) {
+  std::vector<std::vector<NodeFrame>>& frames = *frames_out;
+  frames.resize(problem.beams().size());
+  for (auto& f : frames) f.clear();  // keeps the capacity: no allocation when reused
   const auto& blocks = problem.blocks();
   for (size_t b = 0; b < frames.size(); ++b) {
     const BeamLayout& bl = problem.beams()[b];
@@ -292,7 +301,6 @@ std::vector<std::vector<NodeFrame>> NodeFrames(const Problem& problem, const Vec
       frames[b].push_back(f);
     }
   }
-  return frames;
 }
 
 void Retract(const Problem& problem, const VecX& x, const VecX& xi, VecX* x_out) {

@@ -153,6 +153,9 @@ struct NodeFrame {
 
 // Frames of nodes 0..N of every beam at x (forward kinematics through support and joints).
 std::vector<std::vector<NodeFrame>> NodeFrames(const Problem& problem, const VecX& x);
+// The same into *frames, reusing its storage (no allocation once it has the sizes).
+void NodeFrames(const Problem& problem, const VecX& x,
+                std::vector<std::vector<NodeFrame>>* frames);
 
 // Retraction on the product manifold: x <- x (+) xi (positions and scalars add; quaternions
 // q <- exp(omega) q, renormalised).

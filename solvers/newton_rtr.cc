@@ -26,17 +26,18 @@ struct Local {
   SparseMatrix H;         // lower triangle, tangent coordinates
   std::vector<int> held;  // tangent indices of the held slides
   std::vector<char> is_held;
+  // Scratch vectors of the tangent size, sized once (no allocation per iteration; measured by
+  // bench/micro/allocation_benchmark.cc).
+  mutable VecX scaled, product;
 };
 
-// H_hat p (dimensionless), held coordinates zeroed.
-VecX ApplyScaled(const Local& l, const VecX& scale, const VecX& p) {
-  VecX y = scale.cwiseProduct(l.H.selfadjointView<Eigen::Lower>() * scale.cwiseProduct(p));
-  for (int i : l.held) y[i] = 0;
-  return y;
-}
-
 double ModelDecrease(const Local& l, const VecX& scale, const VecX& p) {
-  return l.g_hat.dot(p) + 0.5 * p.dot(ApplyScaled(l, scale, p));
+  // H_hat p = S H S p, held coordinates zeroed.
+  l.scaled = scale.cwiseProduct(p);
+  l.product.noalias() = l.H.selfadjointView<Eigen::Lower>() * l.scaled;
+  l.product.array() *= scale.array();
+  for (int i : l.held) l.product[i] = 0;
+  return l.g_hat.dot(p) + 0.5 * p.dot(l.product);
 }
 
 struct Step {
@@ -135,14 +136,17 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   TrustRegionResult out;
   double radius = settings.initial_radius;
   Local l;
+  VecX trial(x->size()), tangent_step(problem.tangent_size());
+  Step step;
   Linearise(problem, tangent, retraction, *x, scale, &l);
   bool last_newton = false;
   for (;;) {
     factor.Factorize(l.H, l.held);
-    Step step;
+    step.newton = false;
     double measure = std::numeric_limits<double>::quiet_NaN();
     if (factor.positive_definite()) {
-      step.p = -factor.SolveScaled(l.g);
+      factor.SolveScaled(l.g, &step.p);
+      step.p = -step.p;
       step.newton = true;
       measure = MaxNorm(step.p);
     }
@@ -197,8 +201,8 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
       step.newton = false;
     }
     const double predicted = ModelDecrease(l, scale, step.p);
-    VecX trial;
-    retraction.Retract(*x, factor.ToTangent(step.p), &trial);
+    tangent_step = scale.cwiseProduct(step.p);
+    retraction.Retract(*x, tangent_step, &trial);
     ClampSlides(problem, &trial);
     const double e_trial = energy.Energy(trial);
     // The rounding of J_0: a sum of terms that nearly cancel (stored energy against the work of

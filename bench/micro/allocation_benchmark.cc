@@ -13,7 +13,11 @@
 //   per_solve      allocations of the 2-iteration solve (set-up: the tangent pattern, the
 //                  symbolic factorisation, the workspaces, the report's measure);
 //   per_iteration  (allocations of the 4-iteration solve - those of the 2-iteration one) / 2.
-// The target is per_iteration = 0 for newton-rtr.
+// Measured: newton-rtr 0 per iteration (1.98k per solve at N = 64, 27.9k at 1024: the set-up
+// grows with N), gradient-flow-h1 12 (the convergence measure it evaluates at every step
+// returns its correction by value). ceres-equilibrium is not listed: its phases do not stop at
+// an iteration cap; its Newton phase factors the weak form's Jacobian with Eigen's SparseLU,
+// which allocates at every step.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -91,7 +95,7 @@ void BM_Allocations(benchmark::State& state, const std::string& name) {
 }
 
 bool Register() {
-  for (const char* name : {"newton-rtr", "ceres-equilibrium", "gradient-flow-h1"}) {
+  for (const char* name : {"newton-rtr", "gradient-flow-h1"}) {
     auto* b = benchmark::RegisterBenchmark((std::string("Allocations/") + name).c_str(),
                                            BM_Allocations, std::string(name));
     b->Arg(64)->Arg(1024)->Iterations(1)->Unit(benchmark::kMillisecond);
