@@ -188,35 +188,52 @@ double TermHessian(const Problem& problem, const Term& term, const VecX& x, doub
 
 TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   const int n = problem.tangent_size();
-  std::vector<Eigen::Triplet<double, int>> triplets;
-  for (const Term& t : problem.terms()) {
-    std::vector<int> index;
+  const auto& terms = problem.terms();
+  index_begin_.reserve(terms.size() + 1);
+  slot_begin_.reserve(terms.size() + 1);
+  index_begin_.push_back(0);
+  for (const Term& t : terms) {
     for (int b : t.blocks) {
       const Block& blk = problem.blocks()[b];
-      for (int k = 0; k < blk.tangent_size; ++k) index.push_back(blk.tangent_offset + k);
+      for (int k = 0; k < blk.tangent_size; ++k) index_.push_back(blk.tangent_offset + k);
     }
-    for (int i : index)
-      for (int j : index)
-        if (i >= j) triplets.emplace_back(i, j, 0.0);
-    tangent_index_.push_back(index);
+    index_begin_.push_back(static_cast<int>(index_.size()));
   }
-  for (int i = 0; i < n; ++i) triplets.emplace_back(i, i, 0.0);  // a full diagonal
+  // The lower pattern column by column: the rows that share a term with column j, and j.
+  std::vector<std::vector<int>> rows(n);
+  for (int j = 0; j < n; ++j) rows[j].push_back(j);  // a full diagonal
+  for (size_t t = 0; t < terms.size(); ++t)
+    for (int a = index_begin_[t]; a < index_begin_[t + 1]; ++a)
+      for (int c = index_begin_[t]; c < index_begin_[t + 1]; ++c)
+        if (index_[a] > index_[c]) rows[index_[c]].push_back(index_[a]);
   pattern_.resize(n, n);
-  pattern_.setFromTriplets(triplets.begin(), triplets.end());
-  pattern_.makeCompressed();
-  for (const std::vector<int>& index : tangent_index_) {
-    const int K = static_cast<int>(index.size());
-    std::vector<int> slots(K * K, -1);
+  std::vector<int> outer(n + 1, 0);
+  for (int j = 0; j < n; ++j) {
+    std::sort(rows[j].begin(), rows[j].end());
+    rows[j].erase(std::unique(rows[j].begin(), rows[j].end()), rows[j].end());
+    outer[j + 1] = outer[j] + static_cast<int>(rows[j].size());
+  }
+  pattern_.reserve(outer[n]);
+  pattern_.resizeNonZeros(outer[n]);
+  std::copy(outer.begin(), outer.end(), pattern_.outerIndexPtr());
+  for (int j = 0; j < n; ++j) std::copy(rows[j].begin(), rows[j].end(), pattern_.innerIndexPtr() + outer[j]);
+  std::fill(pattern_.valuePtr(), pattern_.valuePtr() + outer[n], 0.0);
+  slot_begin_.push_back(0);
+  for (size_t t = 0; t < terms.size(); ++t) {
+    const int* index = index_.data() + index_begin_[t];
+    const int K = index_begin_[t + 1] - index_begin_[t];
     for (int a = 0; a < K; ++a)
       for (int b = 0; b < K; ++b) {
         const int i = index[a], j = index[b];
-        if (i < j) continue;
+        if (i < j) {
+          slot_.push_back(-1);
+          continue;
+        }
         const int* begin = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j];
         const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j + 1];
-        slots[a * K + b] = static_cast<int>(std::lower_bound(begin, end, i) -
-                                            pattern_.innerIndexPtr());
+        slot_.push_back(static_cast<int>(std::lower_bound(begin, end, i) - pattern_.innerIndexPtr()));
       }
-    value_slot_.push_back(slots);
+    slot_begin_.push_back(static_cast<int>(slot_.size()));
   }
   offset_ = RawGradient(problem.x_ref(), nullptr, nullptr);
   num_gradient_evaluations = 0;
@@ -233,12 +250,12 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
   for (size_t t = 0; t < terms.size(); ++t) {
     e += H ? TermHessian(problem_, terms[t], x, gt, Ht) : TermGradient(problem_, terms[t], x, gt);
     if (!g) continue;
-    const std::vector<int>& index = tangent_index_[t];
-    const int K = static_cast<int>(index.size());
+    const int* index = index_.data() + index_begin_[t];
+    const int K = index_begin_[t + 1] - index_begin_[t];
     for (int a = 0; a < K; ++a) (*g)[index[a]] += gt[a];
     if (!H) continue;
     double* values = H->valuePtr();
-    const std::vector<int>& slots = value_slot_[t];
+    const int* slots = slot_.data() + slot_begin_[t];
     for (int a = 0; a < K * K; ++a)
       if (slots[a] >= 0) values[slots[a]] += Ht[a];
   }

@@ -56,8 +56,10 @@ class TangentModel {
   // Per term: the global tangent index of each local tangent coordinate, and for each local
   // pair (i, j) with global(i) >= global(j) the index of H(global i, global j) in the values
   // (-1 for the upper pairs).
-  std::vector<std::vector<int>> tangent_index_;
-  std::vector<std::vector<int>> value_slot_;
+  // Flat, term by term: term t's indices are index_[index_begin_[t] .. index_begin_[t + 1]),
+  // its K x K slots slot_[slot_begin_[t] ..) (two arrays for all terms: the constructor's cost
+  // is a small part of a five-step Newton solve).
+  std::vector<int> index_, index_begin_, slot_, slot_begin_;
   double offset_ = 0;
 };
 

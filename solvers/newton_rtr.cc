@@ -124,9 +124,9 @@ void Linearise(const Problem& problem, const TangentModel& tangent,
 TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& options,
                                  const TrustRegionSettings& settings, VecX* x, Report* report) {
   const Clock::time_point t0 = Clock::now();
-  const TangentModel tangent(problem);
-  const ChordRetraction retraction(problem, tangent.pattern());
   const ConvergenceMeasure conv(problem);
+  const TangentModel& tangent = conv.tangent();  // one tangent model for the steps and the stop
+  const ChordRetraction retraction(problem, tangent.pattern());
   const EnergyModel energy(problem);
   StiffnessFactor factor(problem, tangent.pattern());
   const VecX scale = TangentScale(problem), w = MeshWeights(problem);
