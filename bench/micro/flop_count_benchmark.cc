@@ -15,13 +15,34 @@
 //                    bandwidth of TangentModel::pattern(), two_link_pivot at N = 1024).
 // The wall time of the benchmark itself is meaningless (a counting scalar); the counters are
 // the point.
+//
+// IterationCost/N holds one newton-rtr iteration against that count (issue 9, item 4): the
+// 45-degree bend (curved-cantilever-45-600) at N elements, from the reference state, solved
+// with the iteration caps 2 and 4 (tolerance 0: both stop at the cap); the time of one
+// iteration is half the difference of the two solve times (medians of 5), so set-up and the
+// final measure cancel. Counters:
+//   ops_per_iteration   N stiffness_flops (assembly) + n b^2 (banded LDL^T) + 4 n b (solve),
+//                       n unknowns, b the half bandwidth; the energy, retraction and curvature
+//                       terms (a few hundred flops per element) are left out;
+//   us_per_iteration    the measured time of one iteration;
+//   gflops              ops_per_iteration / us_per_iteration;
+//   gemm_gflops         Eigen's dense 96 x 96 matrix product on this machine (2 n^3 flops), the
+//                       rate of well-vectorised code here;
+//   ratio               us_per_iteration / (ops_per_iteration / gemm rate): how many times the
+//                       iteration takes the time its operations would take at GEMM speed.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+
+#include <Eigen/Dense>
 
 #include "bench/micro/micro_scenes.h"
 #include "models/element_gradient.h"
+#include "bench/cases/analytic_case.h"
 #include "models/tangent_model.h"
+#include "solvers/solver.h"
 
 namespace jb::micro {
 namespace {
@@ -90,7 +111,8 @@ void FlopCount(benchmark::State& state) {
                                       c.div * (1 + 4 * kDirections) +
                                       c.fn * (1 + 2 * kDirections);
   const Problem big(TwoLinkPivot(1024, Kinematics::kMidpoint));
-  const SparseMatrix& pattern = TangentModel(big).pattern();
+  const TangentModel big_model(big);
+  const SparseMatrix& pattern = big_model.pattern();
   int bandwidth = 0;
   for (int j = 0; j < pattern.outerSize(); ++j)
     for (int q = pattern.outerIndexPtr()[j]; q < pattern.outerIndexPtr()[j + 1]; ++q)
@@ -100,6 +122,79 @@ void FlopCount(benchmark::State& state) {
 }
 
 BENCHMARK(FlopCount)->Iterations(1);
+
+double ElementStiffnessFlops() {
+  const Problem problem(TwoLinkPivot(8, Kinematics::kMidpoint));
+  const VecX x = testing::RandomConfiguration(problem, 1e-2, 1);
+  const Term* interior = nullptr;
+  for (const Term& t : problem.terms())
+    if (t.kind == TermKind::kElement && t.element > 0) interior = &t;
+  Counted p[14], g[12];
+  int k = 0;
+  for (int b : interior->blocks)
+    for (int i = 0; i < problem.blocks()[b].size; ++i) p[k++] = x[problem.blocks()[b].offset + i];
+  g_counts = {};
+  ElementGradient(interior->data, p, p + 3, p + 7, p + 10, g);
+  const Counts c = g_counts;
+  constexpr double d = 12;
+  return c.add * (1 + d) + c.mul * (1 + 3 * d) + c.div * (1 + 4 * d) + c.fn * (1 + 2 * d);
+}
+
+double GemmGflops() {
+  const int n = 96;
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n), B = Eigen::MatrixXd::Random(n, n);
+  Eigen::MatrixXd C(n, n);
+  double best = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 20; ++k) {
+      C.noalias() = A * B;
+      benchmark::DoNotOptimize(C.data());
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::max(best, 20 * 2.0 * n * n * n / s / 1e9);
+  }
+  return best;
+}
+
+double SolveSeconds(const Problem& p, int cap) {
+  const auto solver = MakeSolver("newton-rtr");
+  SolverOptions o;
+  o.max_iterations = cap;
+  o.tolerance = 1e-300;  // never reached: every solve stops at the cap
+  std::vector<double> t;
+  for (int rep = 0; rep < 5; ++rep) {
+    VecX x = p.x_ref();
+    const auto t0 = std::chrono::steady_clock::now();
+    solver->Solve(p, o, &x);
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+void IterationCost(benchmark::State& state) {
+  const int n_el = static_cast<int>(state.range(0));
+  const Problem p(MakeCase("curved-cantilever-45-600")->BuildScene(n_el));
+  const TangentModel model(p);
+  const SparseMatrix& pattern = model.pattern();
+  int b = 0;
+  for (int j = 0; j < pattern.outerSize(); ++j)
+    for (int q = pattern.outerIndexPtr()[j]; q < pattern.outerIndexPtr()[j + 1]; ++q)
+      b = std::max(b, pattern.innerIndexPtr()[q] - j);
+  const double n = p.tangent_size();
+  const double ops = n_el * ElementStiffnessFlops() + n * b * b + 4 * n * b;
+  double per_iteration = 0;
+  for (auto _ : state) per_iteration = (SolveSeconds(p, 4) - SolveSeconds(p, 2)) / 2;
+  const double gemm = GemmGflops();
+  state.counters["ops_per_iteration"] = ops;
+  state.counters["us_per_iteration"] = 1e6 * per_iteration;
+  state.counters["gflops"] = ops / per_iteration / 1e9;
+  state.counters["gemm_gflops"] = gemm;
+  state.counters["ratio"] = per_iteration / (ops / (gemm * 1e9));
+}
+
+BENCHMARK(IterationCost)->Arg(64)->Arg(1024)->Arg(4096)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace jb::micro
