@@ -152,8 +152,14 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     }
     // The step is Newton's for H + C (the chord retraction's curvature); the stop is decided by
     // the convergence measure itself (K alone), as Solver::Solve reports it.
-    if (measure <= std::max(10 * options.tolerance, settings.handoff))
-      measure = conv.Measure(*x).residual;
+    // At a saddle (K indefinite) the measure falls back on the reference stiffness and can be
+    // small: newton-rtr, an energy descent, does not stop there but follows the negative
+    // curvature (the extremes suite: a chain compressed beyond buckling stayed straight).
+    if (measure <= std::max(10 * options.tolerance, settings.handoff)) {
+      const ConvergenceReport m = conv.Measure(*x);
+      measure = m.tangent_positive_definite ? m.residual
+                                            : std::numeric_limits<double>::quiet_NaN();
+    }
     if (options.record_trajectory) {
       report->residual_trajectory.push_back(measure);
       report->energy_trajectory.push_back(l.energy);

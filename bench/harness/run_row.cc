@@ -9,7 +9,8 @@
 namespace jb {
 namespace {
 
-constexpr int kColumns = 20;  // the 19 of earlier files (no `extrapolate`) are read too
+constexpr int kColumns = 21;  // earlier files with 19 (no `extrapolate`) or 20 (no
+                               // `negative_eigenvalues`) columns are read too
 
 std::string Num(double v) {
   char buf[40];
@@ -35,7 +36,7 @@ std::string RunRow::Key() const {
 std::string RunCsvHeader() {
   return "case,solver,elements,tolerance,status,iterations,wall_seconds,error,residual,energy,"
          "cpu_seconds,wall_seconds_min,wall_seconds_max,repetitions,energy_evaluations,"
-         "gradient_evaluations,jacobian_evaluations,jobs,index,extrapolate";
+         "gradient_evaluations,jacobian_evaluations,jobs,index,extrapolate,negative_eigenvalues";
 }
 
 std::string ToCsvLine(const RunRow& r) {
@@ -45,7 +46,8 @@ std::string ToCsvLine(const RunRow& r) {
      << "," << Num(r.residual) << "," << Num(r.energy) << "," << Num(r.cpu_seconds) << ","
      << Num(r.wall_seconds_min) << "," << Num(r.wall_seconds_max) << "," << r.repetitions << ","
      << r.energy_evaluations << "," << r.gradient_evaluations << "," << r.jacobian_evaluations
-     << "," << r.jobs << "," << r.index << "," << (r.extrapolate ? 1 : 0);
+     << "," << r.jobs << "," << r.index << "," << (r.extrapolate ? 1 : 0) << ","
+     << r.negative_eigenvalues;
   return os.str();
 }
 
@@ -65,7 +67,7 @@ std::vector<RunRow> ReadRunsCsv(const std::string& path) {
     }
     if (line.empty()) continue;
     const auto f = Split(line);
-    if (static_cast<int>(f.size()) != kColumns && static_cast<int>(f.size()) != kColumns - 1) {
+    if (static_cast<int>(f.size()) > kColumns || static_cast<int>(f.size()) < kColumns - 2) {
       pending_error.push_back(path + ":" + std::to_string(lineno) + ": expected " +
                               std::to_string(kColumns) + " columns, found " +
                               std::to_string(f.size()));
@@ -94,6 +96,7 @@ std::vector<RunRow> ReadRunsCsv(const std::string& path) {
       r.jobs = std::stoi(f[17]);
       r.index = std::stoi(f[18]);
       r.extrapolate = f.size() > 19 && f[19] == "1";
+      r.negative_eigenvalues = f.size() > 20 ? std::stoi(f[20]) : -1;
       rows.push_back(r);
     } catch (const std::exception& e) {
       throw std::runtime_error(path + ":" + std::to_string(lineno) + ": bad number (" +

@@ -3,7 +3,7 @@
 // The contract's columns come first; the rest are added (never renamed):
 //   case, solver, elements, tolerance, status, iterations, wall_seconds, error, residual,
 //   energy, cpu_seconds, wall_seconds_min, wall_seconds_max, repetitions, energy_evaluations,
-//   gradient_evaluations, jacobian_evaluations, jobs, index
+//   gradient_evaluations, jacobian_evaluations, jobs, index, extrapolate, negative_eigenvalues
 // `wall_seconds` is the median over the timed repetitions (after a warm-up when there are
 // several), min/max their spread; `jobs` is how many runs shared the machine (--jobs), so the
 // time columns say when they were measured in parallel; `index` is the run's position in the
@@ -31,6 +31,9 @@ struct RunRow {
   int jobs = 1;
   int index = 0;
   bool extrapolate = false;  // a Richardson row (N and 2N; `elements` is N)
+  // The inertia of the reduced tangent at the final state (Report::negative_eigenvalues): 0 on
+  // a stable equilibrium; -1 when not known (files written before the column).
+  int negative_eigenvalues = -1;
 
   // The identity of a run: case, solver, elements, tolerance.
   std::string Key() const;

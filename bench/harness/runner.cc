@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "bench/cases/analytic_case.h"
+#include "bench/cases/reference/shooting.h"
 #include "bench/cli/solution_json.h"
 #include "bench/harness/run_record.h"
 #include "models/scene/scene_reader.h"
@@ -30,6 +31,40 @@ std::atomic<int> g_interrupts{0};
 
 void OnSigint(int) {
   if (++g_interrupts >= 2) std::_Exit(130);  // rows already written stay valid
+}
+
+// The shooting reference of a scene file (bench/cases/reference/shooting.h), once per file:
+// every run of the scene shares it (the mesh and kinematics do not enter it).
+const ShootingResult& SceneShooting(const std::string& path, const Scene& scene) {
+  static std::mutex mutex;
+  static std::map<std::string, ShootingResult> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(path);
+  if (it == cache.end()) {
+    ShootingOptions so;
+    so.continuation_steps = 10;  // extreme loads: continuation from the reference state
+    it = cache.emplace(path, SolveByShooting(scene, so)).first;
+  }
+  return it->second;
+}
+
+// A runs.csv whose last line was cut by a kill (no final newline) loses that fragment before
+// rows are appended to it: otherwise the next row would be glued onto it. Atomic: the kept
+// lines go to a temporary file that replaces the original.
+void DropPartialLastLine(const std::string& csv) {
+  std::ifstream in(csv, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  if (text.empty() || text.back() == '\n') return;
+  const size_t keep = text.rfind('\n');
+  const std::string tmp = csv + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << (keep == std::string::npos ? std::string() : text.substr(0, keep + 1));
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, csv);
+  std::fprintf(stderr, "%s: dropped a partial last line (an interrupted write)\n", csv.c_str());
 }
 
 // One solve of the run (a case's Run, or a scene at N elements): report and error.
@@ -63,7 +98,14 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
   VecX x = problem.x_ref();
   out.report = solver->Solve(problem, o, &x);
   out.applicable = out.report.status != SolverStatus::kInvalidInput;
-  out.error = std::numeric_limits<double>::quiet_NaN();  // a scene has no exact solution
+  out.error = std::numeric_limits<double>::quiet_NaN();  // no exact solution, unless:
+  if (suite.scene_reference == "shooting" && out.applicable) {
+    const ShootingResult& ref = SceneShooting(spec.case_name, scene);
+    if (ref.converged)
+      out.error = (TipPosition(problem, x, static_cast<int>(scene.beams.size()) - 1) -
+                   ref.beams.back().tip_position_W).norm() /
+                  scene.TotalLength();
+  }
   return out;
 }
 
@@ -112,6 +154,7 @@ RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs) {
     row.energy_evaluations = out.report.energy_evaluations;
     row.gradient_evaluations = out.report.gradient_evaluations;
     row.jacobian_evaluations = out.report.jacobian_evaluations;
+    row.negative_eigenvalues = out.report.negative_eigenvalues;
     if (!out.applicable) break;  // nothing to time
   }
   row.repetitions = static_cast<int>(walls.size());
@@ -196,6 +239,7 @@ RunnerResult RunSuite(const Suite& suite, const RunnerOptions& o) {
     todo.push_back(r);
   }
   const bool append = o.resume && fs::exists(csv);
+  if (append) DropPartialLastLine(csv);
   std::ofstream out(csv, append ? std::ios::app : std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write " + csv);
   if (!append) out << RunCsvHeader() << "\n" << std::flush;
@@ -203,6 +247,7 @@ RunnerResult RunSuite(const Suite& suite, const RunnerOptions& o) {
   WriteRecord(suite, o, start, "", result);
   g_interrupts = 0;
   auto old_handler = std::signal(SIGINT, OnSigint);
+  auto old_term_handler = std::signal(SIGTERM, OnSigint);  // a batch system's stop: the same
   Progress progress(todo);
   std::mutex mu;
   std::atomic<size_t> next{0};
@@ -219,6 +264,7 @@ RunnerResult RunSuite(const Suite& suite, const RunnerOptions& o) {
   for (int k = 0; k < std::max(1, o.jobs); ++k) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   std::signal(SIGINT, old_handler);
+  std::signal(SIGTERM, old_term_handler);
   out.close();
   result.interrupted = g_interrupts > 0;
   result.rows = ReadRunsCsv(csv);

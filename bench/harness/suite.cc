@@ -2,6 +2,7 @@
 #include "bench/harness/suite.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include "bench/cases/analytic_case.h"
 #include "models/scene/yaml_fields.h"
@@ -11,8 +12,8 @@ namespace {
 
 using namespace yaml;
 
-const Keys kSuiteKeys = {"name",       "cases",  "scenes",     "solvers", "meshes",
-                         "tolerances", "repetitions", "warmup", "max_seconds"};
+const Keys kSuiteKeys = {"name",       "cases",       "scenes", "solvers",     "meshes",
+                         "tolerances", "repetitions", "warmup", "max_seconds", "scene_reference"};
 const Keys kSolverKeys = {"name",        "label",          "trust_region", "linear_solver",
                           "integrator",  "metric",         "max_iterations", "max_seconds",
                           "max_elements", "extrapolate", "kinematics"};
@@ -76,8 +77,16 @@ Suite ReadSuite(const YAML::Node& root, const std::string& file) {
   s.name = NonEmptyString(top.Required("name", "a suite name"), "a suite name");
   if (auto f = top.Optional("cases")) s.cases = ReadCases(*f);
   if (auto f = top.Optional("scenes"))
-    for (const Field& item : Items(*f, "a list of scene files"))
-      s.scenes.push_back(NonEmptyString(item, "a scene file path"));
+    for (const Field& item : Items(*f, "a list of scene files")) {
+      std::filesystem::path path = NonEmptyString(item, "a scene file path");
+      if (path.is_relative() && std::filesystem::exists(std::filesystem::path(file).parent_path()))
+        path = std::filesystem::path(file).parent_path() / path;  // relative to the suite file
+      s.scenes.push_back(path.lexically_normal().string());
+    }
+  if (auto f = top.Optional("scene_reference")) {
+    s.scene_reference = OneOf(*f, {"none", "shooting"});
+    if (s.scene_reference == "none") s.scene_reference.clear();
+  }
   double max_seconds = 30;
   if (auto f = top.Optional("max_seconds")) max_seconds = Positive(*f, "a time cap in seconds");
   if (auto f = top.Optional("solvers")) {
@@ -191,7 +200,8 @@ nlohmann::json Suite::ToJson() const {
                             {"kinematics", s.kinematics}});
   return {{"name", name},         {"file", file},           {"cases", cases},
           {"scenes", scenes},     {"solvers", solvers_json}, {"meshes", meshes},
-          {"tolerances", tolerances}, {"repetitions", repetitions}, {"warmup", warmup}};
+          {"tolerances", tolerances}, {"repetitions", repetitions}, {"warmup", warmup},
+          {"scene_reference", scene_reference}};
 }
 
 }  // namespace jb

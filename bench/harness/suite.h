@@ -6,7 +6,8 @@
 // YAML keys:
 //   name: my-suite
 //   cases: all | [case names]          (see `jointbench cases`)
-//   scenes: [scene files]              (optional; no exact solution: error = nan)
+//   scenes: [scene files]              (optional; paths relative to the suite file's folder)
+//   scene_reference: none | shooting   (scenes' error: nan, or the tip against shooting)
 //   solvers: [NAME | {name, label, trust_region, linear_solver, integrator, metric,
 //                     max_iterations, max_seconds, max_elements, extrapolate, kinematics}]
 //                                       (all when omitted)
@@ -49,6 +50,9 @@ struct Suite {
   std::vector<double> tolerances;
   int repetitions = 1;
   bool warmup = true;
+  // "" (scene rows have error nan) or "shooting": a scene row's error is |dr_tip| / L of its
+  // last beam against the shooting reference of the scene (nan where the shooting fails).
+  std::string scene_reference;
 
   nlohmann::json ToJson() const;
 };
