@@ -36,6 +36,20 @@ if(JB_ARCH)
   endif()
 endif()
 
+# Sanitizers and fuzzing (tools/sanitize.sh, issue 10): JB_SANITIZE builds everything with
+# AddressSanitizer and UndefinedBehaviorSanitizer (UB is fatal); JB_FUZZ (clang) adds the
+# libFuzzer target jointbench_fuzz_scene and coverage-instruments the library for it.
+option(JB_SANITIZE "build with -fsanitize=address,undefined" OFF)
+option(JB_FUZZ "build the libFuzzer target jointbench_fuzz_scene (clang)" OFF)
+if(JB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(JB_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Sources are globbed per folder so that adding a joint, a solver or a case is adding one file.
 # The library holds everything but the command-line entry point and the microbenchmarks.
 file(GLOB_RECURSE JB_LIB_SOURCES CONFIGURE_DEPENDS
@@ -62,7 +76,8 @@ add_executable(jointbench bench/cli/main.cc)
 target_link_libraries(jointbench PRIVATE jointbench_lib)
 
 file(GLOB_RECURSE JB_MICRO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/micro/*.cc)
-if(JB_MICRO_SOURCES)
+# The microbenchmarks interpose malloc (bench/micro/allocation_benchmark.cc): not with ASan.
+if(JB_MICRO_SOURCES AND NOT JB_SANITIZE)
   add_executable(jointbench_micro ${JB_MICRO_SOURCES})
   target_link_libraries(jointbench_micro PRIVATE jointbench_lib benchmark::benchmark)
 endif()
@@ -82,3 +97,9 @@ gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
 gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      TEST_FILTER "*Long*" TEST_SUFFIX ".long" PROPERTIES LABELS long)
+
+if(JB_FUZZ)
+  add_executable(jointbench_fuzz_scene tests/fuzz/scene_fuzzer.cc)
+  target_link_libraries(jointbench_fuzz_scene PRIVATE jointbench_lib)
+  target_link_options(jointbench_fuzz_scene PRIVATE -fsanitize=fuzzer)
+endif()

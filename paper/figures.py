@@ -71,10 +71,18 @@ def order(points):
     return -(n * sxy - sx * sy) / (n * sxx - sx * sx)
 
 
+def write_atomically(path, text):
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+
+
 def save(fig, folder, name):
     for ext in ("pdf", "png"):
-        fig.savefig(os.path.join(folder, "figures", f"{name}.{ext}"), dpi=300,
+        final = os.path.join(folder, "figures", f"{name}.{ext}")
+        fig.savefig(final + ".tmp", format=ext, dpi=300,
                     bbox_inches="tight")
+        os.replace(final + ".tmp", final)  # atomic: never a half-written figure
     plt.close(fig)
 
 
@@ -219,8 +227,7 @@ def orders_table(rows, cases, solvers, folder):
                 cells.append("--" if o is None else f"{o:.2f}")
         lines.append(tex_escape(c) + " & " + " & ".join(cells) + r" \\")
     lines += [r"\bottomrule", r"\end{tabular}", ""]
-    with open(os.path.join(folder, "tables", "orders.tex"), "w") as f:
-        f.write("\n".join(lines))
+    write_atomically(os.path.join(folder, "tables", "orders.tex"), "\n".join(lines))
 
 
 def fastest_table(rows, cases, folder, level=1e-4):
@@ -236,8 +243,7 @@ def fastest_table(rows, cases, folder, level=1e-4):
         lines.append(f"{tex_escape(c)} & {tex_escape(b['solver'])} & {b['elements']} & "
                      f"{b['tolerance']:.0e} & {b['wall_seconds']:.3g} \\\\")
     lines += [r"\bottomrule", r"\end{tabular}", ""]
-    with open(os.path.join(folder, "tables", "fastest.tex"), "w") as f:
-        f.write("\n".join(lines))
+    write_atomically(os.path.join(folder, "tables", "fastest.tex"), "\n".join(lines))
 
 
 def main(argv):

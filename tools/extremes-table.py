@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
-"""The extremes table of docs/extremes.md from a results folder of data/suites/extremes.yaml.
+"""The extremes table of docs/extremes-table.md from a results folder of data/suites/extremes.yaml.
 
-    /usr/bin/python3 tools/extremes-table.py results/extremes > docs/extremes.md
+    /usr/bin/python3 tools/extremes-table.py results/extremes > docs/extremes-table.md
 
 One row per case or scene and solver; one cell per (N, tolerance): iterations, solve time,
 error (the case's measure, or the tip against the shooting reference for scenes: |dr|/L),

@@ -5,6 +5,10 @@
 set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libceres-dev libgsl-dev libgtest-dev
           libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev python3-matplotlib)
+# --sanitizers: also clang and its runtime libraries (ASan, UBSan, libFuzzer) for tools/sanitize.sh
+if [ "${1:-}" = "--sanitizers" ]; then
+  packages+=(clang libclang-rt-dev)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `jointbench critical SCENE [--elements N] [--json OUT]` and
 // `jointbench path SCENE --to LAMBDA --steps K [--csv OUT] [--imperfection EPS]`.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -52,9 +53,12 @@ int RunPath(const PathArgs& a) {
     const Scene scene = ReadSceneFile(a.scene_path);
     const SolverChoice c = ChooseSolver(scene, a.flags);
     if (a.path.steps <= 0) throw InputError(a.scene_path, 0, "--steps", "must be >= 1");
+    // The rows go to OUT.partial as they come (a long path keeps what it computed if it is
+    // stopped), which is renamed to OUT at the end: OUT itself is never a partial file.
     std::unique_ptr<std::ofstream> file;
+    const std::string partial = a.csv_path + ".partial";
     if (!a.csv_path.empty()) {
-      file = std::make_unique<std::ofstream>(a.csv_path);
+      file = std::make_unique<std::ofstream>(partial);
       if (!*file) throw InputError(a.csv_path, 0, "--csv", "cannot be written");
     }
     std::ostream& out = file ? *file : std::cout;
@@ -66,6 +70,10 @@ int RunPath(const PathArgs& a) {
                                              << "  lambda " << p.lambda << "  "
                                              << ToString(p.report.status) << "\n";
                                  });
+    if (file) {
+      file->close();
+      std::filesystem::rename(partial, a.csv_path);
+    }
     return !path.empty() && path.back().report.converged() && int(path.size()) == a.path.steps
                ? 0
                : 1;

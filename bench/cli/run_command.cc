@@ -9,6 +9,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
+#include "bench/harness/merge.h"
 #include "bench/harness/runner.h"
 #include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
@@ -53,7 +54,7 @@ int RunRun(const RunArgs& a) {
     const RunnerResult r = RunSuite(suite, o);
     const std::string table = SummaryTable(r.rows);
     std::cout << table;
-    std::ofstream(o.out_dir + "/summary.txt") << table;
+    WriteFileAtomically(o.out_dir + "/summary.txt", table);
     std::cerr << r.executed << " runs executed, " << r.skipped << " resumed"
               << (r.interrupted ? ", interrupted: resume with --resume " + o.out_dir : "") << "\n";
     return r.interrupted ? 130 : 0;

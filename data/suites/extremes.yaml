@@ -6,7 +6,7 @@
 # tools/extreme-scenes.py; their error is the tip against the shooting reference of the same
 # scene (scene_reference: shooting). The cases add closed forms at the extremes.
 #   jointbench run data/suites/extremes.yaml --out results/extremes
-#   /usr/bin/python3 tools/extremes-table.py results/extremes > docs/extremes.md
+#   /usr/bin/python3 tools/extremes-table.py results/extremes > docs/extremes-table.md
 name: extremes
 cases: [pure-bending-two-turns, pure-bending-one-turn-helicoidal, elastica-150,
         cantilever-tip-load-5, prismatic-stop-active]

@@ -3,6 +3,9 @@
 // reader so that both report bad input in the same FILE:LINE: key 'x' style).
 #include "models/scene/yaml_fields.h"
 
+#include <cctype>
+#include <vector>
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -74,6 +77,44 @@ std::string Describe(const YAML::Node& n) {
 // Mappings and sequences.
 
 
+namespace {
+
+// Levenshtein distance, case-insensitive (a misspelt key: "lenght", "Gj", "elemnts").
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    int diagonal = row[0];
+    row[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int up = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'x'?)" for the allowed key nearest to `key` when it is near enough (at most
+// a third of its letters changed, or only letter case), else "".
+std::string NearestKey(const std::string& key, const Keys& allowed) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (const std::string& k : allowed) {
+    const int d = EditDistance(key, k);
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  const int limit = std::max(1, static_cast<int>(std::max(key.size(), best.size())) / 3);
+  return !best.empty() && best_d <= limit ? " (did you mean '" + best + "'?)" : "";
+}
+
+}  // namespace
+
 MapView::MapView(const Field& self, const Keys& allowed, const std::string& expected)
     : self_(self) {
   if (!self.node.IsMap()) FailType(self, expected);
@@ -85,7 +126,9 @@ MapView::MapView(const Field& self, const Keys& allowed, const std::string& expe
     }
     const std::string key = kv.first.Scalar();
     const Field value{kv.second, Path(key), LineOf(kv.second, key_line), key_line, self.file};
-    if (!Contains(allowed, key)) FailAtKey(value, "unknown key, allowed keys: " + Join(allowed));
+    if (!Contains(allowed, key))
+      FailAtKey(value, "unknown key" + NearestKey(key, allowed) + ", allowed keys: " +
+                           Join(allowed));
     if (const Field* first = Find(key)) {
       FailAtKey(value, "duplicate key (first given at line " + std::to_string(first->key_line) +
                            "), expected each key once");

@@ -261,13 +261,18 @@ TEST(SceneReader, RejectsMissingFile) {
 
 TEST(SceneReader, RejectsUnknownKey) {
   ExpectInputError(Lines({"name: t", "beams:", "  - id: b1", "    lenght: 1.0"}), 4,
-                   "beams[0].lenght", "unknown key, allowed keys: id, length");
+                   "beams[0].lenght",
+                   "unknown key (did you mean 'length'?), allowed keys: id, length");
+  ExpectInputError(Lines({"name: t", "beams:", "  - id: b1", "    length: 1", "    elemnts: 2"}),
+                   5, "beams[0].elemnts", "(did you mean 'elements'?)");
+  ExpectInputError(Lines({"name: t", "beams:", "  - id: b1", "    length: 1", "    zzz: 2"}), 5,
+                   "beams[0].zzz", "unknown key, allowed keys");  // nothing near: no guess
   ExpectInputError(OneBeam({"solvers: {}"}), 7, "solvers", "allowed keys: name, beams");
   ExpectInputError(TwoBeams("  - {type: prismatic, axis: [1, 0, 0], kappa: 1, law: linear}"), 13,
                    "joints[0].law", "not a key of a prismatic joint");
   ExpectInputError(Lines({"name: t", "beams:", "  - id: b1", "    length: 1", "    elements: 2",
                           "    section: {EA: 1, GA: 1, EI: 1, GJ: 1, Gj: 1}"}),
-                   6, "beams[0].section.Gj", "unknown key");
+                   6, "beams[0].section.Gj", "unknown key (did you mean 'GJ'?)");
   ExpectInputError(OneBeam({"support: {type: clamp, axis: [0, 0, 1]}"}), 7, "support.axis",
                    "not a key of a clamp support");
   ExpectInputError(Lines({"name: t", "name: u"}), 2, "name", "duplicate key");
