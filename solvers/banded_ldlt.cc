@@ -22,19 +22,23 @@ void BandedLdlt::Analyze(const SparseMatrix& lower) {
   work_.assign(b_, 0.0);
 }
 
-bool BandedLdlt::Factorize(const SparseMatrix& lower) {
+void BandedLdlt::Clear() {
   std::fill(band_.begin(), band_.end(), 0.0);
+  std::fill(d_.begin(), d_.end(), 0.0);
+}
+
+bool BandedLdlt::Factorize(const SparseMatrix& lower) {
+  Clear();
   const int* outer = lower.outerIndexPtr();
   const int* inner = lower.innerIndexPtr();
   const double* values = lower.valuePtr();
-  for (int j = 0; j < n_; ++j) {
-    d_[j] = 0;
-    for (int k = outer[j]; k < outer[j + 1]; ++k) {
-      const int i = inner[k];
-      if (i == j) d_[j] = values[k];
-      else if (i > j) band_[static_cast<size_t>(j) * b_ + (i - j - 1)] = values[k];
-    }
-  }
+  for (int j = 0; j < n_; ++j)
+    for (int k = outer[j]; k < outer[j + 1]; ++k)
+      if (inner[k] >= j) Set(inner[k], j, values[k]);
+  return FactorizeInPlace();
+}
+
+bool BandedLdlt::FactorizeInPlace() {
   // Right-looking: column j, scaled by 1/d_j, updates columns j+1 .. j+b.
   double* w = work_.data();
   for (int j = 0; j < n_; ++j) {

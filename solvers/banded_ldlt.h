@@ -21,6 +21,14 @@ class BandedLdlt {
   // Factors the matrix with the pattern of Analyze and these values. False at a zero or
   // non-finite pivot.
   bool Factorize(const SparseMatrix& lower);
+  // The same in two steps, without a matrix: Clear, Set every entry (i >= j, inside the band),
+  // then FactorizeInPlace.
+  void Clear();
+  void Set(int i, int j, double value) {
+    if (i == j) d_[j] = value;
+    else band_[static_cast<size_t>(j) * b_ + (i - j - 1)] = value;
+  }
+  bool FactorizeInPlace();
   const std::vector<double>& D() const { return d_; }
   // x = A^-1 b in place (x may be b).
   void Solve(double* x) const;

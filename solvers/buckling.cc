@@ -123,6 +123,7 @@ class Evaluator {
     SparseMatrix H;
     tangent.Assemble(x, &g, &H);
     StiffnessFactor factor(problem, tangent.pattern());
+    factor.set_keep_matrix(true);  // pt.H_hat, and the inverse iteration's Rayleigh quotient
     pt.held = ActiveStops(problem, x, g);
     if (!factor.Factorize(H, pt.held)) {
       pt.ok = false;

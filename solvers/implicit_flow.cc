@@ -72,13 +72,11 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
   // first step, and a cap on 1 / tau at every step, so that 1 / tau = O(|dJ_0|) and the
   // perturbation of Newton's step is O(|xi|^2): the tail is quadratic (Levenberg-Marquardt
   // with mu proportional to the residual, Yamashita and Fukushima 2001).
-  StiffnessFactor metric_only(problem, tangent.pattern());
-  metric_only.set_shift_metric(G);
-  const SparseMatrix zero = tangent.pattern();
+  StiffnessFactor metric_only(problem, tangent.pattern());  // factors G_hat = S G S itself
   std::vector<int> metric_held = {-1};
   auto inverse_step_cap = [&](const std::vector<int>& held) {
     if (held != metric_held) {
-      metric_only.Factorize(zero, held, 1.0);
+      metric_only.Factorize(G, held, 0.0);
       metric_held = held;
     }
     const VecX z = metric_only.SolveScaled(g);

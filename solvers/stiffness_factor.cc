@@ -63,6 +63,38 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
                                 double shift) {
   std::fill(held_.begin(), held_.end(), 0);
   for (int i : held) held_[i] = 1;
+  if (!analyzed_) {
+    use_banded_ = BandedLdlt::HalfBandwidth(work_) <= kMaxBand;
+    if (use_banded_) banded_.Analyze(work_);
+    else ldlt_.analyzePattern(work_);
+    analyzed_ = true;
+    if (use_banded_ && !keep_matrix_) work_ = SparseMatrix();  // the band holds the values
+  }
+  negative_ = zero_ = 0;
+  if (use_banded_ && !keep_matrix_) {
+    // S H S + shift (weights or metric), held rows and columns as identity, into the band.
+    banded_.Clear();
+    const int* outer = H.outerIndexPtr();
+    const int* inner = H.innerIndexPtr();
+    const double* in = H.valuePtr();
+    for (int j = 0; j < H.outerSize(); ++j) {
+      for (int k = outer[j]; k < outer[j + 1]; ++k) {
+        const int i = inner[k];
+        if (i < j) continue;
+        double v = (held_[i] || held_[j]) ? 0.0 : scale_[i] * in[k] * scale_[j];
+        if (metric_.size() && !(held_[i] || held_[j])) v += shift * metric_[k];
+        if (i == j) v = held_[j] ? 1.0 : (metric_.size() ? v : v + shift * weights_[j]);
+        banded_.Set(i, j, v);
+      }
+    }
+    ok_ = banded_.FactorizeInPlace();
+    if (!ok_) return false;
+    for (double d : banded_.D()) {
+      if (d < 0) ++negative_;
+      if (d == 0 || !std::isfinite(d)) ++zero_;
+    }
+    return true;
+  }
   const int* outer = H.outerIndexPtr();
   const int* inner = H.innerIndexPtr();
   const double* in = H.valuePtr();
@@ -78,13 +110,6 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
     else
       out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]] + shift * weights_[j];
   }
-  if (!analyzed_) {
-    use_banded_ = BandedLdlt::HalfBandwidth(work_) <= kMaxBand;
-    if (use_banded_) banded_.Analyze(work_);
-    else ldlt_.analyzePattern(work_);
-    analyzed_ = true;
-  }
-  negative_ = zero_ = 0;
   if (use_banded_) {
     ok_ = banded_.Factorize(work_);
     if (!ok_) return false;
@@ -103,6 +128,12 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
     if (D[i] == 0 || !std::isfinite(D[i])) ++zero_;
   }
   return true;
+}
+
+const SparseMatrix& StiffnessFactor::matrix() const {
+  if (use_banded_ && !keep_matrix_)
+    throw std::logic_error("StiffnessFactor::matrix: set_keep_matrix(true) before Factorize");
+  return work_;
 }
 
 void StiffnessFactor::SolveScaled(const VecX& rhs, VecX* out) const {

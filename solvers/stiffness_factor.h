@@ -53,8 +53,12 @@ class StiffnessFactor {
   VecX ToTangent(const VecX& xi_hat) const { return scale_.cwiseProduct(xi_hat); }
   VecX ToScaled(const VecX& xi) const { return xi.cwiseQuotient(scale_); }
   const VecX& scale() const { return scale_; }
-  // The factored matrix H_hat (+ shift, held rows), lower triangle.
-  const SparseMatrix& matrix() const { return work_; }
+  // The factored matrix H_hat (+ shift, held rows), lower triangle; only with
+  // set_keep_matrix(true) before the first Factorize (buckling's inverse iteration). Otherwise,
+  // with the band factor, the values go straight into the band and no copy of the matrix is
+  // kept (68 MB at 6e5 unknowns).
+  const SparseMatrix& matrix() const;
+  void set_keep_matrix(bool keep) { keep_matrix_ = keep; }
 
  private:
   VecX scale_, weights_;
@@ -64,7 +68,7 @@ class StiffnessFactor {
   std::vector<char> held_;
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_;
   BandedLdlt banded_;
-  bool use_banded_ = false;
+  bool use_banded_ = false, keep_matrix_ = false;
   bool analyzed_ = false, ok_ = false;
   int negative_ = 0, zero_ = 0;
 };

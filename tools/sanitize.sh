@@ -18,7 +18,11 @@ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ 
 cmake --build build-san -j"$(nproc)"
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-san --output-on-failure -j"$(nproc)" -LE long
+# The end-to-end sweeps that take over 3 s in Release (10 to 50 times that under the
+# sanitizers: the quick race, the signal-and-resume runs, the N = 1e4 measure, the explicit
+# flows' step counts) run in the Release job only.
+heavy='Race.QuickRace|Interrupt.SignalLeaves|ConvergenceMeasure.CertifiesStiff|GradientFlow.H1IterationCount'
+ctest --test-dir build-san --output-on-failure -j"$(nproc)" -LE long -E "$heavy"
 corpus=build-san/fuzz-corpus
 rm -rf "$corpus" build-san/fuzz-artifacts
 mkdir -p "$corpus" build-san/fuzz-artifacts

@@ -17,6 +17,9 @@
 #include <limits>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 namespace jb::yaml {
 
 
@@ -280,21 +283,56 @@ Vec3 UnitVector(const Field& f) {
                    e.msg + where + ", expected valid YAML");
 }
 
+namespace {
+
+// Counts the documents of a stream and where each starts. yaml-cpp 0.7's LoadAll loops for
+// ever on a stray ',' in block context (",", ",a", "- a\n,b": found by the fuzzer,
+// tests/fuzz/crashes/): the parser then returns empty documents without consuming the token.
+// Here a document that starts where the previous one did is that case.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+}  // namespace
+
 YAML::Node LoadSingleDocument(const std::string& text, const std::string& file,
                               const std::string& what) {
-  std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentStarts docs;
+    // Three documents at most: enough to see a second one, and a stuck one after it.
+    for (int k = 0; k < 3 && parser.HandleNextDocument(docs); ++k) {
+    }
+    for (size_t k = 1; k < docs.starts.size(); ++k) {
+      const YAML::Mark& b = docs.starts[k];
+      if (docs.starts[k - 1].pos == b.pos)
+        throw InputError(file, b.line + 1, kYamlKey,
+                         "unexpected '" + text.substr(b.pos, 1) + "' at column " +
+                             std::to_string(b.column + 1) +
+                             " (a ',' outside [ ] or { }?), expected a YAML " + what);
+    }
+    if (docs.starts.size() > 1)
+      throw InputError(file, docs.starts[1].line + 1, kYamlKey,
+                       "a second YAML document, expected one document per " + what + " file");
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     FailYaml(file, e);
   }
-  if (docs.size() > 1) {
-    throw InputError(file, LineOf(docs[1], 0), kYamlKey,
-                     "a second YAML document, expected one document per " + what + " file");
-  }
-  return docs.empty() ? YAML::Node() : docs.front();
 }
-
 
 std::string ReadTextFile(const std::string& path, const std::string& expected) {
   std::error_code ec;

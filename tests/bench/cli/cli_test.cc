@@ -88,8 +88,11 @@ TEST(Cli, UnknownSolverIsBadInput) {
 TEST(Cli, FlowOptionsAreValidatedAndTheStiffnessMetricIsH1s) {
   const std::string scene = JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 4 ";
   EXPECT_EQ(Jointbench("solve " + scene + "--solver gradient-flow-h1 --metric stiffness").status, 0);
-  EXPECT_EQ(Jointbench("solve " + scene + "--solver gradient-flow-l2 --integrator explicit "
-                       "--tolerance 1e-6").status, 0);
+  // The explicit l2 flow takes ~N^2 steps (1.2e5 at N = 4 to 1e-6: 3.5 s, near its 8 s cap
+  // under the sanitizers); two elements per beam to 1e-4 take 14800 steps, 0.3 s.
+  EXPECT_EQ(Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 2 "
+                       "--solver gradient-flow-l2 --integrator explicit --tolerance 1e-4").status,
+            0);
   const CliRun l2 = Jointbench("solve " + scene + "--solver gradient-flow-l2 --metric stiffness");
   EXPECT_EQ(l2.status, 2);
   EXPECT_NE(l2.err.find("option of gradient-flow-h1"), std::string::npos) << l2.err;

@@ -319,7 +319,11 @@ TEST(SceneReader, RejectsYamlSyntaxError) {
       Lines({"name: t", "beams:", "  - id: b1", "    section: {EA: 1, GA: 1", "    length: 1"}), 5,
       "<yaml>", "expected valid YAML");
   ExpectInputError(Lines({"name: t", "  beams: 1"}), 2, "<yaml>", "expected valid YAML");
-  ExpectInputError(Lines({"name: t", "---", "name: u"}), 3, "<yaml>", "second YAML document");
+  // The line of the '---' that starts the second document.
+  ExpectInputError(Lines({"name: t", "---", "name: u"}), 2, "<yaml>", "second YAML document");
+  // yaml-cpp 0.7's LoadAll loops for ever on these (the fuzzer's find, tests/fuzz/crashes/).
+  ExpectInputError(",", 1, "<yaml>", "unexpected ','");
+  ExpectInputError(Lines({"- a", ",b"}), 2, "<yaml>", "unexpected ','");
 }
 
 TEST(SceneReader, RejectsNonPositiveLength) {
