@@ -42,6 +42,7 @@
 #include "models/element_gradient.h"
 #include "bench/cases/analytic_case.h"
 #include "models/tangent_model.h"
+#include "solvers/banded_ldlt.h"
 #include "solvers/solver.h"
 
 namespace jb::micro {
@@ -86,7 +87,8 @@ JB_COUNTED_FUNCTION(acos)
 #undef JB_COUNTED_FUNCTION
 inline Counted atan2(Counted a, Counted b) { ++g_counts.fn; return std::atan2(a.v, b.v); }
 
-void FlopCount(benchmark::State& state) {
+// The operations of one interior element gradient of the two-link chain, counted.
+Counts CountElementGradient() {
   const Problem problem(TwoLinkPivot(64, Kinematics::kMidpoint));
   const VecX x = testing::RandomConfiguration(problem, 1e-2, 1);
   const Term* interior = nullptr;
@@ -96,49 +98,34 @@ void FlopCount(benchmark::State& state) {
   int k = 0;
   for (int b : interior->blocks)
     for (int i = 0; i < problem.blocks()[b].size; ++i) p[k++] = x[problem.blocks()[b].offset + i];
-  for (auto _ : state) {
-    g_counts = {};
-    benchmark::DoNotOptimize(ElementGradient(interior->data, p, p + 3, p + 7, p + 10, g));
-  }
-  const Counts c = g_counts;
-  constexpr double kDirections = 12;
+  g_counts = {};
+  benchmark::DoNotOptimize(ElementGradient(interior->data, p, p + 3, p + 7, p + 10, g));
+  return g_counts;
+}
+
+// The same operations in ceres::Jet<double, 12> (header).
+double StiffnessFlops(const Counts& c) {
+  constexpr double d = 12;
+  return c.add * (1 + d) + c.mul * (1 + 3 * d) + c.div * (1 + 4 * d) + c.fn * (1 + 2 * d);
+}
+
+void FlopCount(benchmark::State& state) {
+  Counts c;
+  for (auto _ : state) c = CountElementGradient();
   state.counters["adds"] = c.add;
   state.counters["muls"] = c.mul;
   state.counters["divs"] = c.div;
   state.counters["functions"] = c.fn;
   state.counters["gradient_flops"] = c.add + c.mul + c.div + c.fn;
-  state.counters["stiffness_flops"] = c.add * (1 + kDirections) + c.mul * (1 + 3 * kDirections) +
-                                      c.div * (1 + 4 * kDirections) +
-                                      c.fn * (1 + 2 * kDirections);
+  state.counters["stiffness_flops"] = StiffnessFlops(c);
   const Problem big(TwoLinkPivot(1024, Kinematics::kMidpoint));
   const TangentModel big_model(big);
-  const SparseMatrix& pattern = big_model.pattern();
-  int bandwidth = 0;
-  for (int j = 0; j < pattern.outerSize(); ++j)
-    for (int q = pattern.outerIndexPtr()[j]; q < pattern.outerIndexPtr()[j + 1]; ++q)
-      bandwidth = std::max(bandwidth, pattern.innerIndexPtr()[q] - j);
+  const int bandwidth = BandedLdlt::HalfBandwidth(big_model.pattern());
   state.counters["half_bandwidth"] = bandwidth;
   state.counters["ldlt_flops_per_unknown"] = double(bandwidth) * bandwidth;
 }
 
 BENCHMARK(FlopCount)->Iterations(1);
-
-double ElementStiffnessFlops() {
-  const Problem problem(TwoLinkPivot(8, Kinematics::kMidpoint));
-  const VecX x = testing::RandomConfiguration(problem, 1e-2, 1);
-  const Term* interior = nullptr;
-  for (const Term& t : problem.terms())
-    if (t.kind == TermKind::kElement && t.element > 0) interior = &t;
-  Counted p[14], g[12];
-  int k = 0;
-  for (int b : interior->blocks)
-    for (int i = 0; i < problem.blocks()[b].size; ++i) p[k++] = x[problem.blocks()[b].offset + i];
-  g_counts = {};
-  ElementGradient(interior->data, p, p + 3, p + 7, p + 10, g);
-  const Counts c = g_counts;
-  constexpr double d = 12;
-  return c.add * (1 + d) + c.mul * (1 + 3 * d) + c.div * (1 + 4 * d) + c.fn * (1 + 2 * d);
-}
 
 double GemmGflops() {
   const int n = 96;
@@ -176,14 +163,9 @@ double SolveSeconds(const Problem& p, int cap) {
 void IterationCost(benchmark::State& state) {
   const int n_el = static_cast<int>(state.range(0));
   const Problem p(MakeCase("curved-cantilever-45-600")->BuildScene(n_el));
-  const TangentModel model(p);
-  const SparseMatrix& pattern = model.pattern();
-  int b = 0;
-  for (int j = 0; j < pattern.outerSize(); ++j)
-    for (int q = pattern.outerIndexPtr()[j]; q < pattern.outerIndexPtr()[j + 1]; ++q)
-      b = std::max(b, pattern.innerIndexPtr()[q] - j);
+  const int b = BandedLdlt::HalfBandwidth(TangentModel(p).pattern());
   const double n = p.tangent_size();
-  const double ops = n_el * ElementStiffnessFlops() + n * b * b + 4 * n * b;
+  const double ops = n_el * StiffnessFlops(CountElementGradient()) + n * b * b + 4 * n * b;
   double per_iteration = 0;
   for (auto _ : state) per_iteration = (SolveSeconds(p, 4) - SolveSeconds(p, 2)) / 2;
   const double gemm = GemmGflops();
