@@ -6,28 +6,37 @@
 // by omega moves its nodes along tangents, r + omega x r, and stretches every chord by
 // |c|(sqrt(1 + |omega|^2) - 1) ~ |omega|^2 |c| / 2. The strain energy of that stretch is
 // EA |omega|^4 |c| / 8 per element, absent from the quadratic model: with EA L^2 / EI large
-// a trust region can only take steps whose rotation is ~ (EI / EA)^(1/4) / L, and a 45-degree
-// bend of a slender beam took 43-57 Newton steps, two links with EA L^2 / EI = 1e8 926.
+// a trust region only takes rotations up to ~ sqrt(8 EI / (EA h^2)), where that stretch
+// matches the bending terms EI omega^2 / h of the model (the step counts
+// before and after: docs/solver-performance.md, "Slenderness").
 //
-// What. Each chord c_k = r_k - r_{k-1} of a beam (element k, k = 1..N) is turned by the
-// element's mean rotation increment w_k (w_1 = omega_1, w_k = (omega_{k-1} + omega_k) / 2),
-// and the position increments keep only what the turn does not already give:
-//   r'_k = r'_0 + sum_{j<=k} [ exp(w_j) c_j + (dr_j - dr_{j-1}) - w_j x c_j ],
-// with r'_0 the exact start frame of the beam at the retracted parent and joint coordinates
-// (support: fixed) and dr_0 its first-order increment (the tangent map of ChildFrame). So
+// What. Each chord c_k = r_k - r_{k-1} of a beam (element k, k = 1..N) is rebuilt from its
+// axial-shear strain at the new rotations: with P(q_{k-1}, q_k) the map from the strain v to
+// the chord of models/element.h ((4): midpoint c = h R_e v; helicoidal c = h R_{k-1} T(phi) v),
+// v_k = P^-1 c_k at x, and dc_k the first-order change of P(q_{k-1}(t), q_k(t)) v_k along the
+// step (one forward-mode direction),
+//   r'_k = r_k + dr_k + s_0 + sum_{j<=k} [ P(q'_{j-1}, q'_j) v_j - c_j - dc_j ],
+// where node 0 is the beam's start frame (the support's, or the joint's child frame at the
+// retracted parent end and coordinates) and s_0 the second-order part of its motion
+// (r'_0 - r_0 - dr_0, dr_0 the tangent map of ChildFrame). So
 //   * R(x, 0) = x and dR/dxi(0) = identity: a retraction, and Newton converges quadratically;
-//   * a rigid rotation of the chain (dr_k = omega x r_k, all omega equal) is exact: no stretch.
-// The sum is formed as r_k + dr_k + (small second-order terms), so that no rounding builds up
-// along long chains. Rotations, angles and slides retract as in models/problem.h.
+//   * a step that only turns the frames (dr_k - dr_{k-1} = dc_k) leaves every element's v
+//     exactly as it was: no stretch, no shear; in particular a rigid turn is exact;
+// and the sum is formed as r_k + dr_k + (small second-order terms), so that no rounding builds
+// up along long chains. Rotations, angles and slides retract as in models/problem.h.
 //
-// The pull-back F(xi) = J_0(R(x, xi)) then has the Hessian of the additive retraction
+// The pull-back F(xi) = J_0(R(x, xi)) has the Hessian of the additive retraction
 // (models/tangent_model.h) plus the second derivative of the positions weighted by their
-// gradient g_r:  sum_k w_k^T M_k w_k,  M_k = sym(G_k c_k^T) - (G_k . c_k) I,
-// G_k = the sum of g_r over the nodes that chord k carries (nodes k..N of its beam and every
-// later beam). AddCurvature adds it. For a dead tip load P it is the load stiffness of finite
+// gradient g_r. AddCurvature adds its rigid-turn part: sum_k w_k^T M_k w_k,
+// M_k = sym(G_k c_k^T) - (G_k . c_k) I, with w_k the element's mean rotation increment
+// (w_1 = omega_1, w_k = (omega_{k-1} + omega_k) / 2) and G_k the sum of g_r over the nodes
+// that chord k carries (nodes k..N of its beam and every later beam). It is exact along rigid
+// turns (then P(q') v = exp(w) c) and differs from the exact term by O(|g| |omega_k -
+// omega_{k-1}|) otherwise, which the trust region's ratio test absorbs and which vanishes at a
+// solution (Newton stays quadratic). For a dead tip load P it is the load stiffness of finite
 // rotations, -P . (w x (w x c)). Not included: the second-order terms of the joints' own
 // kinematics (a convected slide's offset delta c turned by the parent); they vanish with the
-// slide and the trust region's ratio test absorbs them.
+// slide.
 #pragma once
 
 #include <vector>
