@@ -123,3 +123,46 @@ TEST(AnalysisCli, FailurePathsExitWithTheirCodes) {
 }
 
 }  // namespace
+
+namespace {
+
+// `run --shard` and `--jobs` parsing (issue 10, item 6): malformed values exit 2 naming the
+// flag, before any run starts.
+TEST(HarnessCli, ShardAndJobsAreValidated) {
+  std::string err;
+  for (const char* shard : {"3/2", "a/b", "1-2", "0/0"}) {
+    EXPECT_EQ(Jb(std::string("run --quick --out ") + ::testing::TempDir() + "jb_shard --shard " +
+                     shard,
+                 &err),
+              2)
+        << shard;
+    EXPECT_NE(err.find("--shard"), std::string::npos) << shard << ": " << err;
+  }
+  EXPECT_EQ(Jb(std::string("run --quick --out ") + ::testing::TempDir() + "jb_jobs --jobs 0", &err),
+            2);
+  EXPECT_NE(err.find("--jobs"), std::string::npos) << err;
+}
+
+// Dogleg and the explicit linear solvers of ceres-energy reach the tip of its default (LM,
+// automatic linear solver) on two_link_pivot.yaml: the same minimum, to the tolerance.
+TEST(HarnessCli, DoglegAndExplicitLinearSolversAgreeWithTheDefault) {
+  const std::string scene = JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 8 "
+                            "--tolerance 1e-9 --solver ceres-energy ";
+  auto tip = [&](const std::string& flags) {
+    const std::string out = ::testing::TempDir() + "jb_ceres_variant.json";
+    std::remove(out.c_str());
+    EXPECT_EQ(Jb("solve " + scene + flags + " --json " + out), 0) << flags;
+    std::ifstream in(out);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const auto& p = j["beams"][1]["tip"]["position"];
+    return std::vector<double>{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+  };
+  const std::vector<double> base = tip("");
+  for (const char* flags : {"--trust-region dogleg", "--linear-solver dense-qr",
+                            "--linear-solver sparse-cholesky"}) {
+    const std::vector<double> t = tip(flags);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(t[i], base[i], 2e-8) << flags;
+  }
+}
+
+}  // namespace
