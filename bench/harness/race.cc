@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
 
 namespace jb {
@@ -91,11 +92,7 @@ std::string RaceTable(const std::vector<RunRow>& rows, const ReferencePoints& re
   for (const std::string& c : cases) {
     const auto it = reference.cases.find(c);
     for (double level : kRaceLevels) {
-      const RunRow* best = nullptr;
-      for (const RunRow& r : rows)
-        if (r.case_name == c && r.Converged() && std::isfinite(r.error) && r.error <= level &&
-            (!best || r.wall_seconds < best->wall_seconds))
-          best = &r;
+      const RunRow* best = CheapestRun(rows, c, level);
       double ref_time = -1;
       if (it != reference.cases.end())
         for (const ReferencePoint& p : it->second)

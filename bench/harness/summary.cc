@@ -70,17 +70,23 @@ OrderEstimate ObservedOrder(const std::vector<RunRow>& rows, const std::string& 
   return e;
 }
 
+const RunRow* CheapestRun(const std::vector<RunRow>& rows, const std::string& case_name,
+                          double level) {
+  const RunRow* best = nullptr;
+  for (const RunRow& r : rows)
+    if (r.case_name == case_name && r.Converged() && std::isfinite(r.error) && r.error <= level &&
+        (!best || r.wall_seconds < best->wall_seconds))
+      best = &r;
+  return best;
+}
+
 std::string SummaryTable(const std::vector<RunRow>& rows) {
   std::string s;
   s += Line("%-34s %-8s %-34s %6s %9s %11s\n", "case", "error<=", "fastest solver", "N",
             "tolerance", "time [s]");
   for (const std::string& c : Ordered(rows, true)) {
     for (double level : kLevels) {
-      const RunRow* best = nullptr;
-      for (const RunRow& r : rows)
-        if (r.case_name == c && r.Converged() && std::isfinite(r.error) && r.error <= level &&
-            (!best || r.wall_seconds < best->wall_seconds))
-          best = &r;
+      const RunRow* best = CheapestRun(rows, c, level);
       if (best)
         s += Line("%-34s %-8.0e %-34s %6d %9.0e %11.3e\n", c.c_str(), level,
                   best->solver.c_str(), best->elements, best->tolerance, best->wall_seconds);

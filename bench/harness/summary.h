@@ -24,6 +24,11 @@ struct OrderEstimate {
 OrderEstimate ObservedOrder(const std::vector<RunRow>& rows, const std::string& case_name,
                             const std::string& solver);
 
+// The converged run of case_name with error <= level and the least wall time (null if none):
+// the "cheapest method per accuracy level" of the summary and of the race (race.h).
+const RunRow* CheapestRun(const std::vector<RunRow>& rows, const std::string& case_name,
+                          double level);
+
 std::string SummaryTable(const std::vector<RunRow>& rows);
 
 }  // namespace jb
