@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "solvers/residual.h"
+#include "solvers/zero_modes.h"
 
 namespace jb {
 
@@ -33,10 +34,15 @@ ConvergenceReport ConvergenceMeasure::Measure(const VecX& x, const VecX& g,
     return r;
   }
   const std::vector<int> held = ActiveStops(problem_, x, g);
-  if (factor_.Factorize(H, held)) r.negative_eigenvalues = factor_.negative_pivots();
-  if (factor_.positive_definite()) {
+  ZeroModes zero;
+  if (factor_.Factorize(H, held)) {
+    zero = FindZeroModes(factor_, ZeroTolerance(H, factor_.scale()));
+    r.negative_eigenvalues = NegativeEigenvalues(factor_, zero);
+    r.zero_eigenvalues = zero.count;
+  }
+  if (factor_.ok() && factor_.zero_pivots() == 0 && r.negative_eigenvalues == 0) {
     r.tangent_positive_definite = true;
-    r.correction = factor_.SolveScaled(g);
+    ProjectedSolve(factor_, zero, g, &r.correction);
     r.residual = MaxNorm(r.correction);
     if (std::isfinite(r.residual)) return r;
     r.tangent_positive_definite = false;

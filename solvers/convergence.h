@@ -12,6 +12,9 @@
 // the unloaded scene in the reference state plus mu I, mu = kMechanismShift times the smallest
 // bending stiffness per length (min D_k / L), which makes mechanisms (pivot supports, springs
 // down to zero) positive definite and only ever enlarges the measure along them.
+// A rounding-zero eigenvalue (|mu| <= 1e3 eps max diag, solvers/zero_modes.h: a neutral mode
+// of a symmetry, a family of equilibria) is not an instability: the inertia leaves it out and
+// the correction is the one orthogonal to it.
 // At a slide on its stop that the energy pushes outward (the KKT multiplier >= 0) the slide is
 // held: its coordinate is removed from K and g (the projected Newton correction).
 //
@@ -35,7 +38,12 @@ struct ConvergenceReport {
   // Inertia of the reduced tangent at x: negative eigenvalues (0: a stable state, a local
   // minimum of J_0 on K); -1 if the factorisation failed.
   int negative_eigenvalues = -1;
-  bool tangent_positive_definite = false;  // which K the residual used
+  // Rounding-zero eigenvalues (neutral modes of a symmetry, solvers/zero_modes.h): not counted
+  // in negative_eigenvalues, projected out of the correction.
+  int zero_eigenvalues = 0;
+  // Which K the residual used: true for the exact tangent, positive definite on the complement
+  // of its zero modes.
+  bool tangent_positive_definite = false;
   VecX correction;                         // S^-1 K^-1 g (dimensionless)
 };
 

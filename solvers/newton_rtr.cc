@@ -12,6 +12,7 @@
 #include "models/energy_model.h"
 #include "solvers/convergence.h"
 #include "solvers/slide_bounds.h"
+#include "solvers/zero_modes.h"
 
 namespace jb {
 namespace {
@@ -110,6 +111,24 @@ Step Subproblem(const Local& l, const VecX& scale, const VecX& w, double radius,
   return s;
 }
 
+// The Newton step -H_hat^-1 g_hat of the factored H into s->p, when H is positive definite or
+// positive definite on the complement of rounding-zero modes (solvers/zero_modes.h: a family
+// of equilibria; the step is then the one orthogonal to the family). False at a saddle.
+bool NewtonStep(const StiffnessFactor& f, const Local& l, const VecX& scale, Step* s) {
+  s->newton = false;
+  if (f.positive_definite()) {
+    f.SolveScaled(l.g, &s->p);
+  } else {
+    if (!f.ok() || f.zero_pivots() > 0 || f.negative_pivots() > kMaxZeroModes) return false;
+    const ZeroModes z = FindZeroModes(f, ZeroTolerance(l.H, scale));
+    if (NegativeEigenvalues(f, z) != 0) return false;
+    ProjectedSolve(f, z, l.g, &s->p);
+  }
+  s->p = -s->p;
+  s->newton = true;
+  return true;
+}
+
 void Linearise(const Problem& problem, const TangentModel& tangent,
                const ChordRetraction& retraction, const VecX& x, const VecX& scale, Local* l) {
   l->energy = tangent.Assemble(x, &l->g, &l->H);
@@ -142,14 +161,8 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   bool last_newton = false;
   for (;;) {
     factor.Factorize(l.H, l.held);
-    step.newton = false;
     double measure = std::numeric_limits<double>::quiet_NaN();
-    if (factor.positive_definite()) {
-      factor.SolveScaled(l.g, &step.p);
-      step.p = -step.p;
-      step.newton = true;
-      measure = MaxNorm(step.p);
-    }
+    if (NewtonStep(factor, l, scale, &step)) measure = MaxNorm(step.p);
     // The step is Newton's for H + C (the chord retraction's curvature); the stop is decided by
     // the convergence measure itself (K alone), as Solver::Solve reports it.
     // At a saddle (K indefinite) the measure falls back on the reference stiffness and can be
@@ -193,11 +206,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
         l.g_hat[i] = 0;
       }
       factor.Factorize(l.H, l.held);
-      step = Step{};
-      if (factor.positive_definite()) {
-        step.p = -factor.SolveScaled(l.g);
-        step.newton = true;
-      }
+      NewtonStep(factor, l, scale, &step);
       if (!step.newton || Norm(w, step.p) > radius)
         step = Subproblem(l, scale, w, radius, &factor);
     }

@@ -6,7 +6,8 @@
 // One iteration at x, in the dimensionless coordinates of solvers/stiffness_factor.h (the
 // trust region is a ball |p|_2 <= Delta in positions / L and radians):
 //   1. assemble g, H; hold the slides that rest on a stop and are pushed onto it (KKT);
-//   2. factor H (sparse LDL^T with inertia). If it is positive definite the Newton correction
+//   2. factor H (sparse LDL^T with inertia). If it is positive definite (on the complement of
+//      its rounding-zero modes, solvers/zero_modes.h: a family of equilibria) the Newton correction
 //      p_N = -H^-1 g is the convergence measure (solvers/convergence.h): stop when
 //      max |p_N| <= tolerance. If also |p_N| <= Delta, p = p_N;
 //   3. otherwise the trust-region subproblem min g.p + p.H p / 2, |p| <= Delta, by the shifted

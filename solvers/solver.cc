@@ -89,7 +89,11 @@ std::string Report::FullReport() const {
      << "stable               "
      << (negative_eigenvalues < 0 ? "unknown"
          : negative_eigenvalues == 0
-             ? "yes"
+             ? (zero_eigenvalues == 0 ? "yes"
+                                      : "yes, neutrally (" + std::to_string(zero_eigenvalues) +
+                                            " zero eigenvalue" +
+                                            (zero_eigenvalues > 1 ? "s" : "") +
+                                            ": a family of equilibria)")
              : "no (" + std::to_string(negative_eigenvalues) + " negative eigenvalues)")
      << "\n"
      << "quaternion drift     " << quaternion_drift << "\n"
@@ -111,6 +115,7 @@ nlohmann::json Report::ToJson() const {
                       {"residual", residual},
                       {"force_residual", force_residual},
                       {"negative_eigenvalues", negative_eigenvalues},
+                      {"zero_eigenvalues", zero_eigenvalues},
                       {"quaternion_drift", quaternion_drift},
                       {"bound_violation", bound_violation}};
   if (negative_eigenvalues >= 0) j["stable"] = negative_eigenvalues == 0;
@@ -150,6 +155,7 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
   report.residual = c.residual;
   report.force_residual = c.force_residual;
   report.negative_eigenvalues = c.negative_eigenvalues;
+  report.zero_eigenvalues = c.zero_eigenvalues;
   report.quaternion_drift = QuaternionDrift(problem, *x);
   report.bound_violation = BoundViolation(problem, *x);
   if (report.status != SolverStatus::kInvalidInput) {

@@ -53,6 +53,9 @@ struct Report {
   // Inertia of the reduced tangent stiffness at the final iterate: -1 if it could not be
   // factored; 0 means a stable equilibrium (a local minimum of J_0 on K).
   int negative_eigenvalues = -1;
+  // Rounding-zero eigenvalues there (solvers/zero_modes.h): neutral modes of a symmetry, not
+  // counted above; the state is one of a family of equilibria.
+  int zero_eigenvalues = 0;
   double quaternion_drift = 0, bound_violation = 0;
   std::vector<double> residual_trajectory, energy_trajectory;
 

@@ -9,8 +9,9 @@
 namespace jb {
 namespace {
 
-constexpr int kColumns = 21;  // earlier files with 19 (no `extrapolate`) or 20 (no
-                               // `negative_eigenvalues`) columns are read too
+// Earlier files with 19 (no `extrapolate`), 20 (no `negative_eigenvalues`) or 21 (no
+// `zero_eigenvalues`) columns are read too.
+constexpr int kColumns = 22, kMinColumns = 19;
 
 std::string Num(double v) {
   char buf[40];
@@ -36,7 +37,8 @@ std::string RunRow::Key() const {
 std::string RunCsvHeader() {
   return "case,solver,elements,tolerance,status,iterations,wall_seconds,error,residual,energy,"
          "cpu_seconds,wall_seconds_min,wall_seconds_max,repetitions,energy_evaluations,"
-         "gradient_evaluations,jacobian_evaluations,jobs,index,extrapolate,negative_eigenvalues";
+         "gradient_evaluations,jacobian_evaluations,jobs,index,extrapolate,negative_eigenvalues,"
+         "zero_eigenvalues";
 }
 
 std::string ToCsvLine(const RunRow& r) {
@@ -47,7 +49,7 @@ std::string ToCsvLine(const RunRow& r) {
      << Num(r.wall_seconds_min) << "," << Num(r.wall_seconds_max) << "," << r.repetitions << ","
      << r.energy_evaluations << "," << r.gradient_evaluations << "," << r.jacobian_evaluations
      << "," << r.jobs << "," << r.index << "," << (r.extrapolate ? 1 : 0) << ","
-     << r.negative_eigenvalues;
+     << r.negative_eigenvalues << "," << r.zero_eigenvalues;
   return os.str();
 }
 
@@ -67,7 +69,7 @@ std::vector<RunRow> ReadRunsCsv(const std::string& path) {
     }
     if (line.empty()) continue;
     const auto f = Split(line);
-    if (static_cast<int>(f.size()) > kColumns || static_cast<int>(f.size()) < kColumns - 2) {
+    if (static_cast<int>(f.size()) > kColumns || static_cast<int>(f.size()) < kMinColumns) {
       pending_error.push_back(path + ":" + std::to_string(lineno) + ": expected " +
                               std::to_string(kColumns) + " columns, found " +
                               std::to_string(f.size()));
@@ -97,6 +99,7 @@ std::vector<RunRow> ReadRunsCsv(const std::string& path) {
       r.index = std::stoi(f[18]);
       r.extrapolate = f.size() > 19 && f[19] == "1";
       r.negative_eigenvalues = f.size() > 20 ? std::stoi(f[20]) : -1;
+      r.zero_eigenvalues = f.size() > 21 ? std::stoi(f[21]) : -1;
       rows.push_back(r);
     } catch (const std::exception& e) {
       throw std::runtime_error(path + ":" + std::to_string(lineno) + ": bad number (" +

@@ -3,7 +3,8 @@
 // The contract's columns come first; the rest are added (never renamed):
 //   case, solver, elements, tolerance, status, iterations, wall_seconds, error, residual,
 //   energy, cpu_seconds, wall_seconds_min, wall_seconds_max, repetitions, energy_evaluations,
-//   gradient_evaluations, jacobian_evaluations, jobs, index, extrapolate, negative_eigenvalues
+//   gradient_evaluations, jacobian_evaluations, jobs, index, extrapolate, negative_eigenvalues,
+//   zero_eigenvalues
 // `wall_seconds` is the median over the timed repetitions (after a warm-up when there are
 // several), min/max their spread; `jobs` is how many runs shared the machine (--jobs), so the
 // time columns say when they were measured in parallel; `index` is the run's position in the
@@ -34,6 +35,8 @@ struct RunRow {
   // The inertia of the reduced tangent at the final state (Report::negative_eigenvalues): 0 on
   // a stable equilibrium; -1 when not known (files written before the column).
   int negative_eigenvalues = -1;
+  // Rounding-zero eigenvalues there (Report::zero_eigenvalues: neutral modes); -1 when not known.
+  int zero_eigenvalues = -1;
 
   // The identity of a run: case, solver, elements, tolerance.
   std::string Key() const;

@@ -155,6 +155,7 @@ RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs) {
     row.gradient_evaluations = out.report.gradient_evaluations;
     row.jacobian_evaluations = out.report.jacobian_evaluations;
     row.negative_eigenvalues = out.report.negative_eigenvalues;
+    row.zero_eigenvalues = out.report.zero_eigenvalues;
     if (!out.applicable) break;  // nothing to time
   }
   row.repetitions = static_cast<int>(walls.size());
