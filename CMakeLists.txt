@@ -98,6 +98,33 @@ gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      TEST_FILTER "*Long*" TEST_SUFFIX ".long" PROPERTIES LABELS long)
 
+# The Python module (DESIGN.md §7, bench/python/module.cc) into build/python/, against Debian's
+# /usr/bin/python3 and pybind11-dev; its tests (tests/python, python3-pytest) run from ctest.
+# Not in the sanitizer build (an instrumented module cannot be loaded by an uninstrumented
+# interpreter).
+option(JB_PYTHON "build the Python module (needs pybind11-dev, python3-dev)" ON)
+if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python of the module")
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set_target_properties(jointbench_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    pybind11_add_module(jointbench_python MODULE bench/python/module.cc)
+    target_link_libraries(jointbench_python PRIVATE jointbench_lib)
+    set_target_properties(jointbench_python PROPERTIES OUTPUT_NAME jointbench
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    add_test(NAME python.module
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_SOURCE_DIR}/tests/python
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(python.module PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;JB_BINARY=$<TARGET_FILE:jointbench>")
+  else()
+    message(WARNING "JB_PYTHON: pybind11-dev or python3-dev missing (tools/install-deps.sh "
+                    "installs them); the Python module is not built")
+  endif()
+endif()
+
 if(JB_FUZZ)
   add_executable(jointbench_fuzz_scene tests/fuzz/scene_fuzzer.cc)
   target_link_libraries(jointbench_fuzz_scene PRIVATE jointbench_lib)

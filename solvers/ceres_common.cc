@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "solvers/cancel.h"
 #include "solvers/residual.h"
 
 namespace jb {
@@ -64,7 +65,8 @@ ceres::CallbackReturnType ResidualCallback::operator()(const ceres::IterationSum
   }
   if (options_.verbose)
     std::cerr << "  iteration " << s.iteration << "  energy " << e << "  residual " << r << "\n";
-  return r <= options_.tolerance ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  if (r <= options_.tolerance) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  return CancelRequested() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
 }
 
 void FillFromCeresSummary(const ceres::Solver::Summary& summary, Report* report) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/ceres_equilibrium.h"
 
+#include "solvers/cancel.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -372,6 +374,7 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
       out.stop = largest_since_best < kRoundingStep ? "rounding floor" : "watchdog";
     else if (out.steps >= options.max_iterations) out.stop = "max_iterations";
     else if (SecondsSince(t0) >= max_seconds) out.stop = "max_time";
+    else if (CancelRequested()) out.stop = "interrupted";
     if (!out.stop.empty()) break;
     HoldPushedSlides(problem, *x, g, &system);
     system.Assemble(*x, true);

@@ -10,6 +10,7 @@
 
 #include "models/chord_retraction.h"
 #include "models/energy_model.h"
+#include "solvers/cancel.h"
 #include "solvers/convergence.h"
 #include "solvers/slide_bounds.h"
 #include "solvers/zero_modes.h"
@@ -196,6 +197,10 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     }
     if (std::chrono::duration<double>(Clock::now() - t0).count() >= options.max_seconds) {
       out.stop = "max_time";
+      break;
+    }
+    if (CancelRequested()) {
+      out.stop = "interrupted";
       break;
     }
     if (!step.newton || Norm(w, step.p) > radius) step = Subproblem(l, scale, w, radius, &factor);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/solver.h"
 
+#include "solvers/cancel.h"
+
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -51,6 +53,10 @@ bool CapReached(const SolverOptions& options, int iteration, double seconds, Rep
     report->status = SolverStatus::kMaxTime;
     return true;
   }
+  if (CancelRequested()) {
+    report->status = SolverStatus::kInterrupted;
+    return true;
+  }
   return false;
 }
 
@@ -61,6 +67,7 @@ std::string ToString(SolverStatus s) {
     case SolverStatus::kMaxTime: return "max_time";
     case SolverStatus::kFailed: return "failed";
     case SolverStatus::kInvalidInput: return "invalid_input";
+    case SolverStatus::kInterrupted: return "interrupted";
   }
   return "unknown";
 }
@@ -163,6 +170,10 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
       report.status = SolverStatus::kConverged;
     else if (report.status == SolverStatus::kConverged)
       report.status = SolverStatus::kFailed;
+    if (CancelRequested() && !report.converged()) {
+      report.status = SolverStatus::kInterrupted;
+      report.message = "interrupted";
+    }
   }
   return report;
 }

@@ -37,7 +37,15 @@ struct SolverOptions {
   bool IsValid(std::string* error) const;
 };
 
-enum class SolverStatus { kConverged, kMaxIterations, kMaxTime, kFailed, kInvalidInput };
+// kInterrupted: stopped by a cancel request (solvers/cancel.h), the state as far as it got.
+enum class SolverStatus {
+  kConverged,
+  kMaxIterations,
+  kMaxTime,
+  kFailed,
+  kInvalidInput,
+  kInterrupted
+};
 std::string ToString(SolverStatus s);
 
 struct Report {

@@ -42,6 +42,20 @@ nlohmann::json JointJson(const Problem& problem, const VecX& x, int k) {
 
 }  // namespace
 
+nlohmann::json ExtrapolationToJson(const ExtrapolationResult& r) {
+  nlohmann::json beams = nlohmann::json::array(), joints = nlohmann::json::array();
+  for (const ExtrapolatedBeam& b : r.beams) {
+    const Mat3& D = b.tip_directors;
+    beams.push_back({{"id", b.id},
+                     {"tip",
+                      {{"position", Vec(b.tip_position)},
+                       {"directors", {Vec(D.col(0)), Vec(D.col(1)), Vec(D.col(2))}}}}});
+  }
+  for (const ExtrapolatedJoint& j : r.joints)
+    joints.push_back({{"angle", j.angle}, {"slide", j.slide}});
+  return {{"beams", beams}, {"joints", joints}, {"error_estimate", r.error_estimate}};
+}
+
 nlohmann::json SolutionToJson(const Problem& problem, const VecX& x, const Report& report) {
   const Scene& scene = problem.scene();
   nlohmann::json j;

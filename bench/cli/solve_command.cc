@@ -76,23 +76,6 @@ struct SolveArgs {
   SolverFlags flags;
 };
 
-nlohmann::json Vec3Json(const Vec3& v) { return {v[0], v[1], v[2]}; }
-
-// DESIGN.md §3: "extrapolated": {"beams": [{"id", "tip": {"position", "directors"}}],
-// "joints": [{"angle", "slide"}], "error_estimate": e}.
-nlohmann::json ExtrapolatedJson(const ExtrapolationResult& r) {
-  nlohmann::json beams = nlohmann::json::array(), joints = nlohmann::json::array();
-  for (const ExtrapolatedBeam& b : r.beams) {
-    const Mat3& D = b.tip_directors;
-    beams.push_back({{"id", b.id},
-                     {"tip",
-                      {{"position", Vec3Json(b.tip_position)},
-                       {"directors", {Vec3Json(D.col(0)), Vec3Json(D.col(1)), Vec3Json(D.col(2))}}}}});
-  }
-  for (const ExtrapolatedJoint& j : r.joints) joints.push_back({{"angle", j.angle}, {"slide", j.slide}});
-  return {{"beams", beams}, {"joints", joints}, {"error_estimate", r.error_estimate}};
-}
-
 // --extrapolate: the solves at N and 2N; the JSON is the 2N solution plus "extrapolated", with
 // solver.wall_seconds the total.
 int RunExtrapolated(const SolveArgs& a, const Scene& scene, const SolverChoice& choice) {
@@ -112,7 +95,7 @@ int RunExtrapolated(const SolveArgs& a, const Scene& scene, const SolverChoice& 
     report.wall_seconds = r.wall_seconds;
     report.cpu_seconds += r.coarse.cpu_seconds;
     nlohmann::json j = SolutionToJson(fine, r.x_fine, report);
-    j["extrapolated"] = ExtrapolatedJson(r);
+    j["extrapolated"] = ExtrapolationToJson(r);
     WriteJsonFile(a.json_path, j);
   }
   return r.converged() ? 0 : 1;

@@ -1,0 +1,412 @@
+// SPDX-License-Identifier: MIT
+// The Python module `jointbench` (DESIGN.md §7): bindings of the C++ core with pybind11, built
+// by the same CMake build into build/python/ (`PYTHONPATH=build/python /usr/bin/python3`).
+// Nothing is implemented twice: scenes are read by models/scene/scene_reader.h, options chosen
+// by the command line's ChooseSolver (same validation, same messages), solutions written by
+// the command line's SolutionToJson (so Result.to_dict() has the keys of `solve --json`),
+// critical loads by solvers/buckling.h, load paths by solvers/continuation.h (the columns of
+// `path --csv`), suites by bench/harness/runner.h.
+//
+//   load_scene(path), scene_from_yaml(text, name="<string>") -> Scene (immutable)
+//   solve(scene, solver=None, tolerance=None, elements=None, extrapolate=False, **options)
+//     options: max_iterations, trust_region, linear_solver, integrator, metric, load_factor,
+//     trajectory, verbose  -> Result
+//   solvers(), cases(), critical(scene, elements=None, solver=None, **options) -> dict,
+//   path(scene, to, steps, elements=None, imperfection=0.0, solver=None, **options) -> list,
+//   run_suite(suite=None, out="results/run", quick=False, jobs=1, resume=False) -> dict
+//
+// Errors: a bad scene raises jointbench.SceneError (a ValueError) with the command line's
+// "FILE:LINE: key 'x': ..." message; bad options raise ValueError with the command line's
+// message; an unknown keyword raises TypeError. The GIL is released during solves and suites.
+// Ctrl-C: during solve/critical/path a SIGINT handler requests a cancel (solvers/cancel.h),
+// the solver stops at its next iteration and KeyboardInterrupt is raised; during run_suite the
+// runner's own handler finishes the runs in progress, keeps runs.csv valid (resume with
+// resume=True) and KeyboardInterrupt is raised after.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <signal.h>
+
+#include <memory>
+#include <sstream>
+
+#include "bench/cases/analytic_case.h"
+#include "bench/cli/commands.h"
+#include "bench/cli/solution_json.h"
+#include "bench/harness/merge.h"
+#include "bench/harness/runner.h"
+#include "bench/harness/suite.h"
+#include "bench/harness/summary.h"
+#include "models/scene/scene_error.h"
+#include "models/scene/scene_reader.h"
+#include "solvers/buckling.h"
+#include "solvers/cancel.h"
+#include "solvers/continuation.h"
+#include "solvers/extrapolation.h"
+
+namespace py = pybind11;
+
+namespace jb {
+namespace {
+
+// An immutable scene: the Python object holds a shared, const C++ scene.
+struct PyScene {
+  std::shared_ptr<const Scene> scene;
+};
+
+struct PyResult {
+  std::shared_ptr<const Scene> scene;
+  std::shared_ptr<const Problem> problem;  // the solved mesh (2N when extrapolated)
+  VecX x;
+  Report report;
+  nlohmann::json json;  // SolutionToJson (+ "extrapolated")
+};
+
+py::object ToPython(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+// SIGINT requests a cancel while alive; Python's handler is restored after.
+class SigintCancel {
+ public:
+  SigintCancel() {
+    ClearCancel();
+    struct sigaction sa {};
+    sa.sa_handler = [](int) { RequestCancel(); };
+    sigemptyset(&sa.sa_mask);
+    installed_ = sigaction(SIGINT, &sa, &old_) == 0;
+  }
+  ~SigintCancel() {
+    if (installed_) sigaction(SIGINT, &old_, nullptr);
+  }
+  SigintCancel(const SigintCancel&) = delete;
+  SigintCancel& operator=(const SigintCancel&) = delete;
+
+ private:
+  struct sigaction old_ {};
+  bool installed_ = false;
+};
+
+[[noreturn]] void RaiseKeyboardInterrupt() {
+  ClearCancel();
+  PyErr_SetNone(PyExc_KeyboardInterrupt);
+  throw py::error_already_set();
+}
+
+// The command line's solver flags from keyword arguments; unknown keywords are a TypeError.
+SolverFlags FlagsFrom(const py::object& solver, const py::object& tolerance, const py::kwargs& kw,
+                      double* load_factor) {
+  SolverFlags f;
+  if (!solver.is_none()) f.solver = solver.cast<std::string>();
+  if (!tolerance.is_none()) {
+    f.tolerance = tolerance.cast<double>();
+    if (!(f.tolerance > 0)) throw py::value_error("tolerance must be positive, got " +
+                                                  py::repr(tolerance).cast<std::string>());
+  }
+  for (const auto& item : kw) {
+    const std::string key = item.first.cast<std::string>();
+    const py::handle v = item.second;
+    if (key == "max_iterations") f.max_iterations = v.cast<int>();
+    else if (key == "trust_region") f.trust_region = v.cast<std::string>();
+    else if (key == "linear_solver") f.linear_solver = v.cast<std::string>();
+    else if (key == "integrator") f.integrator = v.cast<std::string>();
+    else if (key == "metric") f.metric = v.cast<std::string>();
+    else if (key == "trajectory") f.trajectory = v.cast<bool>();
+    else if (key == "verbose") f.verbose = v.cast<bool>();
+    else if (key == "load_factor" && load_factor) *load_factor = v.cast<double>();
+    else
+      throw py::type_error(
+          "unexpected keyword argument '" + key +
+          "', expected one of max_iterations, trust_region, linear_solver, integrator, metric, " +
+          (load_factor ? "load_factor, " : "") + "trajectory, verbose");
+  }
+  return f;
+}
+
+SolverChoice Choose(const Scene& scene, const SolverFlags& f) {
+  try {
+    return ChooseSolver(scene, f);
+  } catch (const InputError& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+int Elements(const py::object& elements) {
+  if (elements.is_none()) return 0;
+  const int n = elements.cast<int>();
+  if (n < 1) throw py::value_error("elements must be a positive integer, got " + std::to_string(n));
+  return n;
+}
+
+PyResult Solve(const PyScene& s, const py::object& solver, const py::object& tolerance,
+               const py::object& elements, bool extrapolate, const py::kwargs& kw) {
+  double load_factor = 1.0;
+  const SolverFlags flags = FlagsFrom(solver, tolerance, kw, &load_factor);
+  const SolverChoice choice = Choose(*s.scene, flags);
+  const int n = Elements(elements);
+  PyResult r;
+  r.scene = s.scene;
+  {
+    py::gil_scoped_release release;
+    SigintCancel cancel;
+    const auto solver_impl = MakeSolver(choice.name);
+    if (extrapolate) {
+      const ExtrapolationResult e =
+          SolveExtrapolated(*s.scene, {n, load_factor}, *solver_impl, choice.options);
+      r.problem = std::make_shared<const Problem>(RefinedScene(*s.scene, n),
+                                                  AssemblyOptions{0, load_factor});
+      r.x = e.x_fine;
+      r.report = e.fine;
+      r.report.wall_seconds = e.wall_seconds;
+      r.report.cpu_seconds += e.coarse.cpu_seconds;
+      if (!e.coarse.converged() && r.report.converged()) r.report.status = e.coarse.status;
+      r.json = SolutionToJson(*r.problem, r.x, r.report);
+      r.json["extrapolated"] = ExtrapolationToJson(e);
+    } else {
+      r.problem = std::make_shared<const Problem>(*s.scene, AssemblyOptions{n, load_factor});
+      r.x = r.problem->x_ref();
+      r.report = solver_impl->Solve(*r.problem, choice.options, &r.x);
+      r.json = SolutionToJson(*r.problem, r.x, r.report);
+    }
+  }
+  if (r.report.status == SolverStatus::kInterrupted) RaiseKeyboardInterrupt();
+  if (r.report.status == SolverStatus::kInvalidInput) throw py::value_error(r.report.message);
+  return r;
+}
+
+int BeamIndex(const PyResult& r, int beam) {
+  const int nb = static_cast<int>(r.problem->beams().size());
+  const int b = beam < 0 ? nb + beam : beam;
+  if (b < 0 || b >= nb)
+    throw py::index_error("beam " + std::to_string(beam) + " out of range: the scene has " +
+                          std::to_string(nb) + " beams");
+  return b;
+}
+
+py::array_t<double> Nodes(const PyResult& r, int beam) {
+  const int b = BeamIndex(r, beam);
+  const auto frames = NodeFrames(*r.problem, r.x);
+  py::array_t<double> out({static_cast<py::ssize_t>(frames[b].size()), py::ssize_t(3)});
+  auto a = out.mutable_unchecked<2>();
+  for (size_t n = 0; n < frames[b].size(); ++n)
+    for (int i = 0; i < 3; ++i) a(n, i) = frames[b][n].r_W[i];
+  return out;
+}
+
+py::array_t<double> Directors(const PyResult& r, int beam) {
+  const int b = BeamIndex(r, beam);
+  const auto frames = NodeFrames(*r.problem, r.x);
+  py::array_t<double> out(
+      {static_cast<py::ssize_t>(frames[b].size()), py::ssize_t(3), py::ssize_t(3)});
+  auto a = out.mutable_unchecked<3>();
+  for (size_t n = 0; n < frames[b].size(); ++n) {
+    const Mat3 R = frames[b][n].q.toRotationMatrix();
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i) a(n, k, i) = R(i, k);  // directors d_k as rows
+  }
+  return out;
+}
+
+py::array_t<double> Tip(const PyResult& r, int beam) {
+  const Vec3 t = TipPosition(*r.problem, r.x, BeamIndex(r, beam));
+  py::array_t<double> out(3);
+  auto a = out.mutable_unchecked<1>();
+  for (int i = 0; i < 3; ++i) a(i) = t[i];
+  return out;
+}
+
+// A CSV header and row of the command line as a dict: integers, floats, else strings.
+py::dict CsvDict(const std::string& header, const std::string& row) {
+  auto split = [](const std::string& s) {
+    std::vector<std::string> f;
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ',')) f.push_back(item);
+    return f;
+  };
+  const auto keys = split(header), values = split(row);
+  py::dict d;
+  for (size_t i = 0; i < keys.size() && i < values.size(); ++i) {
+    const std::string& v = values[i];
+    size_t used = 0;
+    try {
+      const long long k = std::stoll(v, &used);
+      if (used == v.size()) {
+        d[py::str(keys[i])] = k;
+        continue;
+      }
+      const double x = std::stod(v, &used);
+      if (used == v.size()) {
+        d[py::str(keys[i])] = x;
+        continue;
+      }
+    } catch (const std::exception&) {
+    }
+    d[py::str(keys[i])] = v;
+  }
+  return d;
+}
+
+py::object Critical(const PyScene& s, const py::object& elements, const py::object& solver,
+                    const py::kwargs& kw) {
+  const SolverChoice c = Choose(*s.scene, FlagsFrom(solver, py::none(), kw, nullptr));
+  BucklingOptions bo;
+  bo.elements_override = Elements(elements);
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    SigintCancel cancel;
+    const BucklingResult r = FindCriticalLoad(*s.scene, *MakeSolver(c.name), c.options, bo);
+    j = BucklingToJson(*s.scene, bo, r);
+  }
+  if (CancelRequested()) RaiseKeyboardInterrupt();
+  return ToPython(j);
+}
+
+py::list Path(const PyScene& s, double to, int steps, const py::object& elements,
+              double imperfection, const py::object& solver, const py::kwargs& kw) {
+  const SolverChoice c = Choose(*s.scene, FlagsFrom(solver, py::none(), kw, nullptr));
+  if (steps < 1) throw py::value_error("steps must be >= 1, got " + std::to_string(steps));
+  PathOptions po;
+  po.lambda_end = to;
+  po.steps = steps;
+  po.elements_override = Elements(elements);
+  po.imperfection = imperfection;
+  std::vector<std::string> rows;
+  {
+    py::gil_scoped_release release;
+    SigintCancel cancel;
+    FollowPath(*s.scene, *MakeSolver(c.name), c.options, po,
+               [&](const PathPoint& p) { rows.push_back(PathCsvRow(p)); });
+  }
+  if (CancelRequested()) RaiseKeyboardInterrupt();
+  const std::string header = PathCsvHeader(*s.scene);
+  py::list out;
+  for (const std::string& row : rows) out.append(CsvDict(header, row));
+  return out;
+}
+
+py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick, int jobs,
+                    bool resume) {
+  if (quick && !suite.is_none()) throw py::value_error("give a suite file or quick=True, not both");
+  if (jobs < 1) throw py::value_error("jobs must be >= 1, got " + std::to_string(jobs));
+  const Suite s = quick               ? QuickSuite()
+                  : suite.is_none() ? DefaultSuite()
+                                    : ReadSuiteFile(suite.cast<std::string>());
+  RunnerOptions o;
+  o.out_dir = out;
+  o.jobs = jobs;
+  o.resume = resume;
+  o.command_line = "python: jointbench.run_suite(" +
+                   (suite.is_none() ? std::string("None") : suite.cast<std::string>()) +
+                   ", out=" + out + (quick ? ", quick=True" : "") + ")";
+  RunnerResult r;
+  {
+    py::gil_scoped_release release;
+    r = RunSuite(s, o);  // installs its own SIGINT handler for the duration
+    WriteFileAtomically(o.out_dir + "/summary.txt", SummaryTable(r.rows));
+  }
+  if (r.interrupted) {
+    PyErr_SetString(PyExc_KeyboardInterrupt,
+                    ("suite interrupted: resume with run_suite(..., resume=True, out='" + out + "')")
+                        .c_str());
+    throw py::error_already_set();
+  }
+  py::list rows;
+  for (const RunRow& row : r.rows) rows.append(CsvDict(RunCsvHeader(), ToCsvLine(row)));
+  py::dict d;
+  d["out"] = out;
+  d["executed"] = r.executed;
+  d["resumed"] = r.skipped;
+  d["rows"] = rows;
+  return d;
+}
+
+}  // namespace
+}  // namespace jb
+
+PYBIND11_MODULE(jointbench, m) {
+  using namespace jb;
+  m.doc() = "jointbench: equilibria of chains of geometrically exact beams with joints "
+            "(DESIGN.md section 7)";
+  static py::exception<InputError> scene_error(m, "SceneError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      scene_error(e.what());
+    }
+  });
+
+  py::class_<PyScene>(m, "Scene", "an immutable scene (DESIGN.md section 5)")
+      .def_property_readonly("name", [](const PyScene& s) { return s.scene->name; })
+      .def_property_readonly("file", [](const PyScene& s) { return s.scene->file; })
+      .def_property_readonly("beams",
+                             [](const PyScene& s) {
+                               std::vector<std::string> ids;
+                               for (const BeamSpec& b : s.scene->beams) ids.push_back(b.id);
+                               return ids;
+                             })
+      .def_property_readonly("elements",
+                             [](const PyScene& s) {
+                               std::vector<int> n;
+                               for (const BeamSpec& b : s.scene->beams) n.push_back(b.elements);
+                               return n;
+                             })
+      .def_property_readonly("num_joints",
+                             [](const PyScene& s) { return s.scene->joints.size(); })
+      .def("__repr__", [](const PyScene& s) {
+        return "<jointbench.Scene '" + s.scene->name + "', " +
+               std::to_string(s.scene->beams.size()) + " beams, " +
+               std::to_string(s.scene->joints.size()) + " joints>";
+      });
+
+  py::class_<PyResult>(m, "Result", "a solved scene")
+      .def_property_readonly("converged", [](const PyResult& r) { return r.report.converged(); })
+      .def_property_readonly("status", [](const PyResult& r) { return ToString(r.report.status); })
+      .def_property_readonly("message", [](const PyResult& r) { return r.report.message; })
+      .def_property_readonly("residual", [](const PyResult& r) { return r.report.residual; })
+      .def_property_readonly("iterations", [](const PyResult& r) { return r.report.iterations; })
+      .def_property_readonly("wall_seconds", [](const PyResult& r) { return r.report.wall_seconds; })
+      .def_property_readonly("energy", [](const PyResult& r) { return r.report.energy; })
+      .def_property_readonly("stable", [](const PyResult& r) {
+        return r.report.negative_eigenvalues < 0 ? py::object(py::none())
+                                                 : py::bool_(r.report.negative_eigenvalues == 0);
+      })
+      .def("tip_position", &Tip, py::arg("beam") = -1, "tip of a beam, numpy (3,)")
+      .def("nodes", &Nodes, py::arg("beam") = 0, "node positions of a beam, numpy (N+1, 3)")
+      .def("directors", &Directors, py::arg("beam") = 0,
+           "directors d1, d2, d3 (rows) at the nodes of a beam, numpy (N+1, 3, 3)")
+      .def("to_dict", [](const PyResult& r) { return ToPython(r.json); },
+           "the JSON of `jointbench solve --json`, as a dict")
+      .def("__repr__", [](const PyResult& r) {
+        return "<jointbench.Result " + r.report.BriefReport() + ">";
+      });
+
+  m.def("load_scene",
+        [](const std::string& path) { return PyScene{std::make_shared<const Scene>(ReadSceneFile(path))}; },
+        py::arg("path"), "read a scene file (YAML); raises SceneError");
+  m.def("scene_from_yaml",
+        [](const std::string& text, const std::string& name) {
+          return PyScene{std::make_shared<const Scene>(ReadSceneString(text, name))};
+        },
+        py::arg("text"), py::arg("name") = "<string>", "a scene from YAML text");
+  m.def("solve", &Solve, py::arg("scene"), py::arg("solver") = py::none(),
+        py::arg("tolerance") = py::none(), py::arg("elements") = py::none(),
+        py::arg("extrapolate") = false,
+        "solve a scene; options: max_iterations, trust_region, linear_solver, integrator, "
+        "metric, load_factor, trajectory, verbose");
+  m.def("solvers", [] { return SolverNames(); }, "the solver names");
+  m.def("cases", [] { return CaseNames(); }, "the analytic case names");
+  m.def("critical", &Critical, py::arg("scene"), py::arg("elements") = py::none(),
+        py::arg("solver") = py::none(), "critical load factor (the JSON of `critical --json`)");
+  m.def("path", &Path, py::arg("scene"), py::arg("to"), py::arg("steps"),
+        py::arg("elements") = py::none(), py::arg("imperfection") = 0.0,
+        py::arg("solver") = py::none(),
+        "load stepping from 0 to `to`: one dict per step, the columns of `path --csv`");
+  m.def("run_suite", &RunSuitePy, py::arg("suite") = py::none(),
+        py::arg("out") = "results/run", py::arg("quick") = false, py::arg("jobs") = 1,
+        py::arg("resume") = false,
+        "run a suite (None: the default one) into `out`; returns its rows");
+}

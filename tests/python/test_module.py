@@ -1,0 +1,257 @@
+# SPDX-License-Identifier: MIT
+"""The Python module (DESIGN.md section 7, bench/python/module.cc) against the command line.
+
+Run by ctest (test `python.module`) with PYTHONPATH=build/python and JB_BINARY set:
+  * solve: the result equals `jointbench solve --json` key for key (times excepted), for two
+    solvers, and tip_position / nodes agree with that JSON;
+  * bad scenes raise SceneError with the command line's FILE:LINE: key message; bad options
+    raise ValueError with the command line's message; unknown keywords TypeError;
+  * scenes are immutable; the GIL is released during a solve; SIGINT interrupts a long solve
+    with KeyboardInterrupt within seconds;
+  * critical equals pi^2/4 for the Euler column (closed form), path equals `path --csv`,
+    run_suite(quick=True) equals `run --quick` in every accuracy column;
+  * paper/pivot_sweep.py runs and writes its figure.
+"""
+import csv
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import jointbench
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BINARY = os.environ.get("JB_BINARY", os.path.join(ROOT, "build", "jointbench"))
+TWO_LINK = os.path.join(ROOT, "data", "scenes", "two_link_pivot.yaml")
+COLUMN = os.path.join(ROOT, "data", "scenes", "euler_column.yaml")
+SLENDER = os.path.join(ROOT, "data", "extremes", "slender-1e10.yaml")
+TIMES = {"wall_seconds", "cpu_seconds"}
+
+
+def cli(*args, check=True):
+    p = subprocess.run([BINARY, *args], capture_output=True, text=True)
+    if check and p.returncode not in (0, 1):
+        raise AssertionError(f"jointbench {' '.join(args)}: exit {p.returncode}\n{p.stderr}")
+    return p
+
+
+def assert_same(a, b, where="$"):
+    """Equal key for key; floats to 1e-12 relative (the same code on the same input)."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict), where
+        assert sorted(a) == sorted(b), f"{where}: keys {sorted(a)} != {sorted(b)}"
+        for k in a:
+            if k not in TIMES:
+                assert_same(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            assert_same(x, y, f"{where}[{i}]")
+    elif isinstance(a, float) or isinstance(b, float):
+        assert a == pytest.approx(b, rel=1e-12, abs=1e-300), where
+    else:
+        assert a == b, where
+
+
+def test_lists():
+    assert {"newton-rtr", "ceres-energy", "ceres-equilibrium", "gradient-flow-l2",
+            "gradient-flow-h1"} <= set(jointbench.solvers())
+    assert cli("solvers").stdout.count("\n    default caps") == len(jointbench.solvers())
+    names = jointbench.cases()
+    assert "two-link-pivot" in names
+    assert len(names) == cli("cases").stdout.count("\n    error: ")
+
+
+@pytest.mark.parametrize("solver", ["newton-rtr", "ceres-energy"])
+def test_solve_equals_command_line_json(tmp_path, solver):
+    scene = jointbench.load_scene(TWO_LINK)
+    r = jointbench.solve(scene, solver=solver, tolerance=1e-10, elements=16)
+    out = tmp_path / "solve.json"
+    p = cli("solve", TWO_LINK, "--solver", solver, "--tolerance", "1e-10", "--elements", "16",
+            "--json", str(out))
+    assert p.returncode == 0, p.stderr
+    expected = json.loads(out.read_text())
+    d = r.to_dict()
+    assert_same(d, expected)
+    assert r.converged and r.status == "converged" and r.residual <= 1e-10
+    assert r.iterations == expected["solver"]["iterations"] and r.wall_seconds > 0
+    tip = r.tip_position(beam=-1)
+    assert tip.shape == (3,)
+    np.testing.assert_allclose(tip, expected["beams"][-1]["tip"]["position"], rtol=0, atol=1e-14)
+    nodes = r.nodes(0)
+    assert nodes.shape == (17, 3) and np.isfinite(nodes).all()
+    np.testing.assert_allclose(nodes[0], [0, 0, 0], atol=1e-15)
+    np.testing.assert_allclose(r.nodes(1)[-1], tip, atol=1e-15)
+    d_ = r.directors(1)
+    assert d_.shape == (17, 3, 3)
+    np.testing.assert_allclose(d_[-1] @ d_[-1].T, np.eye(3), atol=1e-12)
+
+
+def test_extrapolate_equals_command_line(tmp_path):
+    scene = jointbench.load_scene(TWO_LINK)
+    r = jointbench.solve(scene, solver="newton-rtr", elements=8, extrapolate=True)
+    out = tmp_path / "x.json"
+    assert cli("solve", TWO_LINK, "--solver", "newton-rtr", "--elements", "8", "--extrapolate",
+               "--json", str(out)).returncode == 0
+    assert_same(r.to_dict(), json.loads(out.read_text()))
+    assert r.nodes(0).shape == (17, 3)  # the 2N mesh
+
+
+def test_bad_scene_raises_scene_error_with_the_command_line_message(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(open(TWO_LINK).read().replace("length: 1.0", "lenght: 1.0", 1))
+    with pytest.raises(jointbench.SceneError) as e:
+        jointbench.load_scene(str(bad))
+    p = cli("solve", str(bad), check=False)
+    assert p.returncode == 2
+    assert str(e.value) == p.stderr.strip().splitlines()[-1]
+    assert str(e.value).startswith(f"{bad}:") and "lenght" in str(e.value)
+    assert "length" in str(e.value).replace("lenght", "")  # the nearest valid key
+    assert isinstance(e.value, ValueError)
+    with pytest.raises(jointbench.SceneError, match="cannot"):
+        jointbench.load_scene(str(tmp_path / "missing.yaml"))
+    with pytest.raises(jointbench.SceneError, match=r"^<text>:\d+:"):
+        jointbench.scene_from_yaml("name: x\nbeams: 3\n", "<text>")
+
+
+def test_bad_options():
+    scene = jointbench.load_scene(TWO_LINK)
+    with pytest.raises(ValueError) as e:
+        jointbench.solve(scene, solver="nope")
+    p = cli("solve", TWO_LINK, "--solver", "nope", check=False)
+    assert p.returncode == 2 and str(e.value) == p.stderr.strip().splitlines()[-1]
+    with pytest.raises(ValueError, match="trust"):
+        jointbench.solve(scene, solver="ceres-energy", trust_region="bogus")
+    with pytest.raises(TypeError, match="unexpected keyword argument 'tolerence'"):
+        jointbench.solve(scene, tolerence=1e-8)
+    with pytest.raises(ValueError, match="elements"):
+        jointbench.solve(scene, elements=0)
+    with pytest.raises(IndexError):
+        jointbench.solve(scene, solver="newton-rtr", elements=4).nodes(2)
+
+
+def test_scene_is_immutable():
+    scene = jointbench.load_scene(TWO_LINK)
+    assert scene.name == "two-link-pivot" and scene.beams == ["b1", "b2"]
+    assert scene.elements == [32, 32] and scene.num_joints == 1
+    with pytest.raises(AttributeError):
+        scene.name = "other"
+    with pytest.raises(AttributeError):
+        scene.beams = []
+
+
+def test_gil_is_released_during_a_solve():
+    scene = jointbench.load_scene(SLENDER)
+    done = threading.Event()
+
+    def work():
+        jointbench.solve(scene, solver="ceres-energy", elements=256, max_iterations=300)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t0 = time.perf_counter()
+    t.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    t.join()
+    elapsed = time.perf_counter() - t0
+    assert elapsed > 0.05, "the solve was too short to tell"
+    assert ticks > 0.3 * elapsed / 0.0011, (ticks, elapsed)
+
+
+def test_sigint_interrupts_a_long_solve():
+    code = (
+        "import jointbench, sys\n"
+        f"s = jointbench.load_scene({SLENDER!r})\n"
+        "print('solving', flush=True)\n"
+        "try:\n"
+        "    jointbench.solve(s, solver='ceres-energy', elements=2048)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True); sys.exit(7)\n"
+        "print('finished', flush=True)\n")
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
+                         env=dict(os.environ))
+    assert p.stdout.readline().strip() == "solving"
+    time.sleep(1.0)
+    t0 = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert p.returncode == 7, out
+    assert "interrupted" in out
+    assert time.perf_counter() - t0 < 10
+
+
+def test_critical_is_euler(tmp_path):
+    scene = jointbench.load_scene(COLUMN)
+    d = jointbench.critical(scene, elements=32)
+    lam = d["critical_load_factor"]
+    assert abs(lam - math.pi ** 2 / 4) / (math.pi ** 2 / 4) < 1e-3
+    out = tmp_path / "c.json"
+    assert cli("critical", COLUMN, "--elements", "32", "--json", str(out)).returncode == 0
+    assert lam == pytest.approx(json.loads(out.read_text())["critical_load_factor"], rel=1e-12)
+
+
+def test_path_equals_command_line_csv(tmp_path):
+    scene = jointbench.load_scene(TWO_LINK)
+    pts = jointbench.path(scene, to=2.0, steps=4, elements=8, solver="newton-rtr")
+    out = tmp_path / "p.csv"
+    assert cli("path", TWO_LINK, "--to", "2", "--steps", "4", "--elements", "8", "--solver",
+               "newton-rtr", "--csv", str(out)).returncode == 0
+    rows = list(csv.DictReader(open(out)))
+    assert len(pts) == len(rows) == 4
+    for p, row in zip(pts, rows):
+        assert sorted(p) == sorted(row)
+        assert p["status"] == row["status"] == "converged"
+        for k, v in row.items():
+            if k != "status":
+                assert float(p[k]) == pytest.approx(float(v), rel=1e-12, abs=1e-300), k
+    assert [p["lambda"] for p in pts] == pytest.approx([0.5, 1.0, 1.5, 2.0])
+
+
+def test_run_suite_quick_equals_command_line(tmp_path):
+    py_out, cli_out = tmp_path / "py", tmp_path / "cli"
+    d = jointbench.run_suite(None, out=str(py_out), quick=True, jobs=1)
+    assert cli("run", "--quick", "--out", str(cli_out), "--jobs", "1").returncode == 0
+    rows = list(csv.DictReader(open(cli_out / "runs.csv")))
+    assert d["executed"] == len(rows) == len(d["rows"]) and d["resumed"] == 0
+    accuracy = ["case", "solver", "elements", "tolerance", "status", "iterations", "error",
+                "residual", "energy", "energy_evaluations", "gradient_evaluations",
+                "jacobian_evaluations", "extrapolate", "negative_eigenvalues"]
+    key = lambda r: (r["case"], r["solver"], int(r["elements"]), float(r["tolerance"]))
+    cli_rows = {key(r): r for r in rows}
+    for r in d["rows"]:
+        c = cli_rows[key(r)]
+        for k in accuracy:
+            if k in ("case", "solver", "status"):
+                assert r[k] == c[k], k
+            else:
+                assert float(r[k]) == float(c[k]) or (math.isnan(float(r[k])) and
+                                                      math.isnan(float(c[k]))), (key(r), k)
+    py_csv = list(csv.DictReader(open(py_out / "runs.csv")))
+    assert len(py_csv) == len(rows)
+    assert (py_out / "summary.txt").read_text().strip()
+    with pytest.raises(ValueError, match="not both"):
+        jointbench.run_suite("x.yaml", out=str(tmp_path / "z"), quick=True)
+
+
+def test_pivot_sweep_script(tmp_path):
+    out = tmp_path / "sweep.png"
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "paper", "pivot_sweep.py"), str(out),
+                        "--points", "5"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    lines = [l for l in p.stdout.splitlines() if l.startswith("kappa") and "free" not in l]
+    assert len(lines) == 5
+    angles = [float(l.split("angle")[1].split()[0]) for l in lines]
+    # Stiffer pivots turn less: |phi| decreases with kappa, and stays within the soft limit.
+    assert all(abs(a) > abs(b) for a, b in zip(angles, angles[1:]))
+    assert all(-math.pi / 2 - 1e-9 < a < 0 for a in angles)
+    assert out.stat().st_size > 10000
