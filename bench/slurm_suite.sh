@@ -9,6 +9,8 @@
 # Submit from the folder that is to hold results/ (the jobs start there):
 #   bench/slurm_suite.sh SUITE.yaml N [SBATCH_OPTION...]
 #   e.g. bench/slurm_suite.sh data/suites/full.yaml 16 --partition=cpu --time=02:00:00
+# SUITE may also be --quick, the built-in CI suite (`jointbench run --quick`), or --default, the
+# built-in default suite (`jointbench run` without a suite file).
 # The SBATCH_OPTIONs go to both sbatch calls and override the defaults below.
 # Environment: JOINTBENCH (the binary; default ./build/jointbench, else jointbench on PATH),
 # RESULTS (default results), ARRAY_LIMIT (at most this many tasks at once), DRY_RUN=1 (print
@@ -38,8 +40,14 @@ run_task() {
   local resume=()
   if [[ -s "$out/runs.csv" ]]; then resume=(--resume); fi
   echo "jointbench shard $i/$n on $(hostname) at $(date -Is)"
+  local what=("$suite")
+  case "$suite" in
+    --quick) what=(--quick) ;;
+    --default) what=() ;;
+  esac
   local rc=0
-  "$jb" run "$suite" --shard "$i/$n" --out "$out" ${resume[@]+"${resume[@]}"} || rc=$?
+  "$jb" run ${what[@]+"${what[@]}"} --shard "$i/$n" --out "$out" ${resume[@]+"${resume[@]}"} ||
+    rc=$?
   # Exit status 1 means that some runs did not converge: that is a result (runs.csv says
   # which), not a failure of the task. 2 (bad input) or a crash fails it, and the merge job
   # is then cancelled instead of merging an incomplete suite.
@@ -72,7 +80,8 @@ check_results_folder() {
 submit() {
   local suite=$1 n=$2
   shift 2
-  [[ -f "$suite" ]] || die "suite file '$suite' not found"
+  [[ "$suite" == --quick || "$suite" == --default || -f "$suite" ]] ||
+    die "suite file '$suite' not found (or give --quick, --default for a built-in suite)"
   [[ "$n" =~ ^[1-9][0-9]*$ ]] || die "N must be a positive integer, got '$n'"
   local jb=${JOINTBENCH:-}
   if [[ -z "$jb" ]]; then
@@ -102,6 +111,9 @@ submit() {
 case "${1:-}" in
   task) shift; run_task "$@" ;;
   merge) shift; run_merge "$@" ;;
-  "" | -h | --help) sed -n '3,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-  *) (($# >= 2)) || die "usage: slurm_suite.sh SUITE.yaml N [SBATCH_OPTION...]"; submit "$@" ;;
+  "" | -h | --help) sed -n '3,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *)
+    (($# >= 2)) || die "usage: slurm_suite.sh SUITE.yaml|--quick|--default N [SBATCH_OPTION...]"
+    submit "$@"
+    ;;
 esac

@@ -2,13 +2,24 @@
 # SPDX-License-Identifier: MIT
 # Installs, with apt-get, the Debian packages jointbench needs and that are missing.
 # Idempotent: installs nothing when everything is there. Run as root (or with sudo).
+# Flags (combinable, in any order):
+#   --sanitizers  also clang and its runtime libraries (ASan, UBSan, libFuzzer), for
+#                 tools/sanitize.sh
+#   --slurm       also Slurm (slurm-wlm: slurmctld, slurmd, the client commands) and munge, for
+#                 tools/slurm-local.sh; the packages' own services are not started during the
+#                 installation (tools/slurm-local.sh starts private daemons)
 set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libceres-dev libgsl-dev libgtest-dev
-          libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev python3-matplotlib)
-# --sanitizers: also clang and its runtime libraries (ASan, UBSan, libFuzzer) for tools/sanitize.sh
-if [ "${1:-}" = "--sanitizers" ]; then
-  packages+=(clang libclang-rt-dev)
-fi
+          libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev python3-matplotlib
+          pybind11-dev python3-dev python3-numpy python3-pytest)
+slurm=0
+for arg in "$@"; do
+  case "$arg" in
+    --sanitizers) packages+=(clang libclang-rt-dev) ;;
+    --slurm) packages+=(slurm-wlm slurmctld slurmd slurm-client munge); slurm=1 ;;
+    *) echo "install-deps: unknown flag '$arg' (expected --sanitizers, --slurm)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -20,5 +31,12 @@ fi
 echo "install-deps: installing ${missing[*]}"
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO=sudo
+# Keep munged, slurmctld and slurmd from being started by the packages' maintainer scripts: a
+# policy-rc.d that denies every start, removed again afterwards (left alone if one exists).
+if [ "$slurm" = 1 ] && [ ! -e /usr/sbin/policy-rc.d ]; then
+  trap '$SUDO rm -f /usr/sbin/policy-rc.d' EXIT
+  printf '#!/bin/sh\nexit 101\n' | $SUDO tee /usr/sbin/policy-rc.d >/dev/null
+  $SUDO chmod 755 /usr/sbin/policy-rc.d
+fi
 $SUDO apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
