@@ -14,6 +14,7 @@ PathPoint Measure(const Problem& p, const VecX& x, int step, double lambda, cons
   pt.step = step;
   pt.lambda = lambda;
   pt.report = r;
+  pt.x = x;
   const auto frames = NodeFrames(p, x);
   const NodeFrame& tip = frames.back().back();
   pt.tip_W = tip.r_W;

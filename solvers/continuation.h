@@ -29,6 +29,7 @@ struct PathPoint {
   Vec3 tip_W = Vec3::Zero();   // tip of the last beam
   double tip_rotation = 0;     // angle of R_tip R_tip,ref^T, rad
   std::vector<double> joint_coordinates;  // per joint: angle, slide (0 when absent)
+  VecX x;  // the state, on Problem(scene, {elements_override}) (for shape outputs)
 };
 
 // Calls `on_point` after every step (for progress and streaming output); stops at the first

@@ -30,6 +30,8 @@ CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options
   VecX x;
   CaseOutcome out = SolveInSteps(solver, options, scene, &x);
   if (out.applicable) out.error = Error(Problem(scene), x);
+  out.scene = scene;
+  out.x = std::move(x);
   return out;
 }
 
@@ -46,6 +48,8 @@ CaseOutcome AnalyticCase::RunExtrapolated(const Solver& solver, const SolverOpti
   out.report.AddCounts(coarse_report);
   if (!coarse_report.converged()) out.report.status = coarse_report.status;
   out.error = Error(fine, ExtrapolateState(coarse, x_coarse, fine, x_fine));
+  out.scene = fine.scene();
+  out.x = std::move(x_fine);
   return out;
 }
 

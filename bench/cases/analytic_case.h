@@ -25,6 +25,11 @@ struct CaseOutcome {
   double error = 0;        // the case's own error measure (dimensionless)
   double signed_error = 0;  // cases with a scalar result (buckling): (value - exact) / exact
   bool applicable = true;  // false when the solver cannot treat this case (report says why)
+  // The solved state, for outputs (run --vtk): x on Problem(scene, {elements_override}) (the
+  // 2N mesh of an extrapolated run).
+  Scene scene;
+  int elements_override = 0;
+  VecX x;
 };
 
 class AnalyticCase {

@@ -130,7 +130,8 @@ class ColumnBucklingCase : public AnalyticCase {
     BucklingOptions bo;
     const auto wall0 = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();
-    const BucklingResult r = FindCriticalLoad(SceneFor(elements), solver, options, bo);
+    const Scene scene = SceneFor(elements);
+    const BucklingResult r = FindCriticalLoad(scene, solver, options, bo);
     out.report.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     out.report.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
@@ -140,6 +141,8 @@ class ColumnBucklingCase : public AnalyticCase {
     out.report.message = r.message;
     out.error = r.found ? std::abs(r.lambda_cr - Exact()) / Exact() : NAN;
     out.signed_error = r.found ? (r.lambda_cr - Exact()) / Exact() : NAN;
+    out.scene = scene;  // the shape: the equilibrium at lambda_cr (straight, on the path)
+    out.x = r.x_cr;
     return out;
   }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `jointbench critical SCENE [--elements N] [--json OUT]` and
 // `jointbench path SCENE --to LAMBDA --steps K [--csv OUT] [--imperfection EPS]`.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,6 +9,7 @@
 
 #include "bench/cli/commands.h"
 #include "bench/cli/solution_json.h"
+#include "bench/harness/vtk_output.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
 #include "solvers/buckling.h"
@@ -43,7 +45,7 @@ int RunCritical(const CriticalArgs& a) {
 }
 
 struct PathArgs {
-  std::string scene_path, csv_path;
+  std::string scene_path, csv_path, vtk_dir;
   PathOptions path;
   SolverFlags flags;
 };
@@ -62,10 +64,27 @@ int RunPath(const PathArgs& a) {
       if (!*file) throw InputError(a.csv_path, 0, "--csv", "cannot be written");
     }
     std::ostream& out = file ? *file : std::cout;
+    // --vtk DIR: DIR/step-KKKK.vtp per point and DIR/path.pvd (timestep = lambda), the
+    // collection rewritten after every point so that a stopped path leaves a valid one.
+    std::unique_ptr<Problem> shapes;
+    std::vector<std::pair<std::string, double>> pvd;
+    if (!a.vtk_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(a.vtk_dir, ec);
+      if (ec) throw InputError(a.vtk_dir, 0, "--vtk", "cannot create the folder: " + ec.message());
+      shapes = std::make_unique<Problem>(scene, AssemblyOptions{a.path.elements_override, 1.0, {}});
+    }
     out << PathCsvHeader(scene) << "\n" << std::flush;
     const auto path = FollowPath(scene, *MakeSolver(c.name), c.options, a.path,
                                  [&](const PathPoint& p) {
                                    out << PathCsvRow(p) << "\n" << std::flush;  // row by row
+                                   if (shapes) {
+                                     char name[32];
+                                     std::snprintf(name, sizeof name, "step-%04d.vtp", p.step);
+                                     WriteShapeVtp(a.vtk_dir + "/" + name, *shapes, p.x);
+                                     pvd.push_back({name, p.lambda});
+                                     WritePvd(a.vtk_dir + "/path.pvd", pvd);
+                                   }
                                    std::cerr << "step " << p.step << "/" << a.path.steps
                                              << "  lambda " << p.lambda << "  "
                                              << ToString(p.report.status) << "\n";
@@ -100,6 +119,9 @@ void RegisterAnalysisCommands(CLI::App& app) {
   path->add_option("--to", pa->path.lambda_end, "final load factor")->required();
   path->add_option("--steps", pa->path.steps, "number of equal load steps")->required();
   path->add_option("--csv", pa->csv_path, "CSV output (default: standard output)");
+  path->add_option("--vtk", pa->vtk_dir,
+                   "write DIR/step-KKKK.vtp per step and DIR/path.pvd (ParaView collection, "
+                   "time = load factor)");
   path->add_option("--elements", pa->path.elements_override, "override every beam's count");
   path->add_option("--imperfection", pa->path.imperfection,
                    "start displaced along the linearised buckling mode by EPS * L");

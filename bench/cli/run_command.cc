@@ -3,6 +3,7 @@
 // and `jointbench cases` (the registered analytic cases).
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -19,7 +20,7 @@ namespace {
 
 struct RunArgs {
   std::string suite_path, out_dir = "results/run", resume_dir, shard;
-  bool quick = false, resume = false;
+  bool quick = false, resume = false, vtk = false;
   int jobs = 1;
   std::string command_line;
 };
@@ -49,6 +50,7 @@ int RunRun(const RunArgs& a) {
     o.jobs = a.jobs;
     if (!a.shard.empty()) ParseShard(a.shard, &o);
     o.command_line = a.command_line;
+    o.vtk = a.vtk;
     std::cerr << "suite '" << suite.name << "': " << ExpandSuite(suite).size() << " runs -> "
               << o.out_dir << "/runs.csv\n";
     const RunnerResult r = RunSuite(suite, o);
@@ -81,6 +83,9 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--jobs", a->jobs, "runs at a time");
   cmd->add_flag("--quick", a->quick, "the small CI suite (under 2 minutes)");
   cmd->add_option("--shard", a->shard, "run the slice i/n of the suite (runs with index % n == i)");
+  cmd->add_flag("--vtk", a->vtk,
+                "also write each run's final shape as DIR/vtk/<index>-<case>-<solver>-N<n>-tol<t>.vtp "
+                "(VTK XML PolyData, bench/harness/vtk_output.h)");
   cmd->callback([a, cmd] {
     if (cmd->count("--resume") > 0) a->resume = true;
     CommandStatus() = RunRun(*a);
@@ -91,8 +96,12 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
   fig->add_option("dir", *dir, "results folder (runs.csv)")->required();
   fig->callback([dir] {
     // paper/figures.py with Debian's python3 (which sees python3-matplotlib).
-    const std::string cmd = std::string("/usr/bin/python3 '") + JB_SOURCE_DIR +
-                            "/paper/figures.py' '" + *dir + "'";
+    // JB_BINARY: this binary, which figures.py runs for the shapes, paths and histories.
+    std::error_code ec;
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    const std::string cmd = (self.empty() ? std::string() : "JB_BINARY='" + self + "' ") +
+                            "/usr/bin/python3 '" + JB_SOURCE_DIR + "/paper/figures.py' '" +
+                            *dir + "'";
     const int rc = std::system(cmd.c_str());
     CommandStatus() = rc == 0 ? 0 : 2;
   });

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "bench/cli/solution_json.h"
 
+#include "bench/harness/joint_state.h"
+
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -12,32 +14,9 @@ namespace {
 
 nlohmann::json Vec(const Vec3& v) { return {v[0], v[1], v[2]}; }
 
-const char* JointTypeName(JointType t) {
-  switch (t) {
-    case JointType::kRigid: return "rigid";
-    case JointType::kPivot: return "pivot";
-    case JointType::kPrismatic: return "prismatic";
-    case JointType::kCylindrical: return "cylindrical";
-  }
-  return "?";
-}
-
 nlohmann::json JointJson(const Problem& problem, const VecX& x, int k) {
-  const JointModel& j = problem.joint(k);
-  const auto& cb = problem.joint_layout(k).coord_blocks;
-  double angle = 0, slide = 0;
-  bool at_bound = false;
-  for (int i = 0; i < j.NumCoordinates(); ++i) {
-    const Block& b = problem.blocks()[cb[i]];
-    if (j.Kind(i) == CoordinateKind::kAngle) {
-      angle = x[b.offset];
-    } else {
-      slide = x[b.offset];
-      at_bound = AtBound(b, slide);
-    }
-  }
-  return {{"type", JointTypeName(j.Type())}, {"angle", angle}, {"slide", slide},
-          {"at_bound", at_bound}};
+  const JointState s = JointStateAt(problem, x, k);
+  return {{"type", s.type}, {"angle", s.angle}, {"slide", s.slide}, {"at_bound", s.at_bound}};
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // `jointbench solve SCENE.yaml [--solver NAME] [--tolerance T] [--elements N] [--json OUT]
-// [--extrapolate]`.
+// [--extrapolate] [--vtk OUT.vtp] [--plot OUT.png|pdf]`.
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "bench/cli/commands.h"
 #include "bench/cli/solution_json.h"
+#include "bench/harness/vtk_output.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
 #include "solvers/extrapolation.h"
@@ -69,12 +72,41 @@ SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
 namespace {
 
 struct SolveArgs {
-  std::string scene_path, json_path;
+  std::string scene_path, json_path, vtk_path, plot_path;
   int elements = 0;
   double load_factor = 1.0;
   bool extrapolate = false;
   SolverFlags flags;
 };
+
+// --vtk OUT.vtp and --plot OUT.png|pdf of the solved state. The plot is drawn by
+// paper/plot_shape.py (Debian's /usr/bin/python3 with python3-matplotlib) from the solution's
+// JSON and the reference state's (the scene at load factor 0, drawn dashed). Returns false
+// (with a message) if the plot could not be drawn.
+bool WriteShapes(const SolveArgs& a, const Problem& problem, const VecX& x, const Report& report) {
+  if (!a.vtk_path.empty()) WriteShapeVtp(a.vtk_path, problem, x);
+  if (a.plot_path.empty()) return true;
+  namespace fs = std::filesystem;
+  char tmpl[] = "/tmp/jointbench-plot-XXXXXX";
+  if (!mkdtemp(tmpl)) throw InputError(a.plot_path, 0, "--plot", "cannot create a temporary folder");
+  const std::string dir = tmpl;
+  const Problem reference(problem.scene(), {problem.options().elements_override, 0.0, {}});
+  WriteJsonFile(dir + "/solution.json", SolutionToJson(problem, x, report));
+  WriteJsonFile(dir + "/reference.json", SolutionToJson(reference, reference.x_ref(), report));
+  const std::string cmd = std::string("/usr/bin/python3 '") + JB_SOURCE_DIR +
+                          "/paper/plot_shape.py' '" + dir + "/solution.json' '" + dir +
+                          "/reference.json' '" + a.plot_path + "'";
+  const int rc = std::system(cmd.c_str());
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  if (rc != 0) {
+    std::cerr << a.plot_path << ":0: key '--plot': paper/plot_shape.py failed (exit " << rc
+              << ")\n";
+    return false;
+  }
+  std::cerr << "wrote " << a.plot_path << "\n";
+  return true;
+}
 
 // --extrapolate: the solves at N and 2N; the JSON is the 2N solution plus "extrapolated", with
 // solver.wall_seconds the total.
@@ -89,15 +121,16 @@ int RunExtrapolated(const SolveArgs& a, const Scene& scene, const SolverChoice& 
   }
   std::cerr << "N:  " << r.coarse.BriefReport() << "\n2N: " << r.fine.BriefReport()
             << "\nextrapolated, error estimate " << r.error_estimate << "\n";
+  const Problem fine(RefinedScene(scene, a.elements), {0, a.load_factor});
+  Report report = r.fine;
+  report.wall_seconds = r.wall_seconds;
+  report.cpu_seconds += r.coarse.cpu_seconds;
   if (!a.json_path.empty()) {
-    const Problem fine(RefinedScene(scene, a.elements), {0, a.load_factor});
-    Report report = r.fine;
-    report.wall_seconds = r.wall_seconds;
-    report.cpu_seconds += r.coarse.cpu_seconds;
     nlohmann::json j = SolutionToJson(fine, r.x_fine, report);
     j["extrapolated"] = ExtrapolationToJson(r);
     WriteJsonFile(a.json_path, j);
   }
+  if (!WriteShapes(a, fine, r.x_fine, report)) return 2;
   return r.converged() ? 0 : 1;
 }
 
@@ -118,9 +151,13 @@ int RunSolve(const SolveArgs& a) {
     }
     std::cerr << report.BriefReport() << "\n";
     if (!a.json_path.empty()) WriteJsonFile(a.json_path, SolutionToJson(problem, x, report));
+    if (!WriteShapes(a, problem, x, report)) return 2;
     return report.converged() ? 0 : 1;
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {  // an output that cannot be written
+    std::cerr << a.scene_path << ": " << e.what() << "\n";
     return 2;
   }
 }
@@ -133,6 +170,12 @@ void RegisterSolveCommand(CLI::App& app) {
   cmd->add_option("scene", args->scene_path, "scene file (YAML, DESIGN.md §5)")->required();
   cmd->add_option("--elements", args->elements, "override every beam's element count");
   cmd->add_option("--json", args->json_path, "write the solution as JSON");
+  cmd->add_option("--vtk", args->vtk_path,
+                  "write the solved shape as VTK XML PolyData (.vtp: centreline, directors, "
+                  "strains and internal forces per element, joints; bench/harness/vtk_output.h)");
+  cmd->add_option("--plot", args->plot_path,
+                  "draw the solved shape (and the reference, dashed) to OUT.png or OUT.pdf "
+                  "(paper/plot_shape.py, python3-matplotlib)");
   cmd->add_option("--load-factor", args->load_factor, "scale every load by this factor");
   cmd->add_flag("--extrapolate", args->extrapolate,
                 "solve at N and 2N and add Richardson-extrapolated tips, directors, joint "

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "bench/harness/runner.h"
 
+#include "bench/harness/vtk_output.h"
+
 #include "solvers/extrapolation.h"
 
 #include <unistd.h>
@@ -92,6 +94,8 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
     if (!r.coarse.converged()) out.report.status = r.coarse.status;
     out.applicable = out.report.status != SolverStatus::kInvalidInput;
     out.error = std::numeric_limits<double>::quiet_NaN();
+    out.scene = RefinedScene(scene, spec.elements);
+    out.x = r.x_fine;
     return out;
   }
   Problem problem(scene, {spec.elements, 1.0, {}});
@@ -106,6 +110,9 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
                    ref.beams.back().tip_position_W).norm() /
                   scene.TotalLength();
   }
+  out.scene = scene;
+  out.elements_override = spec.elements;
+  out.x = std::move(x);
   return out;
 }
 
@@ -121,7 +128,15 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs) {
+std::string VtkFileName(const RunSpec& spec, const std::string& solver_label) {
+  char tol[32];
+  std::snprintf(tol, sizeof tol, "%g", spec.tolerance);
+  const std::string name = std::filesystem::path(spec.case_name).stem().string();
+  return std::to_string(spec.index) + "-" + name + "-" + solver_label + "-N" +
+         std::to_string(spec.elements) + "-tol" + tol + ".vtp";
+}
+
+RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs, const std::string& vtk_path) {
   RunRow row;
   row.case_name = spec.case_name;
   row.solver = suite.solvers[spec.solver].label;
@@ -157,6 +172,10 @@ RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs) {
     row.negative_eigenvalues = out.report.negative_eigenvalues;
     row.zero_eigenvalues = out.report.zero_eigenvalues;
     if (!out.applicable) break;  // nothing to time
+    if (!vtk_path.empty() && out.x.size()) {
+      const Problem p(out.scene, {out.elements_override, 1.0, {}});
+      if (out.x.size() == p.num_parameters()) WriteShapeVtp(vtk_path, p, out.x);
+    }
   }
   row.repetitions = static_cast<int>(walls.size());
   row.wall_seconds = Median(walls);
@@ -244,6 +263,7 @@ RunnerResult RunSuite(const Suite& suite, const RunnerOptions& o) {
   std::ofstream out(csv, append ? std::ios::app : std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write " + csv);
   if (!append) out << RunCsvHeader() << "\n" << std::flush;
+  if (o.vtk) fs::create_directories(o.out_dir + "/vtk");
   const std::string start = NowIso8601();
   WriteRecord(suite, o, start, "", result);
   g_interrupts = 0;
@@ -254,7 +274,11 @@ RunnerResult RunSuite(const Suite& suite, const RunnerOptions& o) {
   std::atomic<size_t> next{0};
   auto worker = [&] {
     for (size_t i; g_interrupts == 0 && (i = next++) < todo.size();) {
-      const RunRow row = ExecuteRun(suite, todo[i], o.jobs);
+      const RunRow row = ExecuteRun(
+          suite, todo[i], o.jobs,
+          o.vtk ? o.out_dir + "/vtk/" +
+                      VtkFileName(todo[i], suite.solvers[todo[i].solver].label)
+                : std::string());
       std::lock_guard<std::mutex> lock(mu);
       out << ToCsvLine(row) << "\n" << std::flush;
       ++result.executed;

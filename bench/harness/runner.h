@@ -27,6 +27,9 @@ struct RunnerOptions {
   int jobs = 1;
   int shard_index = 0, shard_count = 1;
   std::string command_line;  // recorded in run.json
+  // Also the final shape of every run (its first timed repetition) as
+  // DIR/vtk/<index>-<case>-<solver>-N<elements>-tol<tolerance>.vtp (bench/harness/vtk_output.h).
+  bool vtk = false;
 };
 
 struct RunnerResult {
@@ -37,7 +40,11 @@ struct RunnerResult {
 
 RunnerResult RunSuite(const Suite& suite, const RunnerOptions& options);
 
-// One run of the suite (with its repetitions); `jobs` is recorded in the row.
-RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs);
+// One run of the suite (with its repetitions); `jobs` is recorded in the row. With a
+// vtk_path, the first repetition's final shape is written there.
+RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs,
+                  const std::string& vtk_path = "");
+// The file name of a run's shape under DIR/vtk/ (the case's base name for a scene file).
+std::string VtkFileName(const RunSpec& spec, const std::string& solver_label);
 
 }  // namespace jb

@@ -153,9 +153,9 @@ PyResult Solve(const PyScene& s, const py::object& solver, const py::object& tol
     const auto solver_impl = MakeSolver(choice.name);
     if (extrapolate) {
       const ExtrapolationResult e =
-          SolveExtrapolated(*s.scene, {n, load_factor}, *solver_impl, choice.options);
+          SolveExtrapolated(*s.scene, {n, load_factor, {}}, *solver_impl, choice.options);
       r.problem = std::make_shared<const Problem>(RefinedScene(*s.scene, n),
-                                                  AssemblyOptions{0, load_factor});
+                                                  AssemblyOptions{0, load_factor, {}});
       r.x = e.x_fine;
       r.report = e.fine;
       r.report.wall_seconds = e.wall_seconds;
@@ -164,7 +164,7 @@ PyResult Solve(const PyScene& s, const py::object& solver, const py::object& tol
       r.json = SolutionToJson(*r.problem, r.x, r.report);
       r.json["extrapolated"] = ExtrapolationToJson(e);
     } else {
-      r.problem = std::make_shared<const Problem>(*s.scene, AssemblyOptions{n, load_factor});
+      r.problem = std::make_shared<const Problem>(*s.scene, AssemblyOptions{n, load_factor, {}});
       r.x = r.problem->x_ref();
       r.report = solver_impl->Solve(*r.problem, choice.options, &r.x);
       r.json = SolutionToJson(*r.problem, r.x, r.report);
