@@ -2,137 +2,211 @@
 # SPDX-License-Identifier: MIT
 """Publication figures and tables from a jointbench results folder (DIR/runs.csv).
 
-    /usr/bin/python3 paper/figures.py DIR [--reference FILE.json]
+    /usr/bin/python3 paper/figures.py DIR [--reference FILE.json] [--binary PATH] [--no-scenes]
                                              (or: jointbench figures DIR, jointbench race)
 
-writes
-    DIR/figures/convergence_<case>.pdf|png   error vs N, one line per solver (tightest
-                                             converged tolerance per N), slope-2 guide
-    DIR/figures/work_precision_<case>.pdf|png  error vs wall time, all converged runs
-    DIR/tables/orders.tex                    observed order per case and solver (booktabs)
-    DIR/tables/fastest.tex                   fastest solver per case at error <= 1e-4
-    DIR/figures/race.pdf|png                 with --reference: the work-precision race, one
-                                             panel per case, each method's Pareto front, the
-                                             overall front and the reference code's points
-                                             (data/reference/beamdyn.json; bench/harness/race.h)
-Only Debian's python3-matplotlib is needed (run with /usr/bin/python3).
+Every figure is DIR/figures/NAME.pdf (vector, TrueType fonts) and NAME.png (300 dpi), 3.5 in
+or 7 in wide, in greyscale (markers and line styles). From runs.csv:
+    convergence_<family>        error against N, one panel per case of the family (bending,
+                                jointed, buckling, elastica, other: results.FAMILIES), one
+                                line per method, its fitted log-log slope next to it, the
+                                rounding floor 1e-13 dotted
+    convergence_<case>          the same for one case (single column)
+    work_precision_<family>     error against solve time, each method's runs and Pareto front,
+                                the --reference points where the case has some
+    work_precision_<case>       the same for one case (single column)
+    race                        with --reference: the race of `jointbench race` (4 cases)
+From solves of the binary (--binary, else $JB_BINARY, else ROOT/build/jointbench; skipped
+with --no-scenes; paper/scene_figures.py):
+    shapes_rollup, shapes_elastica, shapes_joints, shapes_3d, load_deflection_column,
+    load_deflection_cantilever, solver_histories
+Tables (paper/tables.py): DIR/tables/{accuracy,orders,cheapest,fastest,timings}.{tex,md}.
+Only Debian's python3-matplotlib and python3-numpy are needed (run with /usr/bin/python3).
 """
-import csv
+import json
 import math
+import multiprocessing
 import os
 import sys
-from collections import defaultdict
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from style import DOUBLE, SINGLE, log_axis, method_style, plt, save  # noqa: E402  (first: it
+# exits with a message naming python3-matplotlib when matplotlib is missing)
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator  # noqa: E402
+from results import (FAMILIES, FLOOR, best_per_mesh, converged,  # noqa: E402
+                     family, fitted_order, pareto, read_rows)
+import tables  # noqa: E402
 
-matplotlib.use("Agg")
-matplotlib.rcParams["pdf.fonttype"] = 42  # TrueType fonts embedded
-matplotlib.rcParams["ps.fonttype"] = 42
-import matplotlib.pyplot as plt  # noqa: E402
-import json  # noqa: E402
-
-FLOOR = 1e-12
-
-
-def read_rows(folder):
-    path = os.path.join(folder, "runs.csv")
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    for r in rows:
-        for k in ("elements", "iterations", "repetitions", "jobs", "index"):
-            r[k] = int(r[k])
-        for k in ("tolerance", "wall_seconds", "error", "residual", "energy"):
-            r[k] = float(r[k])
-    return rows
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROUNDING = FLOOR  # the race figure's name for it
+DODGE = 0.035     # markers of method k offset by exp(DODGE (k - mid)) in N: coinciding stay visible
+JOBS = 2          # figures drawn at a time (processes)
+LABEL_GAP = 0.085  # least vertical distance between two slope labels [axes fraction]
 
 
-def best_per_mesh(rows, case, solver):
-    best = {}
-    for r in rows:
-        if r["case"] != case or r["solver"] != solver or r["status"] != "converged":
+def log_limits(values, floor=FLOOR):
+    """A log range holding every value and the floor, with a little margin."""
+    hi = max([v for v in values if v > 0] + [floor * 10])
+    return floor / 8, hi * 8
+
+
+def spread_labels(ys, gap=LABEL_GAP):
+    """Axes-fraction heights moved apart to at least `gap`, kept inside [0, 1], order kept."""
+    order = sorted(range(len(ys)), key=lambda i: ys[i])
+    out = list(ys)
+    prev = -math.inf
+    for i in order:
+        out[i] = max(out[i], prev + gap)
+        prev = out[i]
+    over = max(out) - 0.97 if out else 0
+    if over > 0:
+        for i in order:
+            out[i] -= over
+    return out
+
+
+def floor_line(ax, text=True):
+    (h,) = ax.plot([], [], color="k", lw=0.6, ls=(0, (1, 2)), label=f"rounding floor {FLOOR:.0e}")
+    ax.axhline(FLOOR, color="k", lw=0.6, ls=(0, (1, 2)))
+    if text:
+        ax.text(0.02, FLOOR * 2.2, "rounding floor", transform=ax.get_yaxis_transform(),
+                fontsize=5.5, va="bottom")
+    return h
+
+
+def convergence_panel(ax, rows, case, methods):
+    """Error against N for each method on one case; slopes written at the right of the panel."""
+    lines, ends = {}, []
+    mid = 0.5 * (len(methods) - 1)
+    for k, m in enumerate(methods):
+        pts = best_per_mesh(rows, case, m)
+        if not pts:
             continue
-        if not math.isfinite(r["error"]):
-            continue
-        n = r["elements"]
-        if n not in best or r["tolerance"] < best[n]["tolerance"]:
-            best[n] = r
-    return [best[n] for n in sorted(best)]
-
-
-def order(points):
-    pts = [(math.log(p["elements"]), math.log(p["error"])) for p in points if p["error"] > FLOOR]
-    if len(pts) < 2:
-        return None
-    n = len(pts)
-    sx = sum(x for x, _ in pts)
-    sy = sum(y for _, y in pts)
-    sxx = sum(x * x for x, _ in pts)
-    sxy = sum(x * y for x, y in pts)
-    return -(n * sxy - sx * sy) / (n * sxx - sx * sx)
-
-
-def write_atomically(path, text):
-    with open(path + ".tmp", "w") as f:
-        f.write(text)
-    os.replace(path + ".tmp", path)
-
-
-def save(fig, folder, name):
-    for ext in ("pdf", "png"):
-        final = os.path.join(folder, "figures", f"{name}.{ext}")
-        fig.savefig(final + ".tmp", format=ext, dpi=300,
-                    bbox_inches="tight")
-        os.replace(final + ".tmp", final)  # atomic: never a half-written figure
-    plt.close(fig)
-
-
-def convergence_figure(rows, case, solvers, folder):
-    fig, ax = plt.subplots(figsize=(4.5, 3.4))
-    drawn = False
-    for s in solvers:
-        pts = [p for p in best_per_mesh(rows, case, s) if p["error"] > 0]
-        if pts:
-            ax.loglog([p["elements"] for p in pts], [p["error"] for p in pts], "o-", label=s)
-            drawn = True
-    if not drawn:
-        plt.close(fig)
-        return
-    ns = sorted({r["elements"] for r in rows if r["case"] == case})
-    if len(ns) >= 2:
-        ref = [r for r in rows if r["case"] == case and r["status"] == "converged"
-               and math.isfinite(r["error"]) and r["error"] > FLOOR]
-        if ref:
-            e0 = max(r["error"] for r in ref if r["elements"] == min(r2["elements"] for r2 in ref))
-            n0 = min(r["elements"] for r in ref)
-            ax.loglog(ns, [e0 * (n0 / n) ** 2 for n in ns], "k--", lw=0.8, label="order 2")
+        shift = math.exp(DODGE * (k - mid))
+        ns = [p["elements"] * shift for p in pts]
+        es = [max(p["error"], FLOOR) for p in pts]
+        st = method_style(k)
+        (lines[m],) = ax.loglog(ns, es, ms=3.2, lw=0.9, label=m, **st)
+        o = fitted_order(pts)
+        ends.append((ns[-1], es[-1], "at floor" if o is None and es[-1] <= FLOOR else
+                     ("--" if o is None else f"{-o:.2f}".replace("-", "\u2212")), k))
+    ax.set_ylim(*log_limits([e for _, e, _, _ in ends] + [max(p["error"], FLOOR) for m in methods
+                                                          for p in best_per_mesh(rows, case, m)]))
+    all_n = sorted({r["elements"] for r in converged(rows, case)})
+    if all_n:
+        ax.set_xlim(min(all_n) / 1.35, max(all_n) * 1.35)
+        ax.xaxis.set_major_locator(FixedLocator(all_n if len(all_n) <= 8 else all_n[::2]))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.xaxis.set_minor_locator(NullLocator())
+    log_axis(ax.yaxis)
+    floor_h = floor_line(ax)
+    slope_labels(ax, ends)
+    ax.set_title(case)
     ax.set_xlabel("elements per beam N")
-    ax.set_ylabel("error")
-    ax.set_title(case, fontsize=9)
-    ax.legend(fontsize=7)
-    ax.grid(True, which="both", lw=0.3)
-    save(fig, folder, f"convergence_{case}")
+    ax.set_ylabel("error (relative)")
+    ax.grid(True, which="major", lw=0.3)
+    return lines, floor_h
 
 
-def work_precision_figure(rows, case, solvers, folder):
-    fig, ax = plt.subplots(figsize=(4.5, 3.4))
-    drawn = False
-    for s in solvers:
-        pts = [r for r in rows if r["case"] == case and r["solver"] == s
-               and r["status"] == "converged" and math.isfinite(r["error"]) and r["error"] > 0
-               and r["wall_seconds"] > 0]
-        if pts:
-            ax.loglog([p["wall_seconds"] for p in pts], [p["error"] for p in pts], "o",
-                      ms=3, label=s)
-            drawn = True
-    if not drawn:
-        plt.close(fig)
+def slope_labels(ax, ends):
+    """Each line's slope right of the axes, pushed apart, with the line's marker and a leader."""
+    if not ends:
         return
-    ax.set_xlabel("wall time per solve [s]")
-    ax.set_ylabel("error")
-    ax.set_title(case, fontsize=9)
-    ax.legend(fontsize=7)
-    ax.grid(True, which="both", lw=0.3)
-    save(fig, folder, f"work_precision_{case}")
+    to_axes = ax.transAxes.inverted()
+    ys = [to_axes.transform(ax.transData.transform((x, y)))[1] for x, y, _, _ in ends]
+    ax.text(1.03, 1.02, "slope", transform=ax.transAxes, fontsize=5.5, va="bottom")
+    for (x, y, text, k), yl in zip(ends, spread_labels(ys)):
+        st = method_style(k)
+        ax.annotate("", xy=(x, y), xycoords="data", xytext=(1.02, yl), textcoords="axes fraction",
+                    arrowprops={"arrowstyle": "-", "lw": 0.4, "color": "0.6",
+                                "shrinkA": 0, "shrinkB": 2})
+        ax.plot([1.05], [yl], transform=ax.transAxes, clip_on=False, ms=3, lw=0,
+                marker=st["marker"], color=st["color"], markerfacecolor=st["markerfacecolor"])
+        ax.text(1.08, yl, text, transform=ax.transAxes, fontsize=5.5, va="center")
+
+
+def work_precision_panel(ax, rows, case, methods, reference=None):
+    lines = {}
+    everything = []
+    for k, m in enumerate(methods):
+        pts = [(r["wall_seconds"], max(r["error"], FLOOR)) for r in converged(rows, case)
+               if r["solver"] == m and r["wall_seconds"] > 0]
+        if not pts:
+            continue
+        everything += pts
+        st = method_style(k)
+        ax.loglog([t for t, _ in pts], [e for _, e in pts], lw=0, ms=2, alpha=0.45,
+                  marker=st["marker"], color=st["color"], markerfacecolor="none")
+        front = pareto(pts)
+        (lines[m],) = ax.loglog([t for t, _ in front], [e for _, e in front], ms=3.2, lw=0.9,
+                                label=m, **st)
+    ref_h = None
+    if reference and case in reference[1]:
+        pts = sorted(reference[1][case])
+        everything += pts
+        (ref_h,) = ax.loglog([t for t, _ in pts], [e for _, e in pts], "k*-", ms=6, lw=1.0,
+                             label=f"{reference[0]} (reference)")
+    ax.set_ylim(*log_limits([e for _, e in everything]))
+    if everything:
+        ts = [t for t, _ in everything]
+        ax.set_xlim(min(ts) / 1.6, max(ts) * 1.6)
+    log_axis(ax.yaxis)
+    log_axis(ax.xaxis, 6)
+    floor_h = floor_line(ax)
+    ax.set_title(case)
+    ax.set_xlabel("solve time [s] (median of repetitions)")
+    ax.set_ylabel("error (relative)")
+    ax.grid(True, which="major", lw=0.3)
+    return lines, floor_h, ref_h
+
+
+def grid(n):
+    """(rows, columns, width [in]) of a figure of n panels."""
+    if n == 1:
+        return 1, 1, SINGLE
+    cols = 2 if n in (2, 4) else 3
+    return math.ceil(n / cols), cols, DOUBLE
+
+
+def legend_below(fig, handles, n_rows):
+    labels = [h.get_label() for h in handles]
+    wide = fig.get_figwidth() > SINGLE + 0.1
+    ncol = min(len(handles), 3 if wide else 2) or 1
+    rows_of_legend = math.ceil(len(handles) / ncol)
+    room = (0.06 + 0.12 * rows_of_legend) / fig.get_figheight()
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, frameon=False,
+               bbox_to_anchor=(0.5, 0.0))
+    fig.tight_layout(rect=(0, room, 1, 1), w_pad=2.0, h_pad=0.8)
+
+
+def panel_figure(rows, cases, methods, kind, title, reference=None, decorate=None, titles=None):
+    """One panel per case (convergence or work_precision), a shared legend below the panels.
+    decorate(ax, case) may draw more on a panel and return a handle for the legend."""
+    n_rows, n_cols, width = grid(len(cases))
+    fig, axes = plt.subplots(n_rows, n_cols, figsize=(width, 2.05 * n_rows + 0.5), squeeze=False)
+    handles = {}
+    for ax, c in zip(axes.flat, cases):
+        if kind == "convergence":
+            lines, floor_h = convergence_panel(ax, rows, c, methods)
+        else:
+            lines, floor_h, ref_h = work_precision_panel(ax, rows, c, methods, reference)
+            if ref_h is not None:
+                handles.setdefault("ref", ref_h)
+        for m, h in lines.items():
+            handles.setdefault(m, h)
+        handles.setdefault("floor", floor_h)
+        if decorate is not None:
+            handles.setdefault("extra", decorate(ax, c))
+        if titles:
+            ax.set_title(titles.get(c, c))
+    for ax in list(axes.flat)[len(cases):]:
+        ax.axis("off")
+    order = [m for m in methods if m in handles] + [k for k in ("extra", "ref", "floor")
+                                                    if k in handles]
+    if title:
+        fig.suptitle(title, fontsize=8)
+    legend_below(fig, [handles[k] for k in order], n_rows)
+    return fig
 
 
 RACE_CASES = ["curved-cantilever-45-600-ks", "pure-bending-72", "elastica-60", "two-link-pivot"]
@@ -140,17 +214,6 @@ RACE_TITLES = {"curved-cantilever-45-600-ks": "45° arc, tip force 600",
                "pure-bending-72": "72° roll-up, end moment",
                "elastica-60": "elastica, tip rotation 60°",
                "two-link-pivot": "two links on a pivot (two_link_pivot.yaml)"}
-ROUNDING = 1e-13  # the error floor of double precision on these cases (|dr|/L)
-
-
-def pareto(points):
-    """The lower-left front of (time, error) points: each faster than every more accurate one."""
-    front, best = [], math.inf
-    for t, e in sorted(points):
-        if e < best:
-            front.append((t, e))
-            best = e
-    return front
 
 
 def read_reference(path):
@@ -159,112 +222,106 @@ def read_reference(path):
     return j["name"], {c: [(p["seconds"], p["error"]) for p in pts] for c, pts in j["cases"].items()}
 
 
-def race_figure(rows, reference, folder):
-    name, ref = reference
+def race_figure(rows, reference, folder, written):
+    """The work-precision race (bench/harness/race.h): the four race cases, the overall front."""
     cases = [c for c in RACE_CASES if any(r["case"] == c for r in rows)]
     if not cases:
         return
     methods = list(dict.fromkeys(r["solver"] for r in rows if r["case"] in cases))
-    markers = "os^vD<>phx*+"
-    styles = ["-", "--", ":", "-."]
-    fig, axes = plt.subplots(2, 2, figsize=(7.0, 5.6), squeeze=False)
-    handles = {}
-    for ax, c in zip(axes.flat, cases):
-        everything = []
-        for k, m in enumerate(methods):
-            pts = [(r["wall_seconds"], max(r["error"], ROUNDING)) for r in rows
-                   if r["case"] == c and r["solver"] == m and r["status"] == "converged"
-                   and math.isfinite(r["error"]) and r["wall_seconds"] > 0]
-            everything += pts
-            front = pareto(pts)
-            if not front:
-                continue
-            (h,) = ax.loglog([t for t, _ in front], [e for _, e in front],
-                             linestyle=styles[k % len(styles)], marker=markers[k % len(markers)],
-                             ms=3, lw=0.8, color=str(0.55 * (k % 5) / 4), label=m)
-            handles.setdefault(m, h)
-        front = pareto(everything)
-        if front:
-            (h,) = ax.loglog([t for t, _ in front], [e for _, e in front], color="0.75", lw=4,
-                             zorder=0, solid_capstyle="round", label="jointbench Pareto front")
-            handles.setdefault("front", h)
-        if c in ref:
-            pts = sorted(ref[c])
-            (h,) = ax.loglog([t for t, _ in pts], [e for _, e in pts], "k*-", ms=8, lw=1.2,
-                             label=f"{name} (reference)")
-            handles.setdefault("ref", h)
-        ax.axhline(ROUNDING, color="k", lw=0.6, ls=(0, (1, 2)))
-        ax.text(ax.get_xlim()[1] / 1.2, ROUNDING * 1.8, "rounding floor", fontsize=6, ha="right")
-        ax.set_title(RACE_TITLES.get(c, c), fontsize=8)
-        ax.set_xlabel("solve time [s] (median of repetitions)", fontsize=7)
-        ax.set_ylabel("error (case measure)", fontsize=7)
-        ax.tick_params(labelsize=6)
-        ax.grid(True, which="major", lw=0.3)
-    for ax in list(axes.flat)[len(cases):]:
-        ax.axis("off")
-    fig.legend(list(handles.values()), list(handles.keys()) if False else
-               [h.get_label() for h in handles.values()], loc="lower center", ncol=3,
-               fontsize=6, frameon=False)
-    fig.tight_layout(rect=(0, 0.16, 1, 1))
-    save(fig, folder, "race")
+
+    def overall_front(ax, c):
+        front = pareto([(r["wall_seconds"], max(r["error"], FLOOR)) for r in converged(rows, c)
+                        if r["wall_seconds"] > 0])
+        (h,) = ax.loglog([t for t, _ in front], [e for _, e in front], color="0.82", lw=4,
+                         zorder=0, solid_capstyle="round", label="jointbench Pareto front")
+        return h
+
+    save(panel_figure(rows, cases, methods, "work_precision", None, reference, overall_front,
+                      RACE_TITLES), folder, "race", written)
 
 
-def tex_escape(s):
-    return s.replace("_", r"\_")
-
-
-def orders_table(rows, cases, solvers, folder):
-    lines = [r"\begin{tabular}{l" + "r" * len(solvers) + "}", r"\toprule",
-             "case & " + " & ".join(tex_escape(s) for s in solvers) + r" \\", r"\midrule"]
+def result_tasks(rows, reference):
+    """The figures of runs.csv as (name, cases, kind, title, race) units of work."""
+    cases = list(dict.fromkeys(r["case"] for r in rows))
+    tasks = []
     for c in cases:
-        cells = []
-        for s in solvers:
-            pts = best_per_mesh(rows, c, s)
-            o = order(pts)
-            if pts and all(p["error"] <= FLOOR for p in pts):
-                cells.append("exact")
-            else:
-                cells.append("--" if o is None else f"{o:.2f}")
-        lines.append(tex_escape(c) + " & " + " & ".join(cells) + r" \\")
-    lines += [r"\bottomrule", r"\end{tabular}", ""]
-    write_atomically(os.path.join(folder, "tables", "orders.tex"), "\n".join(lines))
+        if converged(rows, c):
+            tasks += [(f"{kind}_{c}", [c], kind, None, False)
+                      for kind in ("convergence", "work_precision")]
+    for fam in [f for f, _ in FAMILIES] + ["other"]:
+        members = [c for c in cases if family(c) == fam and converged(rows, c)]
+        if members:
+            tasks += [(f"{kind}_{fam}", members, kind, f"{fam} cases: {what}", False)
+                      for kind, what in (("convergence", "convergence in N"),
+                                         ("work_precision", "work-precision"))]
+    if reference:
+        tasks.append(("race", [], "work_precision", None, True))
+    return tasks
 
 
-def fastest_table(rows, cases, folder, level=1e-4):
-    lines = [r"\begin{tabular}{llrrr}", r"\toprule",
-             r"case & fastest solver & $N$ & tolerance & time [s] \\", r"\midrule"]
-    for c in cases:
-        ok = [r for r in rows if r["case"] == c and r["status"] == "converged"
-              and math.isfinite(r["error"]) and r["error"] <= level]
-        if not ok:
-            lines.append(tex_escape(c) + r" & -- & & & \\")
-            continue
-        b = min(ok, key=lambda r: r["wall_seconds"])
-        lines.append(f"{tex_escape(c)} & {tex_escape(b['solver'])} & {b['elements']} & "
-                     f"{b['tolerance']:.0e} & {b['wall_seconds']:.3g} \\\\")
-    lines += [r"\bottomrule", r"\end{tabular}", ""]
-    write_atomically(os.path.join(folder, "tables", "fastest.tex"), "\n".join(lines))
+_SHARED = {}  # rows, reference, folder, binary: set before the pool forks, read by the workers
+
+
+def run_task(task):
+    """One figure (a unit of work of the pool): returns the files written."""
+    rows, reference, folder = _SHARED["rows"], _SHARED["reference"], _SHARED["folder"]
+    written = []
+    if task[0] == "scene":
+        import scene_figures
+        return scene_figures.one_figure(_SHARED["binary"], folder, task[1])
+    name, cases, kind, title, race = task
+    methods = list(dict.fromkeys(r["solver"] for r in rows))
+    if race:
+        race_figure(rows, reference, folder, written)
+    else:
+        save(panel_figure(rows, cases, methods, kind, title, reference), folder, name, written)
+    return written
+
+
+def draw_all(tasks, jobs):
+    if jobs <= 1 or len(tasks) <= 1:
+        return [f for t in tasks for f in run_task(t)]
+    with multiprocessing.get_context("fork").Pool(jobs) as pool:
+        return [f for files in pool.imap_unordered(run_task, tasks) for f in files]
+
+
+def parse_args(argv):
+    usage = __doc__
+    opts = {"reference": None, "binary": None, "scenes": True}
+    args, rest = list(argv[1:]), []
+    while args:
+        a = args.pop(0)
+        if a in ("--reference", "--binary"):
+            if not args:
+                raise SystemExit(usage)
+            opts[a[2:]] = args.pop(0)
+        elif a == "--no-scenes":
+            opts["scenes"] = False
+        elif a.startswith("--"):
+            raise SystemExit(f"figures.py: unknown option {a}\n{usage}")
+        else:
+            rest.append(a)
+    if len(rest) != 1:
+        raise SystemExit(usage)
+    opts["folder"] = rest[0]
+    return opts
 
 
 def main(argv):
-    args = argv[1:]
+    try:
+        opts = parse_args(argv)
+    except SystemExit as e:
+        sys.stderr.write(str(e))
+        return 2
     reference = None
-    if "--reference" in args:
-        i = args.index("--reference")
-        if i + 1 >= len(args):
-            sys.stderr.write(__doc__)
-            return 2
+    if opts["reference"]:
         try:
-            reference = read_reference(args[i + 1])
+            reference = read_reference(opts["reference"])
         except (OSError, KeyError, ValueError) as e:
-            sys.stderr.write(f"{args[i + 1]}:0: cannot be read as reference points "
+            sys.stderr.write(f"{opts['reference']}:0: cannot be read as reference points "
                              f"({{\"name\", \"cases\": {{CASE: [{{\"error\", \"seconds\"}}]}}}}): {e}\n")
             return 2
-        del args[i:i + 2]
-    if len(args) != 1:
-        sys.stderr.write(__doc__)
-        return 2
-    folder = args[0]
+    folder = opts["folder"]
     try:
         rows = read_rows(folder)
     except (OSError, KeyError, ValueError) as e:
@@ -273,15 +330,25 @@ def main(argv):
     os.makedirs(os.path.join(folder, "figures"), exist_ok=True)
     os.makedirs(os.path.join(folder, "tables"), exist_ok=True)
     cases = list(dict.fromkeys(r["case"] for r in rows))
-    solvers = list(dict.fromkeys(r["solver"] for r in rows))
-    for c in cases:
-        convergence_figure(rows, c, solvers, folder)
-        work_precision_figure(rows, c, solvers, folder)
-    if reference:
-        race_figure(rows, reference, folder)
-    orders_table(rows, cases, solvers, folder)
-    fastest_table(rows, cases, folder)
-    print(f"{len(rows)} runs -> {folder}/figures, {folder}/tables")
+    methods = list(dict.fromkeys(r["solver"] for r in rows))
+    tabs = tables.write_tables(rows, cases, methods, folder)
+    tasks = result_tasks(rows, reference)
+    _SHARED.update(rows=rows, reference=reference, folder=folder, binary=None)
+    if opts["scenes"]:
+        import scene_figures
+        binary = opts["binary"] or os.environ.get("JB_BINARY") or \
+            os.path.join(ROOT, "build", "jointbench")
+        _SHARED["binary"] = os.path.abspath(binary)
+        tasks = [("scene", i) for i in range(len(scene_figures.FIGURES))] + tasks
+    try:
+        written = draw_all(tasks, min(JOBS, os.cpu_count() or 1))
+    except Exception as e:  # scene_figures.BinaryError, re-raised from a worker
+        if type(e).__name__ != "BinaryError":
+            raise
+        sys.stderr.write(f"figures.py: {e}\n")
+        return 2
+    print(f"{len(rows)} runs -> {folder}/figures ({len(written)} files), "
+          f"{folder}/tables ({len(tabs)} files)")
     return 0
 
 
