@@ -53,9 +53,11 @@ bool HoldSlidesAtStops(const Problem& problem, const EnergyModel& energy, VecX* 
 // rejects it (measured: stalls at 1.7e-10 on data/scenes/cylindrical.yaml and 6e-10 on the
 // stiff axial chain of prismatic_stop.yaml). Gauss-Newton alone converges only linearly where
 // the residuals stay large (the compressed elastica: it stalled at 1e-9 on elastica-30), the
-// Newton correction quadratically. Returns the number of accepted steps.
+// Newton correction quadratically. Returns the number of accepted steps; with
+// record_trajectory each accepted step's residual and energy are appended to the report (the
+// Ceres iterations' are appended by ResidualCallback).
 int Polish(const Problem& problem, const ConvergenceMeasure& measure,
-           const SolverOptions& options, VecX* x, ceres::Problem* cp) {
+           const SolverOptions& options, VecX* x, ceres::Problem* cp, Report* report) {
   ceres::Problem::EvaluateOptions eo;
   std::vector<const Block*> free_blocks;
   for (const Block& b : problem.blocks()) {
@@ -102,6 +104,10 @@ int Polish(const Problem& problem, const ConvergenceMeasure& measure,
     *x = x_new;  // the Ceres problem reads the blocks from *x
     m = m1;
     ++accepted;
+    if (options.record_trajectory) {
+      report->residual_trajectory.push_back(m.residual);
+      report->energy_trajectory.push_back(EnergyModel(problem).Energy(*x));
+    }
   }
   return accepted;
 }
@@ -160,7 +166,7 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
       continue;  // resume (held or not) with the remaining iterations
     }
     if (report->status == SolverStatus::kFailed) {
-      const int polished = Polish(problem, measure, options, x, &cp);
+      const int polished = Polish(problem, measure, options, x, &cp, report);
       iterations += polished;
       if (polished > 0) report->message += "; then " + std::to_string(polished) +
                                            " Newton (or Gauss-Newton) polishing steps";
