@@ -21,7 +21,11 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line);  // run
 void RegisterHarnessCommands(CLI::App& app);   // compare, merge
 void RegisterRaceCommand(CLI::App& app, const std::string& command_line);
 
-// Solver name and options from the scene's `solver:` block, overridden by the flags given.
+// The solver of a scene without a `solver:` block and without --solver.
+inline constexpr const char* kDefaultSolver = "newton-rtr";
+
+// Solver name and options from the scene's `solver:` block (else kDefaultSolver), overridden by
+// the flags given.
 struct SolverChoice {
   std::string name;
   SolverOptions options;

@@ -56,6 +56,21 @@ TEST(Cli, SolveWritesTheContractJson) {
   EXPECT_LE(j["residual"].get<double>(), 1e-9);
 }
 
+// A scene without a `solver:` block solved without --solver uses newton-rtr (kDefaultSolver),
+// which converges with its default options on the slenderest extreme scene at N = 1024
+// (ceres-energy needed 1800 iterations and a minute there).
+TEST(Cli, SceneWithoutSolverBlockUsesNewtonRtr) {
+  const std::string out = ::testing::TempDir() + "jb_cli_default_" + std::to_string(::getpid()) + ".json";
+  const CliRun r = Jointbench("solve " JB_SOURCE_DIR "/data/extremes/slender-1e10.yaml --elements 1024 --json " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["solver"]["name"], "newton-rtr");
+  EXPECT_EQ(j["solver"]["status"], "converged");
+  EXPECT_LE(j["solver"]["iterations"].get<int>(), 12);
+  std::remove(out.c_str());
+}
+
 TEST(Cli, NotConvergedExitsOneAndStillWritesJson) {
   const std::string out = ::testing::TempDir() + "jb_cli_nc.json";
   std::remove(out.c_str());
