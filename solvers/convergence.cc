@@ -34,15 +34,15 @@ ConvergenceReport ConvergenceMeasure::Measure(const VecX& x, const VecX& g,
     return r;
   }
   const std::vector<int> held = ActiveStops(problem_, x, g);
-  ZeroModes zero;
   if (factor_.Factorize(H, held)) {
-    zero = FindZeroModes(factor_, ZeroTolerance(H, factor_.scale()));
+    zero_modes_.Find(factor_, ZeroTolerance(H, factor_.scale()));
+    const ZeroModes& zero = zero_modes_.KeepRigidTurns(problem_, x, factor_);
     r.negative_eigenvalues = NegativeEigenvalues(factor_, zero);
     r.zero_eigenvalues = zero.count;
   }
   if (factor_.ok() && factor_.zero_pivots() == 0 && r.negative_eigenvalues == 0) {
     r.tangent_positive_definite = true;
-    ProjectedSolve(factor_, zero, g, &r.correction);
+    zero_modes_.ProjectedSolve(factor_, g, &r.correction);
     r.residual = MaxNorm(r.correction);
     if (std::isfinite(r.residual)) return r;
     r.tangent_positive_definite = false;

@@ -12,8 +12,8 @@
 // the unloaded scene in the reference state plus mu I, mu = kMechanismShift times the smallest
 // bending stiffness per length (min D_k / L), which makes mechanisms (pivot supports, springs
 // down to zero) positive definite and only ever enlarges the measure along them.
-// A rounding-zero eigenvalue (|mu| <= 1e3 eps max diag, solvers/zero_modes.h: a neutral mode
-// of a symmetry, a family of equilibria) is not an instability: the inertia leaves it out and
+// A rounding-zero eigenvalue (|mu| <= 64 eps max diag / sqrt(n) with a mode that turns the
+// chain rigidly, solvers/zero_modes.h: a neutral mode of a symmetry, a family of equilibria) is not an instability: the inertia leaves it out and
 // the correction is the one orthogonal to it.
 // At a slide on its stop that the energy pushes outward (the KKT multiplier >= 0) the slide is
 // held: its coordinate is removed from K and g (the projected Newton correction).
@@ -29,6 +29,7 @@
 
 #include "models/tangent_model.h"
 #include "solvers/stiffness_factor.h"
+#include "solvers/zero_modes.h"
 
 namespace jb {
 
@@ -69,6 +70,7 @@ class ConvergenceMeasure {
   TangentModel tangent_;
   mutable StiffnessFactor factor_;
   // The fixed SPD stiffness, built on first use.
+  mutable ZeroModeFinder zero_modes_;
   mutable std::unique_ptr<StiffnessFactor> fallback_;
   mutable SparseMatrix fallback_matrix_;
 };

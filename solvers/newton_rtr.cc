@@ -25,7 +25,8 @@ struct Local {
   double energy = 0;
   VecX g;                 // tangent gradient
   VecX g_hat;             // S g, held coordinates zeroed
-  SparseMatrix H;         // lower triangle, tangent coordinates
+  SparseMatrix K;         // the tangent stiffness, lower triangle, tangent coordinates
+  SparseMatrix H;         // K + C (the chord retraction's curvature): the step's model
   std::vector<int> held;  // tangent indices of the held slides
   std::vector<char> is_held;
   // Scratch vectors of the tangent size, sized once (no allocation per iteration; measured by
@@ -115,13 +116,15 @@ Step Subproblem(const Local& l, const VecX& scale, const VecX& w, double radius,
 // The Newton step -H_hat^-1 g_hat of the factored H into s->p, when H is positive definite or
 // positive definite on the complement of rounding-zero modes (solvers/zero_modes.h: a family
 // of equilibria; the step is then the one orthogonal to the family). False at a saddle.
-bool NewtonStep(const StiffnessFactor& f, const Local& l, const VecX& scale, Step* s) {
+bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f, const Local& l,
+                const VecX& scale, Step* s) {
   s->newton = false;
   if (f.positive_definite()) {
     f.SolveScaled(l.g, &s->p);
   } else {
     if (!f.ok() || f.zero_pivots() > 0 || f.negative_pivots() > kMaxZeroModes) return false;
-    const ZeroModes z = FindZeroModes(f, ZeroTolerance(l.H, scale));
+    ZeroModes z = FindZeroModes(f, ZeroTolerance(l.H, scale));
+    KeepRigidTurns(problem, x, f, &z);
     if (NegativeEigenvalues(f, z) != 0) return false;
     ProjectedSolve(f, z, l.g, &s->p);
   }
@@ -132,7 +135,11 @@ bool NewtonStep(const StiffnessFactor& f, const Local& l, const VecX& scale, Ste
 
 void Linearise(const Problem& problem, const TangentModel& tangent,
                const ChordRetraction& retraction, const VecX& x, const VecX& scale, Local* l) {
-  l->energy = tangent.Assemble(x, &l->g, &l->H);
+  l->energy = tangent.Assemble(x, &l->g, &l->K);
+  // H = K + C on K's pattern: the values copied (no allocation once H has the pattern); K is
+  // kept for the stop test, which would otherwise assemble it again.
+  if (l->H.nonZeros() != l->K.nonZeros()) l->H = l->K;
+  else std::copy(l->K.valuePtr(), l->K.valuePtr() + l->K.nonZeros(), l->H.valuePtr());
   retraction.AddCurvature(x, l->g, &l->H);
   l->held = ActiveStops(problem, x, l->g);
   l->g_hat = scale.cwiseProduct(l->g);
@@ -163,14 +170,14 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   for (;;) {
     factor.Factorize(l.H, l.held);
     double measure = std::numeric_limits<double>::quiet_NaN();
-    if (NewtonStep(factor, l, scale, &step)) measure = MaxNorm(step.p);
+    if (NewtonStep(problem, *x, factor, l, scale, &step)) measure = MaxNorm(step.p);
     // The step is Newton's for H + C (the chord retraction's curvature); the stop is decided by
     // the convergence measure itself (K alone), as Solver::Solve reports it.
     // At a saddle (K indefinite) the measure falls back on the reference stiffness and can be
     // small: newton-rtr, an energy descent, does not stop there but follows the negative
     // curvature (the extremes suite: a chain compressed beyond buckling stayed straight).
     if (measure <= std::max(10 * options.tolerance, settings.handoff)) {
-      const ConvergenceReport m = conv.Measure(*x);
+      const ConvergenceReport m = conv.Measure(*x, l.g, l.K);
       measure = m.tangent_positive_definite ? m.residual
                                             : std::numeric_limits<double>::quiet_NaN();
     }
@@ -211,7 +218,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
         l.g_hat[i] = 0;
       }
       factor.Factorize(l.H, l.held);
-      NewtonStep(factor, l, scale, &step);
+      NewtonStep(problem, *x, factor, l, scale, &step);
       if (!step.newton || Norm(w, step.p) > radius)
         step = Subproblem(l, scale, w, radius, &factor);
     }

@@ -149,6 +149,16 @@ VecX StiffnessFactor::SolveScaled(const VecX& rhs) const {
   return SolveScaledRaw(scale_.cwiseProduct(rhs));
 }
 
+void StiffnessFactor::SolveScaledRaw(const VecX& b, VecX* out) const {
+  if (out != &b) *out = b;
+  for (int i = 0; i < out->size(); ++i)
+    if (held_[i]) (*out)[i] = 0;
+  if (use_banded_) banded_.Solve(out->data());
+  else *out = ldlt_.solve(*out).eval();
+  for (int i = 0; i < out->size(); ++i)
+    if (held_[i]) (*out)[i] = 0;
+}
+
 VecX StiffnessFactor::SolveScaledRaw(const VecX& rhs) const {
   VecX b = rhs;
   for (int i = 0; i < b.size(); ++i)

@@ -49,6 +49,8 @@ class StiffnessFactor {
   void SolveScaled(const VecX& rhs, VecX* out) const;
   // H_hat^-1 b for b already in dimensionless coordinates (no S applied); held entries 0.
   VecX SolveScaledRaw(const VecX& b) const;
+  // The same into *out (sized once, then no allocation with the band factor); out may alias b.
+  void SolveScaledRaw(const VecX& b, VecX* out) const;
   static constexpr int kMaxBand = 64;
   VecX ToTangent(const VecX& xi_hat) const { return scale_.cwiseProduct(xi_hat); }
   VecX ToScaled(const VecX& xi) const { return xi.cwiseQuotient(scale_); }

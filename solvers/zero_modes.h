@@ -17,13 +17,19 @@
 // or the factorisation failed. Cost: 2 (k + 1) solves when no eigenvalue is within 1e6 tol of
 // 0 (the usual case), 8 (k + 1) otherwise; a solve is ~1/10 of a factorisation of the band.
 //
-// ZeroTolerance(H, scale) = 1e3 eps max_j H_hat_jj: the rank threshold of a rank-revealing
-// factorisation. An eigenvalue of a matrix whose entries carry relative errors of a few eps
-// cannot be told from 0 below eps |H_hat|; the factor 1e3 allows for the sums of terms in each
-// entry. A physical eigenvalue is not called zero unless it is that close to 0: the bending
-// eigenvalue EI/L of the chain above is 1e-8 of the largest diagonal entry at N = 2048 (5
-// orders above the threshold), and a column called neutral by this test is within ~1e-5 of its
-// critical load there, indistinguishable from it in double precision.
+// ZeroTolerance(H, scale) = 64 eps max_j H_hat_jj / sqrt(n): the rounding of the Rayleigh
+// quotient of a smooth mode, whose entries' errors (relative eps) add up like a random sum.
+// The measured zeros above are 5e-20 ... 1e-18 of the largest diagonal entry (1e-2 ... 1e-3 of
+// the threshold); the bending eigenvalue EI/L of a chain with EA L^2/EI = 1e10 at N = 1024 is
+// 1e-13 of it (3 orders above). A looser rank threshold (1e3 eps max diag) called the bending
+// modes of the slender scenes and a column at 1.05 P_cr with EA = 1e8, N = 512 zero.
+//
+// KeepRigidTurns(problem, x, f): a magnitude alone cannot tell a symmetry near extreme
+// conditioning, so a zero mode is kept only if its position part is a rigid turn,
+// dr_n = a x r_n + b at every free node to 1e-6 (least squares in a and b): the tangent of a
+// family of equilibria obtained by turning the deformed chain about a fixed axis (the only
+// continuous symmetries of a chain under dead loads). A physical mode near a bifurcation bends
+// the chain and is not one.
 //
 // ProjectedSolve: xi_hat = P H_hat^-1 P S rhs, P = I - V V^T (V the zero modes): the Newton
 // correction on the complement of the zero modes, the minimum-norm one along a family of
@@ -45,9 +51,31 @@ struct ZeroModes {
 
 double ZeroTolerance(const SparseMatrix& H, const VecX& scale);
 
-ZeroModes FindZeroModes(const StiffnessFactor& f, double tol);
+// The search with its workspace: no heap allocation per call once sized, unless modes are found
+// (the convergence measure runs it at every call; bench/micro/allocation_benchmark.cc).
+class ZeroModeFinder {
+ public:
+  // The modes of the factored f (header); valid until the next call.
+  const ZeroModes& Find(const StiffnessFactor& f, double tol);
+  // xi_hat = P H_hat^-1 P S rhs with the modes of the last Find on f (held coordinates 0);
+  // *out may not alias rhs.
+  void ProjectedSolve(const StiffnessFactor& f, const VecX& rhs, VecX* out);
+  // Drops the modes of the last Find that are not rigid turns of x (header).
+  const ZeroModes& KeepRigidTurns(const Problem& problem, const VecX& x, const StiffnessFactor& f);
 
-// xi_hat = P H_hat^-1 P S rhs (held coordinates 0); *out may not alias rhs.
+ private:
+  Eigen::MatrixXd V_, W_;
+  VecX b_;
+  ZeroModes z_;
+};
+
+// Whether the tangent vector's position part is a rigid turn of x, dr_n = a x r_n + b (header).
+bool IsRigidTurn(const Problem& problem, const VecX& x, const VecX& mode_tangent);
+void KeepRigidTurns(const Problem& problem, const VecX& x, const StiffnessFactor& f,
+                    ZeroModes* z);
+
+// One-shot forms of the same.
+ZeroModes FindZeroModes(const StiffnessFactor& f, double tol);
 void ProjectedSolve(const StiffnessFactor& f, const ZeroModes& z, const VecX& rhs, VecX* out);
 
 // The factor's negative pivots that are not rounding zeros: negative_pivots() - z.negative.

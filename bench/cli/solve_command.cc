@@ -39,7 +39,7 @@ SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
   // Without a `solver:` block, newton-rtr: the one solver that converges on every scene of the
   // extremes suite with its default options (docs/extremes-table.md: 64 / 64), where
   // ceres-energy took 1800 iterations and 62 s on slender-1e10.yaml at N = 1024.
-  c.name = scene.solver ? scene.solver->name : kDefaultSolver;
+  c.name = scene.solver && !scene.solver->name.empty() ? scene.solver->name : kDefaultSolver;
   if (scene.solver) {
     if (scene.solver->tolerance) c.options.tolerance = *scene.solver->tolerance;
     if (scene.solver->max_iterations) c.options.max_iterations = *scene.solver->max_iterations;

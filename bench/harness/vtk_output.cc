@@ -90,14 +90,28 @@ std::string ShapeVtp(const Problem& problem, const VecX& x) {
       const double q1[4] = {f1.q.w(), f1.q.x(), f1.q.y(), f1.q.z()};
       const ElementStrains<double> st =
           ComputeStrains(scene.kinematics, h, f0.r_W.data(), q0, f1.r_W.data(), q1);
-      const Quat qe(st.q_e[0], st.q_e[1], st.q_e[2], st.q_e[3]);
-      const Mat3 Re = qe.normalized().toRotationMatrix();
+      // The element's midpoint frame R_n exp(h kappa / 2) (q_e for the midpoint rule).
+      const Vec3 phi = h * Vec3(st.kappa[0], st.kappa[1], st.kappa[2]);
+      const Quat q_mid = f0.q * Quat(Eigen::AngleAxisd(0.5 * phi.norm(),
+                                                       phi.norm() > 0 ? phi.normalized()
+                                                                      : Vec3::UnitZ()));
+      const Mat3 R_mid = q_mid.normalized().toRotationMatrix();
       Cell c;
       c.beam = static_cast<int>(b);
       c.strain = Vec3(st.v[0], st.v[1], st.v[2] - 1.0);
       c.curvature = Vec3(st.kappa[0], st.kappa[1], st.kappa[2]) - sec.curvature0;
-      c.force = Re * sec.C().cwiseProduct(c.strain);
-      c.moment = Re * sec.D().cwiseProduct(c.curvature);
+      const Vec3 N = sec.C().cwiseProduct(c.strain);
+      if (scene.kinematics == Kinematics::kMidpoint) {
+        c.force = R_mid * N;  // n . d(r_{n+1} - r_n) = h N . dv with v = R_e^T dr / h
+      } else {
+        // r_{n+1} - r_n = h R_n T(phi) v, so n = R_n T(phi)^-T N, and
+        // T^-T a = a + phi x a / 2 + beta phi x (phi x a) = ApplyInverseT(-phi, a).
+        const Vec3 minus_phi = -phi;
+        Vec3 a;
+        ApplyInverseT(minus_phi.data(), N.data(), a.data());
+        c.force = f0.q.toRotationMatrix() * a;
+      }
+      c.moment = R_mid * sec.D().cwiseProduct(c.curvature);
       cells.push_back(c);
       lines.push_back({first_point[b] + static_cast<int>(n), first_point[b] + static_cast<int>(n) + 1});
     }

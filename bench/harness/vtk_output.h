@@ -14,9 +14,11 @@
 //           reference, L);
 //   CellData   kind (0 element, 1 joint), beam (the element's, or the joint's child),
 //           strain_shear_axial (v - e3, material components: (4) of the report), curvature
-//           (kappa - u0, material, 1/L: (3)), force (the internal force n = R_e C (v - e3),
-//           spatial, F), moment (m = R_e D (kappa - u0), spatial, F L; R_e the element frame of
-//           the kinematics), joint_angle (rad), joint_slide (L), joint_at_bound (1 on the stop);
+//           (kappa - u0, material, 1/L: (3)), force (the internal force, spatial, F: the
+//           conjugate of the chord, n = R_e C (v - e3) for the midpoint rule, R_e = R_n exp(h
+//           kappa / 2), and n = R_n T(h kappa)^-T C (v - e3) for the helicoidal kinematics),
+//           moment (m = R_e D (kappa - u0), spatial, F L), joint_angle (rad), joint_slide (L),
+//           joint_at_bound (1 on the stop);
 //           fields that do not apply to a cell are 0.
 #pragma once
 

@@ -160,7 +160,6 @@ PyResult Solve(const PyScene& s, const py::object& solver, const py::object& tol
       r.report = e.fine;
       r.report.wall_seconds = e.wall_seconds;
       r.report.cpu_seconds += e.coarse.cpu_seconds;
-      if (!e.coarse.converged() && r.report.converged()) r.report.status = e.coarse.status;
       r.json = SolutionToJson(*r.problem, r.x, r.report);
       r.json["extrapolated"] = ExtrapolationToJson(e);
     } else {

@@ -86,7 +86,7 @@ enum class Kinematics { kMidpoint, kHelicoidal };
 
 // The optional `solver:` block of a scene; the command line overrides any of it.
 struct SolverSpec {
-  std::string name = "ceres-energy";
+  std::string name;  // empty: the command line's default (bench/cli/commands.h kDefaultSolver)
   std::optional<double> tolerance;      // relative equilibrium residual, > 0
   std::optional<int> max_iterations;    // > 0
   std::optional<std::string> trust_region;   // "lm" | "dogleg" (Ceres solvers)

@@ -73,6 +73,19 @@ def test_solve_vtk_end_moment_closed_form(tmp_path):
     np.testing.assert_allclose(point["s"][-1], 1.0)
 
 
+@pytest.mark.parametrize("kinematics", ["midpoint", "helicoidal"])
+def test_solve_vtk_tip_force_is_the_internal_force(tmp_path, kinematics):
+    """A cantilever under a dead tip force F carries n = F in every element (n' = 0, n(L) = F),
+    in both kinematics (the helicoidal chord's conjugate is R_n T^-T C (v - e3))."""
+    scene = tmp_path / "tip.yaml"
+    scene.write_text(open(os.path.join(ROOT, "data", "extremes", "tip-10.yaml")).read()
+                     + f"kinematics: {kinematics}\n")
+    out = tmp_path / "t.vtp"
+    run("solve", str(scene), "--solver", "newton-rtr", "--elements", "8", "--vtk", str(out))
+    _, _, cell = check_counts(read(out), [8], 0)
+    np.testing.assert_allclose(cell["force"], np.tile([0, -10, 0], (8, 1)), atol=1e-7)
+
+
 def test_solve_vtk_joint_vertex(tmp_path):
     out, js = tmp_path / "c.vtp", tmp_path / "c.json"
     scene = os.path.join(SCENES, "cylindrical.yaml")

@@ -18,6 +18,7 @@
 #include "models/scene/scene_reader.h"
 #include "solvers/convergence.h"
 #include "solvers/newton_rtr.h"
+#include "solvers/solver.h"
 
 namespace jb {
 namespace {
@@ -71,6 +72,34 @@ TEST(ZeroModes, BuckledIsotropicColumnIsNeutralAboutItsLoadAxis) {
       size = std::max(size, (c * t).norm());
     }
     EXPECT_LE(misfit, 1e-6 * size) << n;
+  }
+}
+
+// A review found the first threshold (1e3 eps max diag) too loose: the bending eigenvalues of
+// slender beams fell below it. A straight column (EI_2 = 2 EI_1) at 1.05 P_cr has exactly one
+// negative eigenvalue (the weak plane; the strong plane's P_cr is twice as large), at
+// EA L^2/EI = 1e8, N = 512 and 1e10, N = 32: ceres-energy stays on the straight path there.
+// The slender cantilever scenes have no symmetry: no zero eigenvalue.
+TEST(ZeroModes, PhysicalModesOfSlenderBeamsAreNotZero) {
+  const Scene column = ReadSceneFile(std::string(JB_SOURCE_DIR) + "/data/scenes/euler_column.yaml");
+  for (const auto& [EA, n] : {std::pair{1e8, 512}, std::pair{1e10, 32}}) {
+    Scene s = column;
+    s.beams[0].section.EA = s.beams[0].section.GA1 = s.beams[0].section.GA2 = EA;
+    const Problem p(s, {n, 1.05 * M_PI * M_PI / 4, {}});
+    VecX x = p.x_ref();
+    const Report r = MakeSolver("ceres-energy")->Solve(p, SolverOptions{}, &x);
+    ASSERT_TRUE(r.converged()) << EA << " " << n << "\n" << r.FullReport();
+    EXPECT_EQ(r.negative_eigenvalues, 1) << EA << " " << n;
+    EXPECT_EQ(r.zero_eigenvalues, 0) << EA << " " << n;
+  }
+  for (const char* f : {"slender-1e08.yaml", "slender-1e10.yaml"}) {
+    const Problem p(ReadSceneFile(std::string(JB_SOURCE_DIR) + "/data/extremes/" + f),
+                    {1024, 1.0, {}});
+    VecX x = p.x_ref();
+    const Report r = NewtonRtrSolver().Solve(p, SolverOptions{}, &x);
+    ASSERT_TRUE(r.converged()) << f << "\n" << r.FullReport();
+    EXPECT_EQ(r.negative_eigenvalues, 0) << f;
+    EXPECT_EQ(r.zero_eigenvalues, 0) << f;
   }
 }
 

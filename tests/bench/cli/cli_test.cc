@@ -104,8 +104,10 @@ TEST(Cli, FlowOptionsAreValidatedAndTheStiffnessMetricIsH1s) {
   const std::string scene = JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 4 ";
   EXPECT_EQ(Jointbench("solve " + scene + "--solver gradient-flow-h1 --metric stiffness").status, 0);
   // The explicit l2 flow takes ~N^2 steps (1.2e5 at N = 4 to 1e-6: 3.5 s, near its 8 s cap
-  // under the sanitizers); two elements per beam to 1e-4 take 14800 steps, 0.3 s.
-  EXPECT_EQ(Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 2 "
+  // under the sanitizers; two elements per beam to 1e-4 took 14800 steps, 0.17 s, and 9.4 s
+  // under the sanitizers on a loaded machine, past the cap); one element per beam takes 1300
+  // steps, 0.02 s.
+  EXPECT_EQ(Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 1 "
                        "--solver gradient-flow-l2 --integrator explicit --tolerance 1e-4").status,
             0);
   const CliRun l2 = Jointbench("solve " + scene + "--solver gradient-flow-l2 --metric stiffness");
