@@ -128,7 +128,7 @@ trap 'exit 130' INT TERM
 [[ -x "$py" ]] || fail "$py not found"
 
 # ---- 1. packages
-if ! bash "$repo/tools/install-deps.sh" --slurm; then
+if ! timeout 900 bash "$repo/tools/install-deps.sh" --slurm; then  # bounded: a stalled apt skips
   skip "tools/install-deps.sh --slurm failed (apt-get could not install slurm-wlm, munge)"
 fi
 for c in munged mungekey munge unmunge slurmctld slurmd sbatch squeue sinfo scontrol scancel \
@@ -322,7 +322,7 @@ fi
 
 # ---- 4. the same suite unsharded, compared with the merged shards
 say "unsharded: $jb run --quick --out $results/unsharded --jobs 1"
-"$jb" run --quick --out "$results/unsharded" --jobs 1 >"$results/unsharded.out" 2>&1 ||
+timeout 600 "$jb" run --quick --out "$results/unsharded" --jobs 1 >"$results/unsharded.out" 2>&1 ||
   { tail -n 20 "$results/unsharded.out"; fail "the unsharded run failed"; }
 echo "--- jointbench compare --brief UNSHARDED MERGED"
 rc=0
