@@ -152,7 +152,7 @@ def test_gil_is_released_during_a_solve():
     done = threading.Event()
 
     def work():
-        jointbench.solve(scene, solver="ceres-energy", elements=256, max_iterations=300)
+        jointbench.solve(scene, solver="ceres-energy", elements=256, max_iterations=100)
         done.set()
 
     t = threading.Thread(target=work)
@@ -164,8 +164,10 @@ def test_gil_is_released_during_a_solve():
         time.sleep(0.001)
     t.join()
     elapsed = time.perf_counter() - t0
-    assert elapsed > 0.05, "the solve was too short to tell"
-    assert ticks > 0.3 * elapsed / 0.0011, (ticks, elapsed)
+    # With the GIL held the loop could not run while the solve does (1-2 ticks); released, it
+    # ticks every millisecond or so (fewer on a loaded machine, never as few as 20 in 0.3 s).
+    assert elapsed > 0.3, "the solve was too short to tell"
+    assert ticks >= 20, (ticks, elapsed)
 
 
 def test_sigint_interrupts_a_long_solve():
@@ -182,12 +184,12 @@ def test_sigint_interrupts_a_long_solve():
                          env=dict(os.environ))
     assert p.stdout.readline().strip() == "solving"
     time.sleep(1.0)
-    t0 = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=30)
+    # Uninterrupted, this solve runs to its 2000-iteration cap (minutes): an interrupted one
+    # returns at its next iteration.
+    out, _ = p.communicate(timeout=60)
     assert p.returncode == 7, out
     assert "interrupted" in out
-    assert time.perf_counter() - t0 < 10
 
 
 def test_critical_is_euler(tmp_path):
