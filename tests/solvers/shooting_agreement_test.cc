@@ -91,17 +91,17 @@ TEST(ShootingAgreement, SmallDistributedLoadIsTheLinearCantilever) {
   EXPECT_NEAR(w / w_exact, 1.0, 1e-3);
 }
 
+// The coverage set's three-beam scene (tests/test_scenes.h), its end moment replaced by a tip
+// force: the shooting reference applies dead moments, the model a moment about a fixed axis,
+// which differ in 3D.
 TEST(ShootingAgreement, ThreeBeamChainConvergesAtOrderTwo) {
-  Scene s = Chain(3, 16, IsoSection(1e3, 5e2, 2.0, 1.5));
+  Scene s;
+  for (const NamedScene& c : CoverageScenes())
+    if (c.name == "ThreeBeamsMixed") s = c.scene;
+  ASSERT_EQ(s.beams.size(), 3u);
   s.name = "three-beam-chain";
-  s.joints = {Cylindrical(0, 1.0, Vec3(1, 0, 0), 30, 0.5, PivotLaw::kLinear),
-              Prismatic(Vec3(0, 1, 1), 20, 1e300, true)};
-  s.beams[1].rotation = Eigen::AngleAxisd(0.4, Vec3::UnitX()).toRotationMatrix();
-  s.beams[2].section.curvature0 = Vec3(0.3, -0.2, 0.1);
-  s.loads = {Load(LoadType::kDistributedForce, 0, Vec3(0, 0, -0.5)),
-             Load(LoadType::kTipForce, 1, Vec3(0.1, 0.2, 0.3)),
-             Load(LoadType::kTipForce, 2, Vec3(0.0, -0.3, 0.4)),
-             Load(LoadType::kDistributedForce, 2, Vec3(0.2, 0, 0))};
+  for (LoadSpec& l : s.loads)
+    if (l.type == LoadType::kTipMoment) l = Load(LoadType::kTipForce, 2, Vec3(0.0, -0.3, 0.4));
   ExpectSecondOrder(s, 1e-5);
 }
 
