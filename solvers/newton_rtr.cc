@@ -32,6 +32,7 @@ struct Local {
   // Scratch vectors of the tangent size, sized once (no allocation per iteration; measured by
   // bench/micro/allocation_benchmark.cc).
   mutable VecX scaled, product;
+  mutable ZeroModeFinder zero_modes;  // where H is not positive definite
 };
 
 double ModelDecrease(const Local& l, const VecX& scale, const VecX& p) {
@@ -123,10 +124,10 @@ bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f,
     f.SolveScaled(l.g, &s->p);
   } else {
     if (!f.ok() || f.zero_pivots() > 0 || f.negative_pivots() > kMaxZeroModes) return false;
-    ZeroModes z = FindZeroModes(f, ZeroTolerance(l.H, scale));
-    KeepRigidTurns(problem, x, f, &z);
+    l.zero_modes.Find(f, ZeroTolerance(l.H, scale));
+    const ZeroModes& z = l.zero_modes.KeepRigidTurns(problem, x, f);
     if (NegativeEigenvalues(f, z) != 0) return false;
-    ProjectedSolve(f, z, l.g, &s->p);
+    l.zero_modes.ProjectedSolve(f, l.g, &s->p);
   }
   s->p = -s->p;
   s->newton = true;

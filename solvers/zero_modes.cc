@@ -152,11 +152,5 @@ ZeroModes FindZeroModes(const StiffnessFactor& f, double tol) {
   return finder.Find(f, tol);
 }
 
-void ProjectedSolve(const StiffnessFactor& f, const ZeroModes& z, const VecX& rhs, VecX* out) {
-  VecX b = f.scale().cwiseProduct(rhs);
-  for (int c = 0; c < z.count; ++c) b -= z.modes.col(c).dot(b) * z.modes.col(c);
-  f.SolveScaledRaw(b, out);
-  for (int c = 0; c < z.count; ++c) *out -= z.modes.col(c).dot(*out) * z.modes.col(c);
-}
 
 }  // namespace jb

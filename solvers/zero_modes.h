@@ -74,9 +74,8 @@ bool IsRigidTurn(const Problem& problem, const VecX& x, const VecX& mode_tangent
 void KeepRigidTurns(const Problem& problem, const VecX& x, const StiffnessFactor& f,
                     ZeroModes* z);
 
-// One-shot forms of the same.
+// One-shot form of Find.
 ZeroModes FindZeroModes(const StiffnessFactor& f, double tol);
-void ProjectedSolve(const StiffnessFactor& f, const ZeroModes& z, const VecX& rhs, VecX* out);
 
 // The factor's negative pivots that are not rounding zeros: negative_pivots() - z.negative.
 inline int NegativeEigenvalues(const StiffnessFactor& f, const ZeroModes& z) {
