@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The one source of truth for the mechanics of an element (STYLE rule 3), templated on the
-// scalar. An element e = (n, n+1) of length h carries the discrete strains of DESIGN.md §2:
+// The one source of truth for the mechanics of an element, templated on the
+// scalar. An element e = (n, n+1) of length h carries the discrete strains of docs/design.md:
 //   kappa_mat = log(R_n^T R_{n+1}) / h                      (3), material curvature
 //   midpoint:   v_mat = R_e^T (r_{n+1} - r_n) / h,  R_e = R_n exp(1/2 log(R_n^T R_{n+1}))  (4)
 //   helicoidal: r_{n+1} - r_n = h R_n T(h kappa) v_mat, T the integral of the SO(3) exponential
@@ -125,7 +125,7 @@ inline T EnergyDensity(const ElementData& d, const ElementStrains<T>& s) {
 }
 
 // Direct element potential h w - n_W . (r_{n+1} - r_n) - M_W . rot_W: the stored energy plus
-// the element's share of the load potential -L, after summation by parts (DESIGN.md §3.1).
+// the element's share of the load potential -L, after summation by parts (docs/design.md).
 template <typename T>
 inline T ElementPotential(const ElementData& d, const T* r0, const T* q0, const T* r1,
                           const T* q1) {
@@ -141,10 +141,10 @@ inline int NumElementSquares(const ElementData& d) {
   return axial + (d.HasMoment() ? 9 : 3);
 }
 
-// Constant c_e with ElementPotential = 1/2 |ElementSquares|^2 + c_e (DESIGN.md §3.1).
+// Constant c_e with ElementPotential = 1/2 |ElementSquares|^2 + c_e (docs/design.md).
 double ElementSquaresConstant(const ElementData& d);
 
-// Residuals of the exact sum-of-squares form of ElementPotential (DESIGN.md §3.1); each is a
+// Residuals of the exact sum-of-squares form of ElementPotential (docs/design.md); each is a
 // smooth function (|n| > 0 enters only as a constant). With w_mat = R_e^T n_W, c = min C_k:
 //   midpoint: sqrt(C)(v - e3 - C^-1 w), sqrt(1/c - 1/C_k) w_k, sqrt|n| (n/|n| - d3_e);
 //   helicoidal: w_mat = T^T R_n^T n is no longer of norm |n| (|T| <= 1), so the remainder

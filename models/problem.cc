@@ -187,7 +187,7 @@ void Problem::CollectLoads() {
 
 void Problem::AddTerms() {
   const int nb = static_cast<int>(beams_.size());
-  // Forces at each node and suffix sums downstream (static determinacy, DESIGN.md §3.1).
+  // Forces at each node and suffix sums downstream (static determinacy, docs/design.md).
   std::vector<std::vector<Vec3>> F(nb);
   for (int b = 0; b < nb; ++b) F[b].assign(beams_[b].elements + 1, Vec3::Zero());
   for (const NodalForce& f : nodal_forces_) F[f.beam][f.node] += f.F_W;

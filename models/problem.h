@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The assembled problem of a scene (STYLE rule 1): exactly the unknowns and energy terms that
-// the scene needs, in reduced coordinates (DESIGN.md §2). Immutable once assembled; solvers
+// The assembled problem of a scene: exactly the unknowns and energy terms that
+// the scene needs, in reduced coordinates (docs/design.md). Immutable once assembled; solvers
 // keep their scratch data elsewhere.
 //
 // Unknowns x (ambient coordinates), as parameter blocks:
@@ -94,7 +94,7 @@ struct AssemblyOptions {
   int elements_override = 0;  // > 0: every beam gets this many elements
   double load_factor = 1.0;   // lambda: the loads are lambda times the scene's
   // Extra dead nodal forces, scaled by lambda like the scene's loads: a load imperfection
-  // (solvers/continuation.h). Node 0 of the first beam is fixed and takes none.
+  // (solvers/analyses/continuation.h). Node 0 of the first beam is fixed and takes none.
   std::vector<NodalForce> extra_forces;
 };
 

@@ -2,7 +2,7 @@
 // Unit quaternions q = (w, x, y, z) for director frames, templated on the scalar so that
 // ceres::Jet differentiates them. q represents R_WB with d_j = R_WB e_j (models/types.h).
 //
-// Singular branches (STYLE rule 6): log and exp switch to Taylor series below
+// Singular branches: log and exp switch to Taylor series below
 // kSmallAngleThreshold of the rotation angle's sine/angle; log takes the shortest rotation
 // (w >= 0), so log is discontinuous only at the angle pi, where both signs are valid.
 #pragma once

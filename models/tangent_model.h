@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The exact tangent stiffness of an assembled problem (DESIGN.md §3.4), shared by newton-rtr,
+// The exact tangent stiffness of an assembled problem (docs/design.md), shared by newton-rtr,
 // ceres-equilibrium, the convergence measure and buckling.
 //
 // Contract. At a point x of the manifold, with the retraction of models/problem.h (positions

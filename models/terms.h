@@ -3,7 +3,7 @@
 // same templated mechanics (models/element.h, models/joints/):
 //   * the potential form: one residual, the term's contribution to J_0 (its Jacobian row is the
 //     term's gradient); used by EnergyModel for every solver's energy and gradient;
-//   * the sum-of-squares form of DESIGN.md §3.1: term = 1/2 |residuals|^2 + constant; used by
+//   * the sum-of-squares form of docs/design.md: term = 1/2 |residuals|^2 + constant; used by
 //     the ceres-energy solver.
 // Interior elements use fixed-size automatic differentiation; the few terms that involve the
 // support or a joint use dynamic automatic differentiation.

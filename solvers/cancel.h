@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // A process-wide request to stop the solves in progress: a Ctrl-C in the Python module
-// (bench/python/module.cc) sets it from its signal handler. Every solver checks it where it
-// checks its time cap (CapReached, newton-rtr's loop, ceres-equilibrium's Newton phase, Ceres'
-// iteration callback) and stops; Solver::Solve then reports status `interrupted`. The flag is
+// (bench/python/module.cc) sets it from its signal handler. Every solver loop checks it with its
+// caps (Budget::Check, solvers/budget.h; Ceres' iteration callback) and stops; Solver::Solve
+// then reports status `interrupted`. The flag is
 // a lock-free atomic, safe to set from a signal handler; whoever sets it clears it.
 #pragma once
 

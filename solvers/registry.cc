@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The solver registry: one line per solver.
-#include "solvers/ceres_energy.h"
-#include "solvers/ceres_equilibrium.h"
-#include "solvers/gradient_flow.h"
-#include "solvers/newton_rtr.h"
+#include "solvers/methods/ceres_energy.h"
+#include "solvers/methods/ceres_equilibrium.h"
+#include "solvers/methods/gradient_flow.h"
+#include "solvers/methods/newton_rtr.h"
 
 namespace jb {
 

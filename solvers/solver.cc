@@ -8,7 +8,7 @@
 #include <ctime>
 #include <sstream>
 
-#include "solvers/convergence.h"
+#include "solvers/measure/convergence.h"
 
 namespace jb {
 
@@ -42,22 +42,6 @@ void Report::AddCounts(const Report& o) {
   jacobian_evaluations += o.jacobian_evaluations;
   wall_seconds += o.wall_seconds;
   cpu_seconds += o.cpu_seconds;
-}
-
-bool CapReached(const SolverOptions& options, int iteration, double seconds, Report* report) {
-  if (iteration >= options.max_iterations) {
-    report->status = SolverStatus::kMaxIterations;
-    return true;
-  }
-  if (seconds >= options.max_seconds) {
-    report->status = SolverStatus::kMaxTime;
-    return true;
-  }
-  if (CancelRequested()) {
-    report->status = SolverStatus::kInterrupted;
-    return true;
-  }
-  return false;
 }
 
 std::string ToString(SolverStatus s) {

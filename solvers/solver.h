@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Solver: the extension point for an equilibrium solver (DESIGN.md §3). Every solver takes the
+// Solver: the extension point for an equilibrium solver (docs/design.md). Every solver takes the
 // same assembled problem and returns the same report.
 //
 // Contract: Solve(problem, options, x) starts from *x (a point of the manifold; the reference
 // state when the caller has nothing better), leaves the final iterate in *x, and fills a Report
-// whose `residual` is the convergence measure of solvers/convergence.h at that iterate (the
+// whose `residual` is the convergence measure of solvers/measure/convergence.h at that iterate (the
 // size of the Newton correction, dimensionless), so that a tolerance means the same for every
 // solver; status kConverged iff residual <= tolerance. The report also says whether the state
 // is stable (the inertia of the reduced tangent stiffness).
@@ -24,7 +24,7 @@
 namespace jb {
 
 struct SolverOptions {
-  double tolerance = 1e-10;        // on the convergence measure (solvers/convergence.h)
+  double tolerance = 1e-10;        // on the convergence measure (solvers/measure/convergence.h)
   int max_iterations = 0;          // 0: the solver's default (Solver::Caps)
   double max_seconds = 0;          // 0: the solver's default
   bool record_trajectory = false;  // residual and energy after every iteration
@@ -56,12 +56,12 @@ struct Report {
   long energy_evaluations = 0, gradient_evaluations = 0, jacobian_evaluations = 0;
   double wall_seconds = 0, cpu_seconds = 0;
   double energy = 0;     // J_0 at the final iterate
-  double residual = 0;   // the convergence measure at the final iterate (solvers/convergence.h)
-  double force_residual = 0;  // the largest nodal imbalance / F_s (solvers/residual.h)
+  double residual = 0;   // the convergence measure at the final iterate (solvers/measure/convergence.h)
+  double force_residual = 0;  // the largest nodal imbalance / F_s (solvers/measure/force_residual.h)
   // Inertia of the reduced tangent stiffness at the final iterate: -1 if it could not be
   // factored; 0 means a stable equilibrium (a local minimum of J_0 on K).
   int negative_eigenvalues = -1;
-  // Rounding-zero eigenvalues there (solvers/zero_modes.h): neutral modes of a symmetry, not
+  // Rounding-zero eigenvalues there (solvers/linalg/zero_modes.h): neutral modes of a symmetry, not
   // counted above; the state is one of a family of equilibria.
   int zero_eigenvalues = 0;
   double quaternion_drift = 0, bound_violation = 0;
@@ -79,10 +79,6 @@ struct SolverCaps {
   int max_iterations;
   double max_seconds;
 };
-
-// The iteration and time caps of an iterative solver: true (and report->status set to
-// kMaxIterations or kMaxTime) when `iteration` or `seconds` has reached options' cap.
-bool CapReached(const SolverOptions& options, int iteration, double seconds, Report* report);
 
 class Solver {
  public:
@@ -102,7 +98,7 @@ class Solver {
                        Report* report) const = 0;
 };
 
-// Registry (solvers/registry.cc): the names of DESIGN.md §3.
+// Registry (solvers/registry.cc): the names of docs/design.md
 std::vector<std::string> SolverNames();
 std::unique_ptr<Solver> MakeSolver(const std::string& name);  // nullptr if unknown
 

@@ -34,7 +34,7 @@ def main(argv):
         zero = int(r.get("zero_eigenvalues", "-1") or -1)
         branch = "" if neg < 0 else ("stable" if neg == 0 else f"unstable ({neg})")
         if neg == 0 and zero > 0:
-            branch = f"neutral ({zero})"  # a family of equilibria (solvers/zero_modes.h)
+            branch = f"neutral ({zero})"  # a family of equilibria (solvers/linalg/zero_modes.h)
         head = r["iterations"] + " it" if r["status"] == "converged" else "**" + r["status"] + "**"
         text = f"{head}, {1e3 * float(r['wall_seconds']):.3g} ms"
         if math.isfinite(err):

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "bench/cases/analytic_case.h"
 
-#include "solvers/extrapolation.h"
+#include "solvers/analyses/extrapolation.h"
 
 namespace jb {
 

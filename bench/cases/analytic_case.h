@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// AnalyticCase: the extension point for a verification case (DESIGN.md §4): a scene it builds
+// AnalyticCase: the extension point for a verification case (docs/design.md): a scene it builds
 // for a mesh of N elements per beam, its exact solution, and the error measure it reports.
 //
 // Contract: BuildScene(N) is deterministic; Run(solver, options, N) assembles the scene, solves
@@ -51,7 +51,7 @@ class AnalyticCase {
   // Solve and measure; cases that are not equilibria (buckling) override this.
   virtual CaseOutcome Run(const Solver& solver, const SolverOptions& options,
                           int elements) const;
-  // Richardson extrapolation (solvers/extrapolation.h): solve at N (as Run) and at 2N (every
+  // Richardson extrapolation (solvers/analyses/extrapolation.h): solve at N (as Run) and at 2N (every
   // element halved, from the prolonged N solution, the full load at once), and measure Error
   // on the extrapolated state (ExtrapolateState). The report sums both solves (iterations,
   // evaluations, times); its status is the worse of the two.

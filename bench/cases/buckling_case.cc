@@ -20,7 +20,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cases/case_factories.h"
-#include "solvers/buckling.h"
+#include "solvers/analyses/buckling.h"
 
 namespace jb {
 namespace {
@@ -60,7 +60,7 @@ class ColumnBucklingCase : public AnalyticCase {
                  "sin(l(L-a)), l^2 EI = P(1 - P/EA + P/GA)";
   }
   std::string ErrorMeasure() const override { return "relative critical load error"; }
-  // critical: sparse LDL^T and inverse iteration (solvers/buckling.h), linear in N.
+  // critical: sparse LDL^T and inverse iteration (solvers/analyses/buckling.h), linear in N.
   int MaxElements() const override { return 4096; }
 
   Scene BuildScene(int elements) const override {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Builders shared by the case files: sections, beams, loads and joints of scenes built in code
-// (the fields of DESIGN.md §5), and the shooting reference (bench/cases/reference/shooting.h)
+// (the fields of docs/design.md), and the shooting reference (bench/cases/reference/shooting.h)
 // as the exact solution of a case without a closed form.
 //
 // Units: those of the scene (forces F, lengths L).

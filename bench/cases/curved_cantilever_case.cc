@@ -5,7 +5,7 @@
 // One beam with reference curvature u0 = (1/R, 0, 0) about d1 = z (d2 = -y, d3 = x at the
 // clamp; d3' = u0 d1 x d3 = +y / R). Unit square section, E = 1e7, G = E/2:
 //   EA = 1e7, GA = 5e6, EI = 1e7/12, GJ = G (1/6) = 5e6/6; the "-ks" case has the shear
-// correction k = 5/6, GA = 4.16667e6 (BeamDyn's section in issue 9).
+// correction k = 5/6, GA = 4.16667e6 (the section of BeamDyn's own curved-beam example).
 // No closed form: the exact solution is the shooting reference of the same scene (bending,
 // twisting and shear together; tolerance 1e-12). closed_form_cases_test.cc checks it against
 // the published tip positions (Simo & Vu-Quoc 1986).

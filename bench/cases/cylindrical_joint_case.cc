@@ -4,7 +4,7 @@
 // c = e_x convected with beam 1's end frame, under a tip force in the x-y plane. The tip force
 // transmits no end moment, so the cosine law is a sum of squares and ceres-energy applies
 // (models/joints/joint_parts.h). For rigid links the closed form is the pivot's and the
-// slide's together (DESIGN.md §4): delta = c . F / hat kappa and
+// slide's together (docs/design.md): delta = c . F / hat kappa and
 // kappa sin(phi) = l2 (F_y cos(phi) - F_x sin(phi)) with F = (F_x, F_y, 0); with elastic
 // links (EI = 10) the exact solution is the shooting reference of the same scene.
 #include <cmath>

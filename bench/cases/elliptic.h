@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Closed forms in elliptic integrals (GSL gsl_sf_ellint_*, which take the modulus k, not
-// m = k^2) for the analytic cases (DESIGN.md §4).
+// m = k^2) for the analytic cases (docs/design.md).
 //
 // Bisshopp & Drucker (1945): an inextensible, unshearable cantilever of length l and bending
 // stiffness EI under a transverse dead tip load P, alpha = P l^2 / EI (dimensionless), tip slope

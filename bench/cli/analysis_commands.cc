@@ -8,12 +8,12 @@
 #include <memory>
 
 #include "bench/cli/commands.h"
-#include "bench/cli/solution_json.h"
+#include "bench/harness/solution_json.h"
 #include "bench/harness/vtk_output.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
-#include "solvers/buckling.h"
-#include "solvers/continuation.h"
+#include "solvers/analyses/buckling.h"
+#include "solvers/analyses/continuation.h"
 
 namespace jb {
 namespace {

@@ -7,11 +7,11 @@
 #include <memory>
 
 #include "bench/cli/commands.h"
-#include "bench/cli/solution_json.h"
+#include "bench/harness/solution_json.h"
 #include "bench/harness/vtk_output.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
-#include "solvers/extrapolation.h"
+#include "solvers/analyses/extrapolation.h"
 
 namespace jb {
 
@@ -182,7 +182,7 @@ void RegisterSolveCommand(CLI::App& app) {
   cmd->add_option("--load-factor", args->load_factor, "scale every load by this factor");
   cmd->add_flag("--extrapolate", args->extrapolate,
                 "solve at N and 2N and add Richardson-extrapolated tips, directors, joint "
-                "coordinates and an error estimate to the JSON (solvers/extrapolation.h)");
+                "coordinates and an error estimate to the JSON (solvers/analyses/extrapolation.h)");
   args->flags.Add(cmd);
   cmd->callback([args] { CommandStatus() = RunSolve(*args); });
 }
@@ -197,7 +197,7 @@ void RegisterSolversCommand(CLI::App& app) {
                 << caps.max_iterations << " iterations, " << caps.max_seconds << " s\n";
     }
     std::cout << "residual: the Newton correction |S^-1 K^-1 g|_max (positions / L, rad), "
-                 "solvers/convergence.h\n"
+                 "solvers/measure/convergence.h\n"
               << "options: --tolerance T (default 1e-10), --max-iterations K (0: the solver's "
                  "default caps above), "
                  "--trust-region lm|dogleg, --linear-solver auto|dense-qr|sparse-cholesky "

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "bench/harness/joint_state.h"
 
-#include "solvers/residual.h"
+#include "solvers/measure/force_residual.h"
+#include "solvers/stops/slide_stops.h"
 
 namespace jb {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The coordinates of joint k at a state x, as every output reports them (the solution JSON,
 // VTK, figures): its type name, angle (rad, 0 without one), slide (L, 0 without one) and
-// whether the slide rests on its stop (solvers/residual.h AtBound).
+// whether the slide rests on its stop (solvers/measure/force_residual.h AtBound).
 #pragma once
 
 #include <string>

@@ -3,7 +3,7 @@
 
 #include "bench/harness/vtk_output.h"
 
-#include "solvers/extrapolation.h"
+#include "solvers/analyses/extrapolation.h"
 
 #include <unistd.h>
 
@@ -22,7 +22,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cases/reference/shooting.h"
-#include "bench/cli/solution_json.h"
+#include "bench/harness/solution_json.h"
 #include "bench/harness/run_record.h"
 #include "models/scene/scene_reader.h"
 

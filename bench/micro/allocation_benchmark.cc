@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Heap allocations per iteration of the Newton-class solvers and the implicit flows (issue 9,
-// item 4: lean inner loops), counted by interposing malloc: jointbench_micro defines malloc,
+// Heap allocations per iteration of the Newton-class solvers and the implicit flows (lean inner
+// loops), counted by interposing malloc: jointbench_micro defines malloc,
 // calloc, realloc, posix_memalign, aligned_alloc and memalign, which count and forward to
 // glibc's __libc_* entry points, so that every allocation is seen (Eigen's aligned_malloc calls
 // malloc directly, not operator new).

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// `critical` (solvers/buckling.h) on data/scenes/euler_column.yaml at N = 64 ... 4096, the
+// `critical` (solvers/analyses/buckling.h) on data/scenes/euler_column.yaml at N = 64 ... 4096, the
 // sparse LDL^T and inverse iteration path, newton-rtr for the first equilibrium:
 //
 //   ./build/jointbench_micro --benchmark_filter=Critical
@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "models/scene/scene_reader.h"
-#include "solvers/buckling.h"
+#include "solvers/analyses/buckling.h"
 
 namespace jb::micro {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Microbenchmarks of the element kernels (DESIGN.md §6, STYLE rule 11): one interior element's
+// Microbenchmarks of the element kernels: one interior element's
 // energy and energy + Jacobian through the Ceres cost functions of models/terms.h, and the full
 // EnergyModel::Gradient of a chain.
 //
@@ -12,7 +12,7 @@
 // items = elements, so `per_element` (and 1 / items_per_second) is the cost of one element.
 //   potential            MakePotentialCost, energy only (1 residual: the term's share of J_0)
 //   potential+jacobian   the same with its Jacobian row (3 + 4 + 3 + 4 entries)
-//   squares              MakeSquaresCost, residuals only (12 midpoint / 7 helicoidal, §3.1)
+//   squares              MakeSquaresCost, residuals only (12 midpoint / 7 helicoidal; the sum-of-squares form, docs/design.md)
 //   squares+jacobian     the same with the residuals' Jacobian (the ceres-energy kernel)
 // Gradient/<kinematics>/N: EnergyModel::Gradient over the whole chain, N elements per beam
 // (2N elements, 2 boundary terms and the joint term), complexity fitted in N.
@@ -42,7 +42,7 @@ constexpr double kPerturbation = 1e-2;
 constexpr unsigned kSeed = 1;
 
 // The interior element terms of one assembled problem, with their cost functions and
-// parameter pointers into one fixed configuration. Built once per kinematics (STYLE rule 11).
+// parameter pointers into one fixed configuration. Built once per kinematics.
 struct ElementFixture {
   std::unique_ptr<Problem> problem;
   VecX x;
@@ -142,7 +142,7 @@ void BM_Gradient(benchmark::State& state, Kinematics kinematics) {
   state.SetComplexityN(n);
 }
 
-// Repetitions give the medians that STYLE rule 11 asks to quote; short minimum times keep the
+// Repetitions give the medians to quote; short minimum times keep the
 // whole file under a minute on a shared machine.
 constexpr int kRepetitions = 5;
 

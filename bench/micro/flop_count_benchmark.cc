@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Operation counts of the element kernels, to hold their times against (STYLE: the time per
+// Operation counts of the element kernels, to hold their times against (the time per
 // iteration against an operation count):
 //
 //   ./build/jointbench_micro --benchmark_filter=FlopCount
@@ -16,7 +16,7 @@
 // The wall time of the benchmark itself is meaningless (a counting scalar); the counters are
 // the point.
 //
-// IterationCost/N holds one newton-rtr iteration against that count (issue 9, item 4): the
+// IterationCost/N holds one newton-rtr iteration against that count: the
 // 45-degree bend (curved-cantilever-45-600) at N elements, from the reference state, solved
 // with the iteration caps 2 and 4 (tolerance 0: both stop at the cap); the time of one
 // iteration is half the difference of the two solve times (medians of 5), so set-up and the
@@ -42,7 +42,7 @@
 #include "models/element_gradient.h"
 #include "bench/cases/analytic_case.h"
 #include "models/tangent_model.h"
-#include "solvers/banded_ldlt.h"
+#include "solvers/linalg/banded_ldlt.h"
 #include "solvers/solver.h"
 
 namespace jb::micro {

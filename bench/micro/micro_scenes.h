@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The fixed scene of the microbenchmarks (STYLE rule 11: fixed inputs), built inline with the
+// The fixed scene of the microbenchmarks (fixed inputs), built inline with the
 // helpers of tests/test_scenes.h. It is data/scenes/two_link_pivot.yaml with a variable mesh.
 #pragma once
 

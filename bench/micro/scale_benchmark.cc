@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Time and peak memory against N up to 1e5 elements (issue 9, "Scale"): a cantilever of length
+// Time and peak memory against N up to 1e5 elements: a cantilever of length
 // 1 under a unit tip force (EA = GA = 1e4, EI = GJ = 1, a Bisshopp-Drucker elastica), solved by
 // each solver with default options from the reference state, one solve per size, sizes in
 // increasing order:

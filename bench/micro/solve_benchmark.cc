@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Whole solves of two fixed scenes by every registered solver with its default options (DESIGN.md
-// §3 and §6, STYLE rule 11), started from the reference state, without load stepping:
+// Whole solves of two fixed scenes by every registered solver with its default options,
+// started from the reference state, without load stepping:
 //   two-link-pivot: the two-link pivot chain of bench/micro/micro_scenes.h
 //     (data/scenes/two_link_pivot.yaml), N elements per beam;
 //   bend45: the 45-degree bend of bench/cases/curved_cantilever_case.cc under the tip force
@@ -12,7 +12,7 @@
 //
 // Solve/<scene>/<solver>/N, wall time per solve in ms, with the counters
 //   iterations   solver iterations per solve (Report::iterations)
-//   residual     final convergence measure (solvers/convergence.h)
+//   residual     final convergence measure (solvers/measure/convergence.h)
 //   converged    fraction of solves with status kConverged (0 or 1: the solves are identical)
 //   ms_per_iter  the solver's own wall time (Report::wall_seconds, setup and the final
 //                measure included) divided by its iterations
@@ -49,7 +49,7 @@ Scene BuildScene(const std::string& scene, int n) {
   return TwoLinkPivot(n, Kinematics::kMidpoint);
 }
 
-// One assembled problem per scene and mesh, shared by every solver (STYLE rule 11: built once).
+// One assembled problem per scene and mesh, shared by every solver (built once).
 const Problem& GetProblem(const std::string& scene, int n) {
   static std::map<std::pair<std::string, int>, std::unique_ptr<Problem>> cache;
   auto& p = cache[{scene, n}];
@@ -106,7 +106,7 @@ bool RegisterSolveBenchmarks() {
                                              BM_Solve, std::string(scene), name);
       for (int n : kMeshes) b->Arg(n);
       // Small meshes repeat for MinTime; large ones run one solve per repetition. Three
-      // repetitions give the medians (STYLE rule 11).
+      // repetitions give the medians.
       b->Unit(benchmark::kMillisecond)
           ->UseRealTime()
           ->MinTime(0.2)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Microbenchmarks of the exact tangent stiffness (models/tangent_model.h) and its sparse LDL^T
-// (solvers/stiffness_factor.h):
+// (solvers/linalg/stiffness_factor.h):
 //
 //   ./build/jointbench_micro --benchmark_filter='Stiffness|TangentGradient|AssembleFactor'
 //
@@ -18,7 +18,7 @@
 
 #include "bench/micro/micro_scenes.h"
 #include "models/tangent_model.h"
-#include "solvers/stiffness_factor.h"
+#include "solvers/linalg/stiffness_factor.h"
 
 namespace jb::micro {
 namespace {

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The Python module `jointbench` (DESIGN.md §7): bindings of the C++ core with pybind11, built
+// The Python module `jointbench` (docs/design.md): bindings of the C++ core with pybind11, built
 // by the same CMake build into build/python/ (`PYTHONPATH=build/python /usr/bin/python3`).
 // Nothing is implemented twice: scenes are read by models/scene/scene_reader.h, options chosen
 // by the command line's ChooseSolver (same validation, same messages), solutions written by
 // the command line's SolutionToJson (so Result.to_dict() has the keys of `solve --json`),
-// critical loads by solvers/buckling.h, load paths by solvers/continuation.h (the columns of
+// critical loads by solvers/analyses/buckling.h, load paths by solvers/analyses/continuation.h (the columns of
 // `path --csv`), suites by bench/harness/runner.h.
 //
 //   load_scene(path), scene_from_yaml(text, name="<string>") -> Scene (immutable)
@@ -33,17 +33,17 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
-#include "bench/cli/solution_json.h"
+#include "bench/harness/solution_json.h"
 #include "bench/harness/merge.h"
 #include "bench/harness/runner.h"
 #include "bench/harness/suite.h"
 #include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
-#include "solvers/buckling.h"
+#include "solvers/analyses/buckling.h"
 #include "solvers/cancel.h"
-#include "solvers/continuation.h"
-#include "solvers/extrapolation.h"
+#include "solvers/analyses/continuation.h"
+#include "solvers/analyses/extrapolation.h"
 
 namespace py = pybind11;
 
@@ -328,7 +328,7 @@ py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick,
 PYBIND11_MODULE(jointbench, m) {
   using namespace jb;
   m.doc() = "jointbench: equilibria of chains of geometrically exact beams with joints "
-            "(DESIGN.md section 7)";
+            "(docs/design.md)";
   static py::exception<InputError> scene_error(m, "SceneError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -338,7 +338,7 @@ PYBIND11_MODULE(jointbench, m) {
     }
   });
 
-  py::class_<PyScene>(m, "Scene", "an immutable scene (DESIGN.md section 5)")
+  py::class_<PyScene>(m, "Scene", "an immutable scene (docs/design.md)")
       .def_property_readonly("name", [](const PyScene& s) { return s.scene->name; })
       .def_property_readonly("file", [](const PyScene& s) { return s.scene->file; })
       .def_property_readonly("beams",

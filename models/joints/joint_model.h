@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // JointModel: the extension point for a joint between beam k (parent) and beam k+1 (child),
-// in reduced coordinates (DESIGN.md §2): the constraints of the report's manifold K hold by
+// in reduced coordinates (docs/design.md): the constraints of the report's manifold K hold by
 // construction, never by penalty.
 //
 // Contract of an implementation:
@@ -20,7 +20,7 @@
 //     PullBack and PotentialGradient are analytic, so that one level of forward differentiation
 //     gives the exact tangent stiffness (models/tangent_model.h).
 //   * Squares / SquaresConstant: Potential = 1/2 |Squares|^2 + SquaresConstant, exactly, when
-//     SquaresSupported(); used by the ceres-energy solver (DESIGN.md §3.1).
+//     SquaresSupported(); used by the ceres-energy solver (docs/design.md).
 // Implementations write each of these once, templated on the scalar (JointModelT below).
 #pragma once
 

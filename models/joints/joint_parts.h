@@ -109,7 +109,7 @@ struct SlidePart {
     return convected ? -0.5 * n_W.squaredNorm() / kappa : -0.5 * std::pow(n_W.dot(c_W), 2) / kappa;
   }
   // kappa delta^2/2 - (n.c) delta = kappa/2 (delta - n.c/kappa)^2 - (n.c)^2/(2 kappa); for a
-  // convected axis -(n.c)^2/(2 kappa) = |n x c|^2/(2 kappa) - |n|^2/(2 kappa), DESIGN.md §3.1.
+  // convected axis -(n.c)^2/(2 kappa) = |n x c|^2/(2 kappa) - |n|^2/(2 kappa), docs/design.md
   template <typename T>
   void Squares(const T* q_P, const T& delta, const Vec3& n_W, T* res) const {
     const double sk = std::sqrt(kappa);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The scene: the immutable description of an open chain of beams, as the user declared it in a
-// YAML file (DESIGN.md §5). Nothing here is assembled or solved; see models/problem.h.
+// YAML file (docs/design.md). Nothing here is assembled or solved; see models/problem.h.
 //
 // Units: any consistent set (lengths L, forces F): stiffnesses EA, GA in F, EI, GJ in F L^2,
 // pivot springs in F L / rad, prismatic springs in F / L, distributed loads in F / L.

@@ -25,7 +25,7 @@
 namespace jb {
 namespace {
 
-// Thresholds of the geometric checks (STYLE.md rule 6).
+// Thresholds of the geometric checks.
 constexpr double kParallelSine = 1e-6;       // sin(normal, direction) below this: parallel
 constexpr double kRotationTolerance = 1e-9;  // |R R^T - I|, |det R - 1|, |R e_i - e_i|
 

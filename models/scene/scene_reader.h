@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Reading and validating scene files (DESIGN.md §5). This is the one place where the YAML keys
+// Reading and validating scene files (docs/design.md). This is the one place where the YAML keys
 // of the contract are spelled out; everything downstream works on the immutable Scene.
 //
 // Errors: every bad input throws InputError, whose what() is

@@ -16,7 +16,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cases/case_scenes.h"
-#include "solvers/newton_rtr.h"
+#include "solvers/methods/newton_rtr.h"
 #include "tests/test_scenes.h"
 
 namespace jb {

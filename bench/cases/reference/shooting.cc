@@ -11,7 +11,7 @@
 // that is not the last acts on the parent side of joint k, at r_k(l_k), so n and m jump there:
 //   n_k(l_k) = n_{k+1}(0) + F_k,  m_k(l_k) = m_{k+1}(0) + M_k (+ the slide term below).
 //
-// Joint k in reduced coordinates (DESIGN.md §2), parent end (r_P, R_P), child start (r_C, R_C):
+// Joint k in reduced coordinates (docs/design.md), parent end (r_P, R_P), child start (r_C, R_C):
 //   R_C = R_P Rot(e_a, phi) R_PC (13),  r_C = r_P + delta c (30),
 // with c = slide_axis (space-fixed, the report) or c = R_P R_Pref^T slide_axis (convected:
 // R_Pref is the parent's end frame in the reference configuration, where c = slide_axis).

@@ -30,7 +30,7 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   const auto solver = MakeSolver(GetParam().solver);
   SolverOptions o;
   // Exact cases need a residual well below their 1e-10 error bound.
-  // The other cases need the state within 1e-8 of equilibrium (solvers/convergence.h), far
+  // The other cases need the state within 1e-8 of equilibrium (solvers/measure/convergence.h), far
   // below their discretisation errors (> 1e-5 at N = 32).
   o.tolerance = c->ExpectedOrder() == 0 ? 1e-11 : 1e-8;
   // Every solver with its own default caps, at N = 16 and 32.

@@ -13,9 +13,10 @@
 #include "bench/cases/reference/shooting.h"
 #include "models/energy_model.h"
 #include "models/scene/scene_reader.h"
-#include "solvers/residual.h"
+#include "solvers/measure/force_residual.h"
 #include "tests/test_scenes.h"
 #include "solvers/solver.h"
+#include "solvers/stops/slide_stops.h"
 
 namespace jb {
 namespace {

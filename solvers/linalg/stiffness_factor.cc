@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: MIT
+#include "solvers/linalg/stiffness_factor.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "solvers/linalg/scaling.h"
+
+namespace jb {
+
+StiffnessFactor::StiffnessFactor(const Problem& problem, const SparseMatrix& pattern)
+    : scale_(TangentScale(problem)),
+      weights_(VecX::Ones(pattern.rows())),
+      work_(pattern),
+      held_(pattern.rows(), 0) {
+  for (int j = 0; j < work_.outerSize(); ++j)
+    diagonal_.push_back(work_.outerIndexPtr()[j]);  // lower triangle, sorted: (j, j) first
+}
+
+void StiffnessFactor::set_shift_metric(const SparseMatrix& M) {
+  if (M.rows() != work_.rows() || M.nonZeros() != work_.nonZeros() ||
+      !std::equal(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1,
+                  work_.outerIndexPtr()) ||
+      !std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), work_.innerIndexPtr()))
+    throw std::invalid_argument("StiffnessFactor: the metric is not on the tangent pattern");
+  metric_.resize(M.nonZeros());
+  for (int j = 0; j < M.outerSize(); ++j)
+    for (int k = M.outerIndexPtr()[j]; k < M.outerIndexPtr()[j + 1]; ++k)
+      metric_[k] = scale_[M.innerIndexPtr()[k]] * M.valuePtr()[k] * scale_[j];
+}
+
+bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& held,
+                                double shift) {
+  std::fill(held_.begin(), held_.end(), 0);
+  for (int i : held) held_[i] = 1;
+  if (!analyzed_) {
+    use_banded_ = BandedLdlt::HalfBandwidth(work_) <= kMaxBand;
+    if (use_banded_) banded_.Analyze(work_);
+    else ldlt_.analyzePattern(work_);
+    analyzed_ = true;
+    if (use_banded_ && !keep_matrix_) work_ = SparseMatrix();  // the band holds the values
+  }
+  negative_ = zero_ = 0;
+  if (use_banded_ && !keep_matrix_) {
+    // S H S + shift (weights or metric), held rows and columns as identity, into the band.
+    banded_.Clear();
+    const int* outer = H.outerIndexPtr();
+    const int* inner = H.innerIndexPtr();
+    const double* in = H.valuePtr();
+    for (int j = 0; j < H.outerSize(); ++j) {
+      for (int k = outer[j]; k < outer[j + 1]; ++k) {
+        const int i = inner[k];
+        if (i < j) continue;
+        double v = (held_[i] || held_[j]) ? 0.0 : scale_[i] * in[k] * scale_[j];
+        if (metric_.size() && !(held_[i] || held_[j])) v += shift * metric_[k];
+        if (i == j) v = held_[j] ? 1.0 : (metric_.size() ? v : v + shift * weights_[j]);
+        banded_.Set(i, j, v);
+      }
+    }
+    ok_ = banded_.FactorizeInPlace();
+    if (!ok_) return false;
+    for (double d : banded_.D()) {
+      if (d < 0) ++negative_;
+      if (d == 0 || !std::isfinite(d)) ++zero_;
+    }
+    return true;
+  }
+  const int* outer = H.outerIndexPtr();
+  const int* inner = H.innerIndexPtr();
+  const double* in = H.valuePtr();
+  double* out = work_.valuePtr();
+  for (int j = 0; j < H.outerSize(); ++j) {
+    for (int k = outer[j]; k < outer[j + 1]; ++k) {
+      const int i = inner[k];
+      out[k] = (held_[i] || held_[j]) ? 0.0 : scale_[i] * in[k] * scale_[j];
+      if (metric_.size() && !(held_[i] || held_[j])) out[k] += shift * metric_[k];
+    }
+    if (metric_.size())
+      out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]];
+    else
+      out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]] + shift * weights_[j];
+  }
+  if (use_banded_) {
+    ok_ = banded_.Factorize(work_);
+    if (!ok_) return false;
+    for (double d : banded_.D()) {
+      if (d < 0) ++negative_;
+      if (d == 0 || !std::isfinite(d)) ++zero_;
+    }
+    return true;
+  }
+  ldlt_.factorize(work_);
+  ok_ = ldlt_.info() == Eigen::Success;
+  if (!ok_) return false;
+  const VecX& D = ldlt_.vectorD();
+  for (int i = 0; i < D.size(); ++i) {
+    if (D[i] < 0) ++negative_;
+    if (D[i] == 0 || !std::isfinite(D[i])) ++zero_;
+  }
+  return true;
+}
+
+const SparseMatrix& StiffnessFactor::matrix() const {
+  if (use_banded_ && !keep_matrix_)
+    throw std::logic_error("StiffnessFactor::matrix: set_keep_matrix(true) before Factorize");
+  return work_;
+}
+
+void StiffnessFactor::SolveScaled(const VecX& rhs, VecX* out) const {
+  out->resize(rhs.size());
+  for (int i = 0; i < rhs.size(); ++i) (*out)[i] = held_[i] ? 0.0 : scale_[i] * rhs[i];
+  if (use_banded_) banded_.Solve(out->data());
+  else *out = ldlt_.solve(*out);
+  for (int i = 0; i < out->size(); ++i)
+    if (held_[i]) (*out)[i] = 0;
+}
+
+VecX StiffnessFactor::SolveScaled(const VecX& rhs) const {
+  return SolveScaledRaw(scale_.cwiseProduct(rhs));
+}
+
+void StiffnessFactor::SolveScaledRaw(const VecX& b, VecX* out) const {
+  if (out != &b) *out = b;
+  for (int i = 0; i < out->size(); ++i)
+    if (held_[i]) (*out)[i] = 0;
+  if (use_banded_) banded_.Solve(out->data());
+  else *out = ldlt_.solve(*out).eval();
+  for (int i = 0; i < out->size(); ++i)
+    if (held_[i]) (*out)[i] = 0;
+}
+
+VecX StiffnessFactor::SolveScaledRaw(const VecX& rhs) const {
+  VecX b = rhs;
+  for (int i = 0; i < b.size(); ++i)
+    if (held_[i]) b[i] = 0;
+  VecX y = b;
+  if (use_banded_) banded_.Solve(y.data());
+  else y = ldlt_.solve(b);
+  for (int i = 0; i < y.size(); ++i)
+    if (held_[i]) y[i] = 0;
+  return y;
+}
+
+}  // namespace jb

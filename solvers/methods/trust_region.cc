@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: MIT
+#include "solvers/methods/trust_region.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "models/chord_retraction.h"
+#include "models/energy_model.h"
+#include "solvers/measure/convergence.h"
+#include "solvers/linalg/scaling.h"
+#include "solvers/linalg/zero_modes.h"
+#include "solvers/stops/slide_stops.h"
+
+namespace jb {
+namespace {
+
+// The iterate's linearisation in the dimensionless coordinates of solvers/linalg/scaling.h.
+struct Linearisation {
+  double energy = 0;
+  VecX g;                 // tangent gradient
+  VecX g_hat;             // S g, held coordinates zeroed
+  SparseMatrix K;         // the tangent stiffness, lower triangle, tangent coordinates
+  SparseMatrix H;         // K + C (the chord retraction's curvature): the step's model
+  std::vector<int> held;  // tangent indices of the held slides
+  std::vector<char> is_held;
+  // Scratch vectors of the tangent size, sized once (no allocation per iteration; measured by
+  // bench/micro/allocation_benchmark.cc).
+  mutable VecX scaled, product;
+  mutable ZeroModeFinder zero_modes;  // where H is not positive definite
+};
+
+double ModelDecrease(const Linearisation& l, const VecX& scale, const VecX& p) {
+  // H_hat p = S H S p, held coordinates zeroed.
+  l.scaled = scale.cwiseProduct(p);
+  l.product.noalias() = l.H.selfadjointView<Eigen::Lower>() * l.scaled;
+  l.product.array() *= scale.array();
+  for (int i : l.held) l.product[i] = 0;
+  return l.g_hat.dot(p) + 0.5 * p.dot(l.product);
+}
+
+struct Step {
+  VecX p;               // dimensionless
+  bool newton = false;  // the unshifted Newton step of a positive definite H
+};
+
+// The most negative mode of the factored (shifted) matrix, by inverse iteration.
+VecX NegativeMode(const StiffnessFactor& f, const Linearisation& l, const VecX& scale) {
+  VecX v = VecX::Ones(l.g.size());
+  for (int i = 0; i < v.size(); ++i) v[i] = std::sin(1.0 + 7.0 * i);  // fixed, generic start
+  for (int i : l.held) v[i] = 0;
+  for (int it = 0; it < 4; ++it) {
+    v = f.SolveScaled(scale.cwiseInverse().cwiseProduct(v));  // (H_hat + lambda)^-1 v
+    const double n = v.norm();
+    if (!(n > 0) || !std::isfinite(n)) break;
+    v /= n;
+  }
+  return v;
+}
+
+// Trust-region subproblem by shifted factorisations (header, step 3).
+double Norm(const VecX& w, const VecX& p) { return std::sqrt(p.dot(w.cwiseProduct(p))); }
+
+Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double radius,
+                StiffnessFactor* f) {
+  const double gnorm = Norm(w.cwiseInverse(), l.g_hat);  // the dual norm
+  double lo = 0, hi = std::numeric_limits<double>::infinity();
+  double lambda = std::max(gnorm / radius, 1e-300);
+  VecX best;
+  double best_lambda = -1;
+  for (int it = 0; it < 60; ++it) {
+    f->Factorize(l.H, l.held, lambda);
+    if (!f->positive_definite()) {
+      lo = lambda;
+    } else {
+      const VecX p = -f->SolveScaled(l.g);
+      const double n = Norm(w, p);
+      if (n <= radius) {
+        best = p;
+        best_lambda = lambda;
+        hi = lambda;
+        if (n >= 0.5 * radius) break;
+      } else {
+        lo = lambda;
+      }
+    }
+    if (std::isfinite(hi) && hi <= lo * 1.0001) break;
+    lambda = std::isfinite(hi) ? std::sqrt(std::max(lo, hi * 1e-12) * hi) : lambda * 10;
+  }
+  Step s;
+  if (best_lambda < 0) {  // no shift gave a step inside: the gradient direction, scaled
+    s.p = -w.cwiseInverse().cwiseProduct(l.g_hat) * (radius / std::max(gnorm, 1e-300));
+    return s;
+  }
+  s.p = best;
+  if (Norm(w, s.p) < 0.5 * radius && lo > 0) {
+    // The hard case: complete the step to the boundary along the negative mode.
+    f->Factorize(l.H, l.held, best_lambda);
+    VecX v = NegativeMode(*f, l, scale);
+    v /= Norm(w, v);
+    const double pv = s.p.dot(w.cwiseProduct(v)), pp = Norm(w, s.p) * Norm(w, s.p);
+    const double r2 = radius * radius;
+    double tau = -pv + std::sqrt(std::max(0.0, pv * pv + r2 - pp));
+    VecX a = s.p + tau * v;
+    tau = -pv - std::sqrt(std::max(0.0, pv * pv + r2 - pp));
+    VecX b = s.p + tau * v;
+    s.p = ModelDecrease(l, scale, a) <= ModelDecrease(l, scale, b) ? a : b;
+  }
+  return s;
+}
+
+// The Newton step -H_hat^-1 g_hat of the factored H into s->p, when H is positive definite or
+// positive definite on the complement of rounding-zero modes (solvers/linalg/zero_modes.h: a family
+// of equilibria; the step is then the one orthogonal to the family). False at a saddle.
+bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f, const Linearisation& l,
+                const VecX& scale, Step* s) {
+  s->newton = false;
+  if (f.positive_definite()) {
+    f.SolveScaled(l.g, &s->p);
+  } else {
+    if (!f.ok() || f.zero_pivots() > 0 || f.negative_pivots() > kMaxZeroModes) return false;
+    l.zero_modes.Find(f, ZeroTolerance(l.H, scale));
+    const ZeroModes& z = l.zero_modes.KeepRigidTurns(problem, x, f);
+    if (NegativeEigenvalues(f, z) != 0) return false;
+    l.zero_modes.ProjectedSolve(f, l.g, &s->p);
+  }
+  s->p = -s->p;
+  s->newton = true;
+  return true;
+}
+
+void Linearise(const Problem& problem, const TangentModel& tangent,
+               const ChordRetraction& retraction, const VecX& x, const VecX& scale, Linearisation* l) {
+  l->energy = tangent.Assemble(x, &l->g, &l->K);
+  // H = K + C on K's pattern: the values copied (no allocation once H has the pattern); K is
+  // kept for the stop test, which would otherwise assemble it again.
+  if (l->H.nonZeros() != l->K.nonZeros()) l->H = l->K;
+  else std::copy(l->K.valuePtr(), l->K.valuePtr() + l->K.nonZeros(), l->H.valuePtr());
+  retraction.AddCurvature(x, l->g, &l->H);
+  l->held = ActiveStops(problem, x, l->g);
+  l->g_hat = scale.cwiseProduct(l->g);
+  for (int i : l->held) l->g_hat[i] = 0;
+}
+
+}  // namespace
+
+TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& options,
+                                 const TrustRegionSettings& settings, const Budget& budget,
+                                 int iterations_before, VecX* x, Report* report) {
+  const ConvergenceMeasure conv(problem);
+  const TangentModel& tangent = conv.tangent();  // one tangent model for the steps and the stop
+  const ChordRetraction retraction(problem, tangent.pattern());
+  const EnergyModel energy(problem);
+  StiffnessFactor factor(problem, tangent.pattern());
+  const VecX scale = TangentScale(problem), w = MeshWeights(problem);
+  factor.set_shift_weights(w);
+  ClampSlides(problem, x);
+  TrustRegionResult out;
+  double radius = settings.initial_radius;
+  Linearisation l;
+  VecX trial(x->size()), tangent_step(problem.tangent_size());
+  Step step;
+  Linearise(problem, tangent, retraction, *x, scale, &l);
+  bool last_newton = false;
+  for (;;) {
+    factor.Factorize(l.H, l.held);
+    double measure = std::numeric_limits<double>::quiet_NaN();
+    if (NewtonStep(problem, *x, factor, l, scale, &step)) measure = MaxNorm(step.p);
+    // The step is Newton's for H + C (the chord retraction's curvature); the stop is decided by
+    // the convergence measure itself (K alone), as Solver::Solve reports it.
+    // At a saddle (K indefinite) the measure falls back on the reference stiffness and can be
+    // small: newton-rtr, an energy descent, does not stop there but follows the negative
+    // curvature (the extremes suite: a chain compressed beyond buckling stayed straight).
+    if (measure <= std::max(10 * options.tolerance, settings.handoff)) {
+      const ConvergenceReport m = conv.Measure(*x, l.g, l.K);
+      measure = m.tangent_positive_definite ? m.residual
+                                            : std::numeric_limits<double>::quiet_NaN();
+    }
+    if (options.record_trajectory) {
+      report->residual_trajectory.push_back(measure);
+      report->energy_trajectory.push_back(l.energy);
+    }
+    if (options.verbose)
+      std::cerr << "  rtr " << out.iterations << "  energy " << l.energy << "  newton correction "
+                << measure << "  radius " << radius << "\n";
+    if (measure <= options.tolerance ||
+        (settings.handoff > 0 && last_newton && measure <= settings.handoff)) {
+      out.stop = measure <= options.tolerance ? StopReason::kConverged : StopReason::kHandoff;
+      break;
+    }
+    if (!l.g.allFinite()) {
+      out.stop = StopReason::kNonFinite;
+      break;
+    }
+    if ((out.stop = budget.Check(iterations_before + out.iterations)) != StopReason::kNone) break;
+    if (!step.newton || Norm(w, step.p) > radius) step = Subproblem(l, scale, w, radius, &factor);
+    for (std::vector<int> blocked = BlockedSlides(problem, *x, step.p, l.held); !blocked.empty();
+         blocked = BlockedSlides(problem, *x, step.p, l.held)) {
+      for (int i : blocked) {
+        l.held.push_back(i);
+        l.g_hat[i] = 0;
+      }
+      factor.Factorize(l.H, l.held);
+      NewtonStep(problem, *x, factor, l, scale, &step);
+      if (!step.newton || Norm(w, step.p) > radius)
+        step = Subproblem(l, scale, w, radius, &factor);
+    }
+    const double alpha = FractionToBoundary(problem, *x, scale, step.p);
+    if (alpha < 1) {
+      step.p *= alpha;
+      step.newton = false;
+    }
+    const double predicted = ModelDecrease(l, scale, step.p);
+    tangent_step = scale.cwiseProduct(step.p);
+    retraction.Retract(*x, tangent_step, &trial);
+    ClampSlides(problem, &trial);
+    const double e_trial = energy.Energy(trial);
+    // The rounding of J_0 (header, step 4): a sum of terms that nearly cancel (stored energy
+    // against the work of the loads) is resolved to a few eps times their size, F_s L.
+    const double resolution =
+        1024 * std::numeric_limits<double>::epsilon() *
+        std::max({std::abs(l.energy), std::abs(e_trial),
+                  problem.force_scale() * problem.length_scale()});
+    const double rho = (e_trial - l.energy) / predicted;
+    const bool noise = std::abs(predicted) < resolution;
+    const bool accept = std::isfinite(e_trial) && (noise ? step.newton : predicted < 0 && rho > 0.1);
+    const double pnorm = Norm(w, step.p);
+    if (!accept || (!noise && !(rho >= 0.25)))
+      radius = 0.25 * pnorm;
+    else if (!noise && rho > 0.75 && pnorm >= 0.49 * radius)
+      radius = std::min(2 * radius, settings.max_radius);
+    ++out.iterations;
+    last_newton = accept && step.newton;
+    if (accept) {
+      *x = trial;
+      Linearise(problem, tangent, retraction, *x, scale, &l);
+    }
+    if (radius < 1e-15) {
+      out.stop = StopReason::kTrustRegionCollapsed;
+      break;
+    }
+  }
+  report->energy_evaluations += energy.num_energy_evaluations;
+  report->gradient_evaluations += tangent.num_hessian_evaluations;
+  report->jacobian_evaluations += tangent.num_hessian_evaluations;
+  return out;
+}
+
+}  // namespace jb

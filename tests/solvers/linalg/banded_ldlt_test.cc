@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// The banded LDL^T (solvers/linalg/banded_ldlt.h) against dense linear algebra: on random symmetric
+// banded matrices, definite and indefinite, the solve has a residual at rounding and the signs
+// of D count the eigenvalues of each sign (Sylvester's law of inertia, Eigen's
+// SelfAdjointEigenSolver as the independent count); and on the tangent of a chain it is the
+// factor StiffnessFactor uses.
+#include "solvers/linalg/banded_ldlt.h"
+
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "solvers/linalg/stiffness_factor.h"
+#include "tests/test_scenes.h"
+
+namespace jb {
+namespace {
+
+SparseMatrix RandomBanded(int n, int b, double shift, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Triplet<double, int>> t;
+  for (int j = 0; j < n; ++j) {
+    t.emplace_back(j, j, shift + u(gen));
+    for (int i = j + 1; i <= std::min(n - 1, j + b); ++i) t.emplace_back(i, j, u(gen));
+  }
+  SparseMatrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+TEST(BandedLdlt, SolvesAndCountsTheInertiaOfDenseEigenvalues) {
+  for (double shift : {8.0, 0.5, -8.0}) {
+    for (int b : {1, 5, 12}) {
+      const int n = 60;
+      const SparseMatrix A = RandomBanded(n, b, shift, 3 + b);
+      BandedLdlt f;
+      f.Analyze(A);
+      EXPECT_EQ(f.bandwidth(), b);
+      ASSERT_TRUE(f.Factorize(A));
+      const Eigen::MatrixXd L = Eigen::MatrixXd(A);
+      Eigen::MatrixXd full = L + L.transpose();
+      full.diagonal() = L.diagonal();
+      VecX rhs = VecX::LinSpaced(n, -1, 2), x = rhs;
+      f.Solve(x.data());
+      EXPECT_LE((full * x - rhs).norm(), 1e-10 * (full.norm() * x.norm() + rhs.norm()))
+          << "shift " << shift << " b " << b;
+      const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(full).eigenvalues();
+      int negative_eigen = 0, negative_pivots = 0;
+      for (int i = 0; i < n; ++i) negative_eigen += ev[i] < 0;
+      for (double d : f.D()) negative_pivots += d < 0;
+      EXPECT_EQ(negative_pivots, negative_eigen) << "shift " << shift << " b " << b;
+    }
+  }
+}
+
+TEST(BandedLdlt, IsTheFactorOfTheChainTangent) {
+  const Problem p(testing::JointScenes(8)[0].scene);
+  const TangentModel tangent(p);
+  EXPECT_LE(BandedLdlt::HalfBandwidth(tangent.pattern()), StiffnessFactor::kMaxBand);
+  VecX g;
+  SparseMatrix H;
+  tangent.Assemble(testing::RandomConfiguration(p, 0.2, 3), &g, &H);
+  StiffnessFactor factor(p, tangent.pattern());
+  ASSERT_TRUE(factor.Factorize(H, {}));
+  VecX xi;
+  factor.SolveScaled(g, &xi);
+  // H (S xi_hat) = g, back in tangent coordinates.
+  const VecX step = factor.ToTangent(xi);
+  EXPECT_LE((H.selfadjointView<Eigen::Lower>() * step - g).norm(), 1e-9 * g.norm());
+}
+
+}  // namespace
+}  // namespace jb
