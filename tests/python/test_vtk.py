@@ -7,6 +7,7 @@ array finite. Expected values, independent of the code: the cantilever under an 
 (cantilever_moment.yaml, M = pi e_z, EI = 1) carries m = M and n = 0 in every element and a
 curvature of M / EI; the chain's joint vertex carries the joint angle of `solve --json`.
 """
+import csv
 import json
 import os
 import subprocess
@@ -120,9 +121,10 @@ def test_path_vtk_collection(tmp_path):
 def test_run_vtk_writes_every_run(tmp_path):
     out = tmp_path / "q"
     run("run", "--quick", "--out", str(out), "--vtk", "--jobs", "2")
-    rows = (out / "runs.csv").read_text().splitlines()[1:]
+    with open(out / "runs.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
     files = sorted(os.listdir(out / "vtk"))
-    converged = [r for r in rows if r.split(",")[4] != "not_applicable"]
+    converged = [r for r in rows if r["status"] != "not_applicable"]
     assert len(files) == len(converged) > 0
     for f in files[:: max(1, len(files) // 12)]:
         poly = read(out / "vtk" / f)
