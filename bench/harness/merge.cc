@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/harness/run_record.h"
 #include "models/scene/scene_error.h"
 
 namespace fs = std::filesystem;
@@ -191,7 +192,9 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
   if (shard_dirs.empty()) throw InputError(out_dir, 0, "SHARD_DIR", "give at least one shard");
   CheckOut(out_dir, shard_dirs, options);
   std::vector<ShardRows> shards;
-  nlohmann::json record = {{"merged_from", shard_dirs}, {"shards", nlohmann::json::array()}};
+  nlohmann::json record = {{"format_version", kRunRecordFormatVersion},
+                           {"merged_from", shard_dirs},
+                           {"shards", nlohmann::json::array()}};
   for (const std::string& dir : shard_dirs) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) throw InputError(dir, 0, "SHARD_DIR", "no such folder");

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `jointbench merge OUT SHARD_DIR...` (DESIGN.md §6): joins the results folders of the shards of
-// one suite (`jointbench run SUITE --shard i/n --out DIR`) into one results folder.
+// `jointbench merge OUT SHARD_DIR...`: joins the results folders of the shards of one suite
+// (`jointbench run SUITE --shard i/n --out DIR`) into one results folder.
 //
 // Contract.
 //   OUT/runs.csv  the union of the shards' rows, sorted by `index` (RunRow). Rows with the same
@@ -9,7 +9,8 @@
 //                 contract) must be identical, and the row is kept once (the lowest index).
 //                 Two different runs with the same `index` mean the shards come from different
 //                 suites. Both are bad input.
-//   OUT/run.json  {"merged_from": [SHARD_DIR as given], "shards": [each shard's run.json]}.
+//   OUT/run.json  {"format_version": 1, "merged_from": [SHARD_DIR as given],
+//                 "shards": [each shard's run.json]} (run_record.h).
 // Every shard folder must hold runs.csv and run.json. OUT is created when absent; an OUT that
 // exists and is not empty is refused unless `force`. All inputs are read and checked before
 // anything is written, and each file is written atomically (temporary file, then rename), so

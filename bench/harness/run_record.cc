@@ -61,6 +61,7 @@ nlohmann::json BuildEnvironmentRecord() {
   const std::string rev = Command(git + "rev-parse HEAD 2>/dev/null");
   const std::string dirty = Command(git + "status --porcelain --untracked-files=no 2>/dev/null");
   return {
+      {"format_version", kRunRecordFormatVersion},
       {"machine",
        {{"cpu", FileValue("/proc/cpuinfo", "model name", ':')},
         {"cores", std::thread::hardware_concurrency()},

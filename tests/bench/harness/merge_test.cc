@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `jointbench merge` (bench/harness/merge.h): the union of the shards sorted by index, identical
-// duplicates once, conflicting duplicates and mixed suites refused, OUT untouched on bad input.
+// duplicates once, conflicting duplicates and mixed suites refused, OUT untouched on bad input;
+// the merged run.json has its format_version.
 #include "bench/harness/merge.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "bench/harness/run_record.h"
 #include "tests/bench/harness/runs_files.h"
 
 namespace jb {
@@ -64,6 +66,7 @@ TEST(Merge, JoinsTwoShardsIntoTheUnionSortedByIndex) {
   EXPECT_DOUBLE_EQ(rows[3].error, 3e-4);
 
   const nlohmann::json j = nlohmann::json::parse(testing::ReadText(out + "/run.json"));
+  EXPECT_EQ(j["format_version"], kRunRecordFormatVersion);
   EXPECT_EQ(j["merged_from"], (nlohmann::json{b, a}));
   ASSERT_EQ(j["shards"].size(), 2u);
   EXPECT_EQ(j["shards"][0]["shard"], "shard-1");

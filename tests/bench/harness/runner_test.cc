@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The harness: records, reproducibility, shards, resume, and suite files in the scene files'
-// error style.
+// The harness: records (run.json with its format_version), reproducibility, shards, resume,
+// and suite files in the scene files' error style.
 #include "bench/harness/runner.h"
 
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/harness/merge.h"
+#include "bench/harness/run_record.h"
 #include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
 
@@ -57,6 +58,8 @@ TEST(Runner, WritesRowsAndRecordAndIsReproducible) {
   }
   std::ifstream in(o.out_dir + "/run.json");
   const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["format_version"], kRunRecordFormatVersion);
+  EXPECT_EQ(kRunRecordFormatVersion, 1);
   for (const char* k : {"machine", "compiler", "libraries", "git", "start_time", "end_time",
                         "suite"})
     EXPECT_TRUE(j.contains(k)) << k;
