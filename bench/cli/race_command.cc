@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // `jointbench race [--out DIR] [--quick] [--reference FILE] [--jobs K] [--resume] [--no-figures]`:
 // the work-precision race of bench/harness/race.h. Runs RaceSuite into DIR/runs.csv (the
-// harness of `run`: progress, resume, run.json), writes DIR/race.md (the table "case x error
-// level -> cheapest method and its time" against the reference points), copies the reference
+// harness of `run`: progress, resume, run.json, summary.txt and summary.json), writes
+// DIR/race.md (the table "case x accuracy level -> cheapest method and its time" of the
+// summary, against the reference points), copies the reference
 // file to DIR/reference.json and draws DIR/figures/race.pdf|png (paper/figures.py --reference).
 #include <cstdlib>
 #include <filesystem>
@@ -73,7 +74,8 @@ void RegisterRaceCommand(CLI::App& app, const std::string& command_line) {
   CLI::App* cmd = app.add_subcommand(
       "race", "the work-precision race: cheapest method per case and accuracy level, against a "
               "reference code's points");
-  cmd->add_option("--out", a->out_dir, "results folder (runs.csv, race.md, figures/)");
+  cmd->add_option("--out", a->out_dir,
+                  "results folder (runs.csv, summary.json, race.md, figures/)");
   cmd->add_flag("--quick", a->quick, "newton-rtr and ceres-energy, N <= 16, 3 repetitions");
   cmd->add_option("--reference", a->reference,
                   "reference points (JSON; default data/reference/beamdyn.json)");

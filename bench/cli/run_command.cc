@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `jointbench run [SUITE.yaml] [--out DIR] [--resume [DIR]] [--jobs K] [--quick] [--shard i/n]`
-// and `jointbench cases` (the registered analytic cases).
+// `jointbench run [SUITE.yaml] [--out DIR] [--resume [DIR]] [--jobs K] [--quick] [--shard i/n]`,
+// `jointbench summary DIR` (DIR/summary.txt and summary.json from DIR/runs.csv),
+// `jointbench figures DIR` and `jointbench cases` (the registered analytic cases).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -10,7 +11,6 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
-#include "bench/harness/merge.h"
 #include "bench/harness/runner.h"
 #include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
@@ -53,10 +53,8 @@ int RunRun(const RunArgs& a) {
     o.vtk = a.vtk;
     std::cerr << "suite '" << suite.name << "': " << ExpandSuite(suite).size() << " runs -> "
               << o.out_dir << "/runs.csv\n";
-    const RunnerResult r = RunSuite(suite, o);
-    const std::string table = SummaryTable(r.rows);
-    std::cout << table;
-    WriteFileAtomically(o.out_dir + "/summary.txt", table);
+    const RunnerResult r = RunSuite(suite, o);  // writes DIR/summary.txt and summary.json too
+    std::cout << SummaryTable(r.rows);
     std::cerr << r.executed << " runs executed, " << r.skipped << " resumed"
               << (r.interrupted ? ", interrupted: resume with --resume " + o.out_dir : "") << "\n";
     return r.interrupted ? 130 : 0;
@@ -76,7 +74,8 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
   a->command_line = command_line;
   CLI::App* cmd = app.add_subcommand("run", "run a benchmark suite (default: the built-in one)");
   cmd->add_option("suite", a->suite_path, "suite file (YAML); none: the default suite");
-  cmd->add_option("--out", a->out_dir, "results folder (runs.csv, run.json, summary.txt)");
+  cmd->add_option("--out", a->out_dir,
+                  "results folder (runs.csv, run.json, summary.txt, summary.json)");
   cmd->add_option("--resume", a->resume_dir, "skip the runs already in DIR/runs.csv")
       ->expected(0, 1)
       ->each([a](const std::string&) { a->resume = true; });
@@ -91,9 +90,17 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
     CommandStatus() = RunRun(*a);
   });
 
+  auto summary_dir = std::make_shared<std::string>();
+  CLI::App* sum = app.add_subcommand(
+      "summary", "DIR/summary.txt and DIR/summary.json (observed orders, cheapest method per "
+                 "accuracy level; bench/harness/summary.h) from DIR/runs.csv");
+  sum->add_option("dir", *summary_dir, "results folder (runs.csv)")->required();
+  sum->callback(
+      [summary_dir] { CommandStatus() = RunSummary(*summary_dir, std::cout, std::cerr); });
+
   auto dir = std::make_shared<std::string>();
   CLI::App* fig = app.add_subcommand("figures", "DIR/figures/*.pdf|png and DIR/tables/*.tex");
-  fig->add_option("dir", *dir, "results folder (runs.csv)")->required();
+  fig->add_option("dir", *dir, "results folder (runs.csv and summary.json)")->required();
   fig->callback([dir] {
     // paper/figures.py with Debian's python3 (which sees python3-matplotlib).
     // JB_BINARY: this binary, which figures.py runs for the shapes, paths and histories.

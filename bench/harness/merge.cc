@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "bench/harness/run_record.h"
+#include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
 
 namespace fs = std::filesystem;
@@ -214,6 +215,7 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
   if (ec) throw InputError(out_dir, 0, "OUT", "cannot be created (" + ec.message() + ")");
   WriteFileAtomically((fs::path(out_dir) / "runs.csv").string(), RunsCsvText(rows));
   WriteFileAtomically((fs::path(out_dir) / "run.json").string(), record.dump(2) + "\n");
+  WriteSummaryFiles(out_dir, rows);
   return summary;
 }
 

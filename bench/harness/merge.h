@@ -11,6 +11,8 @@
 //                 suites. Both are bad input.
 //   OUT/run.json  {"format_version": 1, "merged_from": [SHARD_DIR as given],
 //                 "shards": [each shard's run.json]} (run_record.h).
+//   OUT/summary.txt, OUT/summary.json  the summary of the merged rows (summary.h); the
+//                 shards' own summaries are of their slices only.
 // Every shard folder must hold runs.csv and run.json. OUT is created when absent; an OUT that
 // exists and is not empty is refused unless `force`. All inputs are read and checked before
 // anything is written, and each file is written atomically (temporary file, then rename), so

@@ -24,6 +24,7 @@
 #include "bench/cases/reference/shooting.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/run_record.h"
+#include "bench/harness/summary.h"
 #include "models/scene/scene_reader.h"
 
 namespace jb {
@@ -296,6 +297,7 @@ RunnerResult RunSuite(const Suite& suite, const RunnerOptions& o) {
   std::sort(result.rows.begin(), result.rows.end(),
             [](const RunRow& a, const RunRow& b) { return a.index < b.index; });
   WriteRecord(suite, o, start, NowIso8601(), result);
+  WriteSummaryFiles(o.out_dir, result.rows);
   return result;
 }
 

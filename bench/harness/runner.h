@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // `jointbench run`: executes an expanded suite (bench/harness/suite.h), one row per run in
 // DIR/runs.csv, flushed as each run ends; DIR/run.json records machine, compiler, library
-// versions, git revision, times and the resolved suite (bench/harness/run_record.h).
+// versions, git revision, times and the resolved suite (bench/harness/run_record.h); at the
+// end (also when interrupted), DIR/summary.txt and DIR/summary.json summarise every row of
+// runs.csv (bench/harness/summary.h).
 //
 // Timing: with repetitions R > 1 (and warmup), one untimed run, then R timed runs; the row
 // holds the median wall time and the min/max spread; accuracy columns come from the first

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The Python module `jointbench` (docs/design.md): bindings of the C++ core with pybind11, built
+// The Python module `jointbench`: bindings of the C++ core with pybind11, built
 // by the same CMake build into build/python/ (`PYTHONPATH=build/python /usr/bin/python3`).
 // Nothing is implemented twice: scenes are read by models/scene/scene_reader.h, options chosen
 // by the command line's ChooseSolver (same validation, same messages), solutions written by
@@ -34,10 +34,8 @@
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
 #include "bench/harness/solution_json.h"
-#include "bench/harness/merge.h"
 #include "bench/harness/runner.h"
 #include "bench/harness/suite.h"
-#include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
 #include "solvers/analyses/buckling.h"
@@ -303,8 +301,7 @@ py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick,
   RunnerResult r;
   {
     py::gil_scoped_release release;
-    r = RunSuite(s, o);  // installs its own SIGINT handler for the duration
-    WriteFileAtomically(o.out_dir + "/summary.txt", SummaryTable(r.rows));
+    r = RunSuite(s, o);  // installs its own SIGINT handler; writes summary.txt and .json
   }
   if (r.interrupted) {
     PyErr_SetString(PyExc_KeyboardInterrupt,
@@ -328,7 +325,7 @@ py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick,
 PYBIND11_MODULE(jointbench, m) {
   using namespace jb;
   m.doc() = "jointbench: equilibria of chains of geometrically exact beams with joints "
-            "(docs/design.md)";
+            "(the C++ core's scenes, solvers and suites; docs/design.md)";
   static py::exception<InputError> scene_error(m, "SceneError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -338,7 +335,7 @@ PYBIND11_MODULE(jointbench, m) {
     }
   });
 
-  py::class_<PyScene>(m, "Scene", "an immutable scene (docs/design.md)")
+  py::class_<PyScene>(m, "Scene", "an immutable scene (the YAML of data/scenes, docs/design.md)")
       .def_property_readonly("name", [](const PyScene& s) { return s.scene->name; })
       .def_property_readonly("file", [](const PyScene& s) { return s.scene->file; })
       .def_property_readonly("beams",
@@ -407,5 +404,6 @@ PYBIND11_MODULE(jointbench, m) {
   m.def("run_suite", &RunSuitePy, py::arg("suite") = py::none(),
         py::arg("out") = "results/run", py::arg("quick") = false, py::arg("jobs") = 1,
         py::arg("resume") = false,
-        "run a suite (None: the default one) into `out`; returns its rows");
+        "run a suite (None: the default one) into `out` (runs.csv, run.json, summary.txt, "
+        "summary.json); returns its rows");
 }

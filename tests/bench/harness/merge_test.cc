@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `jointbench merge` (bench/harness/merge.h): the union of the shards sorted by index, identical
 // duplicates once, conflicting duplicates and mixed suites refused, OUT untouched on bad input;
-// the merged run.json has its format_version.
+// the merged run.json has its format_version, and summary.txt and summary.json are those of the
+// merged rows.
 #include "bench/harness/merge.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "bench/harness/run_record.h"
+#include "bench/harness/summary.h"
 #include "tests/bench/harness/runs_files.h"
 
 namespace jb {
@@ -73,6 +75,14 @@ TEST(Merge, JoinsTwoShardsIntoTheUnionSortedByIndex) {
   EXPECT_EQ(j["shards"][1]["shard"], "shard-0");
   EXPECT_FALSE(fs::exists(out + "/runs.csv.tmp"));
   EXPECT_FALSE(fs::exists(out + "/run.json.tmp"));
+
+  // The summary of all five rows, not of either shard: roll_up at N = 8, 16, 32 from both.
+  const nlohmann::json s = nlohmann::json::parse(testing::ReadText(out + "/summary.json"));
+  EXPECT_EQ(s, SummaryJson(Summarize(rows)));
+  EXPECT_EQ(s["source"]["rows"], 5);
+  EXPECT_EQ(s["cases"][0]["case"], "roll_up");
+  EXPECT_EQ(s["cases"][0]["orders"][0]["n_max"], 32);
+  EXPECT_EQ(testing::ReadText(out + "/summary.txt"), SummaryTable(rows));
 }
 
 TEST(Merge, KeepsIdenticalDuplicatesOnce) {

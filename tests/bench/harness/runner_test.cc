@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The harness: records (run.json with its format_version), reproducibility, shards, resume,
-// and suite files in the scene files' error style.
+// The harness: records (run.json with its format_version, the summary files of the rows),
+// reproducibility, shards, resume, and suite files in the scene files' error style.
 #include "bench/harness/runner.h"
 
 #include <filesystem>
@@ -146,7 +146,7 @@ TEST(Runner, ShardsPartitionTheSuiteAndResumeSkipsFinishedRows) {
   for (size_t i = 0; i < full.rows.size(); ++i) ExpectSameAccuracy(resumed.rows[i], full.rows[i]);
 }
 
-TEST(Runner, SummaryReportsFastestSolverAndOrder) {
+TEST(Runner, WritesTheSummaryOfItsRows) {
   RunnerOptions o;
   o.out_dir = TempDir("summary");
   const RunnerResult r = RunSuite(TinySuite(), o);
@@ -156,6 +156,13 @@ TEST(Runner, SummaryReportsFastestSolverAndOrder) {
   const std::string table = SummaryTable(r.rows);
   EXPECT_NE(table.find("pure-bending-quarter"), std::string::npos);
   EXPECT_NE(table.find("observed order"), std::string::npos);
+  std::ifstream txt(o.out_dir + "/summary.txt");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(txt), {}), table);
+  std::ifstream json(o.out_dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j, SummaryJson(Summarize(r.rows)));
+  EXPECT_EQ(j["source"]["rows"], 8);
+  EXPECT_EQ(j["cases"][0]["orders"][0]["fit_points"], 2);
 }
 
 TEST(Suite, FileErrorsNameFileLineAndKey) {
