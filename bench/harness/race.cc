@@ -13,8 +13,6 @@
 
 namespace jb {
 
-const std::vector<double> kRaceLevels = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
-
 Suite RaceSuite(bool quick) {
   Suite s;
   s.name = quick ? "race-quick" : "race";
@@ -82,17 +80,16 @@ std::string Time(double seconds) { return Fmt("%.3g ms", 1e3 * seconds); }
 }  // namespace
 
 std::string RaceTable(const std::vector<RunRow>& rows, const ReferencePoints& reference) {
-  std::vector<std::string> cases;
-  for (const RunRow& r : rows)
-    if (std::find(cases.begin(), cases.end(), r.case_name) == cases.end())
-      cases.push_back(r.case_name);
   const std::string ref = reference.name.empty() ? "reference" : reference.name;
   std::string s = "| case | error ≤ | cheapest method | N | tolerance | time (median) | " + ref +
                   " | " + ref + " / jointbench |\n|---|---|---|---|---|---|---|---|\n";
-  for (const std::string& c : cases) {
+  // The cheapest runs of the summary (summary.h: its accuracy levels, the same in summary.json).
+  for (const CaseSummary& cs : Summarize(rows).cases) {
+    const std::string& c = cs.case_name;
     const auto it = reference.cases.find(c);
-    for (double level : kRaceLevels) {
-      const RunRow* best = CheapestRun(rows, c, level);
+    for (const CheapestAtLevel& at : cs.cheapest) {
+      const double level = at.level;
+      const RunRow* best = at.run ? &*at.run : nullptr;
       double ref_time = -1;
       if (it != reference.cases.end())
         for (const ReferencePoint& p : it->second)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The work-precision race (issue 9): which method reaches each accuracy level first, on four
-// cases, against the points of a reference code.
+// The work-precision race: which method reaches each accuracy level first, on four cases,
+// against the points of a reference code (BeamDyn's, data/reference/beamdyn.json).
 //
 //   RaceSuite(quick): the cases curved-cantilever-45-600-ks (the exact 45-degree arc with
 //   BeamDyn's section), pure-bending-72 (a 72-degree roll-up), elastica-60 and two-link-pivot
@@ -9,8 +9,9 @@
 //   would only add to the slow end); tolerances 1e-6, 1e-9, 1e-12; the median of 11 timed
 //   repetitions after a warm-up, as the reference's timings. quick: newton-rtr and ceres-energy,
 //   meshes 1 ... 16, 3 repetitions (the CI and the tests).
-//   RaceTable: for each case and level in 1e-4, 1e-6, 1e-8, 1e-10, 1e-12, the converged run of
-//   least wall time whose error is at most the level (method, N, tolerance, time), and the
+//   RaceTable: for each case and accuracy level of the summary (kAccuracyLevels, summary.h:
+//   1e-4 ... 1e-10, none at the rounding floor), its cheapest run, the converged run of least
+//   wall time whose error is at most the level (method, N, tolerance, time), and the
 //   reference's least time at that level with the ratio reference / jointbench (Markdown).
 //   ReadReferencePoints: {"name": ..., "source": ..., "cases": {CASE: [{"error": e,
 //   "seconds": t}, ...]}} (data/reference/beamdyn.json), errors in the case's own measure.
@@ -35,8 +36,6 @@ struct ReferencePoints {
   std::map<std::string, std::vector<ReferencePoint>> cases;
 };
 ReferencePoints ReadReferencePoints(const std::string& path);  // throws InputError
-
-extern const std::vector<double> kRaceLevels;
 
 std::string RaceTable(const std::vector<RunRow>& rows, const ReferencePoints& reference);
 

@@ -4,16 +4,19 @@
 //     level, and the reference's least time at that level (rows built here, answers by hand);
 //   * the committed reference file reads, and a malformed one is an InputError naming it;
 //   * RaceSuite's methods are every solver x kinematics x extrapolation, each label unique;
-//   * `jointbench race --quick` writes race.md equal to RaceTable of its own runs.csv, and
-//     figures.py --reference draws race.pdf|png; with the helicoidal kinematics (exact for a
-//     circle, DESIGN.md §2) the roll-up reaches 1e-10 at N = 1.
+//   * `jointbench race --quick` writes race.md equal to RaceTable of its own runs.csv, one row
+//     per case and accuracy level of its summary.json, and figures.py --reference draws
+//     race.pdf|png; with the helicoidal kinematics (exact for a circle of constant curvature:
+//     one element holds the whole arc) the roll-up reaches 1e-10 at N = 1.
 #include "bench/harness/race.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "bench/harness/run_row.h"
 #include "models/scene/scene_error.h"
@@ -93,6 +96,19 @@ TEST(Race, QuickRaceWritesItsTableAndFigure) {
   const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const ReferencePoints ref = ReadReferencePoints(out + "/reference.json");
   EXPECT_EQ(md, RaceTable(ReadRunsCsv(out + "/runs.csv"), ref));
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  for (const auto& c : summary["cases"])
+    for (const auto& at : c["cheapest"]) {
+      char level[16];
+      std::snprintf(level, sizeof level, "%.0e", at["level"].get<double>());
+      const std::string line = Line(md, "| " + c["case"].get<std::string>() + " | " + level + " |");
+      ASSERT_NE(line, "") << level;
+      if (!at["run"].is_null())
+        EXPECT_NE(line.find(" | " + at["run"]["method"].get<std::string>() + " | " +
+                            std::to_string(at["run"]["elements"].get<int>()) + " | "),
+                  std::string::npos)
+            << line;
+    }
   EXPECT_TRUE(std::filesystem::exists(out + "/figures/race.pdf"));
   EXPECT_TRUE(std::filesystem::exists(out + "/figures/race.png"));
   EXPECT_NE(Line(md, "| pure-bending-72 | 1e-10 | newton-rtr+helicoidal | 1 |"), "") << md;
