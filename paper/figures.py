@@ -6,11 +6,14 @@
                                              (or: jointbench figures DIR, jointbench race)
 
 Every figure is DIR/figures/NAME.pdf (vector, TrueType fonts) and NAME.png (300 dpi), 3.5 in
-or 7 in wide, in greyscale (markers and line styles). From runs.csv:
+or 7 in wide, in greyscale (markers and line styles). From runs.csv and DIR/summary.json (the
+observed orders, the meshes they are fitted on and the rounding floor, bench/harness/summary.h;
+a folder without it: `jointbench summary DIR` writes it from runs.csv):
     convergence_<family>        error against N, one panel per case of the family (bending,
                                 jointed, buckling, elastica, other: results.FAMILIES), one
-                                line per method, its fitted log-log slope next to it, the
-                                rounding floor 1e-13 dotted
+                                line per method through the meshes of its observed order,
+                                minus that order (the slope) next to it, the rounding floor
+                                dotted
     convergence_<case>          the same for one case (single column)
     work_precision_<family>     error against solve time, each method's runs and Pareto front,
                                 the --reference points where the case has some
@@ -33,18 +36,17 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from style import DOUBLE, SINGLE, log_axis, method_style, plt, save  # noqa: E402  (first: it
 # exits with a message naming python3-matplotlib when matplotlib is missing)
 from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator  # noqa: E402
-from results import (FAMILIES, FLOOR, best_per_mesh, converged,  # noqa: E402
-                     family, fitted_order, pareto, read_rows)
+from results import (FAMILIES, SummaryError, converged, family,  # noqa: E402
+                     pareto, read_rows, read_summary)
 import tables  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ROUNDING = FLOOR  # the race figure's name for it
 DODGE = 0.035     # markers of method k offset by exp(DODGE (k - mid)) in N: coinciding stay visible
 JOBS = 2          # figures drawn at a time (processes)
 LABEL_GAP = 0.085  # least vertical distance between two slope labels [axes fraction]
 
 
-def log_limits(values, floor=FLOOR):
+def log_limits(values, floor):
     """A log range holding every value and the floor, with a little margin."""
     hi = max([v for v in values if v > 0] + [floor * 10])
     return floor / 8, hi * 8
@@ -65,33 +67,41 @@ def spread_labels(ys, gap=LABEL_GAP):
     return out
 
 
-def floor_line(ax, text=True):
-    (h,) = ax.plot([], [], color="k", lw=0.6, ls=(0, (1, 2)), label=f"rounding floor {FLOOR:.0e}")
-    ax.axhline(FLOOR, color="k", lw=0.6, ls=(0, (1, 2)))
+def floor_line(ax, floor, text=True):
+    (h,) = ax.plot([], [], color="k", lw=0.6, ls=(0, (1, 2)), label=f"rounding floor {floor:.0e}")
+    ax.axhline(floor, color="k", lw=0.6, ls=(0, (1, 2)))
     if text:
-        ax.text(0.02, FLOOR * 2.2, "rounding floor", transform=ax.get_yaxis_transform(),
+        ax.text(0.02, floor * 2.2, "rounding floor", transform=ax.get_yaxis_transform(),
                 fontsize=5.5, va="bottom")
     return h
 
 
-def convergence_panel(ax, rows, case, methods):
-    """Error against N for each method on one case; slopes written at the right of the panel."""
-    lines, ends = {}, []
+def slope_text(entry):
+    """The slope label of an "orders" entry of summary.json: minus the observed order."""
+    if entry["status"] == "exact":
+        return "at floor"
+    return "--" if entry["order"] is None else f"{-entry['order']:.2f}".replace("-", "\u2212")
+
+
+def convergence_panel(ax, summary, rows, case, methods):
+    """Error against N for each method on one case, through the meshes of its observed order in
+    summary.json; slopes written at the right of the panel."""
+    floor = summary.floor
+    lines, ends, drawn = {}, [], []
     mid = 0.5 * (len(methods) - 1)
     for k, m in enumerate(methods):
-        pts = best_per_mesh(rows, case, m)
+        entry = summary.order(case, m)
+        pts = entry["points"] if entry else []
         if not pts:
             continue
         shift = math.exp(DODGE * (k - mid))
         ns = [p["elements"] * shift for p in pts]
-        es = [max(p["error"], FLOOR) for p in pts]
+        es = [max(p["error"], floor) for p in pts]
+        drawn += es
         st = method_style(k)
         (lines[m],) = ax.loglog(ns, es, ms=3.2, lw=0.9, label=m, **st)
-        o = fitted_order(pts)
-        ends.append((ns[-1], es[-1], "at floor" if o is None and es[-1] <= FLOOR else
-                     ("--" if o is None else f"{-o:.2f}".replace("-", "\u2212")), k))
-    ax.set_ylim(*log_limits([e for _, e, _, _ in ends] + [max(p["error"], FLOOR) for m in methods
-                                                          for p in best_per_mesh(rows, case, m)]))
+        ends.append((ns[-1], es[-1], slope_text(entry), k))
+    ax.set_ylim(*log_limits(drawn, floor))
     all_n = sorted({r["elements"] for r in converged(rows, case)})
     if all_n:
         ax.set_xlim(min(all_n) / 1.35, max(all_n) * 1.35)
@@ -99,7 +109,7 @@ def convergence_panel(ax, rows, case, methods):
         ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
         ax.xaxis.set_minor_locator(NullLocator())
     log_axis(ax.yaxis)
-    floor_h = floor_line(ax)
+    floor_h = floor_line(ax, floor)
     slope_labels(ax, ends)
     ax.set_title(case)
     ax.set_xlabel("elements per beam N")
@@ -125,11 +135,11 @@ def slope_labels(ax, ends):
         ax.text(1.08, yl, text, transform=ax.transAxes, fontsize=5.5, va="center")
 
 
-def work_precision_panel(ax, rows, case, methods, reference=None):
+def work_precision_panel(ax, rows, case, methods, floor, reference=None):
     lines = {}
     everything = []
     for k, m in enumerate(methods):
-        pts = [(r["wall_seconds"], max(r["error"], FLOOR)) for r in converged(rows, case)
+        pts = [(r["wall_seconds"], max(r["error"], floor)) for r in converged(rows, case)
                if r["solver"] == m and r["wall_seconds"] > 0]
         if not pts:
             continue
@@ -146,13 +156,13 @@ def work_precision_panel(ax, rows, case, methods, reference=None):
         everything += pts
         (ref_h,) = ax.loglog([t for t, _ in pts], [e for _, e in pts], "k*-", ms=6, lw=1.0,
                              label=f"{reference[0]} (reference)")
-    ax.set_ylim(*log_limits([e for _, e in everything]))
+    ax.set_ylim(*log_limits([e for _, e in everything], floor))
     if everything:
         ts = [t for t, _ in everything]
         ax.set_xlim(min(ts) / 1.6, max(ts) * 1.6)
     log_axis(ax.yaxis)
     log_axis(ax.xaxis, 6)
-    floor_h = floor_line(ax)
+    floor_h = floor_line(ax, floor)
     ax.set_title(case)
     ax.set_xlabel("solve time [s] (median of repetitions)")
     ax.set_ylabel("error (relative)")
@@ -179,7 +189,8 @@ def legend_below(fig, handles, n_rows):
     fig.tight_layout(rect=(0, room, 1, 1), w_pad=2.0, h_pad=0.8)
 
 
-def panel_figure(rows, cases, methods, kind, title, reference=None, decorate=None, titles=None):
+def panel_figure(rows, summary, cases, methods, kind, title, reference=None, decorate=None,
+                 titles=None):
     """One panel per case (convergence or work_precision), a shared legend below the panels.
     decorate(ax, case) may draw more on a panel and return a handle for the legend."""
     n_rows, n_cols, width = grid(len(cases))
@@ -187,9 +198,10 @@ def panel_figure(rows, cases, methods, kind, title, reference=None, decorate=Non
     handles = {}
     for ax, c in zip(axes.flat, cases):
         if kind == "convergence":
-            lines, floor_h = convergence_panel(ax, rows, c, methods)
+            lines, floor_h = convergence_panel(ax, summary, rows, c, methods)
         else:
-            lines, floor_h, ref_h = work_precision_panel(ax, rows, c, methods, reference)
+            lines, floor_h, ref_h = work_precision_panel(ax, rows, c, methods, summary.floor,
+                                                         reference)
             if ref_h is not None:
                 handles.setdefault("ref", ref_h)
         for m, h in lines.items():
@@ -222,7 +234,7 @@ def read_reference(path):
     return j["name"], {c: [(p["seconds"], p["error"]) for p in pts] for c, pts in j["cases"].items()}
 
 
-def race_figure(rows, reference, folder, written):
+def race_figure(rows, summary, reference, folder, written):
     """The work-precision race (bench/harness/race.h): the four race cases, the overall front."""
     cases = [c for c in RACE_CASES if any(r["case"] == c for r in rows)]
     if not cases:
@@ -230,14 +242,15 @@ def race_figure(rows, reference, folder, written):
     methods = list(dict.fromkeys(r["solver"] for r in rows if r["case"] in cases))
 
     def overall_front(ax, c):
-        front = pareto([(r["wall_seconds"], max(r["error"], FLOOR)) for r in converged(rows, c)
+        front = pareto([(r["wall_seconds"], max(r["error"], summary.floor))
+                        for r in converged(rows, c)
                         if r["wall_seconds"] > 0])
         (h,) = ax.loglog([t for t, _ in front], [e for _, e in front], color="0.82", lw=4,
                          zorder=0, solid_capstyle="round", label="jointbench Pareto front")
         return h
 
-    save(panel_figure(rows, cases, methods, "work_precision", None, reference, overall_front,
-                      RACE_TITLES), folder, "race", written)
+    save(panel_figure(rows, summary, cases, methods, "work_precision", None, reference,
+                      overall_front, RACE_TITLES), folder, "race", written)
 
 
 def result_tasks(rows, reference):
@@ -259,12 +272,13 @@ def result_tasks(rows, reference):
     return tasks
 
 
-_SHARED = {}  # rows, reference, folder, binary: set before the pool forks, read by the workers
+_SHARED = {}  # rows, summary, reference, folder, binary: set before the pool forks, read by workers
 
 
 def run_task(task):
     """One figure (a unit of work of the pool): returns the files written."""
-    rows, reference, folder = _SHARED["rows"], _SHARED["reference"], _SHARED["folder"]
+    rows, summary = _SHARED["rows"], _SHARED["summary"]
+    reference, folder = _SHARED["reference"], _SHARED["folder"]
     written = []
     if task[0] == "scene":
         import scene_figures
@@ -272,9 +286,10 @@ def run_task(task):
     name, cases, kind, title, race = task
     methods = list(dict.fromkeys(r["solver"] for r in rows))
     if race:
-        race_figure(rows, reference, folder, written)
+        race_figure(rows, summary, reference, folder, written)
     else:
-        save(panel_figure(rows, cases, methods, kind, title, reference), folder, name, written)
+        save(panel_figure(rows, summary, cases, methods, kind, title, reference), folder, name,
+             written)
     return written
 
 
@@ -327,13 +342,18 @@ def main(argv):
     except (OSError, KeyError, ValueError) as e:
         sys.stderr.write(f"{folder}/runs.csv:0: cannot be read as a jointbench runs.csv: {e}\n")
         return 2
+    try:
+        summary = read_summary(folder, rows)
+    except SummaryError as e:
+        sys.stderr.write(f"figures.py: {e}\n")
+        return 2
     os.makedirs(os.path.join(folder, "figures"), exist_ok=True)
     os.makedirs(os.path.join(folder, "tables"), exist_ok=True)
     cases = list(dict.fromkeys(r["case"] for r in rows))
     methods = list(dict.fromkeys(r["solver"] for r in rows))
-    tabs = tables.write_tables(rows, cases, methods, folder)
+    tabs = tables.write_tables(rows, summary, cases, methods, folder)
     tasks = result_tasks(rows, reference)
-    _SHARED.update(rows=rows, reference=reference, folder=folder, binary=None)
+    _SHARED.update(rows=rows, summary=summary, reference=reference, folder=folder, binary=None)
     if opts["scenes"]:
         import scene_figures
         binary = opts["binary"] or os.environ.get("JB_BINARY") or \

@@ -1,13 +1,20 @@
 # SPDX-License-Identifier: MIT
-"""Reading DIR/runs.csv (columns: bench/harness/run_row.h) and what figures and tables share:
-the family of a case, the best converged error per N, the fitted order, Pareto fronts."""
+"""Reading a results folder: DIR/runs.csv (columns: bench/harness/run_row.h, read by name) and
+DIR/summary.json (bench/harness/summary.h), and what figures and tables share: the family of a
+case, the converged rows of a case, Pareto fronts. The observed orders, the cheapest run per
+accuracy level, the rounding floor and the levels are summary.json's: nothing here computes them."""
 import csv
+import json
 import math
 import os
 
-# The error floor of double precision on these cases (|dr|/L): errors below it are rounding,
-# drawn at the floor and left out of the fitted slopes.
-FLOOR = 1e-13
+SUMMARY_FORMAT = 1  # the format_version of summary.json read here
+
+
+class SummaryError(Exception):
+    """summary.json missing, of another format, or not of this runs.csv; the message says how
+    to regenerate it."""
+
 
 # The family of a case is the first row whose prefix starts its name; "other" when none does.
 FAMILIES = (
@@ -45,31 +52,6 @@ def converged(rows, case):
             and math.isfinite(r["error"])]
 
 
-def best_per_mesh(rows, case, method):
-    """Per N, the converged run of `method` on `case` with the least error, sorted by N."""
-    best = {}
-    for r in converged(rows, case):
-        if r["solver"] != method:
-            continue
-        n = r["elements"]
-        if n not in best or r["error"] < best[n]["error"]:
-            best[n] = r
-    return [best[n] for n in sorted(best)]
-
-
-def fitted_order(points):
-    """-slope of the least-squares line of log(error) on log(N) over the points above FLOOR."""
-    pts = [(math.log(p["elements"]), math.log(p["error"])) for p in points if p["error"] > FLOOR]
-    if len(pts) < 2 or len({x for x, _ in pts}) < 2:
-        return None
-    n = len(pts)
-    sx = sum(x for x, _ in pts)
-    sy = sum(y for _, y in pts)
-    sxx = sum(x * x for x, _ in pts)
-    sxy = sum(x * y for x, y in pts)
-    return -(n * sxy - sx * sy) / (n * sxx - sx * sx)
-
-
 def pareto(points):
     """The lower-left front of (time, error) points: each faster than every more accurate one."""
     front, best = [], math.inf
@@ -78,3 +60,54 @@ def pareto(points):
             front.append((t, e))
             best = e
     return front
+
+
+def regenerate(folder):
+    return (f"regenerate it from runs.csv with `jointbench summary {folder}` "
+            f"(build/jointbench in a build of this checkout)")
+
+
+class Summary:
+    """DIR/summary.json: the error floor, the accuracy levels, per case the observed order of
+    each method (with the meshes it was fitted on) and the cheapest run at each level."""
+
+    def __init__(self, data):
+        self.data = data
+        self.floor = data["error_floor"]
+        self.levels = list(data["accuracy_levels"])
+        self.methods = list(data["methods"])
+        self._cases = {c["case"]: c for c in data["cases"]}
+        self.cases = list(self._cases)
+
+    def order(self, case, method):
+        """The "orders" entry of (case, method), None when the method has no row on the case."""
+        c = self._cases.get(case)
+        return next((o for o in c["orders"] if o["method"] == method), None) if c else None
+
+    def cheapest(self, case):
+        """[(level, run or None)] for every accuracy level; run: method, elements, tolerance,
+        wall_seconds, error, index."""
+        c = self._cases.get(case)
+        return [(e["level"], e["run"]) for e in c["cheapest"]] if c else []
+
+
+def read_summary(folder, rows=None):
+    """DIR/summary.json as a Summary; with rows (of DIR/runs.csv), checks that it summarises
+    that many. Raises SummaryError saying how to regenerate it."""
+    path = os.path.join(folder, "summary.json")
+    if not os.path.exists(path):
+        raise SummaryError(f"{path}: missing (a results folder from before summary.json); "
+                           + regenerate(folder))
+    try:
+        with open(path) as f:
+            data = json.load(f)
+        version = data.get("format_version")
+    except (OSError, ValueError, AttributeError) as e:
+        raise SummaryError(f"{path}: not a summary.json ({e}); " + regenerate(folder))
+    if version != SUMMARY_FORMAT:
+        raise SummaryError(f"{path}: format_version {version}, paper/ reads {SUMMARY_FORMAT}; "
+                           + regenerate(folder))
+    if rows is not None and data["source"]["rows"] != len(rows):
+        raise SummaryError(f"{path}: summarises {data['source']['rows']} rows, runs.csv has "
+                           f"{len(rows)} (older than runs.csv); " + regenerate(folder))
+    return Summary(data)

@@ -2,22 +2,24 @@
 """Tables of a results folder, each built once as a Table and written as LaTeX (booktabs) and
 Markdown from the same formatted cells, so that both files show the same numbers.
 
-    DIR/tables/accuracy.tex|md   best converged error per case, N and method
-    DIR/tables/orders.tex|md     observed order per case and method (least squares on log-log
-                                 over the points above the rounding floor; "exact" when every
-                                 point is at the floor)
-    DIR/tables/cheapest.tex|md   per case and error level (1e-4, 1e-6, 1e-8, 1e-10) the
-                                 converged run of least median time
-    DIR/tables/fastest.tex|md    the same at the level 1e-4 alone (the file of earlier versions)
+    DIR/tables/accuracy.tex|md   per case, N and method the converged error at the tightest
+                                 converged tolerance (the meshes of the observed orders)
+    DIR/tables/orders.tex|md     observed order per case and method ("exact" when every mesh
+                                 is at the rounding floor)
+    DIR/tables/cheapest.tex|md   per case and accuracy level the converged run of least median
+                                 time
+    DIR/tables/fastest.tex|md    the same at the loosest level alone (the file of earlier
+                                 versions)
     DIR/tables/timings.tex|md    per case and method, the run at the largest N at the tightest
                                  converged tolerance: median, min and max of the repetitions
+The numbers of accuracy, orders, cheapest and fastest, and the floor and levels, are those of
+DIR/summary.json (bench/harness/summary.h): only formatted here. Timings are runs.csv's rows.
 Times are in milliseconds; errors are the case's own relative measure (`jointbench cases`).
 """
 import os
 
-from results import FLOOR, best_per_mesh, converged, fitted_order
+from results import converged
 
-LEVELS = (1e-4, 1e-6, 1e-8, 1e-10)
 NONE = "--"
 
 
@@ -65,53 +67,53 @@ def fmt_tol(t):
     return f"{t:.0e}"
 
 
-def accuracy_table(rows, cases, methods):
-    t = Table("accuracy", "Best converged error per case, elements per beam N and method "
-              "(the case's relative error measure).", ["case", "N"] + methods,
-              "lr" + "r" * len(methods))
+def accuracy_table(summary, cases, methods):
+    t = Table("accuracy", "Converged error per case, elements per beam N and method at the "
+              "tightest converged tolerance (the case's relative error measure).",
+              ["case", "N"] + methods, "lr" + "r" * len(methods))
     for c in cases:
-        per = {m: {p["elements"]: p for p in best_per_mesh(rows, c, m)} for m in methods}
+        per = {}
+        for m in methods:
+            o = summary.order(c, m)
+            per[m] = {p["elements"]: p for p in o["points"]} if o else {}
         for n in sorted({n for m in methods for n in per[m]}):
             t.add([c, n] + [fmt_error(per[m][n]["error"]) if n in per[m] else NONE
                             for m in methods])
     return t
 
 
-def order_cell(points):
-    if points and all(p["error"] <= FLOOR for p in points):
+def order_cell(entry):
+    if entry is None:
+        return NONE
+    if entry["status"] == "exact":
         return "exact"
-    o = fitted_order(points)
-    return NONE if o is None else f"{o:.2f}"
+    return NONE if entry["order"] is None else f"{entry['order']:.2f}"
 
 
-def orders_table(rows, cases, methods):
+def orders_table(summary, cases, methods):
     t = Table("orders", "Observed order of convergence in N per case and method (least squares "
-              f"on log-log over the points above the rounding floor {FLOOR:.0e}).",
-              ["case"] + methods, "l" + "r" * len(methods))
+              "on log-log over the meshes above the rounding floor "
+              f"{summary.floor:.0e}).", ["case"] + methods, "l" + "r" * len(methods))
     for c in cases:
-        t.add([c] + [order_cell(best_per_mesh(rows, c, m)) for m in methods])
+        t.add([c] + [order_cell(summary.order(c, m)) for m in methods])
     return t
 
 
-def cheapest_run(rows, case, level):
-    ok = [r for r in converged(rows, case) if r["error"] <= level]
-    return min(ok, key=lambda r: r["wall_seconds"]) if ok else None
-
-
-def cheapest_table(rows, cases, levels=LEVELS, name="cheapest"):
+def cheapest_table(summary, cases, levels=None, name="cheapest"):
+    """levels: a leading part of summary.levels (all of them by default)."""
     t = Table(name, "Cheapest converged method per case and error level (median solve time "
               "of the repetitions).", ["case", "error <=", "method", "N", "tolerance",
                                        "time [ms]"], "lrlrrr")
     for c in cases:
-        for k, level in enumerate(levels):
-            b = cheapest_run(rows, c, level)
+        for k, (level, b) in enumerate(summary.cheapest(c)):
+            if levels is not None and k >= len(levels):
+                break
             if b is None:  # one row saying so, at the first level; none for the tighter ones
                 if k == 0:
                     t.add([c, fmt_tol(level), NONE, NONE, NONE, NONE])
                 break
-            else:
-                t.add([c, fmt_tol(level), b["solver"], b["elements"], fmt_tol(b["tolerance"]),
-                       fmt_ms(b["wall_seconds"])])
+            t.add([c, fmt_tol(level), b["method"], b["elements"], fmt_tol(b["tolerance"]),
+                   fmt_ms(b["wall_seconds"])])
     return t
 
 
@@ -138,9 +140,10 @@ def timings_table(rows, cases, methods):
     return t
 
 
-def all_tables(rows, cases, methods):
-    return [accuracy_table(rows, cases, methods), orders_table(rows, cases, methods),
-            cheapest_table(rows, cases), cheapest_table(rows, cases, (1e-4,), "fastest"),
+def all_tables(rows, summary, cases, methods):
+    return [accuracy_table(summary, cases, methods), orders_table(summary, cases, methods),
+            cheapest_table(summary, cases),
+            cheapest_table(summary, cases, summary.levels[:1], "fastest"),
             timings_table(rows, cases, methods)]
 
 
@@ -150,12 +153,11 @@ def write_atomically(path, text):
     os.replace(path + ".tmp", path)
 
 
-def write_tables(rows, cases, methods, folder):
+def write_tables(rows, summary, cases, methods, folder):
     """Every table as DIR/tables/NAME.tex and NAME.md; returns the file names written."""
     written = []
-    for t in all_tables(rows, cases, methods):
+    for t in all_tables(rows, summary, cases, methods):
         for ext, text in (("tex", t.latex()), ("md", t.markdown())):
             write_atomically(os.path.join(folder, "tables", f"{t.name}.{ext}"), text)
             written.append(f"{t.name}.{ext}")
     return written
-

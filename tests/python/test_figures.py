@@ -3,15 +3,22 @@
 
 Run by ctest (test `python.module`, with JB_BINARY set) or by hand:
   PYTHONPATH=build/python JB_BINARY=build/jointbench /usr/bin/python3 -m pytest -q tests/python/test_figures.py
-  * paper/figures.py on tests/fixtures/results-small (60 rows of `jointbench run --quick`) writes
-    every expected figure (PDF and PNG) and table (LaTeX and Markdown), nothing half-written;
-  * the Markdown and LaTeX tables hold the same cells, and their numbers equal the CSV's,
-    recomputed here independently of paper/tables.py;
+  * paper/figures.py on tests/fixtures/results-small (60 rows of `jointbench run --quick` and
+    their summary.json, which the C++ test Summary.CommittedFixtureIsTheSummaryOfItsRuns keeps
+    equal to the summary of the runs.csv) writes every expected figure (PDF and PNG) and table
+    (LaTeX and Markdown), nothing half-written;
+  * the Markdown and LaTeX tables hold the same cells; every number of the accuracy, orders,
+    cheapest and fastest tables is summary.json's, and the timings are the CSV's; the orders
+    and cheapest runs also equal a fit and a search of the CSV done here, and the midpoint
+    cases show their order 2;
+  * a folder without summary.json, or with one of fewer rows than runs.csv, is refused with
+    the command that regenerates it, and that command makes the folder drawable;
   * plot_shape.py draws a real solution as a PNG, with and without a reference; it says
     python3-matplotlib when matplotlib cannot be imported;
   * paper/jointbench.tex builds with latexmk over the results (skipped without latexmk).
 """
 import csv
+import json
 import math
 import os
 import shutil
@@ -24,7 +31,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 BINARY = os.environ.get("JB_BINARY", os.path.join(ROOT, "build", "jointbench"))
 PYTHON = "/usr/bin/python3"
 PAPER = os.path.join(ROOT, "paper")
-FIXTURE = os.path.join(ROOT, "tests", "fixtures", "results-small", "runs.csv")
+FIXTURE_DIR = os.path.join(ROOT, "tests", "fixtures", "results-small")
+FIXTURE = os.path.join(FIXTURE_DIR, "runs.csv")
+SUMMARY = os.path.join(FIXTURE_DIR, "summary.json")
 CASES = ["pure-bending-quarter", "euler-column", "rigid-links-pivot-cosine",
          "prismatic-stop-active"]
 FAMILIES = ["bending", "buckling", "jointed"]  # of the fixture's cases (results.FAMILIES)
@@ -34,7 +43,6 @@ FIGURES = ([f"{k}_{c}" for k in ("convergence", "work_precision") for c in CASES
            + [f"{k}_{f}" for k in ("convergence", "work_precision") for f in FAMILIES]
            + SCENE_FIGURES)
 TABLES = ["accuracy", "orders", "cheapest", "fastest", "timings"]
-FLOOR = 1e-13
 
 sys.path.insert(0, PAPER)
 
@@ -44,11 +52,23 @@ def fixture_rows():
         return list(csv.DictReader(f))
 
 
+def fixture_summary():
+    with open(SUMMARY) as f:
+        return json.load(f)
+
+
+def summary_order(summary, case, method):
+    c = next(c for c in summary["cases"] if c["case"] == case)
+    return next((o for o in c["orders"] if o["method"] == method), None)
+
+
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
-    """The fixture's runs.csv in a fresh folder, through `paper/figures.py DIR --binary`."""
+    """The fixture's runs.csv and summary.json in a fresh folder, through
+    `paper/figures.py DIR --binary`."""
     out = tmp_path_factory.mktemp("results-small")
     shutil.copy(FIXTURE, out / "runs.csv")
+    shutil.copy(SUMMARY, out / "summary.json")
     p = subprocess.run([PYTHON, os.path.join(PAPER, "figures.py"), str(out), "--binary", BINARY],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
@@ -114,50 +134,78 @@ def close(cell, value, digits=3):
     return cell != "--" and math.isclose(float(cell), value, rel_tol=0.6 * 10 ** (1 - digits))
 
 
-def best_errors():
-    """(case, solver, N) -> the least error over the converged rows (recomputed here)."""
-    best = {}
-    for r in fixture_rows():
-        if r["status"] == "converged" and math.isfinite(float(r["error"])):
-            k = (r["case"], r["solver"], int(r["elements"]))
-            best[k] = min(best.get(k, math.inf), float(r["error"]))
-    return best
+def table_cells(results, table, fmt):
+    path = results / "tables" / f"{table}.{fmt}"
+    return markdown_cells(path) if fmt == "md" else latex_cells(path)
 
 
 @pytest.mark.parametrize("fmt", ["md", "tex"])
-def test_accuracy_table_equals_the_csv(results, fmt):
-    path = results / "tables" / f"accuracy.{fmt}"
-    header, body = markdown_cells(path) if fmt == "md" else latex_cells(path)
-    best = best_errors()
+def test_accuracy_table_equals_the_summary(results, fmt):
+    header, body = table_cells(results, "accuracy", fmt)
+    summary = fixture_summary()
     methods = header[2:]
-    assert set(methods) == {s for _, s, _ in best}
-    seen = 0
+    assert methods == summary["methods"]
+    points = {(c["case"], o["method"], p["elements"]): p["error"]
+              for c in summary["cases"] for o in c["orders"] for p in o["points"]}
+    seen = set()
     for row in body:
         case, n = row[0], int(row[1])
         for m, cell in zip(methods, row[2:]):
-            assert close(cell, best[(case, m, n)]), (case, m, n, cell, best[(case, m, n)])
-            seen += 1
-    assert seen == len(best)
+            if (case, m, n) in points:
+                assert close(cell, points[(case, m, n)]), (case, m, n, cell)
+                seen.add((case, m, n))
+            else:
+                assert cell == "--", (case, m, n, cell)
+    assert seen == set(points)
 
 
-def slope(points):
-    pts = [(math.log(n), math.log(e)) for n, e in points if e > FLOOR]
-    mx = sum(x for x, _ in pts) / len(pts)
-    my = sum(y for _, y in pts) / len(pts)
-    return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
-
-
-def test_orders_table_equals_a_fit_of_the_csv(results):
-    header, body = markdown_cells(results / "tables" / "orders.md")
-    best = best_errors()
+@pytest.mark.parametrize("fmt", ["md", "tex"])
+def test_orders_table_equals_the_summary(results, fmt):
+    header, body = table_cells(results, "orders", fmt)
+    summary = fixture_summary()
+    assert header[1:] == summary["methods"]
+    assert [r[0] for r in body] == [c["case"] for c in summary["cases"]]
     for row in body:
         for m, cell in zip(header[1:], row[1:]):
-            pts = sorted((n, e) for (c, s, n), e in best.items() if c == row[0] and s == m)
-            if all(e <= FLOOR for _, e in pts):
-                assert cell == "exact"
+            o = summary_order(summary, row[0], m)
+            if o is not None and o["status"] == "exact":
+                assert cell == "exact", (row[0], m)
+            elif o is None or o["order"] is None:
+                assert cell == "--", (row[0], m)
             else:
-                assert float(cell) == pytest.approx(-slope(pts), abs=0.006), (row[0], m)
-    assert "pure-bending-quarter & 2.00" in open(results / "tables" / "orders.tex").read()
+                assert abs(float(cell) - o["order"]) <= 0.005 + 1e-12, (row[0], m, cell)
+    floor = f"{summary['error_floor']:.0e}"
+    assert floor in open(results / "tables" / f"orders.{fmt}").read()
+
+
+def test_orders_equal_a_fit_of_the_csv_and_the_midpoint_order():
+    """summary.json's orders against a least-squares fit done here on the CSV (one tolerance
+    per mesh in the fixture), and against the order 2 of the midpoint rule."""
+    summary = fixture_summary()
+    floor = summary["error_floor"]
+    assert floor == 1e-12
+    best = {}
+    for r in fixture_rows():
+        if r["status"] == "converged" and math.isfinite(float(r["error"])):
+            best.setdefault((r["case"], r["solver"]), []).append(
+                (int(r["elements"]), float(r["error"])))
+    for (case, method), pts in best.items():
+        o = summary_order(summary, case, method)
+        above = [(math.log(n), math.log(e)) for n, e in pts if e > floor]
+        if not above:
+            assert o["status"] == "exact", (case, method)
+        elif len(above) < 2:
+            assert o["status"] == "too_few_points", (case, method)
+        else:
+            mx = sum(x for x, _ in above) / len(above)
+            my = sum(y for _, y in above) / len(above)
+            slope = (sum((x - mx) * (y - my) for x, y in above)
+                     / sum((x - mx) ** 2 for x, _ in above))
+            assert o["order"] == pytest.approx(-slope, rel=1e-9), (case, method)
+    for c in summary["cases"]:
+        if c["expected_order"] == 2:
+            for o in c["orders"]:
+                assert o["order"] == pytest.approx(2.0, abs=0.05), (c["case"], o["method"])
 
 
 def test_timings_table_equals_the_csv(results):
@@ -175,7 +223,41 @@ def test_timings_table_equals_the_csv(results):
         assert int(reps) == int(r[0]["repetitions"])
 
 
+def expected_cheapest_rows(summary, levels):
+    """The rows of the cheapest table: per case its levels up to the first that no run reaches
+    (that one shown as "--" only when it is the first)."""
+    out = []
+    for c in summary["cases"]:
+        for k, e in enumerate(c["cheapest"][:levels]):
+            if e["run"] is None:
+                if k == 0:
+                    out.append((c["case"], e["level"], None))
+                break
+            out.append((c["case"], e["level"], e["run"]))
+    return out
+
+
+@pytest.mark.parametrize("fmt", ["md", "tex"])
+@pytest.mark.parametrize("table", ["cheapest", "fastest"])
+def test_cheapest_tables_equal_the_summary(results, table, fmt):
+    header, body = table_cells(results, table, fmt)
+    summary = fixture_summary()
+    expected = expected_cheapest_rows(summary, None if table == "cheapest" else 1)
+    assert len(body) == len(expected)
+    assert body
+    for (case, level, method, n, tol, ms), (c, lv, run) in zip(body, expected):
+        assert case == c
+        assert float(level) == lv
+        if run is None:
+            assert [method, n, tol, ms] == ["--"] * 4
+            continue
+        assert (method, int(n)) == (run["method"], run["elements"])
+        assert close(tol, run["tolerance"], 1)
+        assert close(ms, 1e3 * run["wall_seconds"])
+
+
 def test_cheapest_table_is_the_least_time_at_each_level(results):
+    """The same table against a search of the CSV done here."""
     header, body = markdown_cells(results / "tables" / "cheapest.md")
     rows = [r for r in fixture_rows() if r["status"] == "converged"]
     assert body
@@ -187,6 +269,34 @@ def test_cheapest_table_is_the_least_time_at_each_level(results):
         fastest = min(ok, key=lambda r: float(r["wall_seconds"]))
         assert (method, n) == (fastest["solver"], fastest["elements"])
         assert close(ms, 1e3 * float(fastest["wall_seconds"]))
+
+
+def figures(folder):
+    return subprocess.run([PYTHON, os.path.join(PAPER, "figures.py"), str(folder), "--no-scenes"],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_a_folder_without_summary_json_names_the_command(tmp_path):
+    shutil.copy(FIXTURE, tmp_path / "runs.csv")
+    p = figures(tmp_path)
+    assert p.returncode == 2
+    assert f"jointbench summary {tmp_path}" in p.stderr, p.stderr
+    assert not os.path.exists(tmp_path / "tables")  # nothing computed in its place
+    s = subprocess.run([BINARY, "summary", str(tmp_path)], capture_output=True, text=True)
+    assert s.returncode == 0, s.stderr
+    with open(tmp_path / "summary.json") as f:
+        assert json.load(f) == fixture_summary()
+    assert figures(tmp_path).returncode == 0
+
+
+def test_a_summary_of_other_rows_is_refused(tmp_path):
+    lines = open(FIXTURE).read().splitlines(keepends=True)
+    with open(tmp_path / "runs.csv", "w") as f:
+        f.writelines(lines[:-1])  # a row fewer than the summary's
+    shutil.copy(SUMMARY, tmp_path / "summary.json")
+    p = figures(tmp_path)
+    assert p.returncode == 2
+    assert "summary.json" in p.stderr and f"jointbench summary {tmp_path}" in p.stderr, p.stderr
 
 
 def test_families_from_the_prefix_table():
