@@ -87,14 +87,21 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
   Scene scene = ReadSceneFile(spec.case_name);
   if (!ss.kinematics.empty()) scene.kinematics = kin;
   CaseOutcome out;
-  if (ss.extrapolate) {  // both solves, total time; a scene has no exact solution to measure
+  if (ss.extrapolate) {  // both solves, total time
     const ExtrapolationResult r = SolveExtrapolated(scene, {spec.elements, 1.0, {}}, *solver, o);
     out.report = r.fine;
     out.report.AddCounts(r.coarse);
     out.report.wall_seconds = r.wall_seconds;  // both solves and the prolongation
     if (!r.coarse.converged()) out.report.status = r.coarse.status;
     out.applicable = out.report.status != SolverStatus::kInvalidInput;
-    out.error = std::numeric_limits<double>::quiet_NaN();
+    out.error = std::numeric_limits<double>::quiet_NaN();  // no exact solution, unless:
+    if (suite.scene_reference == "shooting" && out.applicable && !r.beams.empty()) {
+      // The extrapolated tip, the quantity an extrapolated run is for, against the reference.
+      const ShootingResult& ref = SceneShooting(spec.case_name, scene);
+      if (ref.converged)
+        out.error = (r.beams.back().tip_position - ref.beams.back().tip_position_W).norm() /
+                    scene.TotalLength();
+    }
     out.scene = RefinedScene(scene, spec.elements);
     out.x = r.x_fine;
     return out;

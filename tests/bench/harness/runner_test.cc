@@ -3,6 +3,7 @@
 // reproducibility, shards, resume, and suite files in the scene files' error style.
 #include "bench/harness/runner.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -110,6 +111,31 @@ TEST(Runner, ExtrapolatedRowsAreTheirOwnAndReadBack) {
   ASSERT_EQ(old_rows.size(), 1u);
   EXPECT_FALSE(old_rows[0].extrapolate);
   EXPECT_EQ(old_rows[0].error, plain.error);
+}
+
+// A scene row's error is its tip against the scene's shooting reference (scene_reference:
+// shooting), extrapolated rows included: the extrapolated tip, at order 4 where the plain
+// solves show order 2.
+TEST(Runner, SceneRowsAgainstTheShootingReferenceIncludingExtrapolatedOnes) {
+  const Suite s = ReadSuiteString(
+      "name: x\nscenes: [" JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml]\n"
+      "scene_reference: shooting\nsolvers: [newton-rtr, {name: newton-rtr, extrapolate: true}]\n"
+      "meshes: [8, 16]\ntolerances: [1.0e-12]\n",
+      "x.yaml");
+  RunnerOptions o;
+  o.out_dir = TempDir("scene_reference");
+  const RunnerResult r = RunSuite(s, o);
+  ASSERT_EQ(r.rows.size(), 4u);
+  double plain[2] = {0, 0}, extra[2] = {0, 0};
+  for (const RunRow& row : r.rows) {
+    ASSERT_EQ(row.status, "converged") << row.Key();
+    ASSERT_TRUE(std::isfinite(row.error)) << row.Key();
+    (row.extrapolate ? extra : plain)[row.elements == 8 ? 0 : 1] = row.error;
+  }
+  const double order = std::log2(plain[0] / plain[1]);
+  EXPECT_NEAR(order, 2.0, 0.2) << plain[0] << " " << plain[1];
+  EXPECT_LT(extra[1], 0.1 * plain[1]);
+  EXPECT_LT(extra[1], extra[0]);
 }
 
 TEST(Runner, ShardsPartitionTheSuiteAndResumeSkipsFinishedRows) {
