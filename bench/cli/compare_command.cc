@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `jointbench compare BASE NEW [--error-threshold R] [--time-noise T] [--brief]` and
-// `jointbench merge OUT SHARD_DIR... [--force]` (DESIGN.md §6; logic in bench/harness/).
+// `jointbench merge OUT SHARD_DIR... [--force]` (the logic is in bench/harness/compare.h and
+// merge.h).
 // compare exits 0 with no accuracy or status regression, 1 with one (or a row missing in NEW),
 // 2 on bad input; times never fail. merge exits 0, or 2 on bad input (nothing written).
 #include <iostream>
@@ -34,7 +35,8 @@ void RegisterCompare(CLI::App& app) {
       ->required();
   cmd->add_option("NEW", a->now, "new results folder (with runs.csv) or runs.csv")->required();
   cmd->add_option("--error-threshold", a->options.error_threshold,
-                  "relative error growth that fails (default 0.1: error_new > 1.1 error_base)");
+                  "relative error growth that fails (default 0.1: error_new > 1.1 max(error_base, "
+                  "F), F = max(10 tolerance, 1e-14): errors below the floor F are equal)");
   cmd->add_option("--time-noise", a->options.time_noise,
                   "time ratios within [1/(1+T), 1+T] are noise (default 0.25); times never fail");
   cmd->add_flag("--brief", a->options.brief, "no per-row table: regressions and summary only");

@@ -14,9 +14,6 @@
 namespace jb {
 namespace {
 
-// Absolute floor of the error test: errors at this level are rounding, not regressions.
-constexpr double kErrorFloor = 1e-15;
-
 std::string Fmt(const char* format, double v) {
   char buf[48];
   std::snprintf(buf, sizeof buf, format, v);
@@ -41,7 +38,8 @@ RowComparison CompareRow(const RunRow& base, const RunRow& now, const CompareOpt
   RowComparison rc;
   rc.base = base;
   rc.now = now;
-  rc.error_grew = ErrorGrew(base.error, now.error, o.error_threshold);
+  rc.error_floor = ErrorFloor(base.tolerance);
+  rc.error_grew = ErrorGrew(base.error, now.error, o.error_threshold, rc.error_floor);
   rc.lost_convergence = base.Converged() && !now.Converged();
   const bool timed = std::isfinite(base.wall_seconds) && std::isfinite(now.wall_seconds) &&
                      base.wall_seconds > 0 && now.wall_seconds > 0;
@@ -75,9 +73,12 @@ std::string RegressionLine(const RowComparison& rc, const CompareOptions& o) {
   if (rc.lost_convergence) line += " status " + rc.base.status + " -> " + rc.now.status + ";";
   if (rc.error_grew) {
     line += " error " + Fmt("%.3e", rc.base.error) + " -> " + Fmt("%.3e", rc.now.error);
-    if (rc.base.error > 0 && std::isfinite(rc.now.error))
+    if (rc.base.error >= rc.error_floor && std::isfinite(rc.now.error))
       line += " (x" + Fmt("%.3g", rc.now.error / rc.base.error) + " > x" +
               Fmt("%.3g", 1 + o.error_threshold) + ")";
+    else if (std::isfinite(rc.now.error))
+      line += " (above x" + Fmt("%.3g", 1 + o.error_threshold) + " the error floor " +
+              Fmt("%.0e", rc.error_floor) + ")";
     line += ";";
   }
   line.pop_back();
@@ -178,10 +179,15 @@ bool CompareOptions::IsValid(std::string* error) const {
   }
 }
 
-bool ErrorGrew(double error_base, double error_now, double threshold) {
+double ErrorFloor(double tolerance) {
+  if (!(tolerance > 0) || !std::isfinite(tolerance)) return kRoundingErrorFloor;
+  return std::max(kToleranceFloorFactor * tolerance, kRoundingErrorFloor);
+}
+
+bool ErrorGrew(double error_base, double error_now, double threshold, double floor) {
   if (std::isnan(error_now)) return !std::isnan(error_base);
   if (std::isnan(error_base)) return false;  // NaN -> number is an improvement
-  return error_now > error_base * (1 + threshold) + kErrorFloor;
+  return error_now > std::max(error_base, floor) * (1 + threshold);
 }
 
 TimeTrend TrendOf(double ratio, double noise) {

@@ -1,13 +1,21 @@
 // SPDX-License-Identifier: MIT
-// `jointbench compare BASE NEW` (DESIGN.md §6): the accuracy and status regressions of a results
-// folder against a baseline, and its time ratios.
+// `jointbench compare BASE NEW`: the accuracy and status regressions of a results folder
+// against a baseline, and its time ratios.
 //
 // Contract. Rows are matched by RunRow::Key() (case, solver, elements, tolerance). A matched
 // row REGRESSES when
-//   - its error grew beyond the relative threshold R:  error_new > error_base (1 + R) + 1e-15
-//     (an absolute floor of 1e-15 so that exact zeros do not flag rounding), or NEW's error is
-//     NaN where BASE's was a number; or
+//   - its error grew beyond the relative threshold R above the row's error floor F:
+//       error_new > (1 + R) max(error_base, F),
+//     or NEW's error is NaN where BASE's was a number; or
 //   - it converged in BASE and does not converge in NEW.
+// The error floor of a row with solver tolerance t is
+//       F = max(10 t, 1e-14)          (ErrorFloor)
+// Errors at or below F count as equal: a solver stops anywhere its convergence measure is below
+// t, so the error of a converged run moves by about t with the machine, the compiler and the
+// solver (up to 1.3 t between the solvers of the quick suite at one case, mesh and tolerance);
+// 10 t covers that. 1e-14 (about 45 ulps of 1) is the rounding floor of the relative errors at
+// any tolerance. So 3e-15 -> 7e-15 at t = 1e-10 is equal, while 1e-12 -> 2e-9 at t = 1e-10 and
+// 1e-4 -> 1.2e-4 (above any floor) regress.
 // A row of BASE absent from NEW is MISSING, which fails like a regression; a row only in NEW is
 // ADDED, reported and never a failure. Times never fail: the ratio NEW wall_seconds / BASE
 // wall_seconds (both medians, RunRow) is reported per row with its geometric mean, and a ratio
@@ -34,6 +42,7 @@ enum class TimeTrend { kNoise, kSlower, kFaster, kUnknown };  // kUnknown: a tim
 
 struct RowComparison {
   RunRow base, now;
+  double error_floor = 0;  // ErrorFloor(base.tolerance)
   bool error_grew = false;
   bool lost_convergence = false;
   double time_ratio = 0;  // now.wall_seconds / base.wall_seconds; NaN when kUnknown
@@ -54,8 +63,14 @@ struct Comparison {
   bool Failed() const { return regressed_rows > 0 || !missing.empty(); }
 };
 
-// True when `error_now` grew beyond `threshold` relative to `error_base` (see the contract).
-bool ErrorGrew(double error_base, double error_now, double threshold);
+// The relative rounding floor of errors, and the floor's multiple of the solver tolerance.
+constexpr double kRoundingErrorFloor = 1e-14;
+constexpr double kToleranceFloorFactor = 10;
+// F = max(10 tolerance, 1e-14); 1e-14 alone for a tolerance that is not a positive number.
+double ErrorFloor(double tolerance);
+// True when `error_now` grew beyond `threshold` relative to max(error_base, floor) (see the
+// contract).
+bool ErrorGrew(double error_base, double error_now, double threshold, double floor);
 // The trend of a time ratio given the noise T.
 TimeTrend TrendOf(double ratio, double noise);
 

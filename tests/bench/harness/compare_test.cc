@@ -34,16 +34,66 @@ Outcome Compare(const std::string& base, const std::string& now, CompareOptions 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 TEST(Compare, ErrorGrowthTestFollowsTheThreshold) {
-  EXPECT_FALSE(ErrorGrew(1e-6, 1.09e-6, 0.1));
-  EXPECT_TRUE(ErrorGrew(1e-6, 1.11e-6, 0.1));
-  EXPECT_TRUE(ErrorGrew(1e-6, 1.11e-6, 0.05));
-  EXPECT_FALSE(ErrorGrew(1e-6, 1.11e-6, 0.2));
-  EXPECT_FALSE(ErrorGrew(1e-6, 1e-9, 0.0));  // an improvement
-  EXPECT_FALSE(ErrorGrew(0.0, 5e-16, 0.1));  // below the absolute floor 1e-15
-  EXPECT_TRUE(ErrorGrew(0.0, 5e-15, 0.1));
-  EXPECT_TRUE(ErrorGrew(1e-6, kNaN, 0.1));  // NaN where BASE had a number
-  EXPECT_FALSE(ErrorGrew(kNaN, kNaN, 0.1));
-  EXPECT_FALSE(ErrorGrew(kNaN, 1e-3, 0.1));
+  const double f = ErrorFloor(0);  // the rounding floor only
+  EXPECT_EQ(f, 1e-14);
+  EXPECT_FALSE(ErrorGrew(1e-6, 1.09e-6, 0.1, f));
+  EXPECT_TRUE(ErrorGrew(1e-6, 1.11e-6, 0.1, f));
+  EXPECT_TRUE(ErrorGrew(1e-6, 1.11e-6, 0.05, f));
+  EXPECT_FALSE(ErrorGrew(1e-6, 1.11e-6, 0.2, f));
+  EXPECT_FALSE(ErrorGrew(1e-6, 1e-9, 0.0, f));  // an improvement
+  EXPECT_FALSE(ErrorGrew(0.0, 5e-15, 0.1, f));  // below the rounding floor 1e-14
+  EXPECT_TRUE(ErrorGrew(0.0, 2e-14, 0.1, f));
+  EXPECT_TRUE(ErrorGrew(1e-6, kNaN, 0.1, f));  // NaN where BASE had a number
+  EXPECT_FALSE(ErrorGrew(kNaN, kNaN, 0.1, f));
+  EXPECT_FALSE(ErrorGrew(kNaN, 1e-3, 0.1, f));
+}
+
+TEST(Compare, ErrorFloorIsTenTolerancesAndTheRoundingFloor) {
+  EXPECT_DOUBLE_EQ(ErrorFloor(1e-10), 1e-9);
+  EXPECT_DOUBLE_EQ(ErrorFloor(1e-6), 1e-5);
+  EXPECT_EQ(ErrorFloor(1e-16), 1e-14);  // the rounding floor below t = 1e-15
+  EXPECT_EQ(ErrorFloor(kNaN), 1e-14);
+  EXPECT_EQ(ErrorFloor(-1), 1e-14);
+  // At t = 1e-10: below the floor 1e-9 every error is equal, above it the threshold applies to
+  // max(base, floor).
+  const double f = ErrorFloor(1e-10);
+  EXPECT_FALSE(ErrorGrew(3e-15, 7e-15, 0.1, f));
+  EXPECT_FALSE(ErrorGrew(1e-12, 1.1e-9, 0.1, f));  // 1.1e-9 <= 1.1 max(1e-12, 1e-9)
+  EXPECT_TRUE(ErrorGrew(1e-12, 1.2e-9, 0.1, f));
+  EXPECT_TRUE(ErrorGrew(1e-12, 2e-9, 0.1, f));
+  EXPECT_TRUE(ErrorGrew(1e-4, 1.2e-4, 0.1, f));  // far above the floor: the threshold alone
+}
+
+// The rows of two machines: errors at rounding level that differ several times over, at a
+// tolerance far above them, compare equal; a change above the floor still fails.
+TEST(Compare, BelowTheFloorIsEqualAboveItRegresses) {
+  auto row = [](const std::string& c, int n, int index, double error, double tolerance) {
+    RunRow r = Row(c, n, index, error);
+    r.tolerance = tolerance;
+    return r;
+  };
+  const std::string base = WriteRuns(
+      FreshDir("base"), {row("stop", 8, 0, 3e-15, 1e-10), row("stop", 16, 1, 2.7e-16, 1e-6),
+                         row("pivot", 32, 2, 2.19e-6, 1e-6), row("arc", 8, 3, 1e-4, 1e-10)});
+  const std::string other_machine = WriteRuns(
+      FreshDir("other"), {row("stop", 8, 0, 7e-15, 1e-10), row("stop", 16, 1, 4.4e-7, 1e-6),
+                          row("pivot", 32, 2, 3.46e-6, 1e-6), row("arc", 8, 3, 1.04e-4, 1e-10)});
+  const Outcome same = Compare(base, other_machine);
+  EXPECT_EQ(same.status, 0) << same.out;
+  EXPECT_NE(same.out.find("0 regressed"), std::string::npos) << same.out;
+  const std::string regressed = WriteRuns(
+      FreshDir("regressed"), {row("stop", 8, 0, 5e-9, 1e-10), row("stop", 16, 1, 2e-5, 1e-6),
+                              row("pivot", 32, 2, 3.46e-6, 1e-6), row("arc", 8, 3, 1.2e-4, 1e-10)});
+  const Outcome r = Compare(base, regressed);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("3 regressed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("REGRESSED stop ceres-energy N=8 tol=1e-10: error 3.000e-15 -> 5.000e-09 "
+                       "(above x1.1 the error floor 1e-09)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("REGRESSED stop ceres-energy N=16"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("REGRESSED arc ceres-energy N=8"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("REGRESSED pivot"), std::string::npos) << r.out;
 }
 
 TEST(Compare, DetectsErrorGrowthBeyondTheThreshold) {
