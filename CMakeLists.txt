@@ -36,7 +36,7 @@ if(JB_ARCH)
   endif()
 endif()
 
-# Sanitizers and fuzzing (tools/sanitize.sh, issue 10): JB_SANITIZE builds everything with
+# Sanitizers and fuzzing (tools/sanitize.sh): JB_SANITIZE builds everything with
 # AddressSanitizer and UndefinedBehaviorSanitizer (UB is fatal); JB_FUZZ (clang) adds the
 # libFuzzer target jointbench_fuzz_scene and coverage-instruments the library for it.
 option(JB_SANITIZE "build with -fsanitize=address,undefined" OFF)
@@ -83,6 +83,18 @@ if(JB_MICRO_SOURCES AND NOT JB_SANITIZE)
 endif()
 
 enable_testing()
+# Test timeouts (ctest TIMEOUT, seconds): a hung test fails at its timeout instead of hanging
+# CI. Each value is several times the test's duration on 2 loaded cores, and a test's outcome
+# never depends on its speed below it (tests assert counts and events, not elapsed time):
+#   300   every unit test (gtest, one process per test; the slowest take about 30 s);
+#   1800  the `long` mesh sweeps;
+#   600   python.module, python.vtk (one pytest process per file);
+#   1200  python.figures (figures.py and latexmk, each bounded at 300 s inside the test).
+# The solvers' own time caps (600 s by default, Solver::Caps) are above the unit tests' timeout;
+# the tests that use a smaller one (the explicit flows' 8 s and 120 s) set an iteration cap that
+# decides first, or a time cap that must trip at the first check.
+set(JB_TEST_TIMEOUT 300)
+set(JB_LONG_TEST_TIMEOUT 1800)
 file(GLOB_RECURSE JB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
 add_executable(jointbench_tests ${JB_TEST_SOURCES})
 target_link_libraries(jointbench_tests PRIVATE jointbench_lib GTest::gtest GTest::gtest_main)
@@ -93,15 +105,19 @@ include(GoogleTest)
 # Tests whose name contains "Long" sweep meshes and are labelled `long`; CI runs `-LE long`.
 gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                     TEST_FILTER "-*Long*")
+                     TEST_FILTER "-*Long*"
+                     PROPERTIES TIMEOUT ${JB_TEST_TIMEOUT})
 gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                     TEST_FILTER "*Long*" TEST_SUFFIX ".long" PROPERTIES LABELS long)
+                     TEST_FILTER "*Long*" TEST_SUFFIX ".long"
+                     PROPERTIES LABELS long TIMEOUT ${JB_LONG_TEST_TIMEOUT})
 
-# The Python module (DESIGN.md §7, bench/python/module.cc) into build/python/, against Debian's
-# /usr/bin/python3 and pybind11-dev; its tests (tests/python, python3-pytest) run from ctest.
-# Not in the sanitizer build (an instrumented module cannot be loaded by an uninstrumented
-# interpreter).
+# The Python module (bench/python/module.cc) into build/python/, against Debian's
+# /usr/bin/python3 and pybind11-dev; its tests (tests/python, python3-pytest) run from ctest, one
+# entry per file (python.module for test_module.py, ...). Not in the sanitizer build (an
+# instrumented module cannot be loaded by an uninstrumented interpreter).
+# pytest -rs lists every skip with its reason; JB_NO_SKIP=1 (set by .ci/run) makes a skip fail
+# (tests/python/conftest.py).
 option(JB_PYTHON "build the Python module (needs pybind11-dev, python3-dev)" ON)
 if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python of the module")
@@ -113,12 +129,17 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
     target_link_libraries(jointbench_python PRIVATE jointbench_lib)
     set_target_properties(jointbench_python PROPERTIES OUTPUT_NAME jointbench
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-    add_test(NAME python.module
-             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                     ${CMAKE_SOURCE_DIR}/tests/python
-             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-    set_tests_properties(python.module PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;JB_BINARY=$<TARGET_FILE:jointbench>")
+    foreach(entry module:600 figures:1200 vtk:600)
+      string(REPLACE ":" ";" entry "${entry}")
+      list(GET entry 0 name)
+      list(GET entry 1 timeout)
+      add_test(NAME python.${name}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider
+                       ${CMAKE_SOURCE_DIR}/tests/python/test_${name}.py
+               WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+      set_tests_properties(python.${name} PROPERTIES TIMEOUT ${timeout}
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;JB_BINARY=$<TARGET_FILE:jointbench>")
+    endforeach()
   else()
     message(WARNING "JB_PYTHON: pybind11-dev or python3-dev missing (tools/install-deps.sh "
                     "installs them); the Python module is not built")
