@@ -88,7 +88,7 @@ enable_testing()
 # never depends on its speed below it (tests assert counts and events, not elapsed time):
 #   300   every unit test (gtest, one process per test; the slowest take about 30 s);
 #   1800  the `long` mesh sweeps;
-#   600   python.module, python.vtk (one pytest process per file);
+#   600   python.module, python.vtk, python.atomic_writes (one pytest process per file);
 #   1200  python.figures (figures.py and latexmk, each bounded at 300 s inside the test).
 # The solvers' own time caps (600 s by default, Solver::Caps) are above the unit tests' timeout;
 # the tests that use a smaller one (the explicit flows' 8 s and 120 s) set an iteration cap that
@@ -98,9 +98,16 @@ set(JB_LONG_TEST_TIMEOUT 1800)
 file(GLOB_RECURSE JB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
 add_executable(jointbench_tests ${JB_TEST_SOURCES})
 target_link_libraries(jointbench_tests PRIVATE jointbench_lib GTest::gtest GTest::gtest_main)
+# libjb_write_stall.so (tests/support/write_stall.cc): preloaded into a writer so that a test
+# can kill or signal it in the middle of a write. Built without the sanitizer and fuzzer flags:
+# it is loaded into processes of either kind.
+add_library(jb_write_stall MODULE tests/support/write_stall.cc)
+set_property(TARGET jb_write_stall PROPERTY COMPILE_OPTIONS "")
+set_property(TARGET jb_write_stall PROPERTY LINK_OPTIONS "")
+target_link_libraries(jb_write_stall PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(jointbench_tests PRIVATE
-  JB_BINARY="$<TARGET_FILE:jointbench>")
-add_dependencies(jointbench_tests jointbench)
+  JB_BINARY="$<TARGET_FILE:jointbench>" JB_WRITE_STALL="$<TARGET_FILE:jb_write_stall>")
+add_dependencies(jointbench_tests jointbench jb_write_stall)
 include(GoogleTest)
 # Tests whose name contains "Long" sweep meshes and are labelled `long`; CI runs `-LE long`.
 gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
@@ -129,7 +136,7 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
     target_link_libraries(jointbench_python PRIVATE jointbench_lib)
     set_target_properties(jointbench_python PROPERTIES OUTPUT_NAME jointbench
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-    foreach(entry module:600 figures:1200 vtk:600)
+    foreach(entry module:600 figures:1200 vtk:600 atomic_writes:600)
       string(REPLACE ":" ";" entry "${entry}")
       list(GET entry 0 name)
       list(GET entry 1 timeout)
@@ -138,7 +145,7 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
                        ${CMAKE_SOURCE_DIR}/tests/python/test_${name}.py
                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
       set_tests_properties(python.${name} PROPERTIES TIMEOUT ${timeout}
-        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;JB_BINARY=$<TARGET_FILE:jointbench>")
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;JB_BINARY=$<TARGET_FILE:jointbench>;JB_WRITE_STALL=$<TARGET_FILE:jb_write_stall>")
     endforeach()
   else()
     message(WARNING "JB_PYTHON: pybind11-dev or python3-dev missing (tools/install-deps.sh "
