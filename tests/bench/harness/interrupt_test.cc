@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Nothing lost (issue 10, item 5): a `jointbench run` stopped by SIGTERM or SIGINT (sent by this
-// test while it runs) exits 130 and leaves a runs.csv that reads back; `--resume` completes it,
-// and the accuracy columns of every row equal those of an uninterrupted run. A runs.csv whose
-// last line was cut mid-write is resumed without gluing the next row onto the fragment.
+// Nothing lost: a `jointbench run` stopped by SIGTERM or SIGINT (sent by this test while the run
+// is held inside the write of a row) exits 130 and leaves a runs.csv that reads back; `--resume`
+// completes it, and the accuracy columns of every row equal those of an uninterrupted run. A
+// runs.csv whose last line was cut mid-write is resumed without gluing the next row onto the
+// fragment.
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "bench/harness/run_row.h"
+#include "tests/support/stalled_process.h"
 
 namespace jb {
 namespace {
@@ -21,7 +24,10 @@ solvers: [ceres-energy, newton-rtr]
 meshes: [8, 16, 32, 64, 128, 256]
 tolerances: [1.0e-6, 1.0e-8, 1.0e-10]
 repetitions: 3
+max_seconds: 1.0e+6
 )";
+// max_seconds: no time cap (the suite default is 30 s a run), so that the iteration caps alone
+// decide each row, and the rows of the interrupted and the full run are equal on any load.
 
 std::string Dir(const std::string& name) {
   const std::string d = ::testing::TempDir() + "jb_interrupt_" + name;
@@ -57,18 +63,23 @@ TEST(Interrupt, SignalLeavesAValidCsvThatResumeCompletes) {
   const std::string full = base + "/full";
   ASSERT_EQ(Shell(exe + " run " + suite + " --out " + full + " >/dev/null 2>&1"), 0);
   const std::vector<RunRow> want = ReadRunsCsv(full + "/runs.csv");
-  for (const char* sig : {"TERM", "INT"}) {
-    const std::string out = base + "/cut_" + sig;
-    // Start, wait for three rows, send the signal, collect the exit status.
-    const std::string cmd = exe + " run " + suite + " --out " + out + " >/dev/null 2>&1 & pid=$!; " +
-                            "while [ ! -f " + out + "/runs.csv ] || [ $(wc -l < " + out +
-                            "/runs.csv) -lt 4 ]; do sleep 0.02; done; kill -" + sig +
-                            " $pid; wait $pid; exit $?";
-    EXPECT_EQ(Shell(cmd), 130) << sig;
+  for (const int sig : {SIGTERM, SIGINT}) {
+    const std::string name = sig == SIGTERM ? "TERM" : "INT";
+    const std::string out = base + "/cut_" + name;
+    // The run stops inside the write of its fourth row (header and three rows written before,
+    // tests/support/write_stall.cc); the signal reaches it there, in the middle of the suite
+    // whatever the machine's speed. The handler runs in the writing thread; the row completes.
+    testing::StalledProcess p({exe, "run", suite, "--out", out}, out + "/runs.csv", 4,
+                              base + "/stalled_" + name);
+    ASSERT_TRUE(p.WaitForStall()) << name << ": " << p.Describe();
+    ASSERT_TRUE(p.SignalStalledThread(sig)) << name;
+    const int status = p.Reap();
+    ASSERT_TRUE(WIFEXITED(status)) << name << ": " << p.Describe();
+    EXPECT_EQ(WEXITSTATUS(status), 130) << name;
     const std::vector<RunRow> partial = ReadRunsCsv(out + "/runs.csv");  // reads back
-    EXPECT_GE(partial.size(), 3u) << sig;
-    EXPECT_LT(partial.size(), want.size()) << sig;
-    ASSERT_EQ(Shell(exe + " run " + suite + " --resume " + out + " >/dev/null 2>&1"), 0) << sig;
+    EXPECT_EQ(partial.size(), 4u) << name;  // one job: the stalled row was the last
+    EXPECT_LT(partial.size(), want.size()) << name;
+    ASSERT_EQ(Shell(exe + " run " + suite + " --resume " + out + " >/dev/null 2>&1"), 0) << name;
     ExpectSameAccuracy(ReadRunsCsv(out + "/runs.csv"), want);
   }
 }
