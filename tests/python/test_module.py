@@ -1,13 +1,13 @@
 # SPDX-License-Identifier: MIT
-"""The Python module (DESIGN.md section 7, bench/python/module.cc) against the command line.
+"""The Python module (bench/python/module.cc) against the command line.
 
 Run by ctest (test `python.module`) with PYTHONPATH=build/python and JB_BINARY set:
   * solve: the result equals `jointbench solve --json` key for key (times excepted), for two
     solvers, and tip_position / nodes agree with that JSON;
   * bad scenes raise SceneError with the command line's FILE:LINE: key message; bad options
     raise ValueError with the command line's message; unknown keywords TypeError;
-  * scenes are immutable; the GIL is released during a solve; SIGINT interrupts a long solve
-    with KeyboardInterrupt within seconds;
+  * scenes are immutable; the GIL is released during a solve (another thread runs Python code
+    while it runs, counted by events); SIGINT interrupts a running solve with KeyboardInterrupt;
   * critical equals pi^2/4 for the Euler column (closed form), path equals `path --csv`,
     run_suite(quick=True) equals `run --quick` in every accuracy column;
   * paper/pivot_sweep.py runs and writes its figure.
@@ -16,10 +16,10 @@ import csv
 import json
 import math
 import os
+import select
 import signal
 import subprocess
 import sys
-import threading
 import time
 
 import numpy as np
@@ -147,49 +147,101 @@ def test_scene_is_immutable():
         scene.beams = []
 
 
+# The GIL test's child. A worker thread solves with verbose output on fd 2, which is a one-page
+# pipe read by the main thread: the solve cannot run more than a page of iteration lines ahead of
+# the main thread's reading, so it cannot end (it needs ~1800 iterations, and its cap is 1e5)
+# until the main thread, a second Python thread, has read five iteration lines (each read is
+# Python code that needs the GIL: a tick) and cancelled it with SIGINT. If the solve held the
+# GIL, the main thread could not run until the solve had returned: no tick while it runs, and
+# the solve blocks on the full pipe (the parent's timeout then fails the test: 1 s is usual).
+GIL_CHILD = r"""
+import fcntl, json, os, signal, sys, threading
+import jointbench
+scene = jointbench.load_scene(sys.argv[1])
+r, w = os.pipe()
+fcntl.fcntl(w, fcntl.F_SETPIPE_SZ, 4096)
+saved = os.dup(2)
+os.dup2(w, 2)
+os.close(w)
+outcome = {}
+def solve():
+    try:
+        jointbench.solve(scene, solver="ceres-energy", elements=1024, max_iterations=100000,
+                         verbose=True)
+        outcome["end"] = "returned"
+    except KeyboardInterrupt:
+        outcome["end"] = "interrupted"
+    finally:
+        os.dup2(saved, 2)  # closes the pipe's write end: the reader sees its end
+worker = threading.Thread(target=solve)
+worker.start()
+ticks, text = 0, b""
+while text.count(b"  iteration ") < 5:
+    chunk = os.read(r, 4096)
+    if not chunk:
+        break  # the solve ended by itself
+    ticks += 1
+    text += chunk
+in_progress = "end" not in outcome  # read by this thread while the solve runs
+os.kill(os.getpid(), signal.SIGINT)  # the solve's handler: a cancel
+while os.read(r, 65536):
+    pass
+worker.join()
+print(json.dumps({"ticks": ticks, "lines": text.count(b"  iteration "),
+                  "in_progress": in_progress, "end": outcome.get("end")}))
+"""
+
+
 def test_gil_is_released_during_a_solve():
-    scene = jointbench.load_scene(SLENDER)
-    done = threading.Event()
-
-    def work():
-        jointbench.solve(scene, solver="ceres-energy", elements=256, max_iterations=100)
-        done.set()
-
-    t = threading.Thread(target=work)
-    t0 = time.perf_counter()
-    t.start()
-    ticks = 0
-    while not done.is_set():
-        ticks += 1
-        time.sleep(0.001)
-    t.join()
-    elapsed = time.perf_counter() - t0
-    # With the GIL held the loop could not run while the solve does (1-2 ticks); released, it
-    # ticks every millisecond or so (fewer on a loaded machine, never as few as 20 in 0.3 s).
-    assert elapsed > 0.3, "the solve was too short to tell"
-    assert ticks >= 20, (ticks, elapsed)
+    try:
+        p = subprocess.run([sys.executable, "-c", GIL_CHILD, SLENDER], capture_output=True,
+                           text=True, env=dict(os.environ), timeout=120)
+    except subprocess.TimeoutExpired:
+        pytest.fail("no end in 120 s: the solve blocks on its full stderr pipe, whose reader "
+                    "thread cannot run: the solve holds the GIL")
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    # Five iteration lines read by the other thread while the solve ran, then its cancel ended
+    # the solve: both threads ran Python code concurrently with the solve.
+    assert d["lines"] >= 5 and d["ticks"] >= 1, d
+    assert d["in_progress"] and d["end"] == "interrupted", d
 
 
 def test_sigint_interrupts_a_long_solve():
+    # The child solves with verbose output: its first iteration line (on stderr) shows that the
+    # solve, and its SIGINT handler, are running. Uninterrupted, it would run to its cap of 1e5
+    # iterations (hours); interrupted, it returns at its next iteration.
     code = (
         "import jointbench, sys\n"
         f"s = jointbench.load_scene({SLENDER!r})\n"
-        "print('solving', flush=True)\n"
         "try:\n"
-        "    jointbench.solve(s, solver='ceres-energy', elements=2048)\n"
+        "    jointbench.solve(s, solver='ceres-energy', elements=2048, max_iterations=100000,\n"
+        "                     verbose=True)\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted', flush=True); sys.exit(7)\n"
         "print('finished', flush=True)\n")
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
-                         env=dict(os.environ))
-    assert p.stdout.readline().strip() == "solving"
-    time.sleep(1.0)
-    p.send_signal(signal.SIGINT)
-    # Uninterrupted, this solve runs to its 2000-iteration cap (minutes): an interrupted one
-    # returns at its next iteration.
-    out, _ = p.communicate(timeout=60)
-    assert p.returncode == 7, out
-    assert "interrupted" in out
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, env=dict(os.environ))
+    try:
+        # Bounded: the loop ends at the first iteration line, at the child's end (EOF), or at a
+        # deadline that only a hung child reaches.
+        seen, deadline = b"", time.monotonic() + 240
+        while b"  iteration " not in seen:
+            left = deadline - time.monotonic()
+            assert left > 0, f"no iteration line within 240 s: {seen[-2000:]!r}"
+            ready, _, _ = select.select([p.stderr], [], [], left)
+            if ready:
+                chunk = os.read(p.stderr.fileno(), 65536)
+                assert chunk, f"the child ended before iterating: {seen[-2000:]!r}"
+                seen += chunk
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=240)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == 7, (out, err[-2000:])
+    assert b"interrupted" in out
 
 
 def test_critical_is_euler(tmp_path):
