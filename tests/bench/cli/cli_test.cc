@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The command-line contract (DESIGN.md §5): exit status 0/1/2, the JSON keys, and no output
-// file on bad input.
+// The command-line contract: exit status 0 (converged), 1 (not converged), 2 (bad input), the
+// JSON keys, and no output file on bad input.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -103,13 +103,23 @@ TEST(Cli, UnknownSolverIsBadInput) {
 TEST(Cli, FlowOptionsAreValidatedAndTheStiffnessMetricIsH1s) {
   const std::string scene = JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 4 ";
   EXPECT_EQ(Jointbench("solve " + scene + "--solver gradient-flow-h1 --metric stiffness").status, 0);
-  // The explicit l2 flow takes ~N^2 steps (1.2e5 at N = 4 to 1e-6: 3.5 s, near its 8 s cap
-  // under the sanitizers; two elements per beam to 1e-4 took 14800 steps, 0.17 s, and 9.4 s
-  // under the sanitizers on a loaded machine, past the cap); one element per beam takes 1300
-  // steps, 0.02 s.
+  // The explicit l2 flow is accepted and runs to an iteration cap: exit 1, status
+  // max_iterations after exactly 50 steps. (Run to convergence it would race its 8 s time cap on
+  // a loaded machine; its convergence is tested in tests/solvers/gradient_flow_test.cc without
+  // a time cap.)
+  const std::string json = ::testing::TempDir() + "jb_cli_explicit_" + std::to_string(::getpid()) +
+                           ".json";
   EXPECT_EQ(Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 1 "
-                       "--solver gradient-flow-l2 --integrator explicit --tolerance 1e-4").status,
-            0);
+                       "--solver gradient-flow-l2 --integrator explicit --max-iterations 50 "
+                       "--json " + json).status,
+            1);
+  {
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["solver"]["status"], "max_iterations");
+    EXPECT_EQ(j["solver"]["iterations"], 50);
+  }
+  std::remove(json.c_str());
   const CliRun l2 = Jointbench("solve " + scene + "--solver gradient-flow-l2 --metric stiffness");
   EXPECT_EQ(l2.status, 2);
   EXPECT_NE(l2.err.find("option of gradient-flow-h1"), std::string::npos) << l2.err;

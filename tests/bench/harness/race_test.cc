@@ -6,8 +6,9 @@
 //   * RaceSuite's methods are every solver x kinematics x extrapolation, each label unique;
 //   * `jointbench race --quick` writes race.md equal to RaceTable of its own runs.csv, one row
 //     per case and accuracy level of its summary.json, and figures.py --reference draws
-//     race.pdf|png; with the helicoidal kinematics (exact for a circle of constant curvature:
-//     one element holds the whole arc) the roll-up reaches 1e-10 at N = 1.
+//     race.pdf|png; with the helicoidal kinematics (exact for a circle of constant curvature)
+//     the roll-up reaches 1e-10 at N = 1, so that level has a winner (which one depends on the
+//     machine's timings and is not asserted).
 #include "bench/harness/race.h"
 
 #include <cstdio>
@@ -111,7 +112,18 @@ TEST(Race, QuickRaceWritesItsTableAndFigure) {
     }
   EXPECT_TRUE(std::filesystem::exists(out + "/figures/race.pdf"));
   EXPECT_TRUE(std::filesystem::exists(out + "/figures/race.png"));
-  EXPECT_NE(Line(md, "| pure-bending-72 | 1e-10 | newton-rtr+helicoidal | 1 |"), "") << md;
+  // Which method wins a level depends on the machine's timings (the choice itself is tested on
+  // fixed rows above); what does not: the helicoidal kinematics is exact for the circle, so
+  // newton-rtr+helicoidal reaches 1e-10 at N = 1, and so the level has a winner.
+  bool exact_at_one = false;
+  for (const RunRow& r : ReadRunsCsv(out + "/runs.csv"))
+    if (r.case_name == "pure-bending-72" && r.solver == "newton-rtr+helicoidal" &&
+        r.elements == 1 && r.Converged() && r.error <= 1e-10)
+      exact_at_one = true;
+  EXPECT_TRUE(exact_at_one);
+  const std::string winner = Line(md, "| pure-bending-72 | 1e-10 |");
+  EXPECT_NE(winner, "") << md;
+  EXPECT_EQ(winner.find("(none)"), std::string::npos) << winner;
 }
 
 }  // namespace

@@ -76,7 +76,9 @@ Outcome Solve(const Problem& p, const Solver& solver, double tolerance, int max_
   SolverOptions o;
   o.tolerance = tolerance;
   o.max_iterations = max_iterations;
-  o.max_seconds = 600;  // the explicit l2 default (8 s) is for users, not for a loaded CI
+  // No time cap (the explicit l2 default, 8 s, is for users): the iteration cap decides, on any
+  // machine and load; ctest's TIMEOUT bounds the test.
+  o.max_seconds = 1e9;
   o.record_trajectory = trajectory;
   o.integrator = integrator;
   o.metric = metric;
