@@ -103,7 +103,9 @@ double DirectEnergy(const Problem& p, const VecX& x) {
 
 TEST_P(ProblemTest, SumOfSquaresEqualsDirectEnergy) {
   Problem p(GetParam().scene);
-  if (!HasSquaresForm(p, nullptr)) GTEST_SKIP() << "no sum-of-squares form";
+  // Every scene of the coverage set has one (a scene without would be a failure, not a skip).
+  std::string why;
+  ASSERT_TRUE(HasSquaresForm(p, &why)) << why;
   for (unsigned seed = 1; seed <= 5; ++seed) {
     VecX x = RandomConfiguration(p, 0.2, seed);
     double sos = 0;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Every analytic case with every solver that applies, at two meshes: the error bound and the
-// observed order of convergence, within [1.8, 2.3] for the midpoint rule; an exact-at-any-N
-// case is asserted below 1e-10 instead (issue 4).
+// Every analytic case with every solver, at two meshes: the error bound and the observed order
+// of convergence, within [1.8, 2.3] for the midpoint rule; an exact-at-any-N case is asserted
+// below 1e-10 instead. Each case must apply to each solver (a case the solver calls invalid
+// input fails).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -38,7 +39,8 @@ TEST_P(AnalyticCaseTest, ErrorAndObservedOrder) {
   double err[2];
   for (int i = 0; i < 2; ++i) {
     const CaseOutcome out = c->Run(*solver, o, meshes[i]);
-    if (!out.applicable) GTEST_SKIP() << out.report.message;
+    // Every case applies to every solver: invalid input here is a failure, not a skip.
+    ASSERT_TRUE(out.applicable) << "invalid input: " << out.report.message;
     ASSERT_TRUE(out.report.converged()) << out.report.FullReport();
     err[i] = out.error;
     std::printf("[%s %s N=%d] error %.3e, %d iterations\n", c->Name().c_str(),
