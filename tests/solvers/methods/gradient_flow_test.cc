@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// gradient-flow-l2 and gradient-flow-h1 (DESIGN.md §3.3) against independent expectations:
+// gradient-flow-l2 and gradient-flow-h1 (design: docs/design.md) against independent expectations:
 //   * the metric: G and G^{-1} are inverse, G is symmetric positive definite, and in h1 a
 //     rigid turn of the chain downstream of a pivot costs only the joint's weight;
 //   * both flows reach the equilibrium of ceres-energy on a two-link pivot chain;
