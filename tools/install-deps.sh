@@ -8,6 +8,12 @@
 #   --slurm       also Slurm (slurm-wlm: slurmctld, slurmd, the client commands) and munge, for
 #                 tools/slurm-local.sh; the packages' own services are not started during the
 #                 installation (tools/slurm-local.sh starts private daemons)
+#   --paper       also latexmk and the smallest TeX Live that builds paper/jointbench.tex
+#                 (tests/python/test_figures.py): texlive-latex-base (pdflatex, the T1 EC fonts,
+#                 geometry, graphicx, inputenc) and texlive-latex-recommended (booktabs); about
+#                 90 s and 250 MB
+#   --ci          everything .ci/run needs, so that no test skips there: --sanitizers --slurm
+#                 --paper
 set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libceres-dev libgsl-dev libgtest-dev
           libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev python3-matplotlib
@@ -17,7 +23,11 @@ for arg in "$@"; do
   case "$arg" in
     --sanitizers) packages+=(clang libclang-rt-dev) ;;
     --slurm) packages+=(slurm-wlm slurmctld slurmd slurm-client munge); slurm=1 ;;
-    *) echo "install-deps: unknown flag '$arg' (expected --sanitizers, --slurm)" >&2; exit 2 ;;
+    --paper) packages+=(latexmk texlive-latex-base texlive-latex-recommended) ;;
+    --ci) packages+=(clang libclang-rt-dev slurm-wlm slurmctld slurmd slurm-client munge latexmk
+                     texlive-latex-base texlive-latex-recommended); slurm=1 ;;
+    *) echo "install-deps: unknown flag '$arg' (expected --sanitizers, --slurm, --paper, --ci)" >&2
+       exit 2 ;;
   esac
 done
 missing=()
