@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The sanitizer and fuzzing job of CI (issue 10):
+# The sanitizer and fuzzing job of CI:
 #   1. builds the library, the command line, the tests and the libFuzzer target with clang,
 #      AddressSanitizer and UndefinedBehaviorSanitizer (undefined behaviour is fatal) in
 #      ./build-san (Release, so that the test suite stays within CI's time);
@@ -22,7 +22,11 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # sanitizers: the quick race, the signal-and-resume runs, the N = 1e4 measure, the explicit
 # flows' step counts) run in the Release job only.
 heavy='Race.QuickRace|Interrupt.SignalLeaves|ConvergenceMeasure.CertifiesStiff|GradientFlow.H1IterationCount'
-ctest --test-dir build-san --output-on-failure -j"$(nproc)" -LE long -E "$heavy"
+# The atomic-write tests check the file protocol of the Release binary with a preloaded write()
+# (tests/support/write_stall.cc); under ASan write() is the sanitizer's interceptor first, which
+# is not what they test.
+protocol='AtomicWrite\.'
+ctest --test-dir build-san --output-on-failure -j"$(nproc)" -LE long -E "$heavy|$protocol"
 corpus=build-san/fuzz-corpus
 rm -rf "$corpus" build-san/fuzz-artifacts
 mkdir -p "$corpus" build-san/fuzz-artifacts
