@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# bench/slurm_suite.sh, for real, on a single-node Slurm started on this machine (issue 12).
+# bench/slurm_suite.sh, for real, on a single-node Slurm started on this machine.
 #
 #   bash tools/slurm-local.sh
 #
 # Contract:
 # 1. Installs what is missing (tools/install-deps.sh --slurm: slurm-wlm, munge). When that
-#    fails, prints "slurm-local: SKIPPED: <reason>" and exits 0 if JB_SLURM_OPTIONAL=1, else 1.
+#    fails, prints "slurm-local: SKIPPED: <reason>" and exits 0 if JB_SLURM_OPTIONAL=1 (for a
+#    developer's machine without apt), else 1 (CI: .ci/run does not set it, a skip fails).
 # 2. Starts munged, slurmctld and slurmd as private daemons of this script, everything (munge
 #    key and socket, slurm.conf, state, spool, logs, pids) in one mktemp -d folder; free ports;
 #    one node (this host: nproc CPUs, its memory), partition `debug`. The system's Slurm and
