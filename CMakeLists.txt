@@ -86,7 +86,10 @@ enable_testing()
 # Test timeouts (ctest TIMEOUT, seconds): a hung test fails at its timeout instead of hanging
 # CI. Each value is several times the test's duration on 2 loaded cores, and a test's outcome
 # never depends on its speed below it (tests assert counts and events, not elapsed time):
-#   300   every unit test (gtest, one process per test; the slowest take about 30 s);
+#   300   every unit test (gtest, one process per test) but the heavy ones below; the slowest
+#         took 23 s with `ctest -j2` beside two busy loops on 2 cores;
+#   900   the four heavy end-to-end tests (JB_HEAVY_TESTS: the quick race, the signal-and-resume
+#         runs, the N = 1e4 measure, the flows' step counts): 75 to 180 s in that run;
 #   1800  the `long` mesh sweeps;
 #   600   python.module, python.vtk, python.atomic_writes (one pytest process per file);
 #   1200  python.figures (figures.py and latexmk, each bounded at 300 s inside the test).
@@ -94,7 +97,9 @@ enable_testing()
 # the tests that use a smaller one (the explicit flows' 8 s and 120 s) set an iteration cap that
 # decides first, or a time cap that must trip at the first check.
 set(JB_TEST_TIMEOUT 300)
+set(JB_HEAVY_TEST_TIMEOUT 900)
 set(JB_LONG_TEST_TIMEOUT 1800)
+set(JB_HEAVY_TESTS "Race.QuickRace*:Interrupt.SignalLeaves*:ConvergenceMeasure.CertifiesStiff*:GradientFlow.H1IterationCount*")
 file(GLOB_RECURSE JB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
 add_executable(jointbench_tests ${JB_TEST_SOURCES})
 target_link_libraries(jointbench_tests PRIVATE jointbench_lib GTest::gtest GTest::gtest_main)
@@ -112,8 +117,12 @@ include(GoogleTest)
 # Tests whose name contains "Long" sweep meshes and are labelled `long`; CI runs `-LE long`.
 gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                     TEST_FILTER "-*Long*"
+                     TEST_FILTER "-*Long*:${JB_HEAVY_TESTS}"
                      PROPERTIES TIMEOUT ${JB_TEST_TIMEOUT})
+gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     TEST_FILTER "${JB_HEAVY_TESTS}"
+                     PROPERTIES TIMEOUT ${JB_HEAVY_TEST_TIMEOUT})
 gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      TEST_FILTER "*Long*" TEST_SUFFIX ".long"
