@@ -64,6 +64,8 @@ def results(tmp_path_factory):
     """The committed fixture's runs.csv with its tables and figures, written once whole."""
     out = tmp_path_factory.mktemp("results")
     shutil.copy(FIXTURE, out / "runs.csv")
+    # paper/ reads the orders and cheapest runs from summary.json, written beside runs.csv.
+    shutil.copy(os.path.join(os.path.dirname(FIXTURE), "summary.json"), out / "summary.json")
     p = subprocess.run([BINARY, "figures", str(out)], capture_output=True, text=True,
                        timeout=300)
     assert p.returncode == 0, p.stderr
