@@ -20,11 +20,10 @@ find_package(benchmark REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # The tangent stiffness is forward-mode AD over 12 directions (models/tangent_model.h), whose
-# Jet arithmetic wants vector units: an element stiffness takes 5.2 us without, 3.1 us with
-# x86-64-v3 (AVX2, FMA: any x86-64 from about 2015 on), 2.6 us with -march=native on this
-# AVX-512 machine kind (bench/micro/stiffness_benchmark.cc, paired runs). The default stays
-# portable across machines of that level; -DJB_ARCH=native for the build machine's own, and
-# -DJB_ARCH= for the compiler's default.
+# Jet arithmetic wants vector units: x86-64-v3 (AVX2, FMA: any x86-64 from about 2015 on) by
+# default, portable across machines of that level; -DJB_ARCH=native for the build machine's own,
+# -DJB_ARCH= for the compiler's default. What each level buys is measured by
+# bench/micro/stiffness_benchmark.cc (docs/performance.md).
 set(JB_ARCH "x86-64-v3" CACHE STRING "-march= level (x86-64-v3, native, or empty)")
 if(JB_ARCH)
   include(CheckCXXCompilerFlag)

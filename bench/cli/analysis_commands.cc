@@ -124,7 +124,8 @@ void RegisterAnalysisCommands(CLI::App& app) {
                    "time = load factor)");
   path->add_option("--elements", pa->path.elements_override, "override every beam's count");
   path->add_option("--imperfection", pa->path.imperfection,
-                   "start displaced along the linearised buckling mode by EPS * L");
+                   "add dead nodal forces along the linearised buckling mode, of total size EPS * F_s "
+                   "(F_s the scene's load scale), scaled with the load factor");
   pa->flags.Add(path);
   path->callback([pa] { CommandStatus() = RunPath(*pa); });
 }
