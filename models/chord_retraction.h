@@ -8,7 +8,7 @@
 // EA |omega|^4 |c| / 8 per element, absent from the quadratic model: with EA L^2 / EI large
 // a trust region only takes rotations up to ~ sqrt(8 EI / (EA h^2)), where that stretch
 // matches the bending terms EI omega^2 / h of the model (the step counts
-// before and after: docs/solver-performance.md, "Slenderness").
+// before and after: docs/performance.md, "Slenderness").
 //
 // What. Each chord c_k = r_k - r_{k-1} of a beam (element k, k = 1..N) is rebuilt from its
 // axial-shear strain at the new rotations: with P(q_{k-1}, q_k) the map from the strain v to

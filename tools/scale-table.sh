@@ -1,5 +1,5 @@
 #!/bin/bash
-# The scale table of docs/solver-performance.md: Scale/<solver>/N (bench/micro/scale_benchmark.cc)
+# The scale table of docs/performance.md: Scale/<solver>/N (bench/micro/scale_benchmark.cc)
 # for every solver, each solver in its own process so that peak_rss_mb is that solver's.
 #   bash tools/scale-table.sh [SOLVER...]     (default: every registered solver)
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/bin/bash
-# The slenderness table of docs/solver-performance.md: two_link_pivot.yaml with EA = GA scaled,
+# The slenderness table of docs/performance.md: two_link_pivot.yaml with EA = GA scaled,
 # every solver with its default options; steps and wall time per solve.
 #   bash tools/slenderness-table.sh [N]        (N elements per beam, default 32)
 set -euo pipefail

@@ -2,7 +2,7 @@
 # 1e10, roll-ups to four turns (both kinematics), pivot stiffness 1e-8 ... 1e8 EI/L (both laws),
 # slide stops from 1e-9 to none, pulled onto and pushed against, tip loads to P L^2/EI = 100,
 # compression at 0.99 and 1.01 of the critical load, tolerances to 1e-14, N = 32 and 1024 per
-# beam (to 1e5: the Scale benchmark, docs/solver-performance.md). The scenes are written by
+# beam (to 1e5: the Scale benchmark, docs/performance.md). The scenes are written by
 # tools/extreme-scenes.py; their error is the tip against the shooting reference of the same
 # scene (scene_reference: shooting). The cases add closed forms at the extremes.
 #   jointbench run data/suites/extremes.yaml --out results/extremes
