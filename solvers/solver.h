@@ -12,6 +12,7 @@
 // are those under which it converges on the example scenes.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -98,7 +99,14 @@ class Solver {
                        Report* report) const = 0;
 };
 
-// Registry (solvers/registry.cc): the names of docs/design.md
+// The registry (solvers/registry.cc, which registers the built-in solvers, one line each).
+using SolverFactory = std::function<std::unique_ptr<Solver>()>;
+// Adds a solver after those registered. Throws std::logic_error if the name is taken or if the
+// factory's solver has another Name().
+void RegisterSolver(const std::string& name, SolverFactory factory);
+bool UnregisterSolver(const std::string& name);  // for tests; false if not registered
+// In registration order: ceres-energy, ceres-equilibrium, gradient-flow-l2, gradient-flow-h1,
+// newton-rtr, then any registered later.
 std::vector<std::string> SolverNames();
 std::unique_ptr<Solver> MakeSolver(const std::string& name);  // nullptr if unknown
 
