@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The solver registry: the built-in solvers, one line each, and those registered later
-// (RegisterSolver).
+// (RegisterSolver); the option catalogue the front ends are made from.
 #include <algorithm>
+#include <cctype>
 #include <mutex>
 #include <stdexcept>
 
@@ -42,6 +43,46 @@ Registry& TheRegistry() {
   return *r;
 }
 
+bool SnakeCase(const std::string& s) {
+  if (s.empty() || !std::islower(static_cast<unsigned char>(s[0]))) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) ||
+           c == '_';
+  });
+}
+
+bool SameMeaning(const OptionSpec& a, const OptionSpec& b) {
+  return a.type == b.type && a.choices == b.choices && a.min == b.min && a.max == b.max &&
+         a.min_exclusive == b.min_exclusive;
+}
+
+// The checks of RegisterSolver (solver.h), against the solvers registered so far.
+void CheckSpecs(const std::vector<Entry>& entries, const std::string& name, const Solver& solver) {
+  auto fail = [&](const std::string& what) {
+    throw std::logic_error("RegisterSolver(\"" + name + "\"): " + what);
+  };
+  const std::vector<OptionSpec> own = solver.OptionSpecs();
+  for (size_t i = 0; i < own.size(); ++i) {
+    const OptionSpec& s = own[i];
+    if (!SnakeCase(s.name)) fail("option '" + s.name + "' is not a snake_case name");
+    if (s.name == "name" || FindSpec(CommonOptionSpecs(), s.name))
+      fail("option '" + s.name + "' is a common option or the solver's name");
+    for (size_t j = 0; j < i; ++j)
+      if (own[j].name == s.name) fail("option '" + s.name + "' is declared twice");
+    std::string error;
+    if (!s.Check(s.default_value, &error)) fail("the default of option " + error);
+    if (s.type == OptionType::kChoice && s.choices.empty())
+      fail("option '" + s.name + "' has no choices");
+    if (s.doc.empty()) fail("option '" + s.name + "' has no doc line");
+    for (const Entry& e : entries) {
+      const std::vector<OptionSpec> theirs = e.factory()->OptionSpecs();
+      const OptionSpec* other = FindSpec(theirs, s.name);
+      if (other && !SameMeaning(*other, s))
+        fail("option '" + s.name + "' differs in type, values or range from " + e.name + "'s");
+    }
+  }
+}
+
 void Add(Registry& r, const std::string& name, SolverFactory factory) {
   for (const Entry& e : r.entries)
     if (e.name == name) throw std::logic_error("RegisterSolver: '" + name + "' is registered");
@@ -49,6 +90,7 @@ void Add(Registry& r, const std::string& name, SolverFactory factory) {
   if (!solver || solver->Name() != name)
     throw std::logic_error("RegisterSolver(\"" + name + "\"): the factory makes " +
                            (solver ? "'" + solver->Name() + "'" : std::string("nothing")));
+  CheckSpecs(r.entries, name, *solver);
   r.entries.push_back({name, std::move(factory)});
 }
 
@@ -86,6 +128,34 @@ std::unique_ptr<Solver> MakeSolver(const std::string& name) {
   for (const Entry& e : Entries())
     if (e.name == name) return e.factory();
   return nullptr;
+}
+
+std::vector<DeclaredOption> DeclaredOptions(unsigned scope) {
+  std::vector<DeclaredOption> out;
+  for (const OptionSpec& s : CommonOptionSpecs())
+    if (s.scopes & scope) out.push_back({s, {}});
+  for (const Entry& e : Entries())
+    for (const OptionSpec& s : e.factory()->OptionSpecs()) {
+      auto it = std::find_if(out.begin(), out.end(),
+                             [&](const DeclaredOption& d) { return d.spec.name == s.name; });
+      if (it == out.end()) out.push_back({s, {e.name}});
+      else it->solvers.push_back(e.name);
+    }
+  return out;
+}
+
+std::string NotAnOptionMessage(const std::string& option, const Solver& solver) {
+  std::string own;
+  for (const OptionSpec& s : solver.AllOptionSpecs()) own += (own.empty() ? "" : ", ") + s.name;
+  std::string message =
+      option + " is not an option of " + solver.Name() + " (its options: " + own + ")";
+  for (const DeclaredOption& d : DeclaredOptions())
+    if (d.spec.name == option && !d.solvers.empty()) {
+      std::string others;
+      for (const auto& n : d.solvers) others += (others.empty() ? "" : ", ") + n;
+      message += "; " + option + " is an option of " + others;
+    }
+  return message;
 }
 
 }  // namespace jb

@@ -12,27 +12,31 @@
 
 namespace jb {
 
-bool SolverOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
-  if (!(tolerance > 0) || !std::isfinite(tolerance))
-    return fail("tolerance must be a positive finite number");
-  if (max_iterations < 0) return fail("max_iterations must be positive (0: the solver's default)");
-  if (!(max_seconds >= 0) || !std::isfinite(max_seconds))
-    return fail("max_seconds must be positive (0: the solver's default)");
-  if (trust_region != "lm" && trust_region != "dogleg")
-    return fail("trust_region must be lm or dogleg, not '" + trust_region + "'");
-  if (linear_solver != "auto" && linear_solver != "dense-qr" &&
-      linear_solver != "sparse-cholesky")
-    return fail("linear_solver must be auto, dense-qr or sparse-cholesky, not '" +
-                linear_solver + "'");
-  if (integrator != "implicit" && integrator != "explicit")
-    return fail("integrator must be implicit or explicit, not '" + integrator + "'");
-  if (metric != "report" && metric != "stiffness")
-    return fail("metric must be report or stiffness, not '" + metric + "'");
+std::vector<OptionSpec> Solver::AllOptionSpecs() const {
+  std::vector<OptionSpec> specs = CommonOptionSpecs();
+  for (OptionSpec& s : OptionSpecs()) specs.push_back(std::move(s));
+  return specs;
+}
+
+bool Solver::CheckOptions(const SolverOptions& options, std::string* error) const {
+  if (!options.IsValid(error)) return false;
+  const std::vector<OptionSpec> own = OptionSpecs();
+  for (const auto& [name, value] : options.values.all()) {
+    const OptionSpec* spec = FindSpec(own, name);
+    if (!spec) {
+      if (error) *error = NotAnOptionMessage(name, *this);
+      return false;
+    }
+    if (!spec->Check(value, error)) return false;
+  }
   return true;
+}
+
+SolverOptions Solver::WithDefaults(const SolverOptions& options) const {
+  SolverOptions resolved = options;
+  for (const OptionSpec& spec : OptionSpecs())
+    if (!resolved.values.Has(spec.name)) resolved.values.Set(spec.name, spec.default_value);
+  return resolved;
 }
 
 void Report::AddCounts(const Report& o) {
@@ -121,14 +125,14 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
   Report report;
   report.solver = Name();
   std::string error;
-  if (!options.IsValid(&error)) {
+  if (!CheckOptions(options, &error)) {
     report.status = SolverStatus::kInvalidInput;
     report.message = error;
     return report;
   }
   if (x->size() != problem.num_parameters()) *x = problem.x_ref();
-  SolverOptions resolved = options;
-  const SolverCaps caps = CapsFor(options);
+  SolverOptions resolved = WithDefaults(options);
+  const SolverCaps caps = CapsFor(resolved);
   if (resolved.max_iterations == 0) resolved.max_iterations = caps.max_iterations;
   if (resolved.max_seconds == 0) resolved.max_seconds = caps.max_seconds;
   const auto wall0 = std::chrono::steady_clock::now();

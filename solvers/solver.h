@@ -10,6 +10,9 @@
 // is stable (the inertia of the reduced tangent stiffness).
 // Caps: max_iterations = 0 and max_seconds = 0 mean the solver's own defaults (Caps()), which
 // are those under which it converges on the example scenes.
+// Options: a solver declares its own in OptionSpecs() (solvers/solver_options.h), one line each;
+// everything that takes options (scenes, suites, flags, Python, `jointbench solvers`) is made
+// from those declarations and the registry below.
 #pragma once
 
 #include <functional>
@@ -21,22 +24,9 @@
 #include <nlohmann/json.hpp>
 
 #include "models/problem.h"
+#include "solvers/solver_options.h"
 
 namespace jb {
-
-struct SolverOptions {
-  double tolerance = 1e-10;        // on the convergence measure (solvers/measure/convergence.h)
-  int max_iterations = 0;          // 0: the solver's default (Solver::Caps)
-  double max_seconds = 0;          // 0: the solver's default
-  bool record_trajectory = false;  // residual and energy after every iteration
-  std::string trust_region = "lm";      // ceres-*: lm | dogleg
-  std::string linear_solver = "auto";   // ceres-*: auto | dense-qr | sparse-cholesky
-  std::string integrator = "implicit";  // gradient-flow-*: implicit | explicit
-  std::string metric = "report";        // gradient-flow-h1: report (24) | stiffness
-  bool verbose = false;
-
-  bool IsValid(std::string* error) const;
-};
 
 // kInterrupted: stopped by a cancel request (solvers/cancel.h), the state as far as it got.
 enum class SolverStatus {
@@ -89,9 +79,20 @@ class Solver {
   // The default iteration and time caps (SolverOptions 0 = these).
   virtual SolverCaps Caps() const { return {2000, 600}; }
   // The caps for these options (a solver whose options change its pace, e.g. the flows'
-  // integrator); Caps() by default.
+  // integrator); Caps() by default. `options` has every declared option set (see Solve).
   virtual SolverCaps CapsFor(const SolverOptions& /*options*/) const { return Caps(); }
-  // Validates the options, runs, and fills the common report fields (residual, drift, times).
+  // The solver's own options, beyond CommonOptionSpecs(): one OptionSpec each.
+  virtual std::vector<OptionSpec> OptionSpecs() const { return {}; }
+  // CommonOptionSpecs(), then OptionSpecs().
+  std::vector<OptionSpec> AllOptionSpecs() const;
+  // Whether the common options are in range and every entry of options.values is an option of
+  // this solver with an allowed value; else *error says which (naming this solver, its options,
+  // and the solvers that do have an option it does not).
+  bool CheckOptions(const SolverOptions& options, std::string* error) const;
+  // The options with the defaults of OptionSpecs() for those not set.
+  SolverOptions WithDefaults(const SolverOptions& options) const;
+  // Validates the options (CheckOptions), sets the defaults of the declared options that are
+  // not set, runs, and fills the common report fields (residual, drift, times).
   Report Solve(const Problem& problem, const SolverOptions& options, VecX* x) const;
 
  private:
@@ -101,13 +102,30 @@ class Solver {
 
 // The registry (solvers/registry.cc, which registers the built-in solvers, one line each).
 using SolverFactory = std::function<std::unique_ptr<Solver>()>;
-// Adds a solver after those registered. Throws std::logic_error if the name is taken or if the
-// factory's solver has another Name().
+// Adds a solver after those registered. Throws std::logic_error if the name is taken, if the
+// factory's solver has another Name(), or if its OptionSpecs() are inconsistent: a name that is
+// not snake_case or repeats a common option or one of its own, a default that its own spec does
+// not allow, or an option of another solver with the same name but another type, choices or
+// range (a name means one thing on every front end).
 void RegisterSolver(const std::string& name, SolverFactory factory);
 bool UnregisterSolver(const std::string& name);  // for tests; false if not registered
 // In registration order: ceres-energy, ceres-equilibrium, gradient-flow-l2, gradient-flow-h1,
 // newton-rtr, then any registered later.
 std::vector<std::string> SolverNames();
 std::unique_ptr<Solver> MakeSolver(const std::string& name);  // nullptr if unknown
+
+// An option of the registered solvers: its spec (that of the first solver declaring it), and
+// the solvers that declare it (empty for a common option).
+struct DeclaredOption {
+  OptionSpec spec;
+  std::vector<std::string> solvers;
+};
+// The common options in `scope` (OptionScope bits), then the solvers' own (every scope), each
+// once, in the order of SolverNames() and of each solver's OptionSpecs().
+std::vector<DeclaredOption> DeclaredOptions(unsigned scope = kEveryScope);
+// The message for an option `option` given to `solver` that does not declare it: "metric is
+// not an option of newton-rtr (its options: tolerance, ...); metric is an option of
+// gradient-flow-h1".
+std::string NotAnOptionMessage(const std::string& option, const Solver& solver);
 
 }  // namespace jb

@@ -271,4 +271,37 @@ double OptionValues::Double(const std::string& name) const {
   return Typed<double>(*this, name);
 }
 
+void SolverOptions::Set(const std::string& name, const OptionValue& v) {
+  auto number = [&]() {
+    if (const int* i = std::get_if<int>(&v)) return double(*i);
+    return std::get<double>(v);
+  };
+  if (name == "tolerance") tolerance = number();
+  else if (name == "max_iterations") max_iterations = std::get<int>(v);
+  else if (name == "max_seconds") max_seconds = number();
+  else if (name == "trajectory") record_trajectory = std::get<bool>(v);
+  else if (name == "verbose") verbose = std::get<bool>(v);
+  else values.Set(name, v);
+}
+
+OptionValue SolverOptions::Get(const std::string& name) const {
+  if (name == "tolerance") return tolerance;
+  if (name == "max_iterations") return max_iterations;
+  if (name == "max_seconds") return max_seconds;
+  if (name == "trajectory") return record_trajectory;
+  if (name == "verbose") return verbose;
+  if (const OptionValue* v = values.Find(name)) return *v;
+  throw std::logic_error("solver option '" + name + "' has no value");
+}
+
+bool SolverOptions::Has(const std::string& name) const {
+  return FindSpec(CommonOptionSpecs(), name) != nullptr || values.Has(name);
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  for (const OptionSpec& spec : CommonOptionSpecs())
+    if (!spec.Check(Get(spec.name), error)) return false;
+  return true;
+}
+
 }  // namespace jb

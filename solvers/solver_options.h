@@ -5,10 +5,13 @@
 // line's flags, Python's keyword arguments, `jointbench solvers`) are generated from the specs.
 //
 //   - The options every solver takes (tolerance, max_iterations, max_seconds, trajectory,
-//     verbose) are CommonOptionSpecs() below.
-//   - A solver declares its own options (one line each, e.g.
-//     OptionSpec::Choice("trust_region", "lm", {"lm", "dogleg"}, "...")); their values are
-//     OptionValues, read with the typed getters (Choice("trust_region")).
+//     verbose) are CommonOptionSpecs() below; their values are the typed fields of
+//     SolverOptions, which solvers read directly (options.tolerance).
+//   - A solver declares its own options in its file (Solver::OptionSpecs(), one line each,
+//     e.g. OptionSpec::Choice("trust_region", "lm", {"lm", "dogleg"}, "...")); their values
+//     are SolverOptions::values, read with the typed getters (options.Choice("trust_region")).
+//     Solver::Solve fills in the defaults of the solver's specs before the solve and rejects
+//     values the solver does not declare.
 //
 // Naming: an option's `name` is snake_case; it is the scene and suite key and the Python
 // keyword; the command-line flag is `--` + name with '_' -> '-' (FlagName).
@@ -97,6 +100,31 @@ class OptionValues {
 
  private:
   std::map<std::string, OptionValue> values_;
+};
+
+struct SolverOptions {
+  // The common options (CommonOptionSpecs()).
+  double tolerance = 1e-10;        // on the convergence measure (solvers/measure/convergence.h)
+  int max_iterations = 0;          // 0: the solver's default (Solver::Caps)
+  double max_seconds = 0;          // 0: the solver's default
+  bool record_trajectory = false;  // `trajectory`: residual and energy after every iteration
+  bool verbose = false;            // the residual at every iteration on standard error
+  // The solver's own options (Solver::OptionSpecs()), by name.
+  OptionValues values;
+
+  // By name: a common option is its field, any other an entry of `values`.
+  void Set(const std::string& name, const OptionValue& value);
+  OptionValue Get(const std::string& name) const;  // throws std::logic_error if unset
+  bool Has(const std::string& name) const;         // common, or set in `values`
+
+  const std::string& Choice(const std::string& name) const { return values.Choice(name); }
+  bool Bool(const std::string& name) const { return values.Bool(name); }
+  int Int(const std::string& name) const { return values.Int(name); }
+  double Double(const std::string& name) const { return values.Double(name); }
+
+  // The common options within their ranges. Solver::CheckOptions also checks `values` against
+  // the solver's specs.
+  bool IsValid(std::string* error) const;
 };
 
 }  // namespace jb

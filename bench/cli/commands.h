@@ -3,6 +3,7 @@
 // its exit status (0 converged, 1 not converged, 2 bad input) in CommandStatus().
 #pragma once
 
+#include <map>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -30,14 +31,24 @@ struct SolverChoice {
   std::string name;
   SolverOptions options;
 };
+// The solver flags of solve, critical and path, and Python's keyword arguments: --solver, and
+// one flag per option of DeclaredOptions(kCommandLineScope) (the common options of the command
+// line, then every registered solver's own), `--` + name with '_' -> '-'; a bool option is a
+// flag without a value.
 struct SolverFlags {
-  std::string solver, trust_region, linear_solver, integrator, metric;
-  double tolerance = 0;
-  int max_iterations = 0;
-  bool verbose = false, trajectory = false;
-  void Add(CLI::App* cmd);
+  std::string solver;
+  // The options given, by option name (not flag): their text as given ("true" for a bool
+  // flag), checked by ChooseSolver.
+  std::map<std::string, std::string> given;
+  void Add(CLI::App* cmd);  // the callbacks write into `given`: *this must outlive cmd's parse
 };
-// Throws InputError naming the scene file for an unknown solver or invalid options.
+// Throws InputError naming the scene file for an unknown solver, an option value that is not
+// allowed, or an option (of the scene's block or a flag) that the chosen solver does not declare.
 SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& flags);
+
+// `jointbench solvers`: every solver, its description and default caps and its options (type,
+// allowed values, default, doc), then the common options; with markdown, the options as the
+// table of docs/solvers.md.
+std::string SolversListing(bool markdown = false);
 
 }  // namespace jb

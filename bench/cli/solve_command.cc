@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: MIT
 // `jointbench solve SCENE.yaml [--solver NAME] [--tolerance T] [--elements N] [--json OUT]
-// [--extrapolate] [--vtk OUT.vtp] [--plot OUT.png|pdf]`.
+// [--extrapolate] [--vtk OUT.vtp] [--plot OUT.png|pdf]`, the solver flags of solve, critical
+// and path (made from the solvers' option declarations, solvers/solver_options.h), and
+// `jointbench solvers [--markdown]`.
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "bench/cli/commands.h"
 #include "bench/harness/solution_json.h"
@@ -22,15 +27,29 @@ int& CommandStatus() {
 
 void SolverFlags::Add(CLI::App* cmd) {
   cmd->add_option("--solver", solver, "solver name (see `jointbench solvers`)");
-  cmd->add_option("--tolerance", tolerance, "relative equilibrium residual to reach");
-  cmd->add_option("--max-iterations", max_iterations, "iteration cap");
-  cmd->add_option("--trust-region", trust_region, "ceres-*: lm | dogleg");
-  cmd->add_option("--linear-solver", linear_solver, "ceres-*: auto | dense-qr | sparse-cholesky");
-  cmd->add_option("--integrator", integrator,
-                  "gradient-flow-*: implicit (linearly implicit Euler, default) | explicit");
-  cmd->add_option("--metric", metric, "gradient-flow-h1: report (the norm (24), default) | stiffness");
-  cmd->add_flag("--verbose", verbose, "print the residual at every iteration on stderr");
-  cmd->add_flag("--trajectory", trajectory, "record residual and energy per iteration");
+  for (const DeclaredOption& o : DeclaredOptions(kCommandLineScope)) {
+    const OptionSpec& spec = o.spec;
+    std::string solvers;
+    for (const auto& n : o.solvers) solvers += (solvers.empty() ? "" : ", ") + n;
+    const std::string help = spec.doc + " (" + (solvers.empty() ? "every solver" : solvers) +
+                             "; default " + ToString(spec.default_value) + ")";
+    const std::string name = spec.name;
+    if (spec.type == OptionType::kBool) {
+      cmd->add_flag_function(
+          spec.FlagName(), [this, name](std::int64_t n) { given[name] = n > 0 ? "true" : "false"; },
+          help);
+      continue;
+    }
+    CLI::Option* flag = cmd->add_option_function<std::string>(
+        spec.FlagName(), [this, name](const std::string& v) { given[name] = v; }, help);
+    if (spec.type == OptionType::kChoice) {
+      std::string choices;
+      for (const auto& c : spec.choices) choices += (choices.empty() ? "" : "|") + c;
+      flag->type_name(choices);
+    } else {
+      flag->type_name(spec.type == OptionType::kInt ? "INT" : "FLOAT");
+    }
+  }
 }
 
 SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
@@ -40,36 +59,113 @@ SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
   // extremes suite with its default options (docs/extremes-table.md: 64 / 64), where
   // ceres-energy took 1800 iterations and 62 s on slender-1e10.yaml at N = 1024.
   c.name = scene.solver && !scene.solver->name.empty() ? scene.solver->name : kDefaultSolver;
-  if (scene.solver) {
-    if (scene.solver->tolerance) c.options.tolerance = *scene.solver->tolerance;
-    if (scene.solver->max_iterations) c.options.max_iterations = *scene.solver->max_iterations;
-    if (scene.solver->trust_region) c.options.trust_region = *scene.solver->trust_region;
-    if (scene.solver->linear_solver) c.options.linear_solver = *scene.solver->linear_solver;
-    if (scene.solver->integrator) c.options.integrator = *scene.solver->integrator;
-    if (scene.solver->metric) c.options.metric = *scene.solver->metric;
-  }
   std::string where = "solver.name";
   if (!f.solver.empty()) c.name = f.solver, where = "--solver";
-  if (f.tolerance != 0) c.options.tolerance = f.tolerance;
-  if (f.max_iterations != 0) c.options.max_iterations = f.max_iterations;
-  if (!f.trust_region.empty()) c.options.trust_region = f.trust_region;
-  if (!f.linear_solver.empty()) c.options.linear_solver = f.linear_solver;
-  if (!f.integrator.empty()) c.options.integrator = f.integrator;
-  if (!f.metric.empty()) c.options.metric = f.metric;
-  c.options.verbose = f.verbose;
-  c.options.record_trajectory = f.trajectory;
-  if (!MakeSolver(c.name)) {
+  const std::unique_ptr<Solver> solver = MakeSolver(c.name);
+  if (!solver) {
     std::string names;
     for (const auto& n : SolverNames()) names += (names.empty() ? "" : ", ") + n;
     throw InputError(scene.file, line, where,
                      "unknown solver '" + c.name + "', expected one of " + names);
   }
+  const std::vector<OptionSpec> specs = solver->AllOptionSpecs();
+  // The scene's options (checked against their specs by the reader), then the flags'.
+  if (scene.solver)
+    for (const auto& [name, value] : scene.solver->options.all()) {
+      if (!FindSpec(specs, name)) {
+        const auto it = scene.solver->option_lines.find(name);
+        throw InputError(scene.file, it == scene.solver->option_lines.end() ? line : it->second,
+                         "solver." + name,
+                         NotAnOptionMessage(name, *solver) +
+                             (where == "--solver" ? " (--solver " + c.name + ")" : ""));
+      }
+      c.options.Set(name, value);
+    }
+  const std::vector<DeclaredOption> flags = DeclaredOptions(kCommandLineScope);
+  for (const auto& [name, text] : f.given) {
+    const auto d = std::find_if(flags.begin(), flags.end(),
+                                [&](const DeclaredOption& o) { return o.spec.name == name; });
+    if (d == flags.end())
+      throw InputError(scene.file, 0, name, "not a solver option (see `jointbench solvers`)");
+    OptionValue value;
+    std::string error;
+    if (!d->spec.Parse(text, &value, &error))
+      throw InputError(scene.file, 0, d->spec.FlagName(), error);
+    if (!FindSpec(specs, name))
+      throw InputError(scene.file, 0, d->spec.FlagName(), NotAnOptionMessage(name, *solver));
+    c.options.Set(name, value);
+  }
   std::string error;
-  if (!c.options.IsValid(&error)) throw InputError(scene.file, line, "solver", error);
-  if (c.options.metric == "stiffness" && c.name != "gradient-flow-h1")
-    throw InputError(scene.file, line, "metric",
-                     "the stiffness metric is an option of gradient-flow-h1, not of " + c.name);
+  if (!solver->CheckOptions(c.options, &error)) throw InputError(scene.file, line, "solver", error);
   return c;
+}
+
+namespace {
+
+// One option of the listing: "trust_region: choice lm | dogleg, default lm" and its doc.
+std::string ListedOption(const OptionSpec& s, const std::string& scopes) {
+  return "    " + s.name + ": " + ToString(s.type) + " " + s.Allowed() + ", default " +
+         ToString(s.default_value) + scopes + "\n        " + s.doc + "\n";
+}
+
+std::string Scopes(unsigned scopes) {
+  if (scopes == kEveryScope) return "";
+  std::string s;
+  if (scopes & kSceneScope) s += "scene";
+  if (scopes & kSuiteScope) s += std::string(s.empty() ? "" : ", ") + "suite";
+  if (scopes & kCommandLineScope) s += std::string(s.empty() ? "" : ", ") + "command line";
+  return s;
+}
+
+std::string MarkdownCell(std::string s) {
+  std::string out;
+  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::string OptionsMarkdown() {
+  std::string md =
+      "| option | flag | type | values | default | where | solvers | doc |\n"
+      "|---|---|---|---|---|---|---|---|\n";
+  for (const DeclaredOption& o : DeclaredOptions()) {
+    const OptionSpec& s = o.spec;
+    std::string solvers;
+    for (const auto& n : o.solvers) solvers += (solvers.empty() ? "" : ", ") + ("`" + n + "`");
+    const std::string where = Scopes(s.scopes);
+    md += "| `" + s.name + "` | " +
+          (s.scopes & kCommandLineScope ? "`" + s.FlagName() + "`" : std::string("")) + " | " +
+          ToString(s.type) + " | " + MarkdownCell(s.Allowed()) + " | `" +
+          ToString(s.default_value) + "` | " + (where.empty() ? "all" : where) + " | " +
+          (solvers.empty() ? "all" : solvers) + " | " + MarkdownCell(s.doc) + " |\n";
+  }
+  return md;
+}
+
+}  // namespace
+
+std::string SolversListing(bool markdown) {
+  if (markdown) return OptionsMarkdown();
+  std::ostringstream os;
+  for (const auto& name : SolverNames()) {
+    const auto solver = MakeSolver(name);
+    const SolverCaps caps = solver->Caps();
+    os << name << "\n    " << solver->Description() << "\n    default caps: "
+       << caps.max_iterations << " iterations, " << caps.max_seconds << " s\n";
+    for (const OptionSpec& s : solver->OptionSpecs()) os << ListedOption(s, "");
+  }
+  // Lines that are not a solver's name start with a "word:" (paper/scene_figures.py reads the
+  // names as the other unindented lines).
+  os << "options: of every solver\n";
+  for (const OptionSpec& s : CommonOptionSpecs()) {
+    const std::string scopes = Scopes(s.scopes);
+    os << ListedOption(s, scopes.empty() ? "" : " (" + scopes + " only)");
+  }
+  os << "names: an option NAME is the key NAME of a scene's solver: block and of a suite's "
+        "solver entry, the flag --NAME ('_' as '-') of solve, critical and path, and the Python "
+        "keyword NAME; an option the chosen solver does not declare is an error\n"
+     << "residual: the Newton correction |S^-1 K^-1 g|_max (positions / L, rad), "
+        "solvers/measure/convergence.h\n";
+  return os.str();
 }
 
 namespace {
@@ -170,7 +266,7 @@ int RunSolve(const SolveArgs& a) {
 void RegisterSolveCommand(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* cmd = app.add_subcommand("solve", "solve the equilibrium of a scene");
-  cmd->add_option("scene", args->scene_path, "scene file (YAML, DESIGN.md §5)")->required();
+  cmd->add_option("scene", args->scene_path, "scene file (YAML, docs/scenes.md)")->required();
   cmd->add_option("--elements", args->elements, "override every beam's element count");
   cmd->add_option("--json", args->json_path, "write the solution as JSON");
   cmd->add_option("--vtk", args->vtk_path,
@@ -188,22 +284,12 @@ void RegisterSolveCommand(CLI::App& app) {
 }
 
 void RegisterSolversCommand(CLI::App& app) {
+  auto markdown = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("solvers", "list the solvers and their options");
-  cmd->callback([] {
-    for (const auto& name : SolverNames()) {
-      const auto solver = MakeSolver(name);
-      const SolverCaps caps = solver->Caps();
-      std::cout << name << "\n    " << solver->Description() << "\n    default caps: "
-                << caps.max_iterations << " iterations, " << caps.max_seconds << " s\n";
-    }
-    std::cout << "residual: the Newton correction |S^-1 K^-1 g|_max (positions / L, rad), "
-                 "solvers/measure/convergence.h\n"
-              << "options: --tolerance T (default 1e-10), --max-iterations K (0: the solver's "
-                 "default caps above), "
-                 "--trust-region lm|dogleg, --linear-solver auto|dense-qr|sparse-cholesky "
-                 "(ceres-*), --integrator implicit|explicit (gradient-flow-*, explicit: caps "
-                 "2000000 iterations, 8 s for l2, 200000, 120 s for h1), --metric "
-                 "report|stiffness (gradient-flow-h1), --trajectory, --verbose\n";
+  cmd->add_flag("--markdown", *markdown,
+                "print the options as the Markdown table of docs/solvers.md");
+  cmd->callback([markdown] {
+    std::cout << SolversListing(*markdown);
     CommandStatus() = 0;
   });
 }

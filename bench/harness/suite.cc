@@ -14,17 +14,21 @@ using namespace yaml;
 
 const Keys kSuiteKeys = {"name",       "cases",       "scenes", "solvers",     "meshes",
                          "tolerances", "repetitions", "warmup", "max_seconds", "scene_reference"};
-const Keys kSolverKeys = {"name",        "label",          "trust_region", "linear_solver",
-                          "integrator",  "metric",         "max_iterations", "max_seconds",
-                          "max_elements", "extrapolate", "kinematics"};
+// A solver entry's own keys; the rest are the options of the registered solvers in a suite's
+// scope (DeclaredOptions(kSuiteScope): max_iterations, max_seconds and the solvers' own).
+const Keys kSolverEntryKeys = {"name", "label", "max_elements", "extrapolate", "kinematics"};
 
 }  // namespace
 
 std::string DefaultSolverLabel(const SuiteSolver& s) {
   std::string label = s.name;
-  if (s.options.trust_region == "dogleg") label += "-dogleg";
-  if (s.options.integrator == "explicit") label += "-explicit";
-  if (s.options.metric == "stiffness") label += "-stiffness";
+  if (const auto solver = MakeSolver(s.name))
+    for (const OptionSpec& spec : solver->OptionSpecs()) {
+      const OptionValue* v = s.options.values.Find(spec.name);
+      if (!spec.label || !v || *v == spec.default_value) continue;
+      label += "-" + (spec.type == OptionType::kChoice ? ToString(*v)
+                                                       : spec.name + "=" + ToString(*v));
+    }
   if (!s.kinematics.empty()) label += "+" + s.kinematics;
   if (s.extrapolate) label += "+extrapolate";
   return label;
@@ -39,18 +43,21 @@ SuiteSolver ReadSolver(const Field& f, double max_seconds) {
   if (f.node.IsScalar()) {
     s.name = OneOf(f, names);
   } else {
-    const MapView m(f, kSolverKeys, "a solver name or {name:, ...}");
+    const std::vector<DeclaredOption> options = DeclaredOptions(kSuiteScope);
+    Keys keys = kSolverEntryKeys;
+    for (const DeclaredOption& o : options) keys.push_back(o.spec.name);
+    const MapView m(f, keys, "a solver name or {name:, ...}");
     s.name = OneOf(m.Required("name", "a solver name"), names);
+    const auto solver = MakeSolver(s.name);
     if (auto v = m.Optional("label")) s.label = NonEmptyString(*v, "a column label");
-    if (auto v = m.Optional("trust_region")) s.options.trust_region = OneOf(*v, {"lm", "dogleg"});
-    if (auto v = m.Optional("linear_solver"))
-      s.options.linear_solver = OneOf(*v, {"auto", "dense-qr", "sparse-cholesky"});
-    if (auto v = m.Optional("integrator"))
-      s.options.integrator = OneOf(*v, {"implicit", "explicit"});
-    if (auto v = m.Optional("metric")) s.options.metric = OneOf(*v, {"report", "stiffness"});
-    if (auto v = m.Optional("max_iterations"))
-      s.options.max_iterations = PositiveInteger(*v, "an iteration cap");
-    if (auto v = m.Optional("max_seconds")) s.options.max_seconds = Positive(*v, "a time cap");
+    // Each option is checked against its spec, then against the entry's solver.
+    for (const DeclaredOption& o : options)
+      if (auto v = m.Optional(o.spec.name)) {
+        const OptionValue value = SolverOptionValue(*v, o.spec);
+        if (!o.solvers.empty() && !FindSpec(solver->OptionSpecs(), o.spec.name))
+          FailAtKey(*v, NotAnOptionMessage(o.spec.name, *solver));
+        s.options.Set(o.spec.name, value);
+      }
     if (auto v = m.Optional("max_elements"))
       s.max_elements = PositiveInteger(*v, "an element count");
     if (auto v = m.Optional("extrapolate")) s.extrapolate = Bool(*v);
@@ -184,20 +191,32 @@ std::vector<RunSpec> ExpandSuite(const Suite& suite) {
   return runs;
 }
 
+namespace {
+
+nlohmann::json OptionJson(const OptionValue& v) {
+  return std::visit([](const auto& x) { return nlohmann::json(x); }, v);
+}
+
+}  // namespace
+
+// Each entry has every option of a suite's scope: its value, else the solver's default, else
+// (an option its solver does not declare) the default of the solver that does.
 nlohmann::json Suite::ToJson() const {
+  const std::vector<DeclaredOption> options = DeclaredOptions(kSuiteScope);
   nlohmann::json solvers_json = nlohmann::json::array();
-  for (const auto& s : solvers)
-    solvers_json.push_back({{"name", s.name},
-                            {"label", s.label},
-                            {"trust_region", s.options.trust_region},
-                            {"linear_solver", s.options.linear_solver},
-                            {"integrator", s.options.integrator},
-                            {"metric", s.options.metric},
-                            {"max_iterations", s.options.max_iterations},
-                            {"max_seconds", s.options.max_seconds},
-                            {"max_elements", s.max_elements},
-                            {"extrapolate", s.extrapolate},
-                            {"kinematics", s.kinematics}});
+  for (const auto& s : solvers) {
+    nlohmann::json e = {{"name", s.name},
+                        {"label", s.label},
+                        {"max_elements", s.max_elements},
+                        {"extrapolate", s.extrapolate},
+                        {"kinematics", s.kinematics}};
+    const auto solver = MakeSolver(s.name);
+    const SolverOptions resolved = solver ? solver->WithDefaults(s.options) : s.options;
+    for (const DeclaredOption& o : options)
+      e[o.spec.name] = OptionJson(resolved.Has(o.spec.name) ? resolved.Get(o.spec.name)
+                                                         : o.spec.default_value);
+    solvers_json.push_back(e);
+  }
   return {{"name", name},         {"file", file},           {"cases", cases},
           {"scenes", scenes},     {"solvers", solvers_json}, {"meshes", meshes},
           {"tolerances", tolerances}, {"repetitions", repetitions}, {"warmup", warmup},

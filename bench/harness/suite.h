@@ -1,20 +1,22 @@
 // SPDX-License-Identifier: MIT
-// A benchmark suite (DESIGN.md §6): which cases and scenes, which solvers with which options, a
-// mesh ladder, a tolerance ladder, repetitions. Read from YAML with the scene files' error
-// style (FILE:LINE: key 'x': ...), or built in (DefaultSuite, QuickSuite).
+// A benchmark suite (docs/scenes.md#suite-files): which cases and scenes, which solvers with
+// which options, a mesh ladder, a tolerance ladder, repetitions. Read from YAML with the scene
+// files' error style (FILE:LINE: key 'x': ...), or built in (DefaultSuite, QuickSuite).
 //
 // YAML keys:
 //   name: my-suite
 //   cases: all | [case names]          (see `jointbench cases`)
 //   scenes: [scene files]              (optional; paths relative to the suite file's folder)
 //   scene_reference: none | shooting   (scenes' error: nan, or the tip against shooting)
-//   solvers: [NAME | {name, label, trust_region, linear_solver, integrator, metric,
-//                     max_iterations, max_seconds, max_elements, extrapolate, kinematics}]
+//   solvers: [NAME | {name, label, max_elements, extrapolate, kinematics, OPTION: VALUE...}]
 //                                       (all when omitted)
+//   An entry's options are those its solver declares (`jointbench solvers`: trust_region,
+//   linear_solver, integrator, metric, ...) and max_iterations, max_seconds; an option of
+//   another solver is an error naming the entry's solver and its options.
 //   extrapolate: true gives Richardson rows (AnalyticCase::RunExtrapolated: N and 2N, the
 //   error of the extrapolated state, the time of both), labelled NAME+extrapolate, with
 //   extrapolate = 1 in runs.csv. kinematics: midpoint | helicoidal solves every case and scene
-//   with those kinematics (DESIGN.md §2) instead of its own, labelled NAME+helicoidal.
+//   with those kinematics (docs/design.md) instead of its own, labelled NAME+helicoidal.
 //   meshes: [8, 16, ...]               elements per beam (scenes: --elements)
 //   tolerances: [1.0e-4, ...]
 //   repetitions: 1                     timed repetitions; the median is reported
@@ -57,7 +59,8 @@ struct Suite {
   nlohmann::json ToJson() const;
 };
 
-// NAME, then -dogleg, -explicit, -stiffness, +KINEMATICS, +extrapolate as the entry sets them.
+// NAME, then -VALUE for each option of the solver marked `label` that is not at its default
+// (-dogleg, -explicit, -stiffness), +KINEMATICS, +extrapolate as the entry sets them.
 std::string DefaultSolverLabel(const SuiteSolver& s);
 
 Suite ReadSuiteFile(const std::string& path);  // throws InputError

@@ -9,9 +9,11 @@
 //
 //   load_scene(path), scene_from_yaml(text, name="<string>") -> Scene (immutable)
 //   solve(scene, solver=None, tolerance=None, elements=None, extrapolate=False, **options)
-//     options: max_iterations, trust_region, linear_solver, integrator, metric, load_factor,
-//     trajectory, verbose  -> Result
-//   solvers(), cases(), critical(scene, elements=None, solver=None, **options) -> dict,
+//     options: every solver option of the command line (solver_options(): max_iterations,
+//     max_seconds, trajectory, verbose, trust_region, linear_solver, integrator, metric, ...),
+//     load_factor  -> Result
+//   solvers(), solver_options(), cases(),
+//   critical(scene, elements=None, solver=None, **options) -> dict (options: also tolerance),
 //   path(scene, to, steps, elements=None, imperfection=0.0, solver=None, **options) -> list,
 //   run_suite(suite=None, out="results/run", quick=False, jobs=1, resume=False) -> dict
 //
@@ -28,8 +30,10 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <memory>
 #include <sstream>
+#include <variant>
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
@@ -92,34 +96,63 @@ class SigintCancel {
   throw py::error_already_set();
 }
 
-// The command line's solver flags from keyword arguments; unknown keywords are a TypeError.
-SolverFlags FlagsFrom(const py::object& solver, const py::object& tolerance, const py::kwargs& kw,
+// A keyword argument as the text of its flag: bools as true/false, anything else as str()
+// gives it; the command line's parsing then checks it (ChooseSolver).
+std::string FlagText(const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
+  return py::str(v).cast<std::string>();
+}
+
+// The command line's solver flags from keyword arguments: one per option of
+// DeclaredOptions(kCommandLineScope); `tolerance` is a named argument of solve (given here, or
+// None) and a keyword of critical and path (nullptr). Unknown keywords are a TypeError.
+SolverFlags FlagsFrom(const py::object& solver, const py::object* tolerance, const py::kwargs& kw,
                       double* load_factor) {
   SolverFlags f;
   if (!solver.is_none()) f.solver = solver.cast<std::string>();
-  if (!tolerance.is_none()) {
-    f.tolerance = tolerance.cast<double>();
-    if (!(f.tolerance > 0)) throw py::value_error("tolerance must be positive, got " +
-                                                  py::repr(tolerance).cast<std::string>());
-  }
+  if (tolerance && !tolerance->is_none()) f.given["tolerance"] = FlagText(*tolerance);
+  std::vector<std::string> keywords;
+  for (const DeclaredOption& o : DeclaredOptions(kCommandLineScope))
+    if (!tolerance || o.spec.name != "tolerance") keywords.push_back(o.spec.name);
   for (const auto& item : kw) {
     const std::string key = item.first.cast<std::string>();
-    const py::handle v = item.second;
-    if (key == "max_iterations") f.max_iterations = v.cast<int>();
-    else if (key == "trust_region") f.trust_region = v.cast<std::string>();
-    else if (key == "linear_solver") f.linear_solver = v.cast<std::string>();
-    else if (key == "integrator") f.integrator = v.cast<std::string>();
-    else if (key == "metric") f.metric = v.cast<std::string>();
-    else if (key == "trajectory") f.trajectory = v.cast<bool>();
-    else if (key == "verbose") f.verbose = v.cast<bool>();
-    else if (key == "load_factor" && load_factor) *load_factor = v.cast<double>();
-    else
-      throw py::type_error(
-          "unexpected keyword argument '" + key +
-          "', expected one of max_iterations, trust_region, linear_solver, integrator, metric, " +
-          (load_factor ? "load_factor, " : "") + "trajectory, verbose");
+    if (key == "load_factor" && load_factor) {
+      *load_factor = item.second.cast<double>();
+      continue;
+    }
+    if (std::find(keywords.begin(), keywords.end(), key) == keywords.end()) {
+      std::string valid;
+      for (const auto& k : keywords) valid += (valid.empty() ? "" : ", ") + k;
+      throw py::type_error("unexpected keyword argument '" + key + "', expected one of " + valid +
+                           (load_factor ? ", load_factor" : ""));
+    }
+    f.given[key] = FlagText(item.second);
   }
   return f;
+}
+
+// solver_options(): one dict per option of DeclaredOptions(kCommandLineScope): name, flag,
+// type, default, choices (choice) or min/max (int, double), doc, solvers (empty: every solver).
+py::list SolverOptionsPy() {
+  py::list out;
+  for (const DeclaredOption& o : DeclaredOptions(kCommandLineScope)) {
+    const OptionSpec& s = o.spec;
+    py::dict d;
+    d["name"] = s.name;
+    d["flag"] = s.FlagName();
+    d["type"] = ToString(s.type);
+    d["default"] = std::visit([](const auto& x) { return py::cast(x); }, s.default_value);
+    if (s.type == OptionType::kChoice) d["choices"] = s.choices;
+    if (s.type == OptionType::kInt || s.type == OptionType::kDouble) {
+      d["min"] = s.min;
+      d["max"] = s.max;
+      d["min_exclusive"] = s.min_exclusive;
+    }
+    d["doc"] = s.doc;
+    d["solvers"] = o.solvers;
+    out.append(d);
+  }
+  return out;
 }
 
 SolverChoice Choose(const Scene& scene, const SolverFlags& f) {
@@ -140,7 +173,7 @@ int Elements(const py::object& elements) {
 PyResult Solve(const PyScene& s, const py::object& solver, const py::object& tolerance,
                const py::object& elements, bool extrapolate, const py::kwargs& kw) {
   double load_factor = 1.0;
-  const SolverFlags flags = FlagsFrom(solver, tolerance, kw, &load_factor);
+  const SolverFlags flags = FlagsFrom(solver, &tolerance, kw, &load_factor);
   const SolverChoice choice = Choose(*s.scene, flags);
   const int n = Elements(elements);
   PyResult r;
@@ -247,7 +280,7 @@ py::dict CsvDict(const std::string& header, const std::string& row) {
 
 py::object Critical(const PyScene& s, const py::object& elements, const py::object& solver,
                     const py::kwargs& kw) {
-  const SolverChoice c = Choose(*s.scene, FlagsFrom(solver, py::none(), kw, nullptr));
+  const SolverChoice c = Choose(*s.scene, FlagsFrom(solver, nullptr, kw, nullptr));
   BucklingOptions bo;
   bo.elements_override = Elements(elements);
   nlohmann::json j;
@@ -263,7 +296,7 @@ py::object Critical(const PyScene& s, const py::object& elements, const py::obje
 
 py::list Path(const PyScene& s, double to, int steps, const py::object& elements,
               double imperfection, const py::object& solver, const py::kwargs& kw) {
-  const SolverChoice c = Choose(*s.scene, FlagsFrom(solver, py::none(), kw, nullptr));
+  const SolverChoice c = Choose(*s.scene, FlagsFrom(solver, nullptr, kw, nullptr));
   if (steps < 1) throw py::value_error("steps must be >= 1, got " + std::to_string(steps));
   PathOptions po;
   po.lambda_end = to;
@@ -391,9 +424,11 @@ PYBIND11_MODULE(jointbench, m) {
   m.def("solve", &Solve, py::arg("scene"), py::arg("solver") = py::none(),
         py::arg("tolerance") = py::none(), py::arg("elements") = py::none(),
         py::arg("extrapolate") = false,
-        "solve a scene; options: max_iterations, trust_region, linear_solver, integrator, "
-        "metric, load_factor, trajectory, verbose");
+        "solve a scene; options: the solver options of solver_options() and load_factor");
   m.def("solvers", [] { return SolverNames(); }, "the solver names");
+  m.def("solver_options", &SolverOptionsPy,
+        "the solver options (keyword arguments of solve, critical, path): name, flag, type, "
+        "default, choices or min/max, doc, solvers (empty: every solver)");
   m.def("cases", [] { return CaseNames(); }, "the analytic case names");
   m.def("critical", &Critical, py::arg("scene"), py::arg("elements") = py::none(),
         py::arg("solver") = py::none(), "critical load factor (the JSON of `critical --json`)");

@@ -7,11 +7,13 @@
 #pragma once
 
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "models/types.h"
+#include "solvers/solver_options.h"
 
 namespace jb {
 
@@ -87,12 +89,12 @@ enum class Kinematics { kMidpoint, kHelicoidal };
 // The optional `solver:` block of a scene; the command line overrides any of it.
 struct SolverSpec {
   std::string name;  // empty: the command line's default (bench/cli/commands.h kDefaultSolver)
-  std::optional<double> tolerance;      // relative equilibrium residual, > 0
-  std::optional<int> max_iterations;    // > 0
-  std::optional<std::string> trust_region;   // "lm" | "dogleg" (Ceres solvers)
-  std::optional<std::string> linear_solver;  // "auto" | "dense-qr" | "sparse-cholesky"
-  std::optional<std::string> integrator;     // "implicit" | "explicit" (gradient flows)
-  std::optional<std::string> metric;         // "report" | "stiffness" (gradient-flow-h1)
+  // The options given, by name: the common options of a scene's scope (tolerance,
+  // max_iterations, max_seconds) and those of the registered solvers (solvers/solver_options.h),
+  // each checked against its spec. Whether the solver finally chosen declares them is checked
+  // when it is chosen (bench/cli/commands.h ChooseSolver).
+  OptionValues options;
+  std::map<std::string, int> option_lines;  // the line of each option's key
   int line = 0;
 };
 

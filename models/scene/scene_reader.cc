@@ -21,6 +21,7 @@
 
 #include "models/scene/scene_error.h"
 #include "models/scene/yaml_fields.h"
+#include "solvers/solver.h"
 
 namespace jb {
 namespace {
@@ -372,21 +373,21 @@ std::vector<LoadSpec> ReadLoads(const std::optional<Field>& f, const Scene& scen
   return loads;
 }
 
+// The keys: `name`, then the options of the registered solvers (solvers/solver.h
+// DeclaredOptions) that a scene can give.
 SolverSpec ReadSolver(const Field& f) {
-  const MapView m(f, {"name", "tolerance", "max_iterations", "trust_region", "linear_solver",
-                      "integrator", "metric"},
-                  "a solver mapping such as {name: ceres-energy, tolerance: 1.0e-10}");
+  const std::vector<DeclaredOption> options = DeclaredOptions(kSceneScope);
+  Keys keys = {"name"};
+  for (const DeclaredOption& o : options) keys.push_back(o.spec.name);
+  const MapView m(f, keys, "a solver mapping such as {name: ceres-energy, tolerance: 1.0e-10}");
   SolverSpec s;
   s.line = f.line;
   if (auto g = m.Optional("name")) s.name = NonEmptyString(*g, "a solver name");
-  if (auto g = m.Optional("tolerance")) s.tolerance = Positive(*g, "a tolerance");
-  if (auto g = m.Optional("max_iterations"))
-    s.max_iterations = PositiveInteger(*g, "an iteration count");
-  if (auto g = m.Optional("trust_region")) s.trust_region = OneOf(*g, {"lm", "dogleg"});
-  if (auto g = m.Optional("linear_solver"))
-    s.linear_solver = OneOf(*g, {"auto", "dense-qr", "sparse-cholesky"});
-  if (auto g = m.Optional("integrator")) s.integrator = OneOf(*g, {"implicit", "explicit"});
-  if (auto g = m.Optional("metric")) s.metric = OneOf(*g, {"report", "stiffness"});
+  for (const DeclaredOption& o : options)
+    if (auto g = m.Optional(o.spec.name)) {
+      s.options.Set(o.spec.name, SolverOptionValue(*g, o.spec));
+      s.option_lines[o.spec.name] = g->key_line;
+    }
   return s;
 }
 

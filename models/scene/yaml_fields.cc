@@ -258,6 +258,23 @@ std::string OneOf(const Field& f, const Keys& names) {
   return f.node.Scalar();
 }
 
+OptionValue SolverOptionValue(const Field& f, const OptionSpec& spec) {
+  OptionValue v;
+  switch (spec.type) {
+    case OptionType::kChoice:
+      return OneOf(f, spec.choices);
+    case OptionType::kBool:
+      return Bool(f);
+    case OptionType::kInt:
+      v = Integer(f, spec.Expected());
+      break;
+    case OptionType::kDouble:
+      v = Number(f, spec.Expected());
+      break;
+  }
+  if (!spec.Check(v, nullptr)) Fail(f, "got " + f.node.Scalar() + ", expected " + spec.Expected());
+  return v;
+}
 
 Vec3 Vector3(const Field& f) {
   if (!f.node.IsSequence() || f.node.size() != 3) FailType(f, kVectorExpected);

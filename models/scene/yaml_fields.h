@@ -13,6 +13,7 @@
 
 #include "models/scene/scene_error.h"
 #include "models/types.h"
+#include "solvers/solver_options.h"
 
 namespace jb::yaml {
 
@@ -81,6 +82,10 @@ std::string NonEmptyString(const Field& f, const std::string& expected);
 std::string OneOf(const Field& f, const Keys& names);
 Vec3 Vector3(const Field& f);
 Vec3 UnitVector(const Field& f);  // non-zero, normalised
+
+// The value of a solver option (solvers/solver_options.h) at f: of the spec's type, within its
+// choices or range ("got 'x', expected one of lm, dogleg"; "got 0, expected a number > 0").
+OptionValue SolverOptionValue(const Field& f, const OptionSpec& spec);
 
 template <class T>
 T Choice(const Field& f, const std::vector<std::pair<std::string, T>>& options) {

@@ -29,13 +29,26 @@ std::vector<double*> TermBlockPointers(const Problem& problem, int t, VecX* x) {
   return ptrs;
 }
 
+std::vector<OptionSpec> CeresOptionSpecs() {
+  return {
+      OptionSpec::Choice("trust_region", "lm", {"lm", "dogleg"},
+                         "Ceres' trust-region strategy: Levenberg-Marquardt or dogleg")
+          .Labelled(),
+      OptionSpec::Choice("linear_solver", "auto", {"auto", "dense-qr", "sparse-cholesky"},
+                         "Ceres' linear solver; auto: dense QR up to 24 tangent unknowns, else "
+                         "sparse normal Cholesky"),
+  };
+}
+
 ceres::Solver::Options CeresOptions(const Problem& problem, const SolverOptions& options) {
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
-  o.trust_region_strategy_type =
-      options.trust_region == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
-  const bool dense = options.linear_solver == "dense-qr" ||
-                     (options.linear_solver == "auto" && problem.tangent_size() <= 24);
+  o.trust_region_strategy_type = options.Choice("trust_region") == "dogleg"
+                                     ? ceres::DOGLEG
+                                     : ceres::LEVENBERG_MARQUARDT;
+  const std::string& linear_solver = options.Choice("linear_solver");
+  const bool dense = linear_solver == "dense-qr" ||
+                     (linear_solver == "auto" && problem.tangent_size() <= 24);
   o.linear_solver_type = dense ? ceres::DENSE_QR : ceres::SPARSE_NORMAL_CHOLESKY;
   o.max_num_iterations = options.max_iterations;
   o.max_solver_time_in_seconds = options.max_seconds;

@@ -19,6 +19,8 @@ void AddParameterBlocks(const Problem& problem, VecX* x, ceres::Manifold* quater
 // Pointers to the blocks of term t in *x.
 std::vector<double*> TermBlockPointers(const Problem& problem, int t, VecX* x);
 
+// The options of both Ceres solvers (their OptionSpecs()), read by CeresOptions.
+std::vector<OptionSpec> CeresOptionSpecs();
 ceres::Solver::Options CeresOptions(const Problem& problem, const SolverOptions& options);
 
 // Terminates the solve when the convergence measure (solvers/measure/convergence.h) is below the

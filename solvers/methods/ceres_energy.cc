@@ -114,6 +114,9 @@ int Polish(const Problem& problem, const ConvergenceMeasure& measure,
 
 }  // namespace
 
+// Its options: those of CeresOptions (solvers/methods/ceres_common.h).
+std::vector<OptionSpec> CeresEnergySolver::OptionSpecs() const { return CeresOptionSpecs(); }
+
 void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& options, VecX* x,
                                 Report* report) const {
   std::string why;

@@ -15,6 +15,7 @@ class CeresEnergySolver : public Solver {
   std::string Description() const override {
     return "Ceres trust region (lm|dogleg) on the manifold, exact sum-of-squares energy";
   }
+  std::vector<OptionSpec> OptionSpecs() const override;
 
  private:
   void DoSolve(const Problem& problem, const SolverOptions& options, VecX* x,

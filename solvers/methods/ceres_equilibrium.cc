@@ -124,6 +124,9 @@ int RunCeres(const Problem& problem, const SolverOptions& options, const EnergyM
 
 }  // namespace
 
+// Its options: those of its Ceres phase, CeresOptions (solvers/methods/ceres_common.h).
+std::vector<OptionSpec> CeresEquilibriumSolver::OptionSpecs() const { return CeresOptionSpecs(); }
+
 void CeresEquilibriumSolver::DoSolve(const Problem& problem, const SolverOptions& options,
                                      VecX* x, Report* report) const {
   const Budget budget(options);

@@ -32,6 +32,7 @@ class CeresEquilibriumSolver : public Solver {
     return "Newton on the discrete weak form (the exact sparse tangent) after a newton-rtr "
            "start, then Ceres trust region (lm|dogleg) on the residual if Newton stalls";
   }
+  std::vector<OptionSpec> OptionSpecs() const override;
 
  private:
   void DoSolve(const Problem& problem, const SolverOptions& options, VecX* x,

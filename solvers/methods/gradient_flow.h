@@ -31,9 +31,11 @@ class GradientFlowSolver : public Solver {
   // microseconds per element; its l2 count grows like N^2, hence its short time cap.
   SolverCaps Caps() const override { return {5000, 600}; }
   SolverCaps CapsFor(const SolverOptions& options) const override {
-    if (options.integrator != "explicit") return Caps();
+    if (options.Choice("integrator") != "explicit") return Caps();
     return metric_ == FlowMetric::kL2 ? SolverCaps{2000000, 8} : SolverCaps{200000, 120};
   }
+  // integrator (both), metric (gradient-flow-h1).
+  std::vector<OptionSpec> OptionSpecs() const override;
 
  private:
   void DoSolve(const Problem& problem, const SolverOptions& options, VecX* x,

@@ -173,12 +173,13 @@ TEST(SceneReader, ReadsFullScene) {
   EXPECT_EQ(s.loads[2].line, 26);
   ASSERT_TRUE(s.solver.has_value());
   EXPECT_EQ(s.solver->name, "ceres-equilibrium");
-  EXPECT_EQ(s.solver->tolerance, 1e-8);
-  EXPECT_EQ(s.solver->max_iterations, 50);
-  EXPECT_EQ(s.solver->trust_region, "dogleg");
-  EXPECT_EQ(s.solver->linear_solver, "dense-qr");
-  EXPECT_EQ(s.solver->integrator, "explicit");
-  EXPECT_EQ(s.solver->metric, "stiffness");
+  EXPECT_EQ(s.solver->options.Double("tolerance"), 1e-8);
+  EXPECT_EQ(s.solver->options.Int("max_iterations"), 50);
+  EXPECT_EQ(s.solver->options.Choice("trust_region"), "dogleg");
+  EXPECT_EQ(s.solver->options.Choice("linear_solver"), "dense-qr");
+  EXPECT_EQ(s.solver->options.Choice("integrator"), "explicit");
+  EXPECT_EQ(s.solver->options.Choice("metric"), "stiffness");
+  EXPECT_EQ(s.solver->option_lines.at("metric"), 29);
   EXPECT_EQ(s.kinematics, Kinematics::kHelicoidal);
 }
 
@@ -230,7 +231,7 @@ TEST(SceneReader, ReadsExampleScenes) {
   EXPECT_EQ(pivot.joints[0].axis_index, 0);
   // The default normal makes the pivot axis d_1 normal to the plane of the load [0, -1, 0].
   EXPECT_EQ(pivot.beams[0].rotation.col(0), Vec3::UnitZ());
-  EXPECT_EQ(pivot.solver->tolerance, 1e-10);
+  EXPECT_EQ(pivot.solver->options.Double("tolerance"), 1e-10);
   const Scene prismatic = ReadSceneFile(dir + "prismatic_stop.yaml");
   EXPECT_EQ(prismatic.joints[0].bound, 0.01);
   const Scene cylindrical = ReadSceneFile(dir + "cylindrical.yaml");

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// gradient-flow-l2 and gradient-flow-h1 (design: docs/design.md) against independent expectations:
+// gradient-flow-l2 and gradient-flow-h1 (docs/solvers.md) against independent expectations:
 //   * the metric: G and G^{-1} are inverse, G is symmetric positive definite, and in h1 a
 //     rigid turn of the chain downstream of a pivot costs only the joint's weight;
 //   * both flows reach the equilibrium of ceres-energy on a two-link pivot chain;
@@ -80,8 +80,10 @@ Outcome Solve(const Problem& p, const Solver& solver, double tolerance, int max_
   // machine and load; ctest's TIMEOUT bounds the test.
   o.max_seconds = 1e9;
   o.record_trajectory = trajectory;
-  o.integrator = integrator;
-  o.metric = metric;
+  // Only when not the default: the helper also runs ceres-energy, which has neither option, and
+  // metric is an option of gradient-flow-h1 only.
+  if (integrator != "implicit") o.values.Set("integrator", integrator);
+  if (metric != "report") o.values.Set("metric", metric);
   r.report = solver.Solve(p, o, &r.x);
   return r;
 }
