@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""The Python module (bench/python/module.cc) against the command line.
+"""The Python module (docs/python.md, bench/python/module.cc) against the command line.
 
 Run by ctest (test `python.module`) with PYTHONPATH=build/python and JB_BINARY set:
   * solve: the result equals `jointbench solve --json` key for key (times excepted), for two
@@ -10,7 +10,10 @@ Run by ctest (test `python.module`) with PYTHONPATH=build/python and JB_BINARY s
     while it runs, counted by events); SIGINT interrupts a running solve with KeyboardInterrupt;
   * critical equals pi^2/4 for the Euler column (closed form), path equals `path --csv`,
     run_suite(quick=True) equals `run --quick` in every accuracy column;
-  * paper/pivot_sweep.py runs and writes its figure.
+  * paper/pivot_sweep.py runs and writes its figure;
+  * every solver option of solver_options() is a keyword of solve, critical and path, a bad
+    value or another solver's option raises ValueError with the command line's message, and a
+    scene's options solve as the command line solves them.
 """
 import csv
 import json
@@ -309,3 +312,87 @@ def test_pivot_sweep_script(tmp_path):
     assert all(abs(a) > abs(b) for a, b in zip(angles, angles[1:]))
     assert all(-math.pi / 2 - 1e-9 < a < 0 for a in angles)
     assert out.stat().st_size > 10000
+
+
+def bad_value(option):
+    """A value outside the option's type or range."""
+    kind = option["type"]
+    if kind == "choice":
+        return "bogus"
+    if kind == "bool":
+        return "maybe"
+    below = option["min"] - 1 if math.isfinite(option["min"]) else option["max"] + 1
+    return int(below) if kind == "int" else float(below)
+
+
+def test_every_solver_option_is_a_keyword_with_the_command_line_checks():
+    scene = jointbench.load_scene(TWO_LINK)
+    options = jointbench.solver_options()
+    names = [o["name"] for o in options]
+    assert {"tolerance", "max_iterations", "max_seconds", "trajectory", "verbose",
+            "trust_region", "linear_solver", "integrator", "metric"} <= set(names)
+    listing = cli("solvers").stdout
+    for o in options:
+        assert o["flag"] == "--" + o["name"].replace("_", "-")
+        assert f"\n    {o['name']}: {o['type']} " in listing, o["name"]
+        solver = o["solvers"][0] if o["solvers"] else "newton-rtr"
+        # The default is taken by solve and path (a keyword, not a TypeError).
+        r = jointbench.solve(scene, solver=solver, elements=1, **{o["name"]: o["default"]})
+        assert r.status != "invalid_input", (o["name"], r.message)
+        assert len(jointbench.path(scene, to=1.0, steps=1, elements=1, solver=solver,
+                                   **{o["name"]: o["default"]})) == 1
+        # A bad value: ValueError with the command line's message, from every function.
+        bad = bad_value(o)
+        for call in (lambda **kw: jointbench.solve(scene, **kw),
+                     lambda **kw: jointbench.critical(scene, **kw),
+                     lambda **kw: jointbench.path(scene, to=1.0, steps=1, **kw)):
+            with pytest.raises(ValueError) as e:
+                call(solver=solver, **{o["name"]: bad})
+            assert f"key '{o['flag']}': {o['name']} must be " in str(e.value), str(e.value)
+        if o["type"] != "bool":  # a flag without a value on the command line
+            p = cli("solve", TWO_LINK, "--solver", solver, f"{o['flag']}={bad}", check=False)
+            assert p.returncode == 2
+            with pytest.raises(ValueError) as e:
+                jointbench.solve(scene, solver=solver, **{o["name"]: bad})
+            assert str(e.value) == p.stderr.strip().splitlines()[-1]
+
+
+def test_option_of_another_solver_is_rejected_like_the_command_line(tmp_path):
+    scene = jointbench.load_scene(TWO_LINK)
+    with pytest.raises(ValueError) as e:
+        jointbench.solve(scene, solver="newton-rtr", metric="stiffness")
+    p = cli("solve", TWO_LINK, "--solver", "newton-rtr", "--metric", "stiffness", check=False)
+    assert p.returncode == 2 and str(e.value) == p.stderr.strip().splitlines()[-1]
+    assert "metric is not an option of newton-rtr" in str(e.value)
+    assert "metric is an option of gradient-flow-h1" in str(e.value)
+    # A scene's option of another solver: SceneError-style FILE:LINE: key, when it is solved.
+    text = open(TWO_LINK).read().replace("solver: {name: ceres-energy,",
+                                         "solver: {name: newton-rtr, trust_region: dogleg,")
+    assert "trust_region" in text
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    with pytest.raises(ValueError, match=r"bad\.yaml:\d+: key 'solver\.trust_region': "
+                                         r"trust_region is not an option of newton-rtr"):
+        jointbench.solve(jointbench.load_scene(str(bad)))
+    # A bad value in a scene: SceneError when it is read.
+    bad.write_text(text.replace("trust_region: dogleg", "trust_region: dogleggy"))
+    with pytest.raises(jointbench.SceneError, match=r"key 'solver\.trust_region': got 'dogleggy'"):
+        jointbench.load_scene(str(bad))
+
+
+def test_scene_options_round_trip_like_the_command_line(tmp_path):
+    text = open(TWO_LINK).read().replace(
+        "solver: {name: ceres-energy,",
+        "solver: {name: ceres-energy, trust_region: dogleg, linear_solver: dense-qr,")
+    path = tmp_path / "dogleg.yaml"
+    path.write_text(text)
+    r = jointbench.solve(jointbench.load_scene(str(path)), elements=4)
+    out = tmp_path / "dogleg.json"
+    assert cli("solve", str(path), "--elements", "4", "--json", str(out)).returncode == 0
+    assert_same(r.to_dict(), json.loads(out.read_text()))
+    flags = jointbench.solve(jointbench.load_scene(TWO_LINK), elements=4, solver="ceres-energy",
+                             trust_region="dogleg", linear_solver="dense-qr").to_dict()
+    assert flags.pop("file") == TWO_LINK
+    expected = json.loads(out.read_text())
+    expected.pop("file")
+    assert_same(flags, expected)  # the keywords give the scene block's solve
