@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
@@ -263,6 +264,14 @@ TEST(SolverRegistry, ListingNamesTheSolversOnUnindentedLines) {
     if (word.find(':') == std::string::npos) names.push_back(word);
   }
   EXPECT_EQ(names, SolverNames());
+}
+
+// docs/solvers.md holds the table `jointbench solvers --markdown` prints (regenerate it there).
+TEST(SolverRegistry, DocsHoldTheGeneratedOptionsTable) {
+  std::ifstream in(std::string(JB_SOURCE_DIR) + "/docs/solvers.md");
+  std::stringstream docs;
+  docs << in.rdbuf();
+  EXPECT_NE(docs.str().find(SolversListing(true)), std::string::npos) << SolversListing(true);
 }
 
 TEST(SolverRegistry, RejectsInconsistentRegistrations) {
