@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "models/joints/joint_type.h"
+
 namespace jb {
 namespace {
 
@@ -57,8 +59,8 @@ Problem::Problem(const Scene& scene, const AssemblyOptions& options)
   if (scene_.beams.empty()) throw std::invalid_argument("a scene needs at least one beam");
   if (scene_.joints.size() + 1 != scene_.beams.size())
     throw std::invalid_argument("a chain of B beams needs B - 1 joints");
-  AddBlocks();
   BuildReference();
+  AddBlocks();
   CollectLoads();
   AddTerms();
 }
@@ -69,6 +71,43 @@ int Problem::total_elements() const {
   return n;
 }
 
+// The reference configuration, node by node through the chain, and the joints' models (each
+// needs its parent's reference end frame).
+void Problem::BuildReference() {
+  for (size_t b = 0; b < scene_.beams.size(); ++b) {
+    BeamLayout bl;
+    const BeamSpec& bs = scene_.beams[b];
+    bl.elements = options_.elements_override > 0 ? options_.elements_override : bs.elements;
+    bl.h = bs.length / bl.elements;
+    Vec3 r = Vec3::Zero();
+    Quat q = Quat(bs.rotation).normalized();  // the first beam's frame at the support
+    if (b > 0) {
+      const BeamLayout& parent = beams_[b - 1];
+      const Vec3 rP = parent.r_ref.back();
+      const Quat qP = parent.q_ref.back();
+      joints_.push_back(MakeJointModel(scene_.joints[b - 1], qP, bs.rotation));
+      const std::vector<double> zero(joints_.back()->NumCoordinates(), 0.0);
+      double qPa[4], qC[4];
+      PutQuat(qP, qPa);
+      joints_.back()->ChildFrame(rP.data(), qPa, zero.data(), r.data(), qC);
+      q = GetQuat(qC);
+    }
+    bl.r_ref.assign(1, r);
+    bl.q_ref.assign(1, q);
+    for (int n = 0; n < bl.elements; ++n) {
+      Vec3 rn;
+      Quat qn;
+      NextReferenceNode(scene_.kinematics, bl.h, bs.section.curvature0, bl.r_ref.back(),
+                        bl.q_ref.back(), &rn, &qn);
+      bl.r_ref.push_back(rn);
+      bl.q_ref.push_back(qn);
+    }
+    beams_.push_back(bl);
+  }
+}
+
+// The unknowns in chain order: the pivot support's angle, then per beam its joint's coordinates
+// (as its model declares them: kinds and bounds) and its nodes 1..N, at the reference state.
 void Problem::AddBlocks() {
   int offset = 0, tangent = 0;
   const SupportSpec& sup = scene_.support;
@@ -87,65 +126,31 @@ void Problem::AddBlocks() {
     support_.block = static_cast<int>(blocks_.size());
     blocks_.push_back(MakeBlock(BlockKind::kAngle, offset, tangent));
   }
-  for (size_t b = 0; b < scene_.beams.size(); ++b) {
+  for (size_t b = 0; b < beams_.size(); ++b) {
     if (b > 0) {
       JointLayout jl;
       jl.parent = static_cast<int>(b) - 1;
-      const JointSpec& js = scene_.joints[b - 1];
-      if (js.HasAngle()) {
+      const JointModel& joint = *joints_[b - 1];
+      for (int i = 0; i < joint.NumCoordinates(); ++i) {
+        const bool angle = joint.Kind(i) == CoordinateKind::kAngle;
+        Block blk = MakeBlock(angle ? BlockKind::kAngle : BlockKind::kSlide, offset, tangent);
+        blk.lower = joint.LowerBound(i);
+        blk.upper = joint.UpperBound(i);
         jl.coord_blocks.push_back(static_cast<int>(blocks_.size()));
-        blocks_.push_back(MakeBlock(BlockKind::kAngle, offset, tangent));
-      }
-      if (js.HasSlide()) {
-        jl.coord_blocks.push_back(static_cast<int>(blocks_.size()));
-        Block blk = MakeBlock(BlockKind::kSlide, offset, tangent);
-        blk.lower = -js.bound;
-        blk.upper = js.bound;
         blocks_.push_back(blk);
       }
       joint_layout_.push_back(jl);
     }
-    BeamLayout bl;
-    const BeamSpec& bs = scene_.beams[b];
-    bl.elements = options_.elements_override > 0 ? options_.elements_override : bs.elements;
-    bl.h = bs.length / bl.elements;
+    BeamLayout& bl = beams_[b];
     bl.first_block = static_cast<int>(blocks_.size());
     for (int n = 1; n <= bl.elements; ++n) {
       blocks_.push_back(MakeBlock(BlockKind::kPosition, offset, tangent));
       blocks_.push_back(MakeBlock(BlockKind::kQuaternion, offset, tangent));
     }
-    beams_.push_back(bl);
   }
   x_ref_ = VecX::Zero(offset);
   tangent_size_ = tangent;
-}
-
-void Problem::BuildReference() {
-  for (size_t b = 0; b < beams_.size(); ++b) {
-    BeamLayout& bl = beams_[b];
-    const BeamSpec& bs = scene_.beams[b];
-    Vec3 r = Vec3::Zero();
-    Quat q = support_.q_ref;
-    if (b > 0) {
-      const BeamLayout& parent = beams_[b - 1];
-      const Vec3 rP = parent.r_ref.back();
-      const Quat qP = parent.q_ref.back();
-      joints_.push_back(MakeJointModel(scene_.joints[b - 1], qP, bs.rotation));
-      double qPa[4], zero[2] = {0, 0}, qC[4];
-      PutQuat(qP, qPa);
-      joints_.back()->ChildFrame(rP.data(), qPa, zero, r.data(), qC);
-      q = GetQuat(qC);
-    }
-    bl.r_ref.assign(1, r);
-    bl.q_ref.assign(1, q);
-    for (int n = 0; n < bl.elements; ++n) {
-      Vec3 rn;
-      Quat qn;
-      NextReferenceNode(scene_.kinematics, bl.h, bs.section.curvature0, bl.r_ref.back(),
-                        bl.q_ref.back(), &rn, &qn);
-      bl.r_ref.push_back(rn);
-      bl.q_ref.push_back(qn);
-    }
+  for (const BeamLayout& bl : beams_) {
     for (int n = 1; n <= bl.elements; ++n) {
       x_ref_.segment<3>(blocks_[bl.PositionBlock(n)].offset) = bl.r_ref[n];
       PutQuat(bl.q_ref[n], x_ref_.data() + blocks_[bl.QuaternionBlock(n)].offset);

@@ -5,7 +5,8 @@
 //
 // Unknowns x (ambient coordinates), as parameter blocks:
 //   per beam, nodes 1..N: position r_W (3) and unit quaternion q (4, w x y z) of R_WB;
-//   per pivot support: the angle phi_0 (1); per joint: its coordinates (angle, then slide).
+//   per pivot support: the angle phi_0 (1); per joint: the coordinates its JointModel declares
+//   (NumCoordinates, Kind, bounds; the built-ins: angle, then slide).
 // Node 0 of the first beam is the support's frame; node 0 of a later beam is the child frame of
 // its joint. Tangent coordinates: dr (3), spatial rotation vector omega (3) with
 // q <- exp(omega) q, and the scalars.
@@ -61,7 +62,7 @@ struct SupportModel {
 
 struct JointLayout {
   int parent = 0;                  // beam index of the parent; the child is parent + 1
-  std::vector<int> coord_blocks;   // angle first, then slide
+  std::vector<int> coord_blocks;   // the model's coordinates, in its order
   TransmittedLoad load;            // force and moment transmitted by the joint
 };
 

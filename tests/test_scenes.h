@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Small scenes built inline for the tests (STYLE rule 9).
+// Small scenes built inline for the tests; joints from JointSpec::Pivot, ::Prismatic, ... .
 #pragma once
 
 #include <algorithm>
@@ -36,36 +36,6 @@ inline Scene Chain(int n_beams, int elements, const Section& section) {
   return s;
 }
 
-inline JointSpec Pivot(int axis, double kappa, PivotLaw law) {
-  JointSpec j;
-  j.type = JointType::kPivot;
-  j.axis_index = axis;
-  j.kappa = kappa;
-  j.law = law;
-  return j;
-}
-
-inline JointSpec Prismatic(const Vec3& c, double kappa, double bound, bool convected) {
-  JointSpec j;
-  j.type = JointType::kPrismatic;
-  j.slide_axis = c.normalized();
-  j.kappa_slide = kappa;
-  j.bound = bound;
-  j.convected = convected;
-  return j;
-}
-
-inline JointSpec Cylindrical(int axis, double kappa, const Vec3& c, double kappa_slide,
-                             double bound, PivotLaw law) {
-  JointSpec j = Pivot(axis, kappa, law);
-  j.type = JointType::kCylindrical;
-  j.slide_axis = c.normalized();
-  j.kappa_slide = kappa_slide;
-  j.bound = bound;
-  return j;
-}
-
-
 // x_ref perturbed on the manifold by a random tangent vector of size `scale`, slides kept
 // inside their bounds.
 inline VecX RandomConfiguration(const Problem& p, double scale, unsigned seed) {
@@ -97,14 +67,16 @@ inline std::vector<NamedScene> JointScenes(int elements) {
     s.loads = {Load(LoadType::kTipForce, 1, Vec3(0.3, -1.0, 0.2))};
     return s;
   };
-  cases.push_back({"CosinePivot", two(Pivot(0, 2.0, PivotLaw::kCosine))});
-  cases.push_back({"LinearPivot", two(Pivot(0, 2.0, PivotLaw::kLinear))});
-  cases.push_back({"PrismaticFixed", two(Prismatic(Vec3(1, 0.2, 0), 50, 0.3, false))});
-  cases.push_back({"PrismaticConvected", two(Prismatic(Vec3(1, 0, 0.1), 50, 0.3, true))});
+  cases.push_back({"CosinePivot", two(JointSpec::Pivot(0, 2.0, PivotLaw::kCosine))});
+  cases.push_back({"LinearPivot", two(JointSpec::Pivot(0, 2.0, PivotLaw::kLinear))});
   cases.push_back(
-      {"Cylindrical", two(Cylindrical(2, 3.0, Vec3(1, 0, 0), 40, 0.2, PivotLaw::kCosine))});
-  cases.push_back({"Rigid", two(JointSpec{})});
-  Scene s = two(Pivot(0, 2.0, PivotLaw::kLinear));
+      {"PrismaticFixed", two(JointSpec::Prismatic(Vec3(1, 0.2, 0), 50, 0.3, false))});
+  cases.push_back(
+      {"PrismaticConvected", two(JointSpec::Prismatic(Vec3(1, 0, 0.1), 50, 0.3, true))});
+  cases.push_back({"Cylindrical", two(JointSpec::Cylindrical(2, 3.0, Vec3(1, 0, 0), 40, 0.2,
+                                                             PivotLaw::kCosine))});
+  cases.push_back({"Rigid", two(JointSpec::Rigid())});
+  Scene s = two(JointSpec::Pivot(0, 2.0, PivotLaw::kLinear));
   s.support.type = SupportType::kPivot;
   s.support.axis_W = Vec3(0, 0, -1);  // -d1: a reversed axis
   s.loads.push_back(Load(LoadType::kTipMoment, 1, Vec3(0.4, 0.1, 0)));
@@ -120,8 +92,8 @@ inline std::vector<NamedScene> CoverageScenes() {
   const Section sec = IsoSection(1e3, 5e2, 2.0, 1.5);
   {
     Scene s = Chain(3, 3, sec);
-    s.joints = {Cylindrical(0, 1.0, Vec3(1, 0, 0), 30, 0.5, PivotLaw::kLinear),
-                Prismatic(Vec3(0, 1, 1), 20, 1e300, true)};
+    s.joints = {JointSpec::Cylindrical(0, 1.0, Vec3(1, 0, 0), 30, 0.5, PivotLaw::kLinear),
+                JointSpec::Prismatic(Vec3(0, 1, 1), 20, 1e300, true)};
     s.beams[1].rotation = Eigen::AngleAxisd(0.4, Vec3::UnitX()).toRotationMatrix();
     s.beams[2].section.curvature0 = Vec3(0.3, -0.2, 0.1);
     s.loads = {Load(LoadType::kDistributedForce, 0, Vec3(0, 0, -0.5)),

@@ -83,12 +83,8 @@ class ColumnBucklingCase : public AnalyticCase {
       sc.beams.push_back(bs);
     }
     if (hinged) {
-      JointSpec j;
-      j.type = JointType::kPivot;
-      j.axis_index = 0;  // d1 = z: the in-plane bending axis
-      j.kappa = s_.kappa;
-      j.law = PivotLaw::kLinear;
-      sc.joints = {j};
+      // About d1 = z (axis index 0): the in-plane bending axis.
+      sc.joints = {JointSpec::Pivot(0, s_.kappa, PivotLaw::kLinear)};
     }
     LoadSpec f;
     f.type = LoadType::kTipForce;

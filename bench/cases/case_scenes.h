@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Builders shared by the case files: sections, beams, loads and joints of scenes built in code
-// (the fields of docs/design.md), and the shooting reference (bench/cases/reference/shooting.h)
+// Builders shared by the case files: sections, beams and loads of scenes built in code (the
+// fields of docs/design.md; joints: JointSpec::Pivot, ::Prismatic, ... of
+// models/joints/joint_spec.h), and the shooting reference (bench/cases/reference/shooting.h)
 // as the exact solution of a case without a closed form.
 //
 // Units: those of the scene (forces F, lengths L).
@@ -44,28 +45,6 @@ inline LoadSpec Load(LoadType type, int beam, const Vec3& value_W) {
   l.beam = beam;
   l.value_W = value_W;
   return l;
-}
-
-// Pivot (13)-(15) about director `axis` (0-based) with spring kappa (F L / rad).
-inline JointSpec PivotJoint(int axis, double kappa, PivotLaw law) {
-  JointSpec j;
-  j.type = JointType::kPivot;
-  j.axis_index = axis;
-  j.kappa = kappa;
-  j.law = law;
-  return j;
-}
-
-// Prismatic joint (30)-(33) along the unit axis c (world components in the reference state),
-// spring kappa_slide (F / L), stop B (L).
-inline JointSpec PrismaticJoint(const Vec3& c, double kappa_slide, double bound, bool convected) {
-  JointSpec j;
-  j.type = JointType::kPrismatic;
-  j.slide_axis = c.normalized();
-  j.kappa_slide = kappa_slide;
-  j.bound = bound;
-  j.convected = convected;
-  return j;
 }
 
 // The exact solution of a case without a closed form: the shooting reference of the same scene

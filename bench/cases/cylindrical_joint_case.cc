@@ -35,13 +35,8 @@ class CylindricalJointCase : public AnalyticCase {
     s.beams = {
         cases::Beam("b1", 1.0, elements, section, ReferenceFrame(Vec3::UnitX(), Vec3::UnitZ())),
         cases::Beam("b2", 1.0, elements, section)};
-    JointSpec j = cases::PivotJoint(0, kKappa, PivotLaw::kCosine);
-    j.type = JointType::kCylindrical;
-    j.slide_axis = Vec3::UnitX();
-    j.kappa_slide = kKappaSlide;
-    j.bound = kBound;
-    j.convected = true;
-    s.joints = {j};
+    s.joints = {JointSpec::Cylindrical(0, kKappa, Vec3::UnitX(), kKappaSlide, kBound,
+                                       PivotLaw::kCosine, /*convected=*/true)};
     s.loads = {cases::Load(LoadType::kTipForce, 1, Vec3(kFx, kFy, 0))};
     return s;
   }

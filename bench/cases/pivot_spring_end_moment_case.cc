@@ -40,7 +40,7 @@ class PivotSpringEndMomentCase : public AnalyticCase {
     s.beams = {
         cases::Beam("b1", kL1, elements, section, ReferenceFrame(Vec3::UnitX(), Vec3::UnitZ())),
         cases::Beam("b2", kL2, elements, section)};
-    s.joints = {cases::PivotJoint(0, kKappa, PivotLaw::kLinear)};
+    s.joints = {JointSpec::Pivot(0, kKappa, PivotLaw::kLinear)};
     s.loads = {cases::Load(LoadType::kTipMoment, 1, Vec3(0, 0, kMoment))};
     s.kinematics = kinematics_;
     return s;

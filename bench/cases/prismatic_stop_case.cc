@@ -41,7 +41,7 @@ class PrismaticStopCase : public AnalyticCase {
     s.beams = {
         cases::Beam("b1", kL1, elements, section, ReferenceFrame(Vec3::UnitX(), Vec3::UnitZ())),
         cases::Beam("b2", kL2, elements, section)};
-    s.joints = {cases::PrismaticJoint(Vec3::UnitX(), kKappaSlide, bound_, false)};
+    s.joints = {JointSpec::Prismatic(Vec3::UnitX(), kKappaSlide, bound_, false)};
     s.loads = {cases::Load(LoadType::kTipForce, 1, Vec3(kForce, 0, 0))};
     return s;
   }

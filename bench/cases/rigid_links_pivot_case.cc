@@ -43,7 +43,7 @@ class RigidLinksPivotCase : public AnalyticCase {
     s.beams = {
         cases::Beam("b1", 1.0, elements, section, ReferenceFrame(Vec3::UnitX(), Vec3::UnitZ())),
         cases::Beam("b2", kL2, elements, section)};
-    s.joints = {cases::PivotJoint(0, kKappa, law_)};
+    s.joints = {JointSpec::Pivot(0, kKappa, law_)};
     s.loads = {cases::Load(LoadType::kTipForce, 1, Vec3(0, -kForce, 0))};
     return s;
   }

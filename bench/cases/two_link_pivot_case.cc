@@ -30,7 +30,7 @@ class TwoLinkPivotCase : public AnalyticCase {
     s.beams = {
         cases::Beam("b1", 1.0, elements, section, ReferenceFrame(Vec3::UnitX(), Vec3::UnitZ())),
         cases::Beam("b2", 1.0, elements, section)};
-    s.joints = {cases::PivotJoint(0, 2.0, PivotLaw::kCosine)};
+    s.joints = {JointSpec::Pivot(0, 2.0, PivotLaw::kCosine)};
     s.loads = {cases::Load(LoadType::kTipForce, 1, Vec3(0, -1.0, 0))};
     return s;
   }

@@ -16,6 +16,7 @@ int RunCli(int argc, char** argv) {
   app.require_subcommand(1);
   RegisterSolveCommand(app);
   RegisterSolversCommand(app);
+  RegisterJointsCommand(app);
   RegisterAnalysisCommands(app);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);

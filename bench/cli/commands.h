@@ -17,6 +17,7 @@ int& CommandStatus();
 
 void RegisterSolveCommand(CLI::App& app);
 void RegisterSolversCommand(CLI::App& app);
+void RegisterJointsCommand(CLI::App& app);  // bench/cli/joints_command.cc
 void RegisterAnalysisCommands(CLI::App& app);  // critical, path
 void RegisterRunCommand(CLI::App& app, const std::string& command_line);  // run, cases
 void RegisterHarnessCommands(CLI::App& app);   // compare, merge

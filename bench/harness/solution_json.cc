@@ -14,9 +14,21 @@ namespace {
 
 nlohmann::json Vec(const Vec3& v) { return {v[0], v[1], v[2]}; }
 
+// The contract keys type, angle, slide, at_bound; the joint's own state values by name (a
+// universal joint's angle1, angle2); and the drawing hints of paper/shapes.py: the kind, the
+// axes in world components at the state, and the names of the values to annotate.
 nlohmann::json JointJson(const Problem& problem, const VecX& x, int k) {
   const JointState s = JointStateAt(problem, x, k);
-  return {{"type", s.type}, {"angle", s.angle}, {"slide", s.slide}, {"at_bound", s.at_bound}};
+  nlohmann::json j = {
+      {"type", s.type}, {"angle", s.angle}, {"slide", s.slide}, {"at_bound", s.at_bound}};
+  nlohmann::json names = nlohmann::json::array(), axes = nlohmann::json::array();
+  for (const auto& [name, value] : s.values) {
+    j[name] = value;
+    names.push_back(name);
+  }
+  for (const Vec3& a : s.draw_axes) axes.push_back(Vec(a));
+  j["draw"] = {{"kind", s.draw_kind}, {"axes", axes}, {"values", names}};
+  return j;
 }
 
 }  // namespace

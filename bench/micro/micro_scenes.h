@@ -15,7 +15,7 @@ namespace jb::micro {
 inline Scene TwoLinkPivot(int elements_per_beam, Kinematics kinematics) {
   Scene s = testing::Chain(2, elements_per_beam, testing::IsoSection(1e4, 1e4, 1.0, 1.0));
   s.name = "two-link-pivot";
-  s.joints[0] = testing::Pivot(/*axis=*/0, /*kappa=*/2.0, PivotLaw::kCosine);
+  s.joints[0] = JointSpec::Pivot(/*axis=*/0, /*kappa=*/2.0, PivotLaw::kCosine);
   s.loads = {testing::Load(LoadType::kTipForce, 1, Vec3(0, -1, 0))};
   s.kinematics = kinematics;
   return s;

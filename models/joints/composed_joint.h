@@ -18,15 +18,17 @@ namespace jb {
 template <bool kAngle, bool kSlide>
 class ComposedJoint : public JointModelT<ComposedJoint<kAngle, kSlide>> {
  public:
-  ComposedJoint(JointType type, const PivotPart& pivot, const SlidePart& slide, const Quat& q_PC)
-      : type_(type), pivot_(pivot), slide_(slide) {
+  ComposedJoint(const PivotPart& pivot, const SlidePart& slide, const Quat& q_PC)
+      : pivot_(pivot), slide_(slide) {
     q_PC_[0] = q_PC.w(); q_PC_[1] = q_PC.x(); q_PC_[2] = q_PC.y(); q_PC_[3] = q_PC.z();
   }
 
-  JointType Type() const override { return type_; }
   int NumCoordinates() const override { return int(kAngle) + int(kSlide); }
   CoordinateKind Kind(int i) const override {
     return (kAngle && i == 0) ? CoordinateKind::kAngle : CoordinateKind::kSlide;
+  }
+  std::string CoordinateName(int i) const override {
+    return Kind(i) == CoordinateKind::kAngle ? "angle" : "slide";
   }
   double LowerBound(int i) const override {
     return Kind(i) == CoordinateKind::kSlide ? -slide_.bound
@@ -149,8 +151,22 @@ class ComposedJoint : public JointModelT<ComposedJoint<kAngle, kSlide>> {
                      res + (kAngle ? PivotPart::kNumSquares : 0));
   }
 
+  // The shared director R_P e_axis, then the slide axis.
+  std::vector<Vec3> DrawAxes(const double* q_P, const double* coords) const override {
+    std::vector<Vec3> axes;
+    double a[3];
+    if constexpr (kAngle) {
+      pivot_.AxisW(q_P, a);
+      axes.emplace_back(a[0], a[1], a[2]);
+    }
+    if constexpr (kSlide) {
+      slide_.AxisW(q_P, a);
+      axes.emplace_back(a[0], a[1], a[2]);
+    }
+    return axes;
+  }
+
  private:
-  JointType type_;
   PivotPart pivot_;
   SlidePart slide_;
   double q_PC_[4];

@@ -4,7 +4,9 @@
 // construction, never by penalty.
 //
 // Contract of an implementation:
-//   * NumCoordinates() in {0, 1, 2}; coordinate kinds and box bounds (slides: -B <= delta <= B).
+//   * NumCoordinates() in {0, 1, 2}; coordinate kinds, names and box bounds (slides:
+//     -B <= delta <= B). These declare the joint's unknowns: Problem builds its coordinate blocks
+//     from them alone (models/problem.cc), and outputs name its state after them.
 //   * ChildFrame: the child's start frame (r_C, q_C) from the parent's end frame (r_P, q_P) and
 //     the coordinates; at coordinates 0 and the parent's reference frame it is the child's
 //     reference frame.
@@ -21,15 +23,19 @@
 //     gives the exact tangent stiffness (models/tangent_model.h).
 //   * Squares / SquaresConstant: Potential = 1/2 |Squares|^2 + SquaresConstant, exactly, when
 //     SquaresSupported(); used by the ceres-energy solver (docs/design.md).
-// Implementations write each of these once, templated on the scalar (JointModelT below).
+//   * DrawAxes: the world axes a drawing of the joint shows at a state (optional).
+// Implementations write each of these once, templated on the scalar (JointModelT below). A joint
+// type is registered with its scene keys and the factory of its model in models/joints/registry.cc
+// (models/joints/joint_type.h).
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <ceres/jet.h>
 
-#include "models/scene/scene.h"
+#include "models/types.h"
 
 namespace jb {
 
@@ -48,9 +54,10 @@ struct TransmittedLoad {
 class JointModel {
  public:
   virtual ~JointModel() = default;
-  virtual JointType Type() const = 0;
   virtual int NumCoordinates() const = 0;
   virtual CoordinateKind Kind(int i) const = 0;
+  // The coordinate's name in outputs ("angle", "slide"; the solve JSON's joints[k] keys).
+  virtual std::string CoordinateName(int i) const = 0;
   virtual double LowerBound(int i) const = 0;
   virtual double UpperBound(int i) const = 0;
 
@@ -81,6 +88,11 @@ class JointModel {
                        double* res) const = 0;
   virtual void Squares(const JetD* q_P, const JetD* coords, const TransmittedLoad& load,
                        JetD* res) const = 0;
+
+  // The joint's axes in world components at the parent's end frame q_P (w, x, y, z) and the
+  // coordinates, for drawings (the solve JSON's joints[k].draw.axes): a pivot's shared
+  // director, a slide's axis, a universal joint's two axes. None by default.
+  virtual std::vector<Vec3> DrawAxes(const double* q_P, const double* coords) const { return {}; }
 };
 
 // Implements the virtual interface from templated members of Derived:
@@ -136,11 +148,5 @@ class JointModelT : public JointModel {
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
 };
-
-// The joint of `spec`, given the parent's reference end frame q_P_ref (w, x, y, z) and the
-// child's relative reference rotation R_PC. Registration of every joint type is here
-// (models/joints/joint_factory.cc).
-std::unique_ptr<JointModel> MakeJointModel(const JointSpec& spec, const Quat& q_P_ref,
-                                           const Mat3& R_PC);
 
 }  // namespace jb

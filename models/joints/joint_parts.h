@@ -8,6 +8,7 @@
 #include <string>
 
 #include "models/joints/joint_model.h"
+#include "models/joints/joint_spec.h"
 #include "models/rotation.h"
 
 namespace jb {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "models/joints/joint_spec.h"
 #include "models/types.h"
 #include "solvers/solver_options.h"
 
@@ -50,31 +51,6 @@ struct SupportSpec {
   int line = 0;
 };
 
-enum class JointType { kRigid, kPivot, kPrismatic, kCylindrical };
-enum class PivotLaw { kCosine, kLinear };
-
-// One joint between beam k and beam k+1. A pivot (13)-(15) shares director `axis_index` of the
-// parent's end frame with the child's start frame; a prismatic joint (30)-(33) slides along
-// `slide_axis`; a cylindrical joint (35)-(37) does both.
-struct JointSpec {
-  JointType type = JointType::kRigid;
-  // Pivot part (kPivot, kCylindrical).
-  int axis_index = 2;  // 0-based director index i_1 = i_2 (scene key `axis`, 1..3)
-  PivotLaw law = PivotLaw::kCosine;
-  double kappa = 0;  // kappa_1 of (14), F L / rad
-  // Prismatic part (kPrismatic, kCylindrical).
-  Vec3 slide_axis = Vec3::UnitX();  // c_1 of (30), unit, world components in the reference state
-  double kappa_slide = 0;           // hat kappa_1 of (31), F / L
-  double bound = std::numeric_limits<double>::infinity();  // B of (33), L
-  bool convected = false;  // false: c_1 space-fixed (the report); true: turns with beam k's end
-  int line = 0;
-
-  bool HasAngle() const { return type == JointType::kPivot || type == JointType::kCylindrical; }
-  bool HasSlide() const {
-    return type == JointType::kPrismatic || type == JointType::kCylindrical;
-  }
-};
-
 enum class LoadType { kTipForce, kDistributedForce, kTipMoment };
 
 struct LoadSpec {
@@ -103,7 +79,7 @@ struct Scene {
   std::string file;  // path the scene was read from ("" when built in code)
   std::vector<BeamSpec> beams;
   SupportSpec support;
-  std::vector<JointSpec> joints;  // joints.size() == beams.size() - 1
+  std::vector<JointSpec> joints;  // joints.size() == beams.size() - 1; joint k: beams k, k+1
   std::vector<LoadSpec> loads;
   std::optional<SolverSpec> solver;
   Kinematics kinematics = Kinematics::kMidpoint;

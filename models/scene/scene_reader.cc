@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "models/joints/joint_type.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/yaml_fields.h"
 #include "solvers/solver.h"
@@ -38,8 +39,6 @@ const Keys kStiffnessForm = {"EA", "GA", "EI", "GJ"};
 const Keys kModulusForm = {"E", "G", "S", "I"};
 const Keys kSectionKeys = {"EA", "GA",  "EI",  "GJ",  "E",   "G",         "S",
                            "I",  "GA1", "GA2", "EI1", "EI2", "curvature0"};
-const Keys kJointKeys = {"type",       "axis",        "kappa", "law",
-                         "slide_axis", "kappa_slide", "bound", "convected"};
 
 constexpr char kSectionExpected[] = "a section mapping {EA:, GA:, EI:, GJ:} or {E:, G:, S:, I:}";
 constexpr char kRotationExpected[] =
@@ -254,73 +253,98 @@ SupportSpec ReadSupport(const Field& f, const Mat3& R_ref) {
   return s;
 }
 
-int DirectorIndex(const Field& f) {
-  const std::string expected = "a director index 1, 2 or 3";
+// Joints: each is validated against the keys of its registered type (models/joints/joint_type.h).
+
+int DirectorIndex(const Field& f, const std::string& expected) {
   const int i = Integer(f, expected);
   if (i < 1 || i > 3) Fail(f, "got " + f.node.Scalar() + ", expected " + expected);
   return i;
 }
 
-void ReadPivotPart(const MapView& m, JointSpec& j) {
-  j.axis_index = DirectorIndex(m.Required("axis", "a director index 1, 2 or 3")) - 1;
-  j.kappa = Positive(m.Required("kappa", "a pivot spring stiffness kappa > 0"),
-                     "a pivot spring stiffness");
-  if (auto f = m.Optional("law"))
-    j.law = Choice<PivotLaw>(*f, {{"cosine", PivotLaw::kCosine}, {"linear", PivotLaw::kLinear}});
+double KeyNumber(const Field& f, const JointKey& key) {
+  const double v = Number(f, key.expected);
+  if (!key.Accepts(v)) Fail(f, "got " + f.node.Scalar() + ", expected " + key.expected);
+  return v;
 }
 
-void ReadSlidePart(const MapView& m, JointSpec& j, const char* axis_key, const char* kappa_key) {
-  j.slide_axis = UnitVector(m.Required(axis_key, "the slide axis c_1 of (30), a 3-vector"));
-  j.kappa_slide =
-      Positive(m.Required(kappa_key, "a slide spring stiffness > 0"), "a slide spring stiffness");
-  if (auto f = m.Optional("bound")) {
-    const std::string expected = "a bound B > 0 of the stop |slide| <= B (omit it for no stop)";
-    j.bound = Number(*f, expected);
-    if (!(j.bound > 0)) Fail(*f, "got " + f->node.Scalar() + ", expected " + expected);
+// The items of a list of key.size entries.
+std::vector<Field> KeyItems(const Field& f, const JointKey& key) {
+  if (!f.node.IsSequence() || static_cast<int>(f.node.size()) != key.size) {
+    FailType(f, key.expected);
   }
-  if (auto f = m.Optional("convected")) j.convected = Bool(*f);
+  return Items(f, key.expected);
 }
 
-// (13): the child's frame must keep the shared director, R_PC e_i = e_i.
-void CheckKeptDirector(const Field& axis, int axis_index, const Mat3& R_PC, int child) {
-  const Vec3 e = Vec3::Unit(axis_index);
-  if ((R_PC * e - e).norm() > kRotationTolerance) {
-    const std::string i = std::to_string(axis_index + 1);
-    Fail(axis, "the child's `rotation` (beams[" + std::to_string(child) +
-                   "].rotation) must keep director " + i + " (R_1 e_" + i + " = e_" + i +
-                   " within 1e-9), expected a rotation about d_" + i + " or another axis index");
+JointValue ReadJointValue(const Field& f, const JointKey& key) {
+  switch (key.kind) {
+    case KeyKind::kNumber:
+      return KeyNumber(f, key);
+    case KeyKind::kDirector:
+      return DirectorIndex(f, key.expected);
+    case KeyKind::kUnitVector:
+      return UnitVector(f);
+    case KeyKind::kChoice:
+      return OneOf(f, key.choices);
+    case KeyKind::kBool:
+      return Bool(f);
+    case KeyKind::kNumbers: {
+      std::vector<double> xs;
+      for (const Field& item : KeyItems(f, key)) xs.push_back(KeyNumber(item, key));
+      return xs;
+    }
+    case KeyKind::kDirectorPair: {
+      JointKey pair = key;
+      pair.size = 2;
+      std::vector<int> ij;
+      for (const Field& item : KeyItems(f, pair)) ij.push_back(DirectorIndex(item, key.expected));
+      if (ij[0] == ij[1]) {
+        Fail(f, "got [" + std::to_string(ij[0]) + ", " + std::to_string(ij[1]) + "], expected " +
+                    key.expected);
+      }
+      return ij;
+    }
+    case KeyKind::kChoices: {
+      if (f.node.IsScalar()) return std::vector<std::string>(key.size, OneOf(f, key.choices));
+      std::vector<std::string> words;
+      for (const Field& item : KeyItems(f, key)) words.push_back(OneOf(item, key.choices));
+      return words;
+    }
   }
+  FailType(f, key.expected);
+}
+
+// "rigid, pivot, prismatic or cylindrical".
+std::string OrList(const Keys& words) {
+  std::string s;
+  for (size_t i = 0; i < words.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
+  return s;
 }
 
 JointSpec ReadJoint(const Field& f, const std::vector<BeamSpec>& beams, int k) {
-  const MapView m(f, kJointKeys, "a joint mapping such as {type: pivot, axis: 1, kappa: 2.0}");
+  const MapView m(f, AllJointKeys(), "a joint mapping such as {type: pivot, axis: 1, kappa: 2.0}");
   JointSpec j;
   j.line = f.line;
-  j.type = Choice<JointType>(m.Required("type", "rigid, pivot, prismatic or cylindrical"),
-                             {{"rigid", JointType::kRigid},
-                              {"pivot", JointType::kPivot},
-                              {"prismatic", JointType::kPrismatic},
-                              {"cylindrical", JointType::kCylindrical}});
-  switch (j.type) {
-    case JointType::kRigid:
-      m.Restrict({"type"}, "a rigid joint");
-      break;
-    case JointType::kPivot:
-      m.Restrict({"type", "axis", "kappa", "law"}, "a pivot joint");
-      ReadPivotPart(m, j);
-      break;
-    case JointType::kPrismatic:
-      m.Restrict({"type", "axis", "kappa", "bound", "convected"}, "a prismatic joint");
-      ReadSlidePart(m, j, "axis", "kappa");
-      break;
-    case JointType::kCylindrical:
-      m.Restrict(kJointKeys, "a cylindrical joint");
-      ReadPivotPart(m, j);
-      ReadSlidePart(m, j, "slide_axis", "kappa_slide");
-      break;
+  const Keys names = JointTypeNames();
+  j.type = OneOf(m.Required("type", OrList(names)), names);
+  const JointType& type = *FindJointType(j.type);
+  Keys allowed = {"type"};
+  for (const JointKey& key : type.keys) allowed.push_back(key.name);
+  m.Restrict(allowed, "a " + type.name + " joint");
+  for (const JointKey& key : type.keys) {
+    if (auto g = m.Optional(key.name)) {
+      j.values[key.name] = ReadJointValue(*g, key);
+    } else {
+      if (key.required) m.Required(key.name, key.expected);  // fails: missing
+      j.values[key.name] = key.default_value;
+    }
   }
-  if (j.HasAngle())
-    CheckKeptDirector(*m.Optional("axis"), j.axis_index, beams[k + 1].rotation, k + 1);
+  if (type.check) {
+    if (const auto error = type.check(j, JointChain{beams[k + 1].rotation, k + 1})) {
+      const std::optional<Field> at = m.Optional(error->key);
+      Fail(at ? *at : f, error->message);
+    }
+  }
   return j;
 }
 

@@ -20,6 +20,17 @@ using Case = NamedScene;
 
 std::vector<Case> Cases() { return CoverageScenes(); }
 
+// What these checks need of the built-in joints, written here from the report rather than
+// taken from the models under test.
+bool HasAngle(const JointSpec& js) { return js.type == "pivot" || js.type == "cylindrical"; }
+bool HasSlide(const JointSpec& js) { return js.type == "prismatic" || js.type == "cylindrical"; }
+Vec3 SlideAxis(const JointSpec& js) {
+  return js.Vector(js.type == "cylindrical" ? "slide_axis" : "axis");
+}
+double SlideKappa(const JointSpec& js) {
+  return js.Number(js.type == "cylindrical" ? "kappa_slide" : "kappa");
+}
+
 class ProblemTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ProblemTest, EnergyAndGradientVanishInTheReferenceState) {
@@ -74,15 +85,15 @@ double DirectEnergy(const Problem& p, const VecX& x) {
       const JointSpec& js = p.scene().joints[b - 1];
       const auto& cb = p.joint_layout(b - 1).coord_blocks;
       int k = 0;
-      if (js.HasAngle()) {
+      if (HasAngle(js)) {
         const double phi = x[p.blocks()[cb[k++]].offset];
-        Q += js.law == PivotLaw::kCosine ? js.kappa * (1 - std::cos(phi))
-                                         : 0.5 * js.kappa * phi * phi;
-        acc += phi * (frames[b - 1].back().q * Vec3::Unit(js.axis_index));
+        const double kappa = js.Number("kappa");
+        Q += js.Word("law") == "cosine" ? kappa * (1 - std::cos(phi)) : 0.5 * kappa * phi * phi;
+        acc += phi * (frames[b - 1].back().q * Vec3::Unit(js.Director("axis")));
       }
-      if (js.HasSlide()) {
+      if (HasSlide(js)) {
         const Vec3 delta = frames[b - 1].back().r_W - frames[b].front().r_W;  // Delta of (34)
-        Q += 0.5 * js.kappa_slide * delta.squaredNorm();
+        Q += 0.5 * SlideKappa(js) * delta.squaredNorm();
       }
     }
     for (size_t n = 0; n + 1 < frames[b].size(); ++n) {
@@ -169,16 +180,18 @@ TEST_P(ProblemTest, ConstraintsOfKHoldAtRandomConfigurations) {
       const JointSpec& js = p.scene().joints[k];
       const Mat3 RP = fr[k].back().q.toRotationMatrix(), RC = fr[k + 1][0].q.toRotationMatrix();
       const Vec3 delta = fr[k].back().r_W - fr[k + 1][0].r_W;
-      if (js.HasAngle())  // (13): the shared director
-        EXPECT_LT((RC.col(js.axis_index) - RP.col(js.axis_index)).norm(), 1e-14);
-      else  // (30): frames rigidly linked
+      if (HasAngle(js)) {  // (13): the shared director
+        const int a = js.Director("axis");
+        EXPECT_LT((RC.col(a) - RP.col(a)).norm(), 1e-14);
+      } else {  // (30): frames rigidly linked
         EXPECT_LT((RP.transpose() * RC - p.scene().beams[k + 1].rotation).norm(), 1e-14);
-      if (js.HasSlide()) {  // (30), (36): relative translation along c
-        const Vec3 c = js.convected ? Vec3(RP * (p.beams()[k].q_ref.back().conjugate() *
-                                                 js.slide_axis))
-                                    : js.slide_axis;
+      }
+      if (HasSlide(js)) {  // (30), (36): relative translation along c
+        const Vec3 c = js.Flag("convected")
+                           ? Vec3(RP * (p.beams()[k].q_ref.back().conjugate() * SlideAxis(js)))
+                           : SlideAxis(js);
         EXPECT_LT(delta.cross(c).norm(), 1e-14);
-        EXPECT_LE(delta.norm(), js.bound * (1 + 1e-15));
+        EXPECT_LE(delta.norm(), js.Number("bound") * (1 + 1e-15));
       } else {  // (12): positions transmitted
         EXPECT_LT(delta.norm(), 1e-15);
       }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The discretised problem, solved by newton-rtr, against the shooting reference
 // (bench/cases/reference/shooting.h: an ODE integration that shares no code with the model)
-// on the two kinds of scene that no case covered (issue 10, item 6):
+// on the two kinds of scene that no case covered:
 //   * a cantilever under a uniform distributed force (lumped trapezoidally at the nodes) with
 //     q L^3 / EI = 3 transverse and an axial part: the tip converges to the reference at order
 //     2 (the midpoint rule and the trapezoidal lumping are both second order). At q L^3 / EI =
@@ -46,9 +46,9 @@ double Error(const Scene& scene, const ShootingResult& ref, int n) {
   for (size_t j = 0; j < scene.joints.size(); ++j) {
     const JointSpec& js = scene.joints[j];
     int k = 0;
-    if (js.type == JointType::kPivot || js.type == JointType::kCylindrical)
+    if (js.type == "pivot" || js.type == "cylindrical")
       e = std::max(e, std::abs(JointCoordinate(*p, x, j, k++) - ref.joint_angles[j]));
-    if (js.type == JointType::kPrismatic || js.type == JointType::kCylindrical)
+    if (js.type == "prismatic" || js.type == "cylindrical")
       e = std::max(e, std::abs(JointCoordinate(*p, x, j, k) - ref.joint_slides[j]) /
                           scene.TotalLength());
   }

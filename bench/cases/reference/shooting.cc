@@ -50,6 +50,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -87,11 +88,18 @@ struct BeamOde {
   Vec3 f_W;           // distributed dead force per unit length
 };
 
+// A joint of a built-in type (rigid, pivot, prismatic, cylindrical), from its scene keys.
 struct JointData {
-  JointSpec spec;
+  bool has_angle = false, has_slide = false;
+  int axis_index = 2;  // the shared director (13), 0-based
+  PivotLaw law = PivotLaw::kCosine;
+  double kappa = 0;                                        // pivot spring (14)
+  double kappa_slide = 0;                                  // slide spring (31)
+  double bound = std::numeric_limits<double>::infinity();  // stop (33)
+  bool convected = false;
   Mat3 R_PC;
-  Vec3 c_ref_W;  // slide axis in the reference configuration (unit)
-  Vec3 c_mat;    // convected axis in the parent's end frame: R_Pref^T c_ref_W
+  Vec3 c_ref_W = Vec3::UnitX();  // slide axis in the reference configuration (unit)
+  Vec3 c_mat = Vec3::UnitX();    // convected axis in the parent's end frame: R_Pref^T c_ref_W
 };
 
 // The scene, prepared for shooting at one load level.
@@ -257,19 +265,38 @@ bool PrepareJoints(const Scene& scene, Chain* chain, std::string* error) {
   for (size_t k = 0; k + 1 < scene.beams.size(); ++k) {
     const BeamOde& beam = chain->beams[k];
     const Mat3 R_end = R_start * ExpSO3(beam.length * beam.u0_mat);
-    JointData joint{scene.joints[k], scene.beams[k + 1].rotation, Vec3::UnitX(), Vec3::UnitX()};
-    const JointSpec& spec = joint.spec;
-    if (spec.HasSlide()) {
-      if (spec.slide_axis.norm() == 0 || !(spec.bound >= 0) || !(spec.kappa_slide >= 0)) {
+    const JointSpec& spec = scene.joints[k];
+    JointData joint;
+    joint.R_PC = scene.beams[k + 1].rotation;
+    joint.has_angle = spec.type == "pivot" || spec.type == "cylindrical";
+    joint.has_slide = spec.type == "prismatic" || spec.type == "cylindrical";
+    if (!joint.has_angle && !joint.has_slide && spec.type != "rigid") {
+      *error = "joint " + std::to_string(k) + ": a " + spec.type +
+               " joint is not supported by the shooting reference (rigid, pivot, prismatic and "
+               "cylindrical joints only)";
+      return false;
+    }
+    if (joint.has_slide) {
+      const bool cylindrical = spec.type == "cylindrical";
+      const Vec3 c = spec.Vector(cylindrical ? "slide_axis" : "axis");
+      joint.kappa_slide = spec.Number(cylindrical ? "kappa_slide" : "kappa");
+      joint.bound = spec.Number("bound");
+      joint.convected = spec.Flag("convected");
+      if (c.norm() == 0 || !(joint.bound >= 0) || !(joint.kappa_slide >= 0)) {
         *error = "joint " + std::to_string(k) + ": bad slide axis, bound or kappa_slide";
         return false;
       }
-      joint.c_ref_W = spec.slide_axis.normalized();
+      joint.c_ref_W = c.normalized();
       joint.c_mat = R_end.transpose() * joint.c_ref_W;
     }
-    if (spec.HasAngle() && (spec.axis_index < 0 || spec.axis_index > 2 || !(spec.kappa >= 0))) {
-      *error = "joint " + std::to_string(k) + ": bad pivot axis index or kappa";
-      return false;
+    if (joint.has_angle) {
+      joint.axis_index = spec.Director("axis");
+      joint.kappa = spec.Number("kappa");
+      joint.law = spec.Law("law");
+      if (joint.axis_index < 0 || joint.axis_index > 2 || !(joint.kappa >= 0)) {
+        *error = "joint " + std::to_string(k) + ": bad pivot axis index or kappa";
+        return false;
+      }
     }
     chain->joints.push_back(joint);
     R_start = R_end * joint.R_PC;
@@ -326,18 +353,17 @@ Mat3 StartFrame(const Chain& chain, double phi0) {
 BeamState CrossJoint(const Chain& chain, size_t k, const Coordinates& x, const BeamState& end,
                      Shot* shot) {
   const JointData& joint = chain.joints[k];
-  const JointSpec& spec = joint.spec;
-  const double phi = spec.HasAngle() ? x.phi[k] : 0.0;
-  const double delta = spec.HasSlide() ? x.delta[k] : 0.0;
-  const Vec3 c_W = spec.convected ? Vec3(end.R * joint.c_mat) : joint.c_ref_W;
+  const double phi = joint.has_angle ? x.phi[k] : 0.0;
+  const double delta = joint.has_slide ? x.delta[k] : 0.0;
+  const Vec3 c_W = joint.convected ? Vec3(end.R * joint.c_mat) : joint.c_ref_W;
   BeamState child;
   child.n = end.n - chain.tip_force_W[k];  // (12), (30), (35) with the parent's tip force
   child.m = end.m - chain.tip_moment_W[k];
-  if (spec.HasSlide() && spec.convected) child.m -= delta * c_W.cross(child.n);
+  if (joint.has_slide && joint.convected) child.m -= delta * c_W.cross(child.n);
   child.r = end.r + delta * c_W;
-  const Mat3 R_joint = spec.HasAngle() ? RotAbout(spec.axis_index, phi) : Mat3::Identity();
+  const Mat3 R_joint = joint.has_angle ? RotAbout(joint.axis_index, phi) : Mat3::Identity();
   child.R = end.R * R_joint * joint.R_PC;  // (13), (30)
-  shot->axis_moment[k] = end.R.col(spec.axis_index).dot(child.m);
+  shot->axis_moment[k] = end.R.col(joint.axis_index).dot(child.m);
   shot->axis_force[k] = c_W.dot(child.n);
   return child;
 }
@@ -361,8 +387,8 @@ bool ShootChain(const Chain& chain, const Coordinates& x, OdeWorkspace* ws, Shot
   return true;
 }
 
-double PivotLawDerivative(const JointSpec& spec, double phi) {
-  return spec.law == PivotLaw::kCosine ? spec.kappa * std::sin(phi) : spec.kappa * phi;
+double PivotLawDerivative(const JointData& joint, double phi) {
+  return joint.law == PivotLaw::kCosine ? joint.kappa * std::sin(phi) : joint.kappa * phi;
 }
 
 // The dimensionless equations (see the top of the file).
@@ -373,12 +399,13 @@ std::vector<double> Equations(const Chain& chain, const StopSet& stops, const Co
   std::vector<double> e = {dn[0], dn[1], dn[2], dm[0], dm[1], dm[2]};
   if (chain.pivot_support) e.push_back(chain.u0_W.dot(x.m0) / (chain.S * chain.L));  // (9)
   for (size_t k = 0; k < chain.joints.size(); ++k) {
-    const JointSpec& spec = chain.joints[k].spec;
-    if (spec.HasAngle()) {  // (14)
-      e.push_back((shot.axis_moment[k] - PivotLawDerivative(spec, x.phi[k])) / (chain.S * chain.L));
+    const JointData& joint = chain.joints[k];
+    if (joint.has_angle) {  // (14)
+      e.push_back((shot.axis_moment[k] - PivotLawDerivative(joint, x.phi[k])) /
+                  (chain.S * chain.L));
     }
-    if (spec.HasSlide() && !stops[k])  // (31)
-      e.push_back((shot.axis_force[k] - spec.kappa_slide * x.delta[k]) / chain.S);
+    if (joint.has_slide && !stops[k])  // (31)
+      e.push_back((shot.axis_force[k] - joint.kappa_slide * x.delta[k]) / chain.S);
   }
   return e;
 }
@@ -390,8 +417,8 @@ std::vector<double> Pack(const Chain& chain, const StopSet& stops, const Coordin
   std::vector<double> v = {n[0], n[1], n[2], m[0], m[1], m[2]};
   if (chain.pivot_support) v.push_back(x.phi0);
   for (size_t k = 0; k < chain.joints.size(); ++k) {
-    if (chain.joints[k].spec.HasAngle()) v.push_back(x.phi[k]);
-    if (chain.joints[k].spec.HasSlide() && !stops[k]) v.push_back(x.delta[k] / chain.L);
+    if (chain.joints[k].has_angle) v.push_back(x.phi[k]);
+    if (chain.joints[k].has_slide && !stops[k]) v.push_back(x.delta[k] / chain.L);
   }
   return v;
 }
@@ -403,8 +430,8 @@ void Unpack(const Chain& chain, const StopSet& stops, const gsl_vector* v, Coord
   for (int a = 0; a < 3; ++a) x->m0[a] = next() * chain.S * chain.L;
   if (chain.pivot_support) x->phi0 = next();
   for (size_t k = 0; k < chain.joints.size(); ++k) {
-    if (chain.joints[k].spec.HasAngle()) x->phi[k] = next();
-    if (chain.joints[k].spec.HasSlide() && !stops[k]) x->delta[k] = next() * chain.L;
+    if (chain.joints[k].has_angle) x->phi[k] = next();
+    if (chain.joints[k].has_slide && !stops[k]) x->delta[k] = next() * chain.L;
   }
 }
 
@@ -488,13 +515,13 @@ bool UpdateStops(const Chain& chain, OdeWorkspace* ws, StopSet* stops, Coordinat
   if (!ShootChain(chain, *x, ws, &shot)) return false;
   bool changed = false;
   for (size_t k = 0; k < chain.joints.size(); ++k) {
-    const JointSpec& spec = chain.joints[k].spec;
-    if (!spec.HasSlide()) continue;
+    const JointData& joint = chain.joints[k];
+    if (!joint.has_slide) continue;
     double& delta = x->delta[k];
-    if (!(*stops)[k] && std::abs(delta) > spec.bound * (1 + kStopSlack)) {  // (33)
-      delta = std::copysign(spec.bound, delta);
+    if (!(*stops)[k] && std::abs(delta) > joint.bound * (1 + kStopSlack)) {  // (33)
+      delta = std::copysign(joint.bound, delta);
       (*stops)[k] = changed = true;
-    } else if ((*stops)[k] && (shot.axis_force[k] - spec.kappa_slide * delta) * delta < 0) {
+    } else if ((*stops)[k] && (shot.axis_force[k] - joint.kappa_slide * delta) * delta < 0) {
       (*stops)[k] = false;
       changed = true;
     }

@@ -91,10 +91,11 @@ class RigidLinksPivot : public ::testing::TestWithParam<std::string> {};
 TEST_P(RigidLinksPivot, StiffLinksShootingAngleIsTheClosedForm) {
   const Scene scene = CaseScene(GetParam());
   const JointSpec& j = scene.joints[0];
-  ASSERT_EQ(j.axis_index, 0);
-  const double l2 = scene.beams[1].length, F = -scene.loads[0].value_W.y(), kappa = j.kappa;
+  ASSERT_EQ(j.Director("axis"), 0);
+  const double l2 = scene.beams[1].length, F = -scene.loads[0].value_W.y();
+  const double kappa = j.Number("kappa");
   const double phi_exact =
-      j.law == PivotLaw::kCosine
+      j.Law() == PivotLaw::kCosine
           ? -std::atan(F * l2 / kappa)
           : cases::BrentRoot([&](double p) { return kappa * p + F * l2 * std::cos(p); }, -M_PI / 2,
                              0);
@@ -113,7 +114,7 @@ INSTANTIATE_TEST_SUITE_P(ClosedFormCases, RigidLinksPivot,
 // shooting of the same scene (a dead moment; in the plane it is the scene's conservative one).
 TEST(ClosedFormCases, PivotSpringEndMomentShootingIsTwoArcsAndAKink) {
   const Scene scene = CaseScene("pivot-spring-end-moment");
-  const double M = scene.loads[0].value_W.z(), kappa = scene.joints[0].kappa;
+  const double M = scene.loads[0].value_W.z(), kappa = scene.joints[0].Number("kappa");
   const double k = M / scene.beams[0].section.EI1, l1 = scene.beams[0].length;
   const double l2 = scene.beams[1].length, t0 = k * l1 + M / kappa;
   const Vec3 r1(std::sin(k * l1) / k, (1 - std::cos(k * l1)) / k, 0);
@@ -132,12 +133,12 @@ TEST(ClosedFormCases, CylindricalJointStiffLinksShootingIsTheClosedForm) {
   const JointSpec& j = scene.joints[0];
   const Vec3 F = scene.loads[0].value_W;
   const double l2 = scene.beams[1].length;
-  const double phi = std::atan2(l2 * F.y(), j.kappa + l2 * F.x());
-  const double delta = F.dot(j.slide_axis) / j.kappa_slide;
+  const double phi = std::atan2(l2 * F.y(), j.Number("kappa") + l2 * F.x());
+  const double delta = F.dot(j.Vector("slide_axis")) / j.Number("kappa_slide");
   const ShootingResult stiff = Shoot(Stiffened(scene, 1e9));
   EXPECT_LT(std::abs(stiff.joint_angles[0] - phi), 1e-6);
   EXPECT_LT(std::abs(stiff.joint_slides[0] - delta), 1e-6);
-  EXPECT_LT(delta, j.bound);
+  EXPECT_LT(delta, j.Number("bound"));
 }
 
 // ---------------------------------------------------------------- prismatic stop
@@ -157,7 +158,8 @@ TEST_P(PrismaticStop, SolvedSlideAndTipAreExact) {
   const Scene scene = CaseScene(e.name, 4);
   const double F = scene.loads[0].value_W.x(), EA = scene.beams[0].section.EA;
   const double L = scene.TotalLength();
-  ASSERT_DOUBLE_EQ(std::min(F / scene.joints[0].kappa_slide, scene.joints[0].bound), e.delta);
+  const JointSpec& j = scene.joints[0];
+  ASSERT_DOUBLE_EQ(std::min(F / j.Number("kappa"), j.Number("bound")), e.delta);
   Problem problem(scene);
   VecX x = problem.x_ref();
   SolverOptions o;

@@ -149,20 +149,25 @@ TEST(SceneReader, ReadsFullScene) {
   EXPECT_EQ(s.support.line, 18);
   ASSERT_EQ(s.joints.size(), 2u);
   const JointSpec& j0 = s.joints[0];
-  EXPECT_EQ(j0.type, JointType::kCylindrical);
-  EXPECT_EQ(j0.axis_index, 2);
-  EXPECT_EQ(j0.slide_axis, Vec3::UnitY());
-  EXPECT_EQ(j0.kappa, 2.0);
-  EXPECT_EQ(j0.kappa_slide, 50.0);
-  EXPECT_EQ(j0.bound, 0.1);
-  EXPECT_EQ(j0.law, PivotLaw::kLinear);
-  EXPECT_TRUE(j0.convected);
+  EXPECT_EQ(j0.type, "cylindrical");
+  EXPECT_EQ(j0.Director("axis"), 2);
+  EXPECT_EQ(j0.Vector("slide_axis"), Vec3::UnitY());
+  EXPECT_EQ(j0.Number("kappa"), 2.0);
+  EXPECT_EQ(j0.Number("kappa_slide"), 50.0);
+  EXPECT_EQ(j0.Number("bound"), 0.1);
+  EXPECT_EQ(j0.Law(), PivotLaw::kLinear);
+  EXPECT_TRUE(j0.Flag("convected"));
   EXPECT_EQ(j0.line, 20);
   const JointSpec& j1 = s.joints[1];
-  EXPECT_EQ(j1.type, JointType::kPivot);
-  EXPECT_EQ(j1.axis_index, 2);
-  EXPECT_EQ(j1.kappa, 1.5);
-  EXPECT_EQ(j1.law, PivotLaw::kCosine);
+  EXPECT_EQ(j1.type, "pivot");
+  EXPECT_EQ(j1.Director("axis"), 2);
+  EXPECT_EQ(j1.Number("kappa"), 1.5);
+  EXPECT_EQ(j1.Law(), PivotLaw::kCosine);
+  // The code helpers build the same specs as the file.
+  EXPECT_EQ(j1.values, JointSpec::Pivot(2, 1.5).values);
+  EXPECT_EQ(j0.values, JointSpec::Cylindrical(2, 2.0, Vec3(0, 2, 0), 50.0, 0.1,
+                                              PivotLaw::kLinear, true)
+                           .values);
   ASSERT_EQ(s.loads.size(), 3u);
   EXPECT_EQ(s.loads[0].type, LoadType::kTipForce);
   EXPECT_EQ(s.loads[0].beam, 2);
@@ -204,10 +209,11 @@ TEST(SceneReader, AppliesDefaults) {
   // A prismatic joint without `bound` has no stop.
   const Scene p =
       ReadSceneString(TwoBeams("  - {type: prismatic, axis: [2, 0, 0], kappa: 5}"), kLabel);
-  EXPECT_EQ(p.joints[0].slide_axis, Vec3::UnitX());
-  EXPECT_EQ(p.joints[0].kappa_slide, 5.0);
-  EXPECT_TRUE(std::isinf(p.joints[0].bound));
-  EXPECT_FALSE(p.joints[0].convected);
+  EXPECT_EQ(p.joints[0].Vector("axis"), Vec3::UnitX());
+  EXPECT_EQ(p.joints[0].Number("kappa"), 5.0);
+  EXPECT_TRUE(std::isinf(p.joints[0].Number("bound")));
+  EXPECT_FALSE(p.joints[0].Flag("convected"));
+  EXPECT_EQ(p.joints[0].values, JointSpec::Prismatic(Vec3(2, 0, 0), 5).values);
 }
 
 TEST(SceneReader, OrthogonalisesNormal) {
@@ -227,17 +233,17 @@ TEST(SceneReader, ReadsExampleScenes) {
   EXPECT_EQ(pivot.file, dir + "two_link_pivot.yaml");
   EXPECT_EQ(pivot.name, "two-link-pivot");
   ASSERT_EQ(pivot.joints.size(), 1u);
-  EXPECT_EQ(pivot.joints[0].type, JointType::kPivot);
-  EXPECT_EQ(pivot.joints[0].axis_index, 0);
+  EXPECT_EQ(pivot.joints[0].type, "pivot");
+  EXPECT_EQ(pivot.joints[0].Director("axis"), 0);
   // The default normal makes the pivot axis d_1 normal to the plane of the load [0, -1, 0].
   EXPECT_EQ(pivot.beams[0].rotation.col(0), Vec3::UnitZ());
   EXPECT_EQ(pivot.solver->options.Double("tolerance"), 1e-10);
   const Scene prismatic = ReadSceneFile(dir + "prismatic_stop.yaml");
-  EXPECT_EQ(prismatic.joints[0].bound, 0.01);
+  EXPECT_EQ(prismatic.joints[0].Number("bound"), 0.01);
   const Scene cylindrical = ReadSceneFile(dir + "cylindrical.yaml");
-  EXPECT_EQ(cylindrical.joints[0].type, JointType::kCylindrical);
+  EXPECT_EQ(cylindrical.joints[0].type, "cylindrical");
   // The shared director d_2 is the z axis, the bending axis of the load in the x-y plane.
-  const int i = cylindrical.joints[0].axis_index;
+  const int i = cylindrical.joints[0].Director("axis");
   EXPECT_EQ(cylindrical.beams[0].rotation.col(i), Vec3::UnitZ());
   const Scene moment = ReadSceneFile(dir + "cantilever_moment.yaml");
   const Mat3& R = moment.beams[0].rotation;

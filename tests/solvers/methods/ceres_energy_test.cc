@@ -21,7 +21,7 @@ using namespace jb::testing;
 
 Scene TwoLinkPivot(double EI, double EA, int elements, PivotLaw law, double F) {
   Scene s = Chain(2, elements, IsoSection(EA, EA, EI, EI));
-  s.joints[0] = Pivot(0, 2.0, law);  // director 1 = world z for this frame (test_scenes.h)
+  s.joints[0] = JointSpec::Pivot(0, 2.0, law);  // director 1 = world z here (test_scenes.h)
   s.loads = {Load(LoadType::kTipForce, 1, Vec3(0, -F, 0))};
   return s;
 }
@@ -131,7 +131,7 @@ TEST(CeresEnergy, CosinePivotUnderEndMomentIsRejected) {
 TEST(CeresEnergy, PrismaticStopInactiveAndActive) {
   for (double B : {0.5, 0.01}) {
     Scene s = Chain(2, 4, IsoSection(1e4, 1e4, 1.0, 1.0));
-    s.joints[0] = Prismatic(Vec3::UnitX(), 50.0, B, false);
+    s.joints[0] = JointSpec::Prismatic(Vec3::UnitX(), 50.0, B, false);
     s.loads = {Load(LoadType::kTipForce, 1, Vec3(1.0, 0, 0))};
     const Solved r = Solve(s, 1e-9);
     ASSERT_TRUE(r.report.converged()) << r.report.FullReport();

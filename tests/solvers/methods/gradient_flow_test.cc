@@ -31,7 +31,7 @@ using namespace jb::testing;
 // director 1 (world z), tip force [0, -1, 0].
 Scene TwoLinkPivot(int elements) {
   Scene s = Chain(2, elements, IsoSection(1e3, 1e3, 1.0, 1.0));
-  s.joints[0] = Pivot(0, 2.0, PivotLaw::kCosine);
+  s.joints[0] = JointSpec::Pivot(0, 2.0, PivotLaw::kCosine);
   s.loads = {Load(LoadType::kTipForce, 1, Vec3(0, -1, 0))};
   return s;
 }
@@ -41,7 +41,7 @@ Scene TwoLinkPivot(int elements) {
 constexpr double kStop = 0.1;
 Scene PrismaticAtStop() {
   Scene s = Chain(2, 4, IsoSection(1e3, 1e3, 1.0, 1.0));
-  s.joints[0] = Prismatic(Vec3::UnitX(), 5.0, kStop, false);
+  s.joints[0] = JointSpec::Prismatic(Vec3::UnitX(), 5.0, kStop, false);
   s.loads = {Load(LoadType::kTipForce, 1, Vec3(1.0, -0.2, 0))};
   return s;
 }
@@ -51,8 +51,8 @@ Scene MixedChain() {
   Scene s = Chain(3, 3, IsoSection(1e3, 5e2, 2.0, 1.5));
   s.support.type = SupportType::kPivot;
   s.support.axis_W = Vec3(0, 0, -1);
-  s.joints = {Cylindrical(0, 1.0, Vec3(1, 0, 0), 30, 0.5, PivotLaw::kLinear),
-              Prismatic(Vec3(0, 1, 1), 20, 0.4, true)};
+  s.joints = {JointSpec::Cylindrical(0, 1.0, Vec3(1, 0, 0), 30, 0.5, PivotLaw::kLinear),
+              JointSpec::Prismatic(Vec3(0, 1, 1), 20, 0.4, true)};
   s.beams[1].rotation = Eigen::AngleAxisd(0.4, Vec3::UnitX()).toRotationMatrix();
   s.loads = {Load(LoadType::kTipForce, 2, Vec3(0.1, 0.2, 0.3))};
   return s;

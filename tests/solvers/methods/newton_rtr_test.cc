@@ -94,7 +94,7 @@ TEST(NewtonRtr, ConvergesQuadraticallyNearTheSolution) {
   }
 }
 
-// The scenes on which ceres-equilibrium got lost (issue 8), from the stress-free state without
+// The scenes on which ceres-equilibrium got lost, from the stress-free state without
 // load stepping, to the tolerance 1e-12: newton-rtr and ceres-equilibrium reach a stable
 // equilibrium, the minimum that ceres-energy (a descent method) finds, and on the 45-degree bend
 // the tip of the shooting reference to the discretisation error.
@@ -109,7 +109,7 @@ TEST(NewtonRtr, ConvergesWhereCeresEquilibriumGotLost) {
   scenes.push_back({"bend45", bend->BuildScene(64), bend.get()});
   {
     Scene s = Chain(2, 64, IsoSection(1e4, 1e4, 1.0, 1.0));  // linear pivot, kappa 3, force 4
-    s.joints[0] = Pivot(0, 3.0, PivotLaw::kLinear);
+    s.joints[0] = JointSpec::Pivot(0, 3.0, PivotLaw::kLinear);
     s.loads = {Load(LoadType::kTipForce, 1, Vec3(0, -4.0, 0))};
     scenes.push_back({"linear-pivot-chain", s});
   }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The shooting reference solver against independent closed forms (DESIGN.md §4).
+// The shooting reference solver against independent closed forms (docs/design.md, analytic
+// cases and references).
 #include "bench/cases/elliptic.h"
 #include "bench/cases/reference/shooting.h"
 
@@ -138,7 +139,7 @@ TEST(ShootingRigidJoint, InnerTipMomentRollsUpOnlyTheParent) {
   Scene scene = Cantilever(l1, 50.0, 30.0, EI);
   scene.beams.push_back(Beam("b2", l2, 50.0, 30.0, EI, EI));
   scene.beams[1].rotation = Eigen::AngleAxisd(0.4, Vec3::UnitY()).toRotationMatrix();  // R_PC
-  scene.joints.push_back(JointSpec{});  // JointType::kRigid
+  scene.joints.push_back(JointSpec::Rigid());
   scene.loads.push_back(Load(LoadType::kTipMoment, 0, Vec3(0, 0, M)));
   const ShootingResult res = SolveByShooting(scene, ShootingOptions{});
   ASSERT_TRUE(res.converged) << res.BriefReport();
@@ -173,11 +174,7 @@ class ShootingPivotSpring : public ::testing::TestWithParam<PivotCase> {};
 TEST_P(ShootingPivotSpring, AngleMatchesRigidLinkClosedForm) {
   const PivotCase c = GetParam();
   const double kappa = 1.0, l2 = 1.0, F = c.F_l2_over_kappa * kappa / l2, stiff = 1e9;
-  JointSpec joint;
-  joint.type = JointType::kPivot;
-  joint.axis_index = 1;  // d2 = z
-  joint.kappa = kappa;
-  joint.law = c.law;
+  const JointSpec joint = JointSpec::Pivot(1, kappa, c.law);  // about d2 = z
   const Scene scene = TwoLinks(joint, stiff, stiff, stiff, Vec3(0, -F, 0));
   const double phi_exact =
       c.law == PivotLaw::kCosine
@@ -210,13 +207,10 @@ TEST(ShootingCylindrical, PivotAndSlideTogether) {
   const double kappa = 1.0, kappa_slide = 10.0, l2 = 1.0, stiff = 1e9;
   const Vec3 F(0.8, -1.5, 0);
   for (bool convected : {false, true}) {
-    JointSpec joint;
-    joint.type = JointType::kCylindrical;
-    joint.axis_index = 1;
-    joint.kappa = kappa;
-    joint.slide_axis = Vec3::UnitX();
-    joint.kappa_slide = kappa_slide;
-    joint.convected = convected;
+    const JointSpec joint =
+        JointSpec::Cylindrical(1, kappa, Vec3::UnitX(), kappa_slide,
+                               std::numeric_limits<double>::infinity(), PivotLaw::kCosine,
+                               convected);
     const Scene scene = TwoLinks(joint, stiff, stiff, stiff, F);
     const ShootingResult res = SolveByShooting(scene, ShootingOptions{});
     ASSERT_TRUE(res.converged) << res.BriefReport();
@@ -247,12 +241,7 @@ class ShootingPrismatic : public ::testing::TestWithParam<SlideCase> {};
 TEST_P(ShootingPrismatic, SlideIsForceOverKappaOrBound) {
   const SlideCase c = GetParam();
   const double EA = 200.0, kappa = 50.0, F = 4.0;
-  JointSpec joint;
-  joint.type = JointType::kPrismatic;
-  joint.slide_axis = Vec3::UnitX();
-  joint.kappa_slide = kappa;
-  joint.bound = c.bound;
-  joint.convected = c.convected;
+  const JointSpec joint = JointSpec::Prismatic(Vec3::UnitX(), kappa, c.bound, c.convected);
   const Scene scene = TwoLinks(joint, EA, 80.0, 3.0, Vec3(F, 0, 0));
   const ShootingResult res = SolveByShooting(scene, ShootingOptions{});
   ASSERT_TRUE(res.converged) << res.BriefReport();
@@ -286,11 +275,9 @@ TEST(ShootingPrismatic, PivotSupportConvectedVersusSpaceFixedAxis) {
   const double alpha = std::atan2(F.y(), F.x()), stretch = 1 + F.norm() / EA;
   const Vec3 along_F = F.normalized();
   for (bool convected : {true, false}) {
-    JointSpec joint;
-    joint.type = JointType::kPrismatic;
-    joint.slide_axis = Vec3::UnitX();
-    joint.kappa_slide = kappa;
-    joint.convected = convected;
+    const JointSpec joint = JointSpec::Prismatic(Vec3::UnitX(), kappa,
+                                                 std::numeric_limits<double>::infinity(),
+                                                 convected);
     Scene scene = TwoLinks(joint, EA, 60.0, 5.0, F);
     scene.support.type = SupportType::kPivot;
     scene.support.axis_W = Vec3::UnitZ();
