@@ -9,6 +9,7 @@
   X(PivotJointType)         \
   X(PrismaticJointType)     \
   X(CylindricalJointType)   \
+  X(UniversalJointType)     \
   // one line per type, above
 
 namespace jb {
