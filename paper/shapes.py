@@ -1,20 +1,24 @@
 # SPDX-License-Identifier: MIT
-"""Drawing solved shapes of a chain: the JSON of `jointbench solve --json` (DESIGN.md section 5).
+"""Drawing solved shapes of a chain: the JSON of `jointbench solve --json` (docs/design.md, outputs).
 
 A solution is the parsed JSON: beams[i].nodes (the centreline, [[x, y, z], ...]) and
-joints[k] (type, angle, slide, at_bound), joint k between beam k and beam k + 1. The reference
+joints[k], joint k between beam k and beam k + 1: its state (type, angle, slide, at_bound and
+the type's own values such as angle1, angle2) and its drawing hints `draw`: {kind, axes (world
+components at the state), values (the names of the state values to annotate)}. The reference
 configuration is the same scene solved with `--load-factor 0`.
 
     draw_chain(ax, solution, view=(0, 1), reference=None)   one view of a chain on an axes
     plot_solution(solution, reference, out)                 a figure file: one view when the
                                                             chain is planar in x-y, else x-y and
                                                             x-z side by side
-Joints: a pivot is an open circle at the parent's end (its angle and slide are written in
-the upper right corner); a prismatic joint is a sleeve (a short
-thick segment along the slide axis, from the parent's end to the child's start, at least
-SLEEVE_FRACTION of the drawing long so that a small slide stays visible); a cylindrical joint
-is both; a filled square marks a joint at its stop (`at_bound`). Everything is black and
-grey with line styles, readable in greyscale.
+Joints are drawn from their `draw.kind` alone, whatever their type, as parts joined by "+":
+`pivot` an open circle at the parent's end; `sleeve` a short thick segment along the slide
+(from the parent's end to the child's start, at least SLEEVE_FRACTION of the drawing long so
+that a small slide stays visible); `cross` the two axes of a universal joint, arms of
+CROSS_FRACTION of the drawing through the joint; `ball` a filled circle; `rigid` a small filled
+diamond; any other kind a star. A filled square marks a joint at its stop (`at_bound`). The
+state values named in `draw.values` are written in the upper right corner (angle* as φ in rad,
+slide* as δ). Everything is black and grey with line styles, readable in greyscale.
 """
 import json
 import math
@@ -27,6 +31,9 @@ from style import DOUBLE as DOUBLE_COLUMN, SINGLE as SINGLE_COLUMN, plt  # matpl
 AXIS_NAMES = "xyz"
 PLANAR_FRACTION = 1e-6   # out-of-plane spread below this fraction of the extent: planar
 SLEEVE_FRACTION = 0.1    # the shortest sleeve drawn, as a fraction of the chain's extent
+CROSS_FRACTION = 0.08    # the length of a cross's arms, as a fraction of the chain's extent
+LEGEND = {"pivot": "pivot", "sleeve": "slide sleeve", "cross": "cross (two axes)",
+          "ball": "ball", "stop": "stop reached"}
 
 
 def read_solution(path):
@@ -56,11 +63,22 @@ def tip_rotation(solution, beam=-1):
     return math.atan2(d3[1], d3[0])
 
 
-def slide_direction(parent, child):
-    """Unit vector of the sleeve: parent end -> child start, else the parent's end tangent."""
+def draw_hints(joint):
+    """The joint's drawing hints: its kind's parts, its axes (world), the values to annotate."""
+    draw = joint.get("draw") or {}
+    kind = draw.get("kind") or joint.get("type", "")
+    axes = [np.asarray(a, dtype=float) for a in draw.get("axes", [])]
+    return kind.split("+"), axes, list(draw.get("values", []))
+
+
+def slide_direction(parent, child, axis=None):
+    """Unit vector of the sleeve: parent end -> child start, else the slide axis, else the
+    parent's end tangent."""
     gap = child[0] - parent[-1]
     if np.linalg.norm(gap) > 1e-12 * max(1.0, np.linalg.norm(parent[-1])):
         return gap / np.linalg.norm(gap)
+    if axis is not None and np.linalg.norm(axis) > 0:
+        return axis / np.linalg.norm(axis)
     t = parent[-1] - parent[-2]
     return t / np.linalg.norm(t)
 
@@ -68,34 +86,52 @@ def slide_direction(parent, child):
 def draw_joint(ax, joint, parent, child, view, scale, style):
     """One joint between the nodes of its parent and child beams, projected on view=(i, j)."""
     i, j = view
-    kind = joint["type"]
+    parts, axes, _ = draw_hints(joint)
+    legend = style["legend"]
+    p = parent[-1]
     half = max(0.5 * SLEEVE_FRACTION * scale - 0.5 * np.linalg.norm(child[0] - parent[-1]), 0.0)
-    if kind in ("prismatic", "cylindrical"):
-        u = slide_direction(parent, child)
-        a, b = parent[-1], child[0]
-        seg = np.array([a - half * u, b + half * u])
-        ax.plot(seg[:, i], seg[:, j], color=style["sleeve"], lw=5, solid_capstyle="butt",
-                zorder=3, label="slide sleeve" if style["legend"] else None)
-    if kind in ("pivot", "cylindrical"):
-        p = parent[-1]
-        ax.plot([p[i]], [p[j]], "o", ms=5.5, mfc="white", mec="k", mew=1.0, zorder=4,
-                label="pivot" if style["legend"] else None)
-    if kind == "rigid":
-        p = parent[-1]
-        ax.plot([p[i]], [p[j]], "D", ms=3, mfc="k", mec="k", zorder=4)
+    u = slide_direction(parent, child, axes[-1] if "sleeve" in parts and axes else None)
+    for part in sorted(parts, key=lambda q: q != "sleeve"):  # a sleeve under the rest
+        if part == "sleeve":
+            seg = np.array([p - half * u, child[0] + half * u])
+            ax.plot(seg[:, i], seg[:, j], color=style["sleeve"], lw=5, solid_capstyle="butt",
+                    zorder=3, label=LEGEND["sleeve"] if legend else None)
+        elif part == "pivot":
+            ax.plot([p[i]], [p[j]], "o", ms=5.5, mfc="white", mec="k", mew=1.0, zorder=4,
+                    label=LEGEND["pivot"] if legend else None)
+        elif part == "cross":
+            arm = 0.5 * CROSS_FRACTION * scale
+            for k, a in enumerate(axes[:2]):
+                seg = np.array([p - arm * a, p + arm * a])
+                ax.plot(seg[:, i], seg[:, j], color="k", lw=1.6, solid_capstyle="round",
+                        zorder=4, label=LEGEND["cross"] if legend and k == 0 else None)
+            ax.plot([p[i]], [p[j]], "o", ms=2.5, mfc="white", mec="k", mew=0.8, zorder=5)
+        elif part == "ball":
+            ax.plot([p[i]], [p[j]], "o", ms=5.5, mfc="0.3", mec="k", zorder=4,
+                    label=LEGEND["ball"] if legend else None)
+        elif part == "rigid":
+            ax.plot([p[i]], [p[j]], "D", ms=3, mfc="k", mec="k", zorder=4)
+        else:
+            ax.plot([p[i]], [p[j]], "*", ms=5, mfc="white", mec="k", zorder=4,
+                    label=part if legend else None)
     if joint.get("at_bound"):
-        p = child[0] + half * slide_direction(parent, child)  # the sleeve's far end
-        ax.plot([p[i]], [p[j]], "s", ms=3.5, mfc="k", mec="k", zorder=5,
-                label="stop reached" if style["legend"] else None)
+        q = child[0] + half * u  # the sleeve's far end
+        ax.plot([q[i]], [q[j]], "s", ms=3.5, mfc="k", mec="k", zorder=5,
+                label=LEGEND["stop"] if legend else None)
+
+
+def value_text(name, value):
+    """'φ = 0.123 rad' for angle*, 'δ = 0.01' for slide*, else 'name = value'."""
+    for prefix, symbol, fmt, unit in (("angle", "φ", ".3f", " rad"), ("slide", "δ", ".4g", "")):
+        if name.startswith(prefix):
+            return f"{symbol}{name[len(prefix):]} = {value:{fmt}}{unit}"
+    return f"{name} = {value:.4g}"
 
 
 def joint_text(joint):
-    """phi [rad] of an angle joint, delta [length] of a slide joint, '(stop)' at a bound."""
-    parts = []
-    if joint["type"] in ("pivot", "cylindrical"):
-        parts.append(f"φ = {joint['angle']:.3f} rad")
-    if joint["type"] in ("prismatic", "cylindrical"):
-        parts.append(f"δ = {joint['slide']:.4g}")
+    """The joint's state values named in its drawing hints, '(stop)' at a bound."""
+    _, _, names = draw_hints(joint)
+    parts = [value_text(n, joint[n]) for n in names if n in joint]
     return (", ".join(parts) or joint["type"]) + (" (stop)" if joint.get("at_bound") else "")
 
 
