@@ -19,7 +19,8 @@ class SummaryError(Exception):
 # The family of a case is the first row whose prefix starts its name; "other" when none does.
 FAMILIES = (
     ("bending", ("pure-bending-", "cantilever-", "curved-")),
-    ("jointed", ("two-link-", "rigid-links-", "pivot-", "prismatic-", "cylindrical-")),
+    ("jointed", ("two-link-", "rigid-links-", "pivot-", "prismatic-", "cylindrical-",
+                 "universal-")),
     ("buckling", ("buckling-", "euler-", "spring-hinged-")),
     ("elastica", ("elastica-",)),
 )

@@ -22,5 +22,6 @@ void AddCurvedCantileverCases(CaseList* cases);
 void AddBucklingCases(CaseList* cases);
 void AddElasticaCases(CaseList* cases);
 void AddTwoLinkPivotCases(CaseList* cases);
+void AddUniversalTwoSpringsCases(CaseList* cases);
 
 }  // namespace jb

@@ -17,6 +17,7 @@ std::vector<std::unique_ptr<AnalyticCase>> AllCases() {
   AddBucklingCases(&cases);
   AddElasticaCases(&cases);
   AddTwoLinkPivotCases(&cases);
+  AddUniversalTwoSpringsCases(&cases);
   return cases;
 }
 

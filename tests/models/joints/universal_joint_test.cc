@@ -352,6 +352,33 @@ TEST(UniversalJoint, StiffLinksOnTwoSpringsMatchTheRigidEquilibrium) {
   }
 }
 
+// The reference of the case universal-two-springs (bench/cases/universal_two_springs_case.cc):
+// the shooting of the chain with the joint as a pivot about d1, a link of length `gap` and a
+// pivot about that link's d2. For stiff links it is the rigid-link root above, and the gap
+// does not matter.
+TEST(UniversalJoint, TwoPivotsInSeriesAreTheUniversalJoint) {
+  const double stiff = 1e9;
+  const Section sec = IsoSection(stiff, stiff, stiff, stiff);
+  const auto shoot = [&](double gap) {
+    Scene s = Chain(2, 4, sec);
+    s.beams.insert(s.beams.begin() + 1, s.beams[1]);
+    s.beams[1].id = "gap";
+    s.beams[1].length = gap;
+    s.joints = {JointSpec::Pivot(0, kK1, PivotLaw::kLinear),
+                JointSpec::Pivot(1, kK2, PivotLaw::kLinear)};
+    s.loads = {Load(LoadType::kTipForce, 2, kForce)};
+    const ShootingResult r = SolveByShooting(s, ShootingOptions{});
+    EXPECT_TRUE(r.converged) << r.BriefReport();
+    return Vec3(r.joint_angles[0], r.joint_angles[1], 0);
+  };
+  const Vec3 rigid = RigidAngles(PivotLaw::kLinear, PivotLaw::kLinear);
+  const Vec3 tight = shoot(1e-12), loose = shoot(1e-9);
+  std::printf("[two pivots] rigid %.12f %.12f, gap 1e-12: %.12f %.12f, gap 1e-9: %.12f %.12f\n",
+              rigid[0], rigid[1], tight[0], tight[1], loose[0], loose[1]);
+  EXPECT_LT((tight - rigid).norm(), 1e-7);
+  EXPECT_LT((tight - loose).norm(), 1e-8);
+}
+
 // ---------------------------------------------------------------- scene keys and outputs
 
 std::string TwoBeams(const std::string& joint, const std::string& rotation = "identity") {
