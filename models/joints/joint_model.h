@@ -13,7 +13,8 @@
 //   * Potential: Q(coords) - n_W . (r_C - r_P) - M_W . theta_W, the spring energy minus the
 //     work, through the joint's own motion, of the force n_W and conservative moment M_W that
 //     the joint transmits (the loads applied downstream). theta_W is the spatial rotation
-//     vector of the joint's relative rotation, accumulated (not wrapped): phi R_P e_axis.
+//     vector of the joint's relative rotation, accumulated (not wrapped): phi R_P e_axis for a
+//     pivot, phi1 a1 + phi2 a2 for a universal joint (models/joints/universal_joint.cc).
 //   * PullBack: the transpose of ChildFrame's tangent map. Given the gradient (f_C, mu_C) of a
 //     function of the child's start frame in its tangent coordinates (dr_C, omega_C of
 //     models/problem.h), its gradient with respect to the parent's rotation omega_P and the
