@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
 """Sweep the pivot stiffness of data/scenes/two_link_pivot.yaml with the Python module and plot
-the joint angle against kappa (DESIGN.md section 7).
+the joint angle against kappa.
 
     PYTHONPATH=build/python /usr/bin/python3 paper/pivot_sweep.py [OUT.png|pdf] [--points K]
 

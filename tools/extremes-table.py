@@ -48,7 +48,7 @@ def main(argv):
         for k, (ok, _) in c.items():
             total[(solver, k[1])][0] += ok
             total[(solver, k[1])][1] += 1
-    out = ["# The extremes table (issue 10)", "",
+    out = ["# The extremes table", "",
            "`jointbench run data/suites/extremes.yaml --out results/extremes` then "
            "`/usr/bin/python3 tools/extremes-table.py results/extremes`; every solver with its "
            "default options. A cell: iterations (or the status when not converged), solve time, "

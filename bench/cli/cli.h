@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The `jointbench` command line (DESIGN.md §5): solve, solvers, and (later) critical, path, run.
+// The `jointbench` command line: its subcommands (docs/cli.md).
 // Exit status: 0 converged, 1 not converged (the JSON still says why), 2 bad input.
 #pragma once
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// One row of DIR/runs.csv (DESIGN.md §6): one run of (case, solver, elements, tolerance).
+// One row of DIR/runs.csv: one run of (case, solver, elements, tolerance).
 // The contract's columns come first; the rest are added (never renamed):
 //   case, solver, elements, tolerance, status, iterations, wall_seconds, error, residual,
 //   energy, cpu_seconds, wall_seconds_min, wall_seconds_max, repetitions, energy_evaluations,

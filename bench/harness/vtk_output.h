@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Deformed shapes as VTK XML PolyData (.vtp, ASCII, VTK file format 1.0) and load paths as a
-// ParaView collection (.pvd): `solve --vtk OUT.vtp`, `path --vtk DIR`, `run --vtk`
-// (DESIGN.md §6). Written to a temporary file and renamed (nothing half-written).
+// ParaView collection (.pvd): `solve --vtk OUT.vtp`, `path --vtk DIR`, `run --vtk`.
+// Written to a temporary file and renamed (nothing half-written).
 //
 // A .vtp of a state x holds, for an open chain of B beams with N_b elements and J joints:
 //   Points  the nodes of every beam (beam 0 nodes 0..N_0, then beam 1, ...), then one point

@@ -1,4 +1,4 @@
-# Two-link chain with a pivot joint: the example scene of DESIGN.md §5. Beam b1 is clamped at
+# Two-link chain with a pivot joint: the example scene of docs/design.md. Beam b1 is clamped at
 # the origin along x, b2 continues it through a pivot that shares director d_1 with a cosine
 # spring (kappa = 2), and a dead tip force [0, -1, 0] acts at the end of b2. No `normal` is
 # given, so d_1 = DefaultNormal([1, 0, 0]) = [0, 0, 1] (models/scene/scene.cc): the pivot axis

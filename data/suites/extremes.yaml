@@ -1,4 +1,4 @@
-# The extremes of issue 10, every solver with its default options: slenderness EA L^2/EI to
+# The extremes, every solver with its default options: slenderness EA L^2/EI to
 # 1e10, roll-ups to four turns (both kinematics), pivot stiffness 1e-8 ... 1e8 EI/L (both laws),
 # slide stops from 1e-9 to none, pulled onto and pushed against, tip loads to P L^2/EI = 100,
 # compression at 0.99 and 1.01 of the critical load, tolerances to 1e-14, N = 32 and 1024 per

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// libFuzzer target for the scene and suite readers and the model builder (issue 10, item 3):
+// libFuzzer target for the scene and suite readers and the model builder:
 //   tools/sanitize.sh builds it (clang, -fsanitize=fuzzer,address,undefined) and runs it for a
 //   bounded time on the example scenes, the extremes and the suites as seeds. An input it finds
 //   that crashes goes into tests/fuzz/crashes/, which fuzz_regression_test.cc replays.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Objectivity and exactness of the element strains (DESIGN.md §2).
+// Objectivity and exactness of the element strains.
 #include "models/element.h"
 
 #include <random>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Rotation log/exp at 0, 1e-8, near the small-angle threshold and at pi - 1e-6 (STYLE rule 6),
+// Rotation log/exp at 0, 1e-8, near the small-angle threshold and at pi - 1e-6,
 // against Eigen's AngleAxis as the independent reference.
 #include "models/rotation.h"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Rotations at the edge of what the discretisation represents (issue 10: the rotation log near
+// Rotations at the edge of what the discretisation represents (the rotation log near
 // pi, quaternion sign flips over several turns). The element energy uses the log of the
 // relative rotation of its nodes, whose branch cut is at pi; a conservative end moment does
 // work through the sum of the element rotations.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// `jointbench critical` and `jointbench path` from the command line (issue 10, item 6), against
+// `jointbench critical` and `jointbench path` from the command line, against
 // the closed form of data/scenes/euler_column.yaml: a clamped column, L = 1, EI1 = 1 (the weak
 // axis), EA = GA = 1e4, an axial tip force 1. With EA = GA the Reissner correction
 // P (1 - P/EA + P/GA) = pi^2 EI / (4 L^2) cancels: lambda_cr = pi^2 / 4 exactly; the midpoint
@@ -126,7 +126,7 @@ TEST(AnalysisCli, FailurePathsExitWithTheirCodes) {
 
 namespace {
 
-// `run --shard` and `--jobs` parsing (issue 10, item 6): malformed values exit 2 naming the
+// `run --shard` and `--jobs` parsing: malformed values exit 2 naming the
 // flag, before any run starts.
 TEST(HarnessCli, ShardAndJobsAreValidated) {
   std::string err;

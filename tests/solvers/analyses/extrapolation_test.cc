@@ -5,7 +5,7 @@
 //     45-degree bend (their closed forms or shooting references, bench/cases);
 //   * the error estimate |x_2N - x_N| / 3 is the error of the 2N solution within a factor 2;
 //   * the prolonged coarse solution is a good start: the 2N solve takes a few Newton steps;
-//   * the CLI writes the contract keys (DESIGN.md §3).
+//   * the CLI writes the contract keys.
 #include "solvers/analyses/extrapolation.h"
 
 #include <gtest/gtest.h>

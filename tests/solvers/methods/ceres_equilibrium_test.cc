@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// ceres-equilibrium (DESIGN.md §3.2) against independent expectations:
+// ceres-equilibrium against independent expectations:
 //   * its residual is the scaled Riemannian gradient of J_0 (EnergyModel, the shared evaluator),
 //     and the Jacobian Ceres sees (through the quaternion manifold) is the derivative of that
 //     residual: central differences along random directions, perturbed with Retract;
