@@ -61,10 +61,10 @@ class ChordRetraction {
 
  private:
   struct Chord {
-    int beam = 0, node = 0;   // chord from node - 1 to node
-    int omega_prev = -1;      // tangent offset of omega_{node-1} (-1: node 0, not an unknown)
-    int omega = 0;            // tangent offset of omega_node
-    int position = 0;         // tangent offset of r_node
+    int beam = 0, node = 0;  // chord from node - 1 to node
+    int omega_prev = -1;     // tangent offset of omega_{node-1} (-1: node 0, not an unknown)
+    int omega = 0;           // tangent offset of omega_node
+    int position = 0;        // tangent offset of r_node
     // Value slot of H(index[a], index[b]) for the local coordinates (omega_{node-1}, omega_node),
     // -1 where index[a] < index[b] (the upper triangle) or the coordinate does not exist.
     int slots[6][6];

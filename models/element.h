@@ -19,12 +19,12 @@ namespace jb {
 // priori for an open chain under dead loads: the sum of the dead forces applied downstream
 // (n' + f = 0 of (7) with (10)). `M_W` is the sum of the conservative end moments downstream.
 struct ElementData {
-  double h = 0;                     // element length, L
-  Vec3 C = Vec3::Zero();            // diag(GA1, GA2, EA), F
-  Vec3 D = Vec3::Zero();            // diag(EI1, EI2, GJ), F L^2
-  Vec3 u0 = Vec3::Zero();           // reference curvature, 1/L
-  Vec3 n_W = Vec3::Zero();          // F
-  Vec3 M_W = Vec3::Zero();          // F L
+  double h = 0;             // element length, L
+  Vec3 C = Vec3::Zero();    // diag(GA1, GA2, EA), F
+  Vec3 D = Vec3::Zero();    // diag(EI1, EI2, GJ), F L^2
+  Vec3 u0 = Vec3::Zero();   // reference curvature, 1/L
+  Vec3 n_W = Vec3::Zero();  // F
+  Vec3 M_W = Vec3::Zero();  // F L
   Kinematics kinematics = Kinematics::kMidpoint;
 
   bool HasMoment() const { return M_W.squaredNorm() > 0; }
@@ -148,14 +148,14 @@ double ElementSquaresConstant(const ElementData& d);
 // smooth function (|n| > 0 enters only as a constant). With w_mat = R_e^T n_W, c = min C_k:
 //   midpoint: sqrt(C)(v - e3 - C^-1 w), sqrt(1/c - 1/C_k) w_k, sqrt|n| (n/|n| - d3_e);
 //   helicoidal: w_mat = T^T R_n^T n is no longer of norm |n| (|T| <= 1), so the remainder
-//     rho = -w.C^-1 w / 2 - w_3 >= rho_lb = -|n|^2/(2c) - |n| is written sqrt(2(rho - rho_lb + |n|))
-//     (bounded away from zero, hence smooth);
+//     rho = -w.C^-1 w / 2 - w_3 >= rho_lb = -|n|^2/(2c) - |n| is written sqrt(2(rho - rho_lb +
+//     |n|)) (bounded away from zero, hence smooth);
 //   bending, m_mat = R_e^T M_W, d = min D_k: sqrt(D)(kappa - u0 - D^-1 m),
 //     sqrt(1/d - 1/D_k) m_k, sqrt(|M||u0|)(M/|M| - R_e u0/|u0|).
 // All residuals carry the factor sqrt(h).
 template <typename T>
-inline void ElementSquares(const ElementData& d, const T* r0, const T* q0, const T* r1,
-                           const T* q1, T* res) {
+inline void ElementSquares(const ElementData& d, const T* r0, const T* q0, const T* r1, const T* q1,
+                           T* res) {
   using std::sqrt;
   const ElementStrains<T> s = ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1);
   const T sh = T(std::sqrt(d.h));

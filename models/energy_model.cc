@@ -8,10 +8,7 @@ namespace jb {
 Eigen::Matrix<double, 4, 3> QuaternionTangentMap(const double* q) {
   Eigen::Matrix<double, 4, 3> J;
   const double w = q[0], x = q[1], y = q[2], z = q[3];
-  J << -x, -y, -z,
-        w,  z, -y,
-       -z,  w,  x,
-        y, -x,  w;
+  J << -x, -y, -z, w, z, -y, -z, w, x, y, -x, w;
   return 0.5 * J;
 }
 

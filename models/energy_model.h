@@ -4,10 +4,10 @@
 // the tests use. J_0 is measured from the reference configuration (J_0(x_ref) = 0).
 #pragma once
 
+#include <ceres/cost_function.h>
+
 #include <memory>
 #include <vector>
-
-#include <ceres/cost_function.h>
 
 #include "models/problem.h"
 

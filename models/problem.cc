@@ -22,7 +22,10 @@ Block MakeBlock(BlockKind kind, int& offset, int& tangent_offset) {
 }
 
 void PutQuat(const Quat& q, double* out) {
-  out[0] = q.w(); out[1] = q.x(); out[2] = q.y(); out[3] = q.z();
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
 }
 
 Quat GetQuat(const double* q) { return Quat(q[0], q[1], q[2], q[3]).normalized(); }

@@ -40,7 +40,7 @@ struct Block {
 struct BeamLayout {
   int elements = 0;
   double h = 0;
-  int first_block = -1;  // block of node 1's position; node n >= 1: r at first_block + 2(n-1)
+  int first_block = -1;     // block of node 1's position; node n >= 1: r at first_block + 2(n-1)
   std::vector<Vec3> r_ref;  // reference frames of nodes 0..N
   std::vector<Quat> q_ref;
   int PositionBlock(int node) const { return first_block + 2 * (node - 1); }
@@ -61,9 +61,9 @@ struct SupportModel {
 };
 
 struct JointLayout {
-  int parent = 0;                  // beam index of the parent; the child is parent + 1
-  std::vector<int> coord_blocks;   // the model's coordinates, in its order
-  TransmittedLoad load;            // force and moment transmitted by the joint
+  int parent = 0;                 // beam index of the parent; the child is parent + 1
+  std::vector<int> coord_blocks;  // the model's coordinates, in its order
+  TransmittedLoad load;           // force and moment transmitted by the joint
 };
 
 enum class TermKind { kElement, kJoint, kSupport };
@@ -155,8 +155,7 @@ struct NodeFrame {
 // Frames of nodes 0..N of every beam at x (forward kinematics through support and joints).
 std::vector<std::vector<NodeFrame>> NodeFrames(const Problem& problem, const VecX& x);
 // The same into *frames, reusing its storage (no allocation once it has the sizes).
-void NodeFrames(const Problem& problem, const VecX& x,
-                std::vector<std::vector<NodeFrame>>* frames);
+void NodeFrames(const Problem& problem, const VecX& x, std::vector<std::vector<NodeFrame>>* frames);
 
 // Retraction on the product manifold: x <- x (+) xi (positions and scalars add; quaternions
 // q <- exp(omega) q, renormalised).

@@ -21,12 +21,18 @@ inline void QuatMul(const T* a, const T* b, T* out) {
   const T x = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
   const T y = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
   const T z = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-  out[0] = w; out[1] = x; out[2] = y; out[3] = z;
+  out[0] = w;
+  out[1] = x;
+  out[2] = y;
+  out[3] = z;
 }
 
 template <typename T>
 inline void QuatConj(const T* q, T* out) {
-  out[0] = q[0]; out[1] = -q[1]; out[2] = -q[2]; out[3] = -q[3];
+  out[0] = q[0];
+  out[1] = -q[1];
+  out[2] = -q[2];
+  out[3] = -q[3];
 }
 
 template <typename T>
@@ -41,7 +47,9 @@ inline void Cross(const T* a, const T* b, T* out) {
   const T x = a[1] * b[2] - a[2] * b[1];
   const T y = a[2] * b[0] - a[0] * b[2];
   const T z = a[0] * b[1] - a[1] * b[0];
-  out[0] = x; out[1] = y; out[2] = z;
+  out[0] = x;
+  out[1] = y;
+  out[2] = z;
 }
 
 template <typename T>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "models/tangent_model.h"
 
+#include <ceres/jet.h>
+
 #include <algorithm>
 #include <stdexcept>
-
-#include <ceres/jet.h>
 
 #include "models/element_gradient.h"
 
@@ -64,8 +64,7 @@ bool IsInterior(const Term& t) { return t.kind == TermKind::kElement && t.elemen
 // Values of the term's blocks at Retract(x, xi) with xi the jet's infinitesimal part: positions
 // and scalars x + xi, quaternions exp(xi) q. `storage` holds them, `p` points per block.
 template <typename J>
-void SeedBlocks(const Problem& problem, const Term& term, const VecX& x, J* storage,
-                const J** p) {
+void SeedBlocks(const Problem& problem, const Term& term, const VecX& x, J* storage, const J** p) {
   int tangent = 0, ambient = 0;
   for (size_t k = 0; k < term.blocks.size(); ++k) {
     const Block& b = problem.blocks()[term.blocks[k]];
@@ -74,8 +73,7 @@ void SeedBlocks(const Problem& problem, const Term& term, const VecX& x, J* stor
     if (b.kind == BlockKind::kQuaternion) {
       const J xi[3] = {J(0.0, tangent), J(0.0, tangent + 1), J(0.0, tangent + 2)};
       J e[4];
-      const J q[4] = {J(x[b.offset]), J(x[b.offset + 1]), J(x[b.offset + 2]),
-                      J(x[b.offset + 3])};
+      const J q[4] = {J(x[b.offset]), J(x[b.offset + 1]), J(x[b.offset + 2]), J(x[b.offset + 3])};
       QuatExp(xi, e);
       QuatMul(e, q, v);
     } else {
@@ -89,8 +87,7 @@ void SeedBlocks(const Problem& problem, const Term& term, const VecX& x, J* stor
 // grad F(xi) = J_l(xi)^T G(xi) on the rotation blocks (header of tangent_model.h); the
 // derivative part then holds Hess F(0), read into H (row-major, symmetrised).
 template <typename J>
-void ReadHessian(const Problem& problem, const Term& term, J* g, int K, double* g_out,
-                 double* H) {
+void ReadHessian(const Problem& problem, const Term& term, J* g, int K, double* g_out, double* H) {
   int tangent = 0;
   for (int blk : term.blocks) {
     const Block& b = problem.blocks()[blk];
@@ -114,7 +111,8 @@ void ReadHessian(const Problem& problem, const Term& term, J* g, int K, double* 
 // r_1 - r_0 (translation invariance of (5) and of the load term n . (r_1 - r_0)), so one level
 // of forward differentiation needs 9 directions, not 12: d = r_1 - r_0 (seeded on r_1, r_0
 // constant), omega_0, omega_1. Then d/dr_0 = -d/dd and d/dr_1 = d/dd.
-using JetI = ceres::Jet<double, 12>;  // 9 used: 12 keeps the AVX packets full (9 or 10: 2.6x slower)
+using JetI =
+    ceres::Jet<double, 12>;  // 9 used: 12 keeps the AVX packets full (9 or 10: 2.6x slower)
 
 double InteriorHessian(const Problem& problem, const Term& term, const VecX& x, double* g_out,
                        double* H) {
@@ -173,11 +171,11 @@ double TermGradient(const Problem& problem, const Term& term, const VecX& x, dou
   return BoundaryGradient(problem, term, p, g);
 }
 
-double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g,
-                   double* H) {
+double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g, double* H) {
   const int K = TermTangentSize(problem, term);
   if (IsInterior(term)) return InteriorHessian(problem, term, x, g, H);
-  if (K > kMaxTermTangent) throw std::logic_error("TermHessian: a term with more than 14 coordinates");
+  if (K > kMaxTermTangent)
+    throw std::logic_error("TermHessian: a term with more than 14 coordinates");
   JetD storage[kJetStride + 2], gj[kMaxTermTangent];
   const JetD* p[8];
   SeedBlocks(problem, term, x, storage, p);
@@ -216,7 +214,8 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   pattern_.reserve(outer[n]);
   pattern_.resizeNonZeros(outer[n]);
   std::copy(outer.begin(), outer.end(), pattern_.outerIndexPtr());
-  for (int j = 0; j < n; ++j) std::copy(rows[j].begin(), rows[j].end(), pattern_.innerIndexPtr() + outer[j]);
+  for (int j = 0; j < n; ++j)
+    std::copy(rows[j].begin(), rows[j].end(), pattern_.innerIndexPtr() + outer[j]);
   std::fill(pattern_.valuePtr(), pattern_.valuePtr() + outer[n], 0.0);
   slot_begin_.push_back(0);
   for (size_t t = 0; t < terms.size(); ++t) {
@@ -231,7 +230,8 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
         }
         const int* begin = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j];
         const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j + 1];
-        slot_.push_back(static_cast<int>(std::lower_bound(begin, end, i) - pattern_.innerIndexPtr()));
+        slot_.push_back(
+            static_cast<int>(std::lower_bound(begin, end, i) - pattern_.innerIndexPtr()));
       }
     slot_begin_.push_back(static_cast<int>(slot_.size()));
   }

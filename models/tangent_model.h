@@ -22,9 +22,8 @@
 // values. Use H.selfadjointView<Eigen::Lower>() for products.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/SparseCore>
+#include <vector>
 
 #include "models/problem.h"
 
@@ -68,7 +67,6 @@ class TangentModel {
 // local size K x K) of term t at x. Returns the term's potential.
 int TermTangentSize(const Problem& problem, const Term& term);
 double TermGradient(const Problem& problem, const Term& term, const VecX& x, double* g);
-double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g,
-                   double* H);
+double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g, double* H);
 
 }  // namespace jb

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "models/terms.h"
 
-#include <stdexcept>
-
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
+
+#include <stdexcept>
 
 namespace jb {
 namespace {
@@ -117,8 +117,7 @@ bool HasSquaresForm(const Problem& problem, std::string* why) {
       if (why) *why = TermName(problem, t) + ": " + reason;
       return false;
     }
-    if (t.kind == TermKind::kSupport &&
-        std::abs(t.load.M_W.dot(problem.support().u0_W)) > 0) {
+    if (t.kind == TermKind::kSupport && std::abs(t.load.M_W.dot(problem.support().u0_W)) > 0) {
       if (why)
         *why = TermName(problem, t) +
                ": an end moment about the support's free axis has no equilibrium (the potential "
@@ -140,10 +139,14 @@ std::unique_ptr<ceres::CostFunction> MakeSquaresCost(const Problem& problem, con
     throw std::invalid_argument(TermName(problem, t) + ": " + why);
   if (IsInterior(t)) {
     switch (NumElementSquares(t.data)) {
-      case 12: return Interior<12>(t.data, Form::kSquares);
-      case 18: return Interior<18>(t.data, Form::kSquares);
-      case 7: return Interior<7>(t.data, Form::kSquares);
-      case 13: return Interior<13>(t.data, Form::kSquares);
+      case 12:
+        return Interior<12>(t.data, Form::kSquares);
+      case 18:
+        return Interior<18>(t.data, Form::kSquares);
+      case 7:
+        return Interior<7>(t.data, Form::kSquares);
+      case 13:
+        return Interior<13>(t.data, Form::kSquares);
     }
   }
   return Boundary(problem, t, Form::kSquares);

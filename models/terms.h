@@ -9,10 +9,10 @@
 // support or a joint use dynamic automatic differentiation.
 #pragma once
 
+#include <ceres/cost_function.h>
+
 #include <memory>
 #include <string>
-
-#include <ceres/cost_function.h>
 
 #include "models/problem.h"
 

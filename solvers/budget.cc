@@ -9,29 +9,46 @@ namespace jb {
 
 const char* ToString(StopReason reason) {
   switch (reason) {
-    case StopReason::kNone: return "running";
-    case StopReason::kConverged: return "converged";
-    case StopReason::kHandoff: return "handoff";
-    case StopReason::kMaxIterations: return "max_iterations";
-    case StopReason::kMaxTime: return "max_time";
-    case StopReason::kInterrupted: return "interrupted";
-    case StopReason::kNonFinite: return "non-finite gradient or residual";
-    case StopReason::kSingularTangent: return "singular tangent stiffness";
-    case StopReason::kTrustRegionCollapsed: return "trust region collapsed";
-    case StopReason::kWatchdog: return "watchdog";
-    case StopReason::kRoundingFloor: return "rounding floor";
-    case StopReason::kNoDescent: return "the energy cannot be decreased further";
+    case StopReason::kNone:
+      return "running";
+    case StopReason::kConverged:
+      return "converged";
+    case StopReason::kHandoff:
+      return "handoff";
+    case StopReason::kMaxIterations:
+      return "max_iterations";
+    case StopReason::kMaxTime:
+      return "max_time";
+    case StopReason::kInterrupted:
+      return "interrupted";
+    case StopReason::kNonFinite:
+      return "non-finite gradient or residual";
+    case StopReason::kSingularTangent:
+      return "singular tangent stiffness";
+    case StopReason::kTrustRegionCollapsed:
+      return "trust region collapsed";
+    case StopReason::kWatchdog:
+      return "watchdog";
+    case StopReason::kRoundingFloor:
+      return "rounding floor";
+    case StopReason::kNoDescent:
+      return "the energy cannot be decreased further";
   }
   return "unknown";
 }
 
 SolverStatus ToStatus(StopReason reason) {
   switch (reason) {
-    case StopReason::kConverged: return SolverStatus::kConverged;
-    case StopReason::kMaxIterations: return SolverStatus::kMaxIterations;
-    case StopReason::kMaxTime: return SolverStatus::kMaxTime;
-    case StopReason::kInterrupted: return SolverStatus::kInterrupted;
-    default: return SolverStatus::kFailed;
+    case StopReason::kConverged:
+      return SolverStatus::kConverged;
+    case StopReason::kMaxIterations:
+      return SolverStatus::kMaxIterations;
+    case StopReason::kMaxTime:
+      return SolverStatus::kMaxTime;
+    case StopReason::kInterrupted:
+      return SolverStatus::kInterrupted;
+    default:
+      return SolverStatus::kFailed;
   }
 }
 

@@ -46,8 +46,8 @@ Registry& TheRegistry() {
 bool SnakeCase(const std::string& s) {
   if (s.empty() || !std::islower(static_cast<unsigned char>(s[0]))) return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) ||
-           c == '_';
+    return std::islower(static_cast<unsigned char>(c)) ||
+           std::isdigit(static_cast<unsigned char>(c)) || c == '_';
   });
 }
 
@@ -138,8 +138,10 @@ std::vector<DeclaredOption> DeclaredOptions(unsigned scope) {
     for (const OptionSpec& s : e.factory()->OptionSpecs()) {
       auto it = std::find_if(out.begin(), out.end(),
                              [&](const DeclaredOption& d) { return d.spec.name == s.name; });
-      if (it == out.end()) out.push_back({s, {e.name}});
-      else it->solvers.push_back(e.name);
+      if (it == out.end())
+        out.push_back({s, {e.name}});
+      else
+        it->solvers.push_back(e.name);
     }
   return out;
 }

@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/solver.h"
 
-#include "solvers/cancel.h"
-
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <sstream>
 
+#include "solvers/cancel.h"
 #include "solvers/measure/convergence.h"
 
 namespace jb {
@@ -50,12 +49,18 @@ void Report::AddCounts(const Report& o) {
 
 std::string ToString(SolverStatus s) {
   switch (s) {
-    case SolverStatus::kConverged: return "converged";
-    case SolverStatus::kMaxIterations: return "max_iterations";
-    case SolverStatus::kMaxTime: return "max_time";
-    case SolverStatus::kFailed: return "failed";
-    case SolverStatus::kInvalidInput: return "invalid_input";
-    case SolverStatus::kInterrupted: return "interrupted";
+    case SolverStatus::kConverged:
+      return "converged";
+    case SolverStatus::kMaxIterations:
+      return "max_iterations";
+    case SolverStatus::kMaxTime:
+      return "max_time";
+    case SolverStatus::kFailed:
+      return "failed";
+    case SolverStatus::kInvalidInput:
+      return "invalid_input";
+    case SolverStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -84,11 +89,10 @@ std::string Report::FullReport() const {
      << "stable               "
      << (negative_eigenvalues < 0 ? "unknown"
          : negative_eigenvalues == 0
-             ? (zero_eigenvalues == 0 ? "yes"
-                                      : "yes, neutrally (" + std::to_string(zero_eigenvalues) +
-                                            " zero eigenvalue" +
-                                            (zero_eigenvalues > 1 ? "s" : "") +
-                                            ": a family of equilibria)")
+             ? (zero_eigenvalues == 0
+                    ? "yes"
+                    : "yes, neutrally (" + std::to_string(zero_eigenvalues) + " zero eigenvalue" +
+                          (zero_eigenvalues > 1 ? "s" : "") + ": a family of equilibria)")
              : "no (" + std::to_string(negative_eigenvalues) + " negative eigenvalues)")
      << "\n"
      << "quaternion drift     " << quaternion_drift << "\n"

@@ -18,10 +18,9 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "models/problem.h"
 #include "solvers/solver_options.h"
@@ -46,9 +45,11 @@ struct Report {
   int iterations = 0;
   long energy_evaluations = 0, gradient_evaluations = 0, jacobian_evaluations = 0;
   double wall_seconds = 0, cpu_seconds = 0;
-  double energy = 0;     // J_0 at the final iterate
-  double residual = 0;   // the convergence measure at the final iterate (solvers/measure/convergence.h)
-  double force_residual = 0;  // the largest nodal imbalance / F_s (solvers/measure/force_residual.h)
+  double energy = 0;  // J_0 at the final iterate
+  double residual =
+      0;  // the convergence measure at the final iterate (solvers/measure/convergence.h)
+  double force_residual =
+      0;  // the largest nodal imbalance / F_s (solvers/measure/force_residual.h)
   // Inertia of the reduced tangent stiffness at the final iterate: -1 if it could not be
   // factored; 0 means a stable equilibrium (a local minimum of J_0 on K).
   int negative_eigenvalues = -1;

@@ -28,10 +28,14 @@ std::string OrList(const std::vector<std::string>& words) {
 
 const char* TypeOf(const OptionValue& v) {
   switch (v.index()) {
-    case 0: return "bool";
-    case 1: return "int";
-    case 2: return "double";
-    default: return "choice";
+    case 0:
+      return "bool";
+    case 1:
+      return "int";
+    case 2:
+      return "double";
+    default:
+      return "choice";
   }
 }
 
@@ -50,20 +54,28 @@ const T& Typed(const OptionValues& values, const std::string& name) {
 
 const char* ToString(OptionType type) {
   switch (type) {
-    case OptionType::kChoice: return "choice";
-    case OptionType::kBool: return "bool";
-    case OptionType::kInt: return "int";
-    case OptionType::kDouble: return "double";
+    case OptionType::kChoice:
+      return "choice";
+    case OptionType::kBool:
+      return "bool";
+    case OptionType::kInt:
+      return "int";
+    case OptionType::kDouble:
+      return "double";
   }
   return "unknown";
 }
 
 std::string ToString(const OptionValue& value) {
   switch (value.index()) {
-    case 0: return std::get<bool>(value) ? "true" : "false";
-    case 1: return std::to_string(std::get<int>(value));
-    case 2: return Number(std::get<double>(value));
-    default: return std::get<std::string>(value);
+    case 0:
+      return std::get<bool>(value) ? "true" : "false";
+    case 1:
+      return std::to_string(std::get<int>(value));
+    case 2:
+      return Number(std::get<double>(value));
+    default:
+      return std::get<std::string>(value);
   }
 }
 
@@ -87,8 +99,7 @@ OptionSpec OptionSpec::Bool(std::string name, bool default_value, std::string do
   return s;
 }
 
-OptionSpec OptionSpec::Int(std::string name, int default_value, int min, int max,
-                           std::string doc) {
+OptionSpec OptionSpec::Int(std::string name, int default_value, int min, int max, std::string doc) {
   OptionSpec s;
   s.name = std::move(name);
   s.type = OptionType::kInt;
@@ -136,7 +147,8 @@ std::string OptionSpec::Allowed() const {
       for (const auto& c : choices) s += (s.empty() ? "" : " | ") + c;
       return s;
     }
-    case OptionType::kBool: return "true | false";
+    case OptionType::kBool:
+      return "true | false";
     case OptionType::kInt:
     case OptionType::kDouble: {
       const bool has_max = type == OptionType::kInt ? max < INT_MAX : max < kInf;
@@ -153,8 +165,10 @@ std::string OptionSpec::Allowed() const {
 
 std::string OptionSpec::Expected() const {
   switch (type) {
-    case OptionType::kChoice: return OrList(choices);
-    case OptionType::kBool: return "true or false";
+    case OptionType::kChoice:
+      return OrList(choices);
+    case OptionType::kBool:
+      return "true or false";
     case OptionType::kInt:
     case OptionType::kDouble: {
       const std::string what = type == OptionType::kInt ? "an integer" : "a number";
@@ -186,7 +200,8 @@ bool OptionSpec::Check(const OptionValue& value, std::string* error) const {
         if (c == *s) return true;
       return fail();
     }
-    case OptionType::kBool: return std::holds_alternative<bool>(value) ? true : fail();
+    case OptionType::kBool:
+      return std::holds_alternative<bool>(value) ? true : fail();
     case OptionType::kInt: {
       const int* i = std::get_if<int>(&value);
       if (!i || *i < min || *i > max || (min_exclusive && *i == min)) return fail();
@@ -194,9 +209,12 @@ bool OptionSpec::Check(const OptionValue& value, std::string* error) const {
     }
     case OptionType::kDouble: {
       double x = 0;
-      if (const double* d = std::get_if<double>(&value)) x = *d;
-      else if (const int* i = std::get_if<int>(&value)) x = *i;
-      else return fail();
+      if (const double* d = std::get_if<double>(&value))
+        x = *d;
+      else if (const int* i = std::get_if<int>(&value))
+        x = *i;
+      else
+        return fail();
       if (!std::isfinite(x) || !(x >= min) || x > max || (min_exclusive && x == min)) return fail();
       return true;
     }
@@ -207,10 +225,13 @@ bool OptionSpec::Check(const OptionValue& value, std::string* error) const {
 bool OptionSpec::Parse(const std::string& text, OptionValue* value, std::string* error) const {
   OptionValue v = text;  // shown as given when it does not parse
   switch (type) {
-    case OptionType::kChoice: break;
+    case OptionType::kChoice:
+      break;
     case OptionType::kBool:
-      if (text == "true" || text == "1") v = true;
-      else if (text == "false" || text == "0") v = false;
+      if (text == "true" || text == "1")
+        v = true;
+      else if (text == "false" || text == "0")
+        v = false;
       break;
     case OptionType::kInt: {
       int i = 0;
@@ -267,21 +288,25 @@ const std::string& OptionValues::Choice(const std::string& name) const {
 }
 bool OptionValues::Bool(const std::string& name) const { return Typed<bool>(*this, name); }
 int OptionValues::Int(const std::string& name) const { return Typed<int>(*this, name); }
-double OptionValues::Double(const std::string& name) const {
-  return Typed<double>(*this, name);
-}
+double OptionValues::Double(const std::string& name) const { return Typed<double>(*this, name); }
 
 void SolverOptions::Set(const std::string& name, const OptionValue& v) {
   auto number = [&]() {
     if (const int* i = std::get_if<int>(&v)) return double(*i);
     return std::get<double>(v);
   };
-  if (name == "tolerance") tolerance = number();
-  else if (name == "max_iterations") max_iterations = std::get<int>(v);
-  else if (name == "max_seconds") max_seconds = number();
-  else if (name == "trajectory") record_trajectory = std::get<bool>(v);
-  else if (name == "verbose") verbose = std::get<bool>(v);
-  else values.Set(name, v);
+  if (name == "tolerance")
+    tolerance = number();
+  else if (name == "max_iterations")
+    max_iterations = std::get<int>(v);
+  else if (name == "max_seconds")
+    max_seconds = number();
+  else if (name == "trajectory")
+    record_trajectory = std::get<bool>(v);
+  else if (name == "verbose")
+    verbose = std::get<bool>(v);
+  else
+    values.Set(name, v);
 }
 
 OptionValue SolverOptions::Get(const std::string& name) const {

@@ -62,8 +62,8 @@ struct OptionSpec {
   static OptionSpec Int(std::string name, int default_value, int min, int max, std::string doc);
   static OptionSpec Double(std::string name, double default_value, double min, double max,
                            std::string doc);
-  OptionSpec Labelled() const;          // label = true
-  OptionSpec AboveMin() const;          // min_exclusive = true
+  OptionSpec Labelled() const;           // label = true
+  OptionSpec AboveMin() const;           // min_exclusive = true
   OptionSpec In(unsigned scopes) const;  // scopes
 
   // "lm or dogleg", "true or false", "an integer >= 0", "a number > 0", "a number in [0, 1]".

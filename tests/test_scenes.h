@@ -69,12 +69,11 @@ inline std::vector<NamedScene> JointScenes(int elements) {
   };
   cases.push_back({"CosinePivot", two(JointSpec::Pivot(0, 2.0, PivotLaw::kCosine))});
   cases.push_back({"LinearPivot", two(JointSpec::Pivot(0, 2.0, PivotLaw::kLinear))});
-  cases.push_back(
-      {"PrismaticFixed", two(JointSpec::Prismatic(Vec3(1, 0.2, 0), 50, 0.3, false))});
+  cases.push_back({"PrismaticFixed", two(JointSpec::Prismatic(Vec3(1, 0.2, 0), 50, 0.3, false))});
   cases.push_back(
       {"PrismaticConvected", two(JointSpec::Prismatic(Vec3(1, 0, 0.1), 50, 0.3, true))});
-  cases.push_back({"Cylindrical", two(JointSpec::Cylindrical(2, 3.0, Vec3(1, 0, 0), 40, 0.2,
-                                                             PivotLaw::kCosine))});
+  cases.push_back({"Cylindrical",
+                   two(JointSpec::Cylindrical(2, 3.0, Vec3(1, 0, 0), 40, 0.2, PivotLaw::kCosine))});
   cases.push_back({"Rigid", two(JointSpec::Rigid())});
   Scene s = two(JointSpec::Pivot(0, 2.0, PivotLaw::kLinear));
   s.support.type = SupportType::kPivot;
@@ -118,8 +117,8 @@ inline std::vector<NamedScene> CoverageScenes() {
 // The example scene files of data/scenes, sorted.
 inline std::vector<std::string> ExampleScenes() {
   std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(JB_SOURCE_DIR) +
-                                                           "/data/scenes"))
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(JB_SOURCE_DIR) + "/data/scenes"))
     if (e.path().extension() == ".yaml") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   return files;

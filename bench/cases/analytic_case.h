@@ -22,9 +22,9 @@ namespace jb {
 
 struct CaseOutcome {
   Report report;
-  double error = 0;        // the case's own error measure (dimensionless)
+  double error = 0;         // the case's own error measure (dimensionless)
   double signed_error = 0;  // cases with a scalar result (buckling): (value - exact) / exact
-  bool applicable = true;  // false when the solver cannot treat this case (report says why)
+  bool applicable = true;   // false when the solver cannot treat this case (report says why)
   // The solved state, for outputs (run --vtk): x on Problem(scene, {elements_override}) (the
   // 2N mesh of an extrapolated run).
   Scene scene;
@@ -35,9 +35,9 @@ struct CaseOutcome {
 class AnalyticCase {
  public:
   virtual ~AnalyticCase() = default;
-  virtual std::string Name() const = 0;         // unique, kebab-case: "pure-bending-one-turn"
-  virtual std::string Description() const = 0;  // one line, with the closed form cited
-  virtual std::string ErrorMeasure() const = 0; // e.g. "relative tip position error |dr|/L"
+  virtual std::string Name() const = 0;          // unique, kebab-case: "pure-bending-one-turn"
+  virtual std::string Description() const = 0;   // one line, with the closed form cited
+  virtual std::string ErrorMeasure() const = 0;  // e.g. "relative tip position error |dr|/L"
   virtual Scene BuildScene(int elements) const = 0;
   virtual double ExpectedOrder() const { return 2.0; }
   // Meshes above this are not run by the harness (e.g. dense eigenproblems of buckling cases).
@@ -49,10 +49,9 @@ class AnalyticCase {
   // Number of equal load steps from 0 to the full load (default 1: the full load at once).
   virtual int LoadSteps() const { return 1; }
   // Solve and measure; cases that are not equilibria (buckling) override this.
-  virtual CaseOutcome Run(const Solver& solver, const SolverOptions& options,
-                          int elements) const;
-  // Richardson extrapolation (solvers/analyses/extrapolation.h): solve at N (as Run) and at 2N (every
-  // element halved, from the prolonged N solution, the full load at once), and measure Error
+  virtual CaseOutcome Run(const Solver& solver, const SolverOptions& options, int elements) const;
+  // Richardson extrapolation (solvers/analyses/extrapolation.h): solve at N (as Run) and at 2N
+  // (every element halved, from the prolonged N solution, the full load at once), and measure Error
   // on the extrapolated state (ExtrapolateState). The report sums both solves (iterations,
   // evaluations, times); its status is the worse of the two.
   virtual CaseOutcome RunExtrapolated(const Solver& solver, const SolverOptions& options,
@@ -60,7 +59,10 @@ class AnalyticCase {
 
   // The kinematics of every scene this case solves (a suite's `kinematics:` key): the case's own
   // (BuildScene's) unless set. SceneFor is BuildScene with it applied; Run uses SceneFor.
-  void set_kinematics(Kinematics k) { kinematics_ = k; has_kinematics_ = true; }
+  void set_kinematics(Kinematics k) {
+    kinematics_ = k;
+    has_kinematics_ = true;
+  }
   Scene SceneFor(int elements) const {
     Scene s = BuildScene(elements);
     if (has_kinematics_) s.kinematics = kinematics_;
@@ -72,8 +74,8 @@ class AnalyticCase {
   bool has_kinematics_ = false;
   // Solves `scene` in LoadSteps() warm-started steps from InitialGuess into *x and returns the
   // summed report.
-  CaseOutcome SolveInSteps(const Solver& solver, const SolverOptions& options,
-                           const Scene& scene, VecX* x) const;
+  CaseOutcome SolveInSteps(const Solver& solver, const SolverOptions& options, const Scene& scene,
+                           VecX* x) const;
 };
 
 // Registry (bench/cases/registry.cc).

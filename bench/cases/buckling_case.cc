@@ -96,8 +96,7 @@ class ColumnBucklingCase : public AnalyticCase {
 
   double Exact() const {
     const double L = s_.L, EI = s_.EI;
-    if (s_.hinge_at < 0)
-      return FromEffective(M_PI * M_PI * EI / (4 * L * L), s_.EA, s_.GA);
+    if (s_.hinge_at < 0) return FromEffective(M_PI * M_PI * EI / (4 * L * L), s_.EA, s_.GA);
     const double a = s_.hinge_at * L;
     auto f = [&](double l) {
       return std::cos(l * L) - EI * l / s_.kappa * std::cos(l * a) * std::sin(l * (L - a));
@@ -120,8 +119,7 @@ class ColumnBucklingCase : public AnalyticCase {
     return out;
   }
 
-  CaseOutcome Run(const Solver& solver, const SolverOptions& options,
-                  int elements) const override {
+  CaseOutcome Run(const Solver& solver, const SolverOptions& options, int elements) const override {
     CaseOutcome out;
     BucklingOptions bo;
     const auto wall0 = std::chrono::steady_clock::now();

@@ -86,7 +86,10 @@ class ElasticaCase : public AnalyticCase {
       const Quat q = Quat(Eigen::AngleAxisd(th, Vec3::UnitZ())) * bl.q_ref[n];
       x.segment<3>(p.blocks()[bl.PositionBlock(n)].offset) = r;
       double* qa = x.data() + p.blocks()[bl.QuaternionBlock(n)].offset;
-      qa[0] = q.w(); qa[1] = q.x(); qa[2] = q.y(); qa[3] = q.z();
+      qa[0] = q.w();
+      qa[1] = q.x();
+      qa[2] = q.y();
+      qa[3] = q.z();
     }
     return x;
   }

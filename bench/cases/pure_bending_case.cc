@@ -75,15 +75,15 @@ class PureBendingCase : public AnalyticCase {
 }  // namespace
 
 void AddPureBendingCases(CaseList* cases) {
-  cases->push_back(std::make_unique<PureBendingCase>("pure-bending-quarter", 0.25,
-                                                     Kinematics::kMidpoint));
+  cases->push_back(
+      std::make_unique<PureBendingCase>("pure-bending-quarter", 0.25, Kinematics::kMidpoint));
   // 72 degrees (t = 0.2): the roll-up of the work-precision race (bench/harness/race.h).
-  cases->push_back(std::make_unique<PureBendingCase>("pure-bending-72", 0.2,
-                                                     Kinematics::kMidpoint));
-  cases->push_back(std::make_unique<PureBendingCase>("pure-bending-one-turn", 1.0,
-                                                     Kinematics::kMidpoint));
-  cases->push_back(std::make_unique<PureBendingCase>("pure-bending-two-turns", 2.0,
-                                                     Kinematics::kMidpoint));
+  cases->push_back(
+      std::make_unique<PureBendingCase>("pure-bending-72", 0.2, Kinematics::kMidpoint));
+  cases->push_back(
+      std::make_unique<PureBendingCase>("pure-bending-one-turn", 1.0, Kinematics::kMidpoint));
+  cases->push_back(
+      std::make_unique<PureBendingCase>("pure-bending-two-turns", 2.0, Kinematics::kMidpoint));
   cases->push_back(std::make_unique<PureBendingCase>("pure-bending-one-turn-helicoidal", 1.0,
                                                      Kinematics::kHelicoidal));
 }

@@ -41,6 +41,8 @@ class TwoLinkPivotCase : public AnalyticCase {
 
 }  // namespace
 
-void AddTwoLinkPivotCases(CaseList* cases) { cases->push_back(std::make_unique<TwoLinkPivotCase>()); }
+void AddTwoLinkPivotCases(CaseList* cases) {
+  cases->push_back(std::make_unique<TwoLinkPivotCase>());
+}
 
 }  // namespace jb

@@ -41,9 +41,9 @@ class UniversalTwoSpringsCase : public AnalyticCase {
   Scene BuildScene(int elements) const override {
     Scene s;
     s.name = Name();
-    s.beams = {cases::Beam("b1", 1.0, elements, Links(),
-                           ReferenceFrame(Vec3::UnitX(), Vec3::UnitZ())),
-               cases::Beam("b2", kL2, elements, Links())};
+    s.beams = {
+        cases::Beam("b1", 1.0, elements, Links(), ReferenceFrame(Vec3::UnitX(), Vec3::UnitZ())),
+        cases::Beam("b2", kL2, elements, Links())};
     s.joints = {MakeJointSpec("universal", {{"axes", std::vector<int>{1, 2}},
                                             {"kappa", std::vector<double>{kK1, kK2}},
                                             {"law", "linear"}})};

@@ -75,27 +75,25 @@ int RunPath(const PathArgs& a) {
       shapes = std::make_unique<Problem>(scene, AssemblyOptions{a.path.elements_override, 1.0, {}});
     }
     out << PathCsvHeader(scene) << "\n" << std::flush;
-    const auto path = FollowPath(scene, *MakeSolver(c.name), c.options, a.path,
-                                 [&](const PathPoint& p) {
-                                   out << PathCsvRow(p) << "\n" << std::flush;  // row by row
-                                   if (shapes) {
-                                     char name[32];
-                                     std::snprintf(name, sizeof name, "step-%04d.vtp", p.step);
-                                     WriteShapeVtp(a.vtk_dir + "/" + name, *shapes, p.x);
-                                     pvd.push_back({name, p.lambda});
-                                     WritePvd(a.vtk_dir + "/path.pvd", pvd);
-                                   }
-                                   std::cerr << "step " << p.step << "/" << a.path.steps
-                                             << "  lambda " << p.lambda << "  "
-                                             << ToString(p.report.status) << "\n";
-                                 });
+    const auto path =
+        FollowPath(scene, *MakeSolver(c.name), c.options, a.path, [&](const PathPoint& p) {
+          out << PathCsvRow(p) << "\n" << std::flush;  // row by row
+          if (shapes) {
+            char name[32];
+            std::snprintf(name, sizeof name, "step-%04d.vtp", p.step);
+            WriteShapeVtp(a.vtk_dir + "/" + name, *shapes, p.x);
+            pvd.push_back({name, p.lambda});
+            WritePvd(a.vtk_dir + "/path.pvd", pvd);
+          }
+          std::cerr << "step " << p.step << "/" << a.path.steps << "  lambda " << p.lambda << "  "
+                    << ToString(p.report.status) << "\n";
+        });
     if (file) {
       file->close();
       std::filesystem::rename(partial, a.csv_path);
     }
-    return !path.empty() && path.back().report.converged() && int(path.size()) == a.path.steps
-               ? 0
-               : 1;
+    return !path.empty() && path.back().report.converged() && int(path.size()) == a.path.steps ? 0
+                                                                                               : 1;
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;
@@ -123,9 +121,10 @@ void RegisterAnalysisCommands(CLI::App& app) {
                    "write DIR/step-KKKK.vtp per step and DIR/path.pvd (ParaView collection, "
                    "time = load factor)");
   path->add_option("--elements", pa->path.elements_override, "override every beam's count");
-  path->add_option("--imperfection", pa->path.imperfection,
-                   "add dead nodal forces along the linearised buckling mode, of total size EPS * F_s "
-                   "(F_s the scene's load scale), scaled with the load factor");
+  path->add_option(
+      "--imperfection", pa->path.imperfection,
+      "add dead nodal forces along the linearised buckling mode, of total size EPS * F_s "
+      "(F_s the scene's load scale), scaled with the load factor");
   pa->flags.Add(path);
   path->callback([pa] { CommandStatus() = RunPath(*pa); });
 }

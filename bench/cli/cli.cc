@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "bench/cli/cli.h"
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "bench/cli/commands.h"
 

@@ -3,10 +3,9 @@
 // its exit status (0 converged, 1 not converged, 2 bad input) in CommandStatus().
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <map>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "models/scene/scene.h"
 #include "solvers/solver.h"
@@ -17,10 +16,10 @@ int& CommandStatus();
 
 void RegisterSolveCommand(CLI::App& app);
 void RegisterSolversCommand(CLI::App& app);
-void RegisterJointsCommand(CLI::App& app);  // bench/cli/joints_command.cc
+void RegisterJointsCommand(CLI::App& app);     // bench/cli/joints_command.cc
 void RegisterAnalysisCommands(CLI::App& app);  // critical, path
 void RegisterRunCommand(CLI::App& app, const std::string& command_line);  // run, cases
-void RegisterHarnessCommands(CLI::App& app);   // compare, merge
+void RegisterHarnessCommands(CLI::App& app);                              // compare, merge
 void RegisterRaceCommand(CLI::App& app, const std::string& command_line);
 
 // The solver of a scene without a `solver:` block and without --solver.

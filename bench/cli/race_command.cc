@@ -54,8 +54,8 @@ int RunRace(const RaceArgs& a) {
                                std::filesystem::copy_options::overwrite_existing);
     if (a.no_figures) return 0;
     const std::string cmd = std::string("/usr/bin/python3 '") + JB_SOURCE_DIR +
-                            "/paper/figures.py' '" + o.out_dir + "' --reference '" +
-                            o.out_dir + "/reference.json'";
+                            "/paper/figures.py' '" + o.out_dir + "' --reference '" + o.out_dir +
+                            "/reference.json'";
     return std::system(cmd.c_str()) == 0 ? 0 : 2;
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
@@ -72,8 +72,9 @@ void RegisterRaceCommand(CLI::App& app, const std::string& command_line) {
   auto a = std::make_shared<RaceArgs>();
   a->command_line = command_line;
   CLI::App* cmd = app.add_subcommand(
-      "race", "the work-precision race: cheapest method per case and accuracy level, against a "
-              "reference code's points");
+      "race",
+      "the work-precision race: cheapest method per case and accuracy level, against a "
+      "reference code's points");
   cmd->add_option("--out", a->out_dir,
                   "results folder (runs.csv, summary.json, race.md, figures/)");
   cmd->add_flag("--quick", a->quick, "newton-rtr and ceres-energy, N <= 16, 3 repetitions");

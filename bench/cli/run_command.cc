@@ -40,7 +40,7 @@ int RunRun(const RunArgs& a) {
   try {
     if (a.quick && !a.suite_path.empty())
       throw InputError("<command line>", 0, "--quick", "give a suite file or --quick, not both");
-    const Suite suite = a.quick ? QuickSuite()
+    const Suite suite = a.quick                ? QuickSuite()
                         : a.suite_path.empty() ? DefaultSuite()
                                                : ReadSuiteFile(a.suite_path);
     RunnerOptions o;
@@ -82,9 +82,10 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--jobs", a->jobs, "runs at a time");
   cmd->add_flag("--quick", a->quick, "the small CI suite (under 2 minutes)");
   cmd->add_option("--shard", a->shard, "run the slice i/n of the suite (runs with index % n == i)");
-  cmd->add_flag("--vtk", a->vtk,
-                "also write each run's final shape as DIR/vtk/<index>-<case>-<solver>-N<n>-tol<t>.vtp "
-                "(VTK XML PolyData, bench/harness/vtk_output.h)");
+  cmd->add_flag(
+      "--vtk", a->vtk,
+      "also write each run's final shape as DIR/vtk/<index>-<case>-<solver>-N<n>-tol<t>.vtp "
+      "(VTK XML PolyData, bench/harness/vtk_output.h)");
   cmd->callback([a, cmd] {
     if (cmd->count("--resume") > 0) a->resume = true;
     CommandStatus() = RunRun(*a);
@@ -92,8 +93,9 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
 
   auto summary_dir = std::make_shared<std::string>();
   CLI::App* sum = app.add_subcommand(
-      "summary", "DIR/summary.txt and DIR/summary.json (observed orders, cheapest method per "
-                 "accuracy level; bench/harness/summary.h) from DIR/runs.csv");
+      "summary",
+      "DIR/summary.txt and DIR/summary.json (observed orders, cheapest method per "
+      "accuracy level; bench/harness/summary.h) from DIR/runs.csv");
   sum->add_option("dir", *summary_dir, "results folder (runs.csv)")->required();
   sum->callback(
       [summary_dir] { CommandStatus() = RunSummary(*summary_dir, std::cout, std::cerr); });
@@ -107,8 +109,8 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
     std::error_code ec;
     const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
     const std::string cmd = (self.empty() ? std::string() : "JB_BINARY='" + self + "' ") +
-                            "/usr/bin/python3 '" + JB_SOURCE_DIR + "/paper/figures.py' '" +
-                            *dir + "'";
+                            "/usr/bin/python3 '" + JB_SOURCE_DIR + "/paper/figures.py' '" + *dir +
+                            "'";
     const int rc = std::system(cmd.c_str());
     CommandStatus() = rc == 0 ? 0 : 2;
   });
@@ -116,10 +118,10 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
   CLI::App* cases = app.add_subcommand("cases", "list the analytic cases");
   cases->callback([] {
     for (const auto& c : AllCases())
-      std::cout << c->Name() << "\n    " << c->Description() << "\n    error: "
-                << c->ErrorMeasure() << ", expected order "
-                << (c->ExpectedOrder() == 0 ? std::string("exact") :
-                                              std::to_string(c->ExpectedOrder()))
+      std::cout << c->Name() << "\n    " << c->Description() << "\n    error: " << c->ErrorMeasure()
+                << ", expected order "
+                << (c->ExpectedOrder() == 0 ? std::string("exact")
+                                            : std::to_string(c->ExpectedOrder()))
                 << "\n";
     CommandStatus() = 0;
   });

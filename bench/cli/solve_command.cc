@@ -149,8 +149,8 @@ std::string SolversListing(bool markdown) {
   for (const auto& name : SolverNames()) {
     const auto solver = MakeSolver(name);
     const SolverCaps caps = solver->Caps();
-    os << name << "\n    " << solver->Description() << "\n    default caps: "
-       << caps.max_iterations << " iterations, " << caps.max_seconds << " s\n";
+    os << name << "\n    " << solver->Description() << "\n    default caps: " << caps.max_iterations
+       << " iterations, " << caps.max_seconds << " s\n";
     for (const OptionSpec& s : solver->OptionSpecs()) os << ListedOption(s, "");
   }
   // Lines that are not a solver's name start with a "word:" (paper/scene_figures.py reads the
@@ -187,7 +187,8 @@ bool WriteShapes(const SolveArgs& a, const Problem& problem, const VecX& x, cons
   if (a.plot_path.empty()) return true;
   namespace fs = std::filesystem;
   char tmpl[] = "/tmp/jointbench-plot-XXXXXX";
-  if (!mkdtemp(tmpl)) throw InputError(a.plot_path, 0, "--plot", "cannot create a temporary folder");
+  if (!mkdtemp(tmpl))
+    throw InputError(a.plot_path, 0, "--plot", "cannot create a temporary folder");
   const std::string dir = tmpl;
   const Problem reference(problem.scene(), {problem.options().elements_override, 0.0, {}});
   WriteJsonFile(dir + "/solution.json", SolutionToJson(problem, x, report));

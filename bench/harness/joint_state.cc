@@ -25,8 +25,8 @@ JointState JointStateAt(const Problem& problem, const VecX& x, int k) {
   if (const JointType* t = FindJointType(s.type)) s.draw_kind = t->draw_kind;
   const BeamLayout& parent = problem.beams()[layout.parent];
   const Block& qb = problem.blocks()[parent.QuaternionBlock(parent.elements)];
-  const Quat qn = Quat(x[qb.offset], x[qb.offset + 1], x[qb.offset + 2], x[qb.offset + 3])
-                      .normalized();
+  const Quat qn =
+      Quat(x[qb.offset], x[qb.offset + 1], x[qb.offset + 2], x[qb.offset + 3]).normalized();
   const double q_P[4] = {qn.w(), qn.x(), qn.y(), qn.z()};
   s.draw_axes = j.DrawAxes(q_P, coords.data());
   return s;

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "bench/harness/summary.h"
@@ -38,8 +37,8 @@ Suite RaceSuite(bool quick) {
         ss.label = DefaultSolverLabel(ss);
         s.solvers.push_back(ss);
       }
-  s.meshes = quick ? std::vector<int>{1, 2, 4, 8, 16}
-                   : std::vector<int>{1, 2, 4, 8, 16, 32, 64, 128, 256};
+  s.meshes =
+      quick ? std::vector<int>{1, 2, 4, 8, 16} : std::vector<int>{1, 2, 4, 8, 16, 32, 64, 128, 256};
   s.tolerances = {1e-6, 1e-9, 1e-12};
   s.repetitions = quick ? 3 : 11;
   s.warmup = true;
@@ -61,8 +60,10 @@ ReferencePoints ReadReferencePoints(const std::string& path) {
         ref.cases[c].push_back(rp);
       }
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, 0, "", std::string("expected {\"name\", \"cases\": {CASE: [{\"error\", "
-                                              "\"seconds\"}]}}: ") + e.what());
+    throw InputError(path, 0, "",
+                     std::string("expected {\"name\", \"cases\": {CASE: [{\"error\", "
+                                 "\"seconds\"}]}}: ") +
+                         e.what());
   }
   return ref;
 }

@@ -1,17 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "bench/harness/run_record.h"
 
+#include <gsl/gsl_version.h>
 #include <sys/utsname.h>
 
+#include <Eigen/Core>
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <thread>
-
-#include <Eigen/Core>
-#include <gsl/gsl_version.h>
 
 namespace jb {
 namespace {

@@ -5,9 +5,8 @@
 // format_version, merged_from and the shards' records).
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace jb {
 

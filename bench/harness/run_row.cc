@@ -44,8 +44,8 @@ std::string RunCsvHeader() {
 std::string ToCsvLine(const RunRow& r) {
   std::ostringstream os;
   os << r.case_name << "," << r.solver << "," << r.elements << "," << Num(r.tolerance) << ","
-     << r.status << "," << r.iterations << "," << Num(r.wall_seconds) << "," << Num(r.error)
-     << "," << Num(r.residual) << "," << Num(r.energy) << "," << Num(r.cpu_seconds) << ","
+     << r.status << "," << r.iterations << "," << Num(r.wall_seconds) << "," << Num(r.error) << ","
+     << Num(r.residual) << "," << Num(r.energy) << "," << Num(r.cpu_seconds) << ","
      << Num(r.wall_seconds_min) << "," << Num(r.wall_seconds_max) << "," << r.repetitions << ","
      << r.energy_evaluations << "," << r.gradient_evaluations << "," << r.jacobian_evaluations
      << "," << r.jobs << "," << r.index << "," << (r.extrapolate ? 1 : 0) << ","
@@ -102,8 +102,8 @@ std::vector<RunRow> ReadRunsCsv(const std::string& path) {
       r.zero_eigenvalues = f.size() > 21 ? std::stoi(f[21]) : -1;
       rows.push_back(r);
     } catch (const std::exception& e) {
-      throw std::runtime_error(path + ":" + std::to_string(lineno) + ": bad number (" +
-                               e.what() + ")");
+      throw std::runtime_error(path + ":" + std::to_string(lineno) + ": bad number (" + e.what() +
+                               ")");
     }
   }
   // Only a malformed LAST line is tolerated: a write cut by an interruption.

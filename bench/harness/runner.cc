@@ -1,10 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "bench/harness/runner.h"
 
-#include "bench/harness/vtk_output.h"
-
-#include "solvers/analyses/extrapolation.h"
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,10 +18,12 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cases/reference/shooting.h"
-#include "bench/harness/solution_json.h"
 #include "bench/harness/run_record.h"
+#include "bench/harness/solution_json.h"
 #include "bench/harness/summary.h"
+#include "bench/harness/vtk_output.h"
 #include "models/scene/scene_reader.h"
+#include "solvers/analyses/extrapolation.h"
 
 namespace jb {
 namespace {
@@ -115,7 +113,8 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
     const ShootingResult& ref = SceneShooting(spec.case_name, scene);
     if (ref.converged)
       out.error = (TipPosition(problem, x, static_cast<int>(scene.beams.size()) - 1) -
-                   ref.beams.back().tip_position_W).norm() /
+                   ref.beams.back().tip_position_W)
+                      .norm() /
                   scene.TotalLength();
   }
   out.scene = scene;
@@ -236,8 +235,7 @@ void WriteRecord(const Suite& suite, const RunnerOptions& o, const std::string& 
   j["jobs"] = o.jobs;
   j["shard"] = {{"index", o.shard_index}, {"count", o.shard_count}};
   j["resumed"] = o.resume;
-  j["runs"] = {{"executed", r.executed}, {"skipped", r.skipped},
-               {"interrupted", r.interrupted}};
+  j["runs"] = {{"executed", r.executed}, {"skipped", r.skipped}, {"interrupted", r.interrupted}};
   j["suite"] = suite.ToJson();
   WriteJsonFile(o.out_dir + "/run.json", j);
 }
@@ -284,8 +282,7 @@ RunnerResult RunSuite(const Suite& suite, const RunnerOptions& o) {
     for (size_t i; g_interrupts == 0 && (i = next++) < todo.size();) {
       const RunRow row = ExecuteRun(
           suite, todo[i], o.jobs,
-          o.vtk ? o.out_dir + "/vtk/" +
-                      VtkFileName(todo[i], suite.solvers[todo[i].solver].label)
+          o.vtk ? o.out_dir + "/vtk/" + VtkFileName(todo[i], suite.solvers[todo[i].solver].label)
                 : std::string());
       std::lock_guard<std::mutex> lock(mu);
       out << ToCsvLine(row) << "\n" << std::flush;

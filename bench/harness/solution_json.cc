@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "bench/harness/solution_json.h"
 
-#include "bench/harness/joint_state.h"
-
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
+#include "bench/harness/joint_state.h"
 #include "solvers/measure/force_residual.h"
 
 namespace jb {

@@ -2,9 +2,8 @@
 // The JSON of a solved scene (`jointbench solve --json`; schema in docs/design.md).
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "models/problem.h"
 #include "solvers/analyses/extrapolation.h"

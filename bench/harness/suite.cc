@@ -26,8 +26,8 @@ std::string DefaultSolverLabel(const SuiteSolver& s) {
     for (const OptionSpec& spec : solver->OptionSpecs()) {
       const OptionValue* v = s.options.values.Find(spec.name);
       if (!spec.label || !v || *v == spec.default_value) continue;
-      label += "-" + (spec.type == OptionType::kChoice ? ToString(*v)
-                                                       : spec.name + "=" + ToString(*v));
+      label +=
+          "-" + (spec.type == OptionType::kChoice ? ToString(*v) : spec.name + "=" + ToString(*v));
     }
   if (!s.kinematics.empty()) label += "+" + s.kinematics;
   if (s.extrapolate) label += "+extrapolate";
@@ -106,11 +106,11 @@ Suite ReadSuite(const YAML::Node& root, const std::string& file) {
       s.solvers.push_back(ss);
     }
   }
-  for (const Field& item : Items(top.Required("meshes", "a list of element counts"),
-                                 "a list of element counts"))
+  for (const Field& item :
+       Items(top.Required("meshes", "a list of element counts"), "a list of element counts"))
     s.meshes.push_back(PositiveInteger(item, "an element count"));
-  for (const Field& item : Items(top.Required("tolerances", "a list of tolerances"),
-                                 "a list of tolerances"))
+  for (const Field& item :
+       Items(top.Required("tolerances", "a list of tolerances"), "a list of tolerances"))
     s.tolerances.push_back(Positive(item, "a tolerance"));
   if (auto f = top.Optional("repetitions")) s.repetitions = PositiveInteger(*f, "a count");
   if (auto f = top.Optional("warmup")) s.warmup = Bool(*f);
@@ -213,13 +213,19 @@ nlohmann::json Suite::ToJson() const {
     const auto solver = MakeSolver(s.name);
     const SolverOptions resolved = solver ? solver->WithDefaults(s.options) : s.options;
     for (const DeclaredOption& o : options)
-      e[o.spec.name] = OptionJson(resolved.Has(o.spec.name) ? resolved.Get(o.spec.name)
-                                                         : o.spec.default_value);
+      e[o.spec.name] =
+          OptionJson(resolved.Has(o.spec.name) ? resolved.Get(o.spec.name) : o.spec.default_value);
     solvers_json.push_back(e);
   }
-  return {{"name", name},         {"file", file},           {"cases", cases},
-          {"scenes", scenes},     {"solvers", solvers_json}, {"meshes", meshes},
-          {"tolerances", tolerances}, {"repetitions", repetitions}, {"warmup", warmup},
+  return {{"name", name},
+          {"file", file},
+          {"cases", cases},
+          {"scenes", scenes},
+          {"solvers", solvers_json},
+          {"meshes", meshes},
+          {"tolerances", tolerances},
+          {"repetitions", repetitions},
+          {"warmup", warmup},
           {"scene_reference", scene_reference}};
 }
 

@@ -24,10 +24,9 @@
 //   max_seconds: 30                    per run, unless a solver entry says otherwise
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "solvers/solver.h"
 
@@ -71,9 +70,9 @@ Suite QuickSuite();    // small, for CI (under 2 minutes)
 // One run of the expanded suite, in a deterministic order (index).
 struct RunSpec {
   int index = 0;
-  std::string case_name;   // a case name, or a scene path when scene = true
+  std::string case_name;  // a case name, or a scene path when scene = true
   bool scene = false;
-  int solver = 0;          // into Suite::solvers
+  int solver = 0;  // into Suite::solvers
   int elements = 0;
   double tolerance = 0;
 };

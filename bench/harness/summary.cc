@@ -41,10 +41,14 @@ nlohmann::json OrNull(bool present, const nlohmann::json& value) {
 
 const char* ToString(OrderEstimate::Status s) {
   switch (s) {
-    case OrderEstimate::Status::kFitted: return "fitted";
-    case OrderEstimate::Status::kExact: return "exact";
-    case OrderEstimate::Status::kTooFewPoints: return "too_few_points";
-    case OrderEstimate::Status::kNoConvergedRun: return "no_converged_run";
+    case OrderEstimate::Status::kFitted:
+      return "fitted";
+    case OrderEstimate::Status::kExact:
+      return "exact";
+    case OrderEstimate::Status::kTooFewPoints:
+      return "too_few_points";
+    case OrderEstimate::Status::kNoConvergedRun:
+      return "no_converged_run";
   }
   return "?";
 }
@@ -65,7 +69,10 @@ OrderEstimate ObservedOrder(const std::vector<RunRow>& rows, const std::string& 
     e.max_error = std::max(e.max_error, r->error);
     if (!p.in_fit) continue;
     const double x = std::log(double(n)), y = std::log(r->error);
-    sx += x; sy += y; sxx += x * x; sxy += x * y;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
     if (e.points++ == 0) e.n_min = n;
     e.n_max = n;
   }
@@ -136,8 +143,11 @@ nlohmann::json SummaryJson(const Summary& s) {
       const OrderEstimate& e = m.order;
       json points = json::array();
       for (const ConvergencePoint& p : e.mesh_points)
-        points.push_back({{"elements", p.elements}, {"tolerance", p.tolerance},
-                          {"error", p.error}, {"in_fit", p.in_fit}, {"index", p.index}});
+        points.push_back({{"elements", p.elements},
+                          {"tolerance", p.tolerance},
+                          {"error", p.error},
+                          {"in_fit", p.in_fit},
+                          {"index", p.index}});
       orders.push_back({{"method", m.method},
                         {"extrapolate", m.extrapolate},
                         {"status", ToString(e.status)},
@@ -152,19 +162,16 @@ nlohmann::json SummaryJson(const Summary& s) {
     for (const CheapestAtLevel& at : c.cheapest) {
       json run = nullptr;
       if (at.run)
-        run = {{"method", at.run->solver},
-               {"elements", at.run->elements},
-               {"tolerance", at.run->tolerance},
-               {"wall_seconds", at.run->wall_seconds},
-               {"error", at.run->error},
-               {"index", at.run->index}};
+        run = {{"method", at.run->solver},       {"elements", at.run->elements},
+               {"tolerance", at.run->tolerance}, {"wall_seconds", at.run->wall_seconds},
+               {"error", at.run->error},         {"index", at.run->index}};
       cheapest.push_back({{"level", at.level}, {"run", run}});
     }
-    cases.push_back({{"case", c.case_name},
-                     {"expected_order", OrNull(c.expected_order.has_value(),
-                                               c.expected_order.value_or(0))},
-                     {"orders", orders},
-                     {"cheapest", cheapest}});
+    cases.push_back(
+        {{"case", c.case_name},
+         {"expected_order", OrNull(c.expected_order.has_value(), c.expected_order.value_or(0))},
+         {"orders", orders},
+         {"cheapest", cheapest}});
   }
   return {{"format_version", kSummaryFormatVersion},
           {"source", {{"file", "runs.csv"}, {"rows", s.rows}}},
@@ -181,21 +188,23 @@ std::string SummaryTable(const Summary& sum) {
   for (const CaseSummary& c : sum.cases) {
     for (const CheapestAtLevel& at : c.cheapest) {
       if (at.run)
-        s += Line("%-34s %-8.0e %-34s %6d %9.0e %11.3e\n", c.case_name.c_str(), at.level,
-                  at.run->solver.c_str(), at.run->elements, at.run->tolerance,
-                  at.run->wall_seconds);
+        s +=
+            Line("%-34s %-8.0e %-34s %6d %9.0e %11.3e\n", c.case_name.c_str(), at.level,
+                 at.run->solver.c_str(), at.run->elements, at.run->tolerance, at.run->wall_seconds);
       else
         s += Line("%-34s %-8.0e %-34s\n", c.case_name.c_str(), at.level, "(none)");
     }
   }
-  s += Line("\nobserved order of convergence (minus the slope of log error vs log N; errors at or "
-            "below the rounding floor %.0e left out; exact: every mesh at the floor; "
-            "expected: the case's own kinematics)\n", kErrorFloor);
+  s += Line(
+      "\nobserved order of convergence (minus the slope of log error vs log N; errors at or "
+      "below the rounding floor %.0e left out; exact: every mesh at the floor; "
+      "expected: the case's own kinematics)\n",
+      kErrorFloor);
   s += Line("%-34s %8s", "case", "expected");
   for (const auto& m : sum.methods) s += Line(" %18s", m.c_str());
   s += "\n";
   for (const CaseSummary& c : sum.cases) {
-    const std::string expected = !c.expected_order      ? "-"
+    const std::string expected = !c.expected_order        ? "-"
                                  : *c.expected_order == 0 ? "exact"
                                                           : Line("%g", *c.expected_order);
     s += Line("%-34s %8s", c.case_name.c_str(), expected.c_str());

@@ -47,11 +47,10 @@
 
 #include <array>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "bench/harness/run_row.h"
 
@@ -85,10 +84,10 @@ struct ConvergencePoint {
 struct OrderEstimate {
   enum class Status { kFitted, kExact, kTooFewPoints, kNoConvergedRun };
   Status status = Status::kNoConvergedRun;
-  double order = 0;  // -d log(error) / d log(N) when kFitted, else 0
-  int points = 0;    // meshes in the fit
-  int n_min = 0, n_max = 0;  // of the fit (0: none)
-  double max_error = -1;     // over `mesh_points` (-1: none)
+  double order = 0;                           // -d log(error) / d log(N) when kFitted, else 0
+  int points = 0;                             // meshes in the fit
+  int n_min = 0, n_max = 0;                   // of the fit (0: none)
+  double max_error = -1;                      // over `mesh_points` (-1: none)
   std::vector<ConvergencePoint> mesh_points;  // per N, the row used, sorted by N
 };
 const char* ToString(OrderEstimate::Status status);
@@ -113,8 +112,8 @@ struct CheapestAtLevel {
 };
 struct CaseSummary {
   std::string case_name;
-  std::optional<double> expected_order;  // AnalyticCase::ExpectedOrder; none for scenes
-  std::vector<MethodSummary> methods;    // those with rows on the case, in order of methods
+  std::optional<double> expected_order;   // AnalyticCase::ExpectedOrder; none for scenes
+  std::vector<MethodSummary> methods;     // those with rows on the case, in order of methods
   std::vector<CheapestAtLevel> cheapest;  // one per kAccuracyLevels
 };
 struct Summary {

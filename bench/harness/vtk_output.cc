@@ -13,8 +13,7 @@ namespace {
 
 struct Cell {
   int kind = 0, beam = 0;
-  Vec3 strain = Vec3::Zero(), curvature = Vec3::Zero(), force = Vec3::Zero(),
-       moment = Vec3::Zero();
+  Vec3 strain = Vec3::Zero(), curvature = Vec3::Zero(), force = Vec3::Zero(), moment = Vec3::Zero();
   double angle = 0, slide = 0;
   int at_bound = 0;
 };
@@ -27,12 +26,14 @@ void Num(std::ostringstream& os, double v) {
 
 void Array(std::ostringstream& os, const char* type, const char* name, int components,
            const std::vector<double>& values) {
-  os << "        <DataArray type=\"" << type << "\" Name=\"" << name
-     << "\" NumberOfComponents=\"" << components << "\" format=\"ascii\">\n          ";
+  os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\""
+     << components << "\" format=\"ascii\">\n          ";
   for (size_t i = 0; i < values.size(); ++i) {
     if (i) os << ((i % (3 * components)) ? " " : "\n          ");
-    if (type[0] == 'I') os << static_cast<long long>(values[i]);
-    else Num(os, values[i]);
+    if (type[0] == 'I')
+      os << static_cast<long long>(values[i]);
+    else
+      Num(os, values[i]);
   }
   os << "\n        </DataArray>\n";
 }
@@ -92,9 +93,9 @@ std::string ShapeVtp(const Problem& problem, const VecX& x) {
           ComputeStrains(scene.kinematics, h, f0.r_W.data(), q0, f1.r_W.data(), q1);
       // The element's midpoint frame R_n exp(h kappa / 2) (q_e for the midpoint rule).
       const Vec3 phi = h * Vec3(st.kappa[0], st.kappa[1], st.kappa[2]);
-      const Quat q_mid = f0.q * Quat(Eigen::AngleAxisd(0.5 * phi.norm(),
-                                                       phi.norm() > 0 ? phi.normalized()
-                                                                      : Vec3::UnitZ()));
+      const Quat q_mid =
+          f0.q * Quat(Eigen::AngleAxisd(0.5 * phi.norm(),
+                                        phi.norm() > 0 ? phi.normalized() : Vec3::UnitZ()));
       const Mat3 R_mid = q_mid.normalized().toRotationMatrix();
       Cell c;
       c.beam = static_cast<int>(b);
@@ -113,7 +114,8 @@ std::string ShapeVtp(const Problem& problem, const VecX& x) {
       }
       c.moment = R_mid * sec.D().cwiseProduct(c.curvature);
       cells.push_back(c);
-      lines.push_back({first_point[b] + static_cast<int>(n), first_point[b] + static_cast<int>(n) + 1});
+      lines.push_back(
+          {first_point[b] + static_cast<int>(n), first_point[b] + static_cast<int>(n) + 1});
     }
   }
   const size_t np = points.size() / 3, nj = joint_points.size(), nl = lines.size();
@@ -123,8 +125,8 @@ std::string ShapeVtp(const Problem& problem, const VecX& x) {
      << " joints (bench/harness/vtk_output.h) -->\n"
      << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
         "header_type=\"UInt64\">\n  <PolyData>\n"
-     << "    <Piece NumberOfPoints=\"" << np << "\" NumberOfVerts=\"" << nj
-     << "\" NumberOfLines=\"" << nl << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+     << "    <Piece NumberOfPoints=\"" << np << "\" NumberOfVerts=\"" << nj << "\" NumberOfLines=\""
+     << nl << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
   os << "      <Points>\n";
   Array(os, "Float64", "position", 3, points);
   os << "      </Points>\n      <PointData Vectors=\"d3\">\n";

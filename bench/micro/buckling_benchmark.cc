@@ -28,7 +28,10 @@ void Critical(benchmark::State& state) {
   state.SetComplexityN(state.range(0));
 }
 
-BENCHMARK(Critical)->RangeMultiplier(4)->Range(64, 4096)->Unit(benchmark::kMillisecond)
+BENCHMARK(Critical)
+    ->RangeMultiplier(4)
+    ->Range(64, 4096)
+    ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
 
 }  // namespace

@@ -12,8 +12,9 @@
 // items = elements, so `per_element` (and 1 / items_per_second) is the cost of one element.
 //   potential            MakePotentialCost, energy only (1 residual: the term's share of J_0)
 //   potential+jacobian   the same with its Jacobian row (3 + 4 + 3 + 4 entries)
-//   squares              MakeSquaresCost, residuals only (12 midpoint / 7 helicoidal; the sum-of-squares form, docs/design.md)
-//   squares+jacobian     the same with the residuals' Jacobian (the ceres-energy kernel)
+//   squares              MakeSquaresCost, residuals only (12 midpoint / 7 helicoidal; the
+//   sum-of-squares form, docs/design.md) squares+jacobian     the same with the residuals' Jacobian
+//   (the ceres-energy kernel)
 // Gradient/<kinematics>/N: EnergyModel::Gradient over the whole chain, N elements per beam
 // (2N elements, 2 boundary terms and the joint term), complexity fitted in N.
 #include <benchmark/benchmark.h>

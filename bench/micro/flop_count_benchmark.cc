@@ -32,15 +32,14 @@
 //                       iteration takes the time its operations would take at GEMM speed.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include <Eigen/Dense>
-
+#include "bench/cases/analytic_case.h"
 #include "bench/micro/micro_scenes.h"
 #include "models/element_gradient.h"
-#include "bench/cases/analytic_case.h"
 #include "models/tangent_model.h"
 #include "solvers/linalg/banded_ldlt.h"
 #include "solvers/solver.h"
@@ -60,10 +59,22 @@ struct Counted {
   Counted(double x) : v(x) {}  // NOLINT: implicit, as a scalar
   explicit operator double() const { return v; }
 };
-inline Counted operator+(Counted a, Counted b) { ++g_counts.add; return a.v + b.v; }
-inline Counted operator-(Counted a, Counted b) { ++g_counts.add; return a.v - b.v; }
-inline Counted operator*(Counted a, Counted b) { ++g_counts.mul; return a.v * b.v; }
-inline Counted operator/(Counted a, Counted b) { ++g_counts.div; return a.v / b.v; }
+inline Counted operator+(Counted a, Counted b) {
+  ++g_counts.add;
+  return a.v + b.v;
+}
+inline Counted operator-(Counted a, Counted b) {
+  ++g_counts.add;
+  return a.v - b.v;
+}
+inline Counted operator*(Counted a, Counted b) {
+  ++g_counts.mul;
+  return a.v * b.v;
+}
+inline Counted operator/(Counted a, Counted b) {
+  ++g_counts.div;
+  return a.v / b.v;
+}
 inline Counted operator-(Counted a) { return -a.v; }
 inline Counted& operator+=(Counted& a, Counted b) { return a = a + b; }
 inline Counted& operator-=(Counted& a, Counted b) { return a = a - b; }
@@ -75,8 +86,11 @@ inline bool operator<=(Counted a, Counted b) { return a.v <= b.v; }
 inline bool operator>=(Counted a, Counted b) { return a.v >= b.v; }
 inline bool operator==(Counted a, Counted b) { return a.v == b.v; }
 inline bool operator!=(Counted a, Counted b) { return a.v != b.v; }
-#define JB_COUNTED_FUNCTION(f) \
-  inline Counted f(Counted a) { ++g_counts.fn; return std::f(a.v); }
+#define JB_COUNTED_FUNCTION(f)  \
+  inline Counted f(Counted a) { \
+    ++g_counts.fn;              \
+    return std::f(a.v);         \
+  }
 JB_COUNTED_FUNCTION(sqrt)
 JB_COUNTED_FUNCTION(sin)
 JB_COUNTED_FUNCTION(cos)
@@ -85,7 +99,10 @@ JB_COUNTED_FUNCTION(log)
 JB_COUNTED_FUNCTION(abs)
 JB_COUNTED_FUNCTION(acos)
 #undef JB_COUNTED_FUNCTION
-inline Counted atan2(Counted a, Counted b) { ++g_counts.fn; return std::atan2(a.v, b.v); }
+inline Counted atan2(Counted a, Counted b) {
+  ++g_counts.fn;
+  return std::atan2(a.v, b.v);
+}
 
 // The operations of one interior element gradient of the two-link chain, counted.
 Counts CountElementGradient() {
@@ -176,7 +193,12 @@ void IterationCost(benchmark::State& state) {
   state.counters["ratio"] = per_iteration / (ops / (gemm * 1e9));
 }
 
-BENCHMARK(IterationCost)->Arg(64)->Arg(1024)->Arg(4096)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(IterationCost)
+    ->Arg(64)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace jb::micro

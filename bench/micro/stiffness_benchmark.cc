@@ -85,7 +85,10 @@ BENCHMARK_CAPTURE(ElementStiffness, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(ElementStiffness, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK_CAPTURE(TangentGradient, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(TangentGradient, helicoidal, Kinematics::kHelicoidal);
-BENCHMARK(AssembleFactor)->RangeMultiplier(4)->Range(64, 4096)->Complexity(benchmark::oN)
+BENCHMARK(AssembleFactor)
+    ->RangeMultiplier(4)
+    ->Range(64, 4096)
+    ->Complexity(benchmark::oN)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

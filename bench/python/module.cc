@@ -4,8 +4,8 @@
 // Nothing is implemented twice: scenes are read by models/scene/scene_reader.h, options chosen
 // by the command line's ChooseSolver (same validation, same messages), solutions written by
 // the command line's SolutionToJson (so Result.to_dict() has the keys of `solve --json`),
-// critical loads by solvers/analyses/buckling.h, load paths by solvers/analyses/continuation.h (the columns of
-// `path --csv`), suites by bench/harness/runner.h.
+// critical loads by solvers/analyses/buckling.h, load paths by solvers/analyses/continuation.h (the
+// columns of `path --csv`), suites by bench/harness/runner.h.
 //
 //   load_scene(path), scene_from_yaml(text, name="<string>") -> Scene (immutable)
 //   solve(scene, solver=None, tolerance=None, elements=None, extrapolate=False, **options)
@@ -27,7 +27,6 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
 #include <signal.h>
 
 #include <algorithm>
@@ -37,15 +36,15 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
-#include "bench/harness/solution_json.h"
 #include "bench/harness/runner.h"
+#include "bench/harness/solution_json.h"
 #include "bench/harness/suite.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
 #include "solvers/analyses/buckling.h"
-#include "solvers/cancel.h"
 #include "solvers/analyses/continuation.h"
 #include "solvers/analyses/extrapolation.h"
+#include "solvers/cancel.h"
 
 namespace py = pybind11;
 
@@ -321,7 +320,7 @@ py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick,
                     bool resume) {
   if (quick && !suite.is_none()) throw py::value_error("give a suite file or quick=True, not both");
   if (jobs < 1) throw py::value_error("jobs must be >= 1, got " + std::to_string(jobs));
-  const Suite s = quick               ? QuickSuite()
+  const Suite s = quick             ? QuickSuite()
                   : suite.is_none() ? DefaultSuite()
                                     : ReadSuiteFile(suite.cast<std::string>());
   RunnerOptions o;
@@ -337,9 +336,9 @@ py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick,
     r = RunSuite(s, o);  // installs its own SIGINT handler; writes summary.txt and .json
   }
   if (r.interrupted) {
-    PyErr_SetString(PyExc_KeyboardInterrupt,
-                    ("suite interrupted: resume with run_suite(..., resume=True, out='" + out + "')")
-                        .c_str());
+    PyErr_SetString(
+        PyExc_KeyboardInterrupt,
+        ("suite interrupted: resume with run_suite(..., resume=True, out='" + out + "')").c_str());
     throw py::error_already_set();
   }
   py::list rows;
@@ -357,8 +356,9 @@ py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick,
 
 PYBIND11_MODULE(jointbench, m) {
   using namespace jb;
-  m.doc() = "jointbench: equilibria of chains of geometrically exact beams with joints "
-            "(the C++ core's scenes, solvers and suites; docs/design.md)";
+  m.doc() =
+      "jointbench: equilibria of chains of geometrically exact beams with joints "
+      "(the C++ core's scenes, solvers and suites; docs/design.md)";
   static py::exception<InputError> scene_error(m, "SceneError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -383,8 +383,7 @@ PYBIND11_MODULE(jointbench, m) {
                                for (const BeamSpec& b : s.scene->beams) n.push_back(b.elements);
                                return n;
                              })
-      .def_property_readonly("num_joints",
-                             [](const PyScene& s) { return s.scene->joints.size(); })
+      .def_property_readonly("num_joints", [](const PyScene& s) { return s.scene->joints.size(); })
       .def("__repr__", [](const PyScene& s) {
         return "<jointbench.Scene '" + s.scene->name + "', " +
                std::to_string(s.scene->beams.size()) + " beams, " +
@@ -397,48 +396,56 @@ PYBIND11_MODULE(jointbench, m) {
       .def_property_readonly("message", [](const PyResult& r) { return r.report.message; })
       .def_property_readonly("residual", [](const PyResult& r) { return r.report.residual; })
       .def_property_readonly("iterations", [](const PyResult& r) { return r.report.iterations; })
-      .def_property_readonly("wall_seconds", [](const PyResult& r) { return r.report.wall_seconds; })
+      .def_property_readonly("wall_seconds",
+                             [](const PyResult& r) { return r.report.wall_seconds; })
       .def_property_readonly("energy", [](const PyResult& r) { return r.report.energy; })
-      .def_property_readonly("stable", [](const PyResult& r) {
-        return r.report.negative_eigenvalues < 0 ? py::object(py::none())
-                                                 : py::bool_(r.report.negative_eigenvalues == 0);
-      })
+      .def_property_readonly("stable",
+                             [](const PyResult& r) {
+                               return r.report.negative_eigenvalues < 0
+                                          ? py::object(py::none())
+                                          : py::bool_(r.report.negative_eigenvalues == 0);
+                             })
       .def("tip_position", &Tip, py::arg("beam") = -1, "tip of a beam, numpy (3,)")
       .def("nodes", &Nodes, py::arg("beam") = 0, "node positions of a beam, numpy (N+1, 3)")
       .def("directors", &Directors, py::arg("beam") = 0,
            "directors d1, d2, d3 (rows) at the nodes of a beam, numpy (N+1, 3, 3)")
-      .def("to_dict", [](const PyResult& r) { return ToPython(r.json); },
-           "the JSON of `jointbench solve --json`, as a dict")
-      .def("__repr__", [](const PyResult& r) {
-        return "<jointbench.Result " + r.report.BriefReport() + ">";
-      });
+      .def(
+          "to_dict", [](const PyResult& r) { return ToPython(r.json); },
+          "the JSON of `jointbench solve --json`, as a dict")
+      .def("__repr__",
+           [](const PyResult& r) { return "<jointbench.Result " + r.report.BriefReport() + ">"; });
 
-  m.def("load_scene",
-        [](const std::string& path) { return PyScene{std::make_shared<const Scene>(ReadSceneFile(path))}; },
-        py::arg("path"), "read a scene file (YAML); raises SceneError");
-  m.def("scene_from_yaml",
-        [](const std::string& text, const std::string& name) {
-          return PyScene{std::make_shared<const Scene>(ReadSceneString(text, name))};
-        },
-        py::arg("text"), py::arg("name") = "<string>", "a scene from YAML text");
+  m.def(
+      "load_scene",
+      [](const std::string& path) {
+        return PyScene{std::make_shared<const Scene>(ReadSceneFile(path))};
+      },
+      py::arg("path"), "read a scene file (YAML); raises SceneError");
+  m.def(
+      "scene_from_yaml",
+      [](const std::string& text, const std::string& name) {
+        return PyScene{std::make_shared<const Scene>(ReadSceneString(text, name))};
+      },
+      py::arg("text"), py::arg("name") = "<string>", "a scene from YAML text");
   m.def("solve", &Solve, py::arg("scene"), py::arg("solver") = py::none(),
         py::arg("tolerance") = py::none(), py::arg("elements") = py::none(),
         py::arg("extrapolate") = false,
         "solve a scene; options: the solver options of solver_options() and load_factor");
-  m.def("solvers", [] { return SolverNames(); }, "the solver names");
+  m.def(
+      "solvers", [] { return SolverNames(); }, "the solver names");
   m.def("solver_options", &SolverOptionsPy,
         "the solver options (keyword arguments of solve, critical, path): name, flag, type, "
         "default, choices or min/max, doc, solvers (empty: every solver)");
-  m.def("cases", [] { return CaseNames(); }, "the analytic case names");
+  m.def(
+      "cases", [] { return CaseNames(); }, "the analytic case names");
   m.def("critical", &Critical, py::arg("scene"), py::arg("elements") = py::none(),
         py::arg("solver") = py::none(), "critical load factor (the JSON of `critical --json`)");
   m.def("path", &Path, py::arg("scene"), py::arg("to"), py::arg("steps"),
         py::arg("elements") = py::none(), py::arg("imperfection") = 0.0,
         py::arg("solver") = py::none(),
         "load stepping from 0 to `to`: one dict per step, the columns of `path --csv`");
-  m.def("run_suite", &RunSuitePy, py::arg("suite") = py::none(),
-        py::arg("out") = "results/run", py::arg("quick") = false, py::arg("jobs") = 1,
-        py::arg("resume") = false,
+  m.def("run_suite", &RunSuitePy, py::arg("suite") = py::none(), py::arg("out") = "results/run",
+        py::arg("quick") = false, py::arg("jobs") = 1, py::arg("resume") = false,
         "run a suite (None: the default one) into `out` (runs.csv, run.json, summary.txt, "
         "summary.json); returns its rows");
 }

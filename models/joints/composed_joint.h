@@ -20,7 +20,10 @@ class ComposedJoint : public JointModelT<ComposedJoint<kAngle, kSlide>> {
  public:
   ComposedJoint(const PivotPart& pivot, const SlidePart& slide, const Quat& q_PC)
       : pivot_(pivot), slide_(slide) {
-    q_PC_[0] = q_PC.w(); q_PC_[1] = q_PC.x(); q_PC_[2] = q_PC.y(); q_PC_[3] = q_PC.z();
+    q_PC_[0] = q_PC.w();
+    q_PC_[1] = q_PC.x();
+    q_PC_[2] = q_PC.y();
+    q_PC_[3] = q_PC.z();
   }
 
   int NumCoordinates() const override { return int(kAngle) + int(kSlide); }

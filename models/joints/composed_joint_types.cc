@@ -17,8 +17,7 @@ JointKey SharedDirector() {
                      "the shared director i_1 = i_2 of (13); the child's `rotation` must keep it");
 }
 JointKey PivotStiffness() {
-  return NumberKey("kappa", "a pivot spring stiffness > 0", "kappa_1 of (14), F L / rad")
-      .Above(0);
+  return NumberKey("kappa", "a pivot spring stiffness > 0", "kappa_1 of (14), F L / rad").Above(0);
 }
 JointKey PivotLawKey() {
   return ChoiceKey("law", {"cosine", "linear"},
@@ -63,8 +62,11 @@ std::optional<JointCheckError> KeepsAxis(const JointSpec& s, const JointChain& c
 }  // namespace
 
 JointType RigidJointType() {
-  return {"rigid", "the child continues the parent's end rigidly: R_C = R_P R_PC, r_C = r_P",
-          {}, "rigid", nullptr,
+  return {"rigid",
+          "the child continues the parent's end rigidly: R_C = R_P R_PC, r_C = r_P",
+          {},
+          "rigid",
+          nullptr,
           [](const JointSpec&, const JointFrames& f) -> std::unique_ptr<JointModel> {
             return std::make_unique<ComposedJoint<false, false>>(PivotPart{}, SlidePart{},
                                                                  Quat(f.R_PC));
@@ -72,8 +74,11 @@ JointType RigidJointType() {
 }
 
 JointType PivotJointType() {
-  return {"pivot", "(13)-(15): a turn phi about a shared director, R_C = R_P Rot(e_a, phi) R_PC",
-          {SharedDirector(), PivotStiffness(), PivotLawKey()}, "pivot", KeepsAxis,
+  return {"pivot",
+          "(13)-(15): a turn phi about a shared director, R_C = R_P Rot(e_a, phi) R_PC",
+          {SharedDirector(), PivotStiffness(), PivotLawKey()},
+          "pivot",
+          KeepsAxis,
           [](const JointSpec& s, const JointFrames& f) -> std::unique_ptr<JointModel> {
             return std::make_unique<ComposedJoint<true, false>>(PivotOf(s), SlidePart{},
                                                                 Quat(f.R_PC));
@@ -81,10 +86,12 @@ JointType PivotJointType() {
 }
 
 JointType PrismaticJointType() {
-  return {"prismatic", "(30)-(34): a slide delta along c_1, r_C = r_P + delta c, frames rigid",
+  return {"prismatic",
+          "(30)-(34): a slide delta along c_1, r_C = r_P + delta c, frames rigid",
           {SlideAxis("axis"), SlideStiffness("kappa", "hat kappa_1 of (31), F / L"), Bound(),
            Convected()},
-          "sleeve", nullptr,
+          "sleeve",
+          nullptr,
           [](const JointSpec& s, const JointFrames& f) -> std::unique_ptr<JointModel> {
             return std::make_unique<ComposedJoint<false, true>>(
                 PivotPart{}, SlideOf(s, f, "axis", "kappa"), Quat(f.R_PC));
@@ -92,10 +99,12 @@ JointType PrismaticJointType() {
 }
 
 JointType CylindricalJointType() {
-  return {"cylindrical", "(35)-(37): a pivot and a prismatic joint together, angle then slide",
+  return {"cylindrical",
+          "(35)-(37): a pivot and a prismatic joint together, angle then slide",
           {SharedDirector(), PivotStiffness(), PivotLawKey(), SlideAxis("slide_axis"),
            SlideStiffness("kappa_slide", "hat kappa_1 of (37), F / L"), Bound(), Convected()},
-          "pivot+sleeve", KeepsAxis,
+          "pivot+sleeve",
+          KeepsAxis,
           [](const JointSpec& s, const JointFrames& f) -> std::unique_ptr<JointModel> {
             return std::make_unique<ComposedJoint<true, true>>(
                 PivotOf(s), SlideOf(s, f, "slide_axis", "kappa_slide"), Quat(f.R_PC));

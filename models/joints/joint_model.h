@@ -30,11 +30,11 @@
 // (models/joints/joint_type.h).
 #pragma once
 
+#include <ceres/jet.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <ceres/jet.h>
 
 #include "models/types.h"
 
@@ -62,8 +62,8 @@ class JointModel {
   virtual double LowerBound(int i) const = 0;
   virtual double UpperBound(int i) const = 0;
 
-  virtual void ChildFrame(const double* r_P, const double* q_P, const double* coords,
-                          double* r_C, double* q_C) const = 0;
+  virtual void ChildFrame(const double* r_P, const double* q_P, const double* coords, double* r_C,
+                          double* q_C) const = 0;
   virtual void ChildFrame(const JetD* r_P, const JetD* q_P, const JetD* coords, JetD* r_C,
                           JetD* q_C) const = 0;
   virtual double Potential(const double* q_P, const double* coords,
@@ -121,8 +121,8 @@ class JointModelT : public JointModel {
   JetD Potential(const JetD* q_P, const JetD* c, const TransmittedLoad& l) const override {
     return self().PotentialT(q_P, c, l);
   }
-  void PullBack(const double* q_P, const double* c, const double* f, const double* mu,
-                double* g_w, double* g_c) const override {
+  void PullBack(const double* q_P, const double* c, const double* f, const double* mu, double* g_w,
+                double* g_c) const override {
     self().PullBackT(q_P, c, f, mu, g_w, g_c);
   }
   void PullBack(const JetD* q_P, const JetD* c, const JetD* f, const JetD* mu, JetD* g_w,
@@ -141,8 +141,7 @@ class JointModelT : public JointModel {
                double* res) const override {
     self().SquaresT(q_P, c, l, res);
   }
-  void Squares(const JetD* q_P, const JetD* c, const TransmittedLoad& l,
-               JetD* res) const override {
+  void Squares(const JetD* q_P, const JetD* c, const TransmittedLoad& l, JetD* res) const override {
     self().SquaresT(q_P, c, l, res);
   }
 

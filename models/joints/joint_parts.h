@@ -48,9 +48,10 @@ struct PivotPart {
   bool SquaresSupported(const Vec3& M_W, std::string* why) const {
     if (law == PivotLaw::kCosine && M_W.squaredNorm() > 0) {
       if (why)
-        *why = "a cosine-law pivot that transmits an end moment has the potential "
-               "kappa (1 - cos phi) - M phi, unbounded below and not a sum of squares; use the "
-               "linear law or another solver";
+        *why =
+            "a cosine-law pivot that transmits an end moment has the potential "
+            "kappa (1 - cos phi) - M phi, unbounded below and not a sum of squares; use the "
+            "linear law or another solver";
       return false;
     }
     return true;

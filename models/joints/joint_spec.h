@@ -59,7 +59,7 @@ class JointValue {
 std::string JointValueText(const JointValue& v);
 
 struct JointSpec {
-  std::string type = "rigid";                 // a registered joint type (`jointbench joints`)
+  std::string type = "rigid";                // a registered joint type (`jointbench joints`)
   std::map<std::string, JointValue> values;  // every key of the type, defaults filled
   int line = 0;  // line of the joint's entry in the scene file, for messages
 
@@ -68,7 +68,7 @@ struct JointSpec {
   // kind (a spec of another type).
   const JointValue& Get(const std::string& key) const;
   double Number(const std::string& key) const;
-  int Director(const std::string& key) const;  // 0-based (the file's 1..3 minus 1)
+  int Director(const std::string& key) const;                  // 0-based (the file's 1..3 minus 1)
   std::array<int, 2> Directors(const std::string& key) const;  // 0-based
   const Vec3& Vector(const std::string& key) const;
   const std::string& Word(const std::string& key) const;

@@ -52,9 +52,12 @@ std::string Canonical(const JointKey& key, JointValue* v) {
   switch (key.kind) {
     case KeyKind::kNumber: {
       double x;
-      if (v->Is<double>()) x = v->As<double>();
-      else if (v->Is<int>()) x = v->As<int>();
-      else return expected;
+      if (v->Is<double>())
+        x = v->As<double>();
+      else if (v->Is<int>())
+        x = v->As<int>();
+      else
+        return expected;
       if (!std::isfinite(x) || !key.Accepts(x)) return "got " + Number(x) + ", " + expected;
       *v = x;
       return "";
@@ -74,10 +77,12 @@ std::string Canonical(const JointKey& key, JointValue* v) {
       return v->Is<bool>() ? "" : expected;
     case KeyKind::kNumbers: {
       std::vector<double> xs;
-      if (v->Is<std::vector<double>>()) xs = v->As<std::vector<double>>();
+      if (v->Is<std::vector<double>>())
+        xs = v->As<std::vector<double>>();
       else if (v->Is<std::vector<int>>())
         for (int i : v->As<std::vector<int>>()) xs.push_back(i);
-      else return expected;
+      else
+        return expected;
       if (static_cast<int>(xs.size()) != key.size) return expected;
       for (double x : xs)
         if (!std::isfinite(x) || !key.Accepts(x)) return "got " + Number(x) + ", " + expected;
@@ -94,9 +99,12 @@ std::string Canonical(const JointKey& key, JointValue* v) {
     }
     case KeyKind::kChoices: {
       std::vector<std::string> words;
-      if (v->Is<std::string>()) words.assign(key.size, v->As<std::string>());
-      else if (v->Is<std::vector<std::string>>()) words = v->As<std::vector<std::string>>();
-      else return expected;
+      if (v->Is<std::string>())
+        words.assign(key.size, v->As<std::string>());
+      else if (v->Is<std::vector<std::string>>())
+        words = v->As<std::vector<std::string>>();
+      else
+        return expected;
       if (static_cast<int>(words.size()) != key.size) return expected;
       for (const auto& w : words)
         if (!Contains(key.choices, w)) return expected;
@@ -197,8 +205,9 @@ JointSpec JointSpec::Prismatic(const Vec3& axis, double kappa, double bound, boo
 JointSpec JointSpec::Cylindrical(int axis_index, double kappa, const Vec3& slide_axis,
                                  double kappa_slide, double bound, PivotLaw law, bool convected) {
   std::vector<std::pair<std::string, JointValue>> v = {
-      {"axis", axis_index + 1},   {"kappa", kappa},         {"law", PivotLawName(law)},
-      {"slide_axis", slide_axis}, {"kappa_slide", kappa_slide}, {"convected", convected}};
+      {"axis", axis_index + 1},     {"kappa", kappa},
+      {"law", PivotLawName(law)},   {"slide_axis", slide_axis},
+      {"kappa_slide", kappa_slide}, {"convected", convected}};
   if (!std::isinf(bound)) v.push_back({"bound", bound});
   return MakeJointSpec("cylindrical", v);
 }
@@ -270,15 +279,13 @@ JointKey NumberListKey(std::string name, int size, std::string expected, std::st
 }
 
 JointKey DirectorPairKey(std::string name, std::string doc) {
-  JointKey k = NumberKey(std::move(name),
-                         "a pair [i, j] of different director indices 1, 2 or 3",
+  JointKey k = NumberKey(std::move(name), "a pair [i, j] of different director indices 1, 2 or 3",
                          std::move(doc));
   k.kind = KeyKind::kDirectorPair;
   return k;
 }
 
-JointKey ChoicesKey(std::string name, std::vector<std::string> choices, int size,
-                    std::string doc) {
+JointKey ChoicesKey(std::string name, std::vector<std::string> choices, int size, std::string doc) {
   const std::string one = Words(choices, ", ");
   JointKey k = NumberKey(std::move(name),
                          "one of " + one + ", or a list of " + std::to_string(size) + " of them",
@@ -292,13 +299,20 @@ JointKey ChoicesKey(std::string name, std::vector<std::string> choices, int size
 std::string KeyTypeText(const JointKey& k) {
   const std::string size = std::to_string(k.size);
   switch (k.kind) {
-    case KeyKind::kNumber: return "number" + RangeText(k);
-    case KeyKind::kDirector: return "director index 1..3";
-    case KeyKind::kUnitVector: return "3-vector != 0 (normalised)";
-    case KeyKind::kChoice: return Words(k.choices, " | ");
-    case KeyKind::kBool: return "true | false";
-    case KeyKind::kNumbers: return "list of " + size + " numbers, each" + RangeText(k);
-    case KeyKind::kDirectorPair: return "pair [i, j] of director indices 1..3, i != j";
+    case KeyKind::kNumber:
+      return "number" + RangeText(k);
+    case KeyKind::kDirector:
+      return "director index 1..3";
+    case KeyKind::kUnitVector:
+      return "3-vector != 0 (normalised)";
+    case KeyKind::kChoice:
+      return Words(k.choices, " | ");
+    case KeyKind::kBool:
+      return "true | false";
+    case KeyKind::kNumbers:
+      return "list of " + size + " numbers, each" + RangeText(k);
+    case KeyKind::kDirectorPair:
+      return "pair [i, j] of director indices 1..3, i != j";
     case KeyKind::kChoices:
       return Words(k.choices, " | ") + ", or a list of " + size + " of them";
   }
@@ -342,8 +356,8 @@ std::vector<std::string> AllJointKeys() {
 JointSpec MakeJointSpec(const std::string& type,
                         const std::vector<std::pair<std::string, JointValue>>& values) {
   const JointType* t = FindJointType(type);
-  if (!t) Invalid("unknown joint type '" + type + "', expected one of " +
-                  Words(JointTypeNames(), ", "));
+  if (!t)
+    Invalid("unknown joint type '" + type + "', expected one of " + Words(JointTypeNames(), ", "));
   JointSpec spec;
   spec.type = type;
   for (const auto& [name, value] : values) {
@@ -378,10 +392,10 @@ std::optional<JointCheckError> CheckKeptDirector(const JointSpec& spec, const st
   const Vec3 e = Vec3::Unit(axis);
   if ((chain.R_PC * e - e).norm() <= kRotationTolerance) return std::nullopt;
   const std::string i = std::to_string(axis + 1);
-  return JointCheckError{
-      key, "the child's `rotation` (beams[" + std::to_string(chain.child) +
-               "].rotation) must keep director " + i + " (R_1 e_" + i + " = e_" + i +
-               " within 1e-9), expected a rotation about d_" + i + " or another axis index"};
+  return JointCheckError{key, "the child's `rotation` (beams[" + std::to_string(chain.child) +
+                                  "].rotation) must keep director " + i + " (R_1 e_" + i + " = e_" +
+                                  i + " within 1e-9), expected a rotation about d_" + i +
+                                  " or another axis index"};
 }
 
 }  // namespace jb

@@ -59,8 +59,8 @@ struct JointKey {
   std::vector<std::string> choices;  // kChoice, kChoices
   int size = 0;                      // kNumbers, kChoices
 
-  JointKey Above(double m) const;    // numbers > m
-  JointKey AtLeast(double m) const;  // numbers >= m
+  JointKey Above(double m) const;                               // numbers > m
+  JointKey AtLeast(double m) const;                             // numbers >= m
   JointKey Default(JointValue v, std::string text = "") const;  // optional, with this default
   bool Accepts(double x) const { return min_exclusive ? x > min : x >= min; }
 };
@@ -74,8 +74,7 @@ JointKey ChoiceKey(std::string name, std::vector<std::string> choices, std::stri
 JointKey BoolKey(std::string name, std::string doc);
 JointKey NumberListKey(std::string name, int size, std::string expected, std::string doc);
 JointKey DirectorPairKey(std::string name, std::string doc);
-JointKey ChoicesKey(std::string name, std::vector<std::string> choices, int size,
-                    std::string doc);
+JointKey ChoicesKey(std::string name, std::vector<std::string> choices, int size, std::string doc);
 
 // The value type of a key and its default, as `jointbench joints` and docs/scenes.md show them.
 std::string KeyTypeText(const JointKey& key);

@@ -4,12 +4,12 @@
 // file (models/joints/*.cc) and returns the type's one description (models/joints/joint_type.h).
 #include "models/joints/joint_type.h"
 
-#define JB_JOINT_TYPES(X)   \
-  X(RigidJointType)         \
-  X(PivotJointType)         \
-  X(PrismaticJointType)     \
-  X(CylindricalJointType)   \
-  X(UniversalJointType)     \
+#define JB_JOINT_TYPES(X) \
+  X(RigidJointType)       \
+  X(PivotJointType)       \
+  X(PrismaticJointType)   \
+  X(CylindricalJointType) \
+  X(UniversalJointType)   \
   // one line per type, above
 
 namespace jb {

@@ -39,7 +39,10 @@ class UniversalJoint : public JointModelT<UniversalJoint> {
  public:
   UniversalJoint(const PivotPart& first, const PivotPart& second, const Quat& q_PC)
       : first_(first), second_(second) {
-    q_PC_[0] = q_PC.w(); q_PC_[1] = q_PC.x(); q_PC_[2] = q_PC.y(); q_PC_[3] = q_PC.z();
+    q_PC_[0] = q_PC.w();
+    q_PC_[1] = q_PC.x();
+    q_PC_[2] = q_PC.y();
+    q_PC_[3] = q_PC.z();
   }
 
   int NumCoordinates() const override { return 2; }
@@ -145,8 +148,7 @@ class UniversalJoint : public JointModelT<UniversalJoint> {
  private:
   // One angle's squares; a free angle (K = 0, supported without a moment only) has none.
   template <typename T>
-  static void AngleSquares(const PivotPart& p, const T* q, const T& phi, const Vec3& M_W,
-                           T* res) {
+  static void AngleSquares(const PivotPart& p, const T* q, const T& phi, const Vec3& M_W, T* res) {
     if (p.kappa == 0) {
       for (int i = 0; i < PivotPart::kNumSquares; ++i) res[i] = T(0);
       return;
@@ -164,14 +166,16 @@ JointType UniversalJointType() {
   return {"universal",
           "Cardan joint: R_C = R_P Rot(e_i, phi1) Rot(e_j, phi2) R_PC, r_C = r_P, the second "
           "axis turned by the first",
-          {DirectorPairKey("axes", "[i, j]: directors of the parent's end frame; j turns with "
-                                   "phi1 (i != j)"),
+          {DirectorPairKey("axes",
+                           "[i, j]: directors of the parent's end frame; j turns with "
+                           "phi1 (i != j)"),
            NumberListKey("kappa", 2, "a pair [K1, K2] of spring stiffnesses >= 0",
                          "the springs of phi1 and phi2, F L / rad (0: free)")
                .AtLeast(0),
            ChoicesKey("law", {"cosine", "linear"}, 2,
                       "each angle's spring K (1 - cos phi) or K phi^2 / 2; one word or a pair")},
-          "cross", nullptr,
+          "cross",
+          nullptr,
           [](const JointSpec& s, const JointFrames& f) -> std::unique_ptr<JointModel> {
             const auto ij = s.Directors("axes");
             const auto& K = s.Numbers("kappa");

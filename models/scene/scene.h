@@ -55,7 +55,7 @@ enum class LoadType { kTipForce, kDistributedForce, kTipMoment };
 
 struct LoadSpec {
   LoadType type = LoadType::kTipForce;
-  int beam = 0;                // index into Scene::beams
+  int beam = 0;                 // index into Scene::beams
   Vec3 value_W = Vec3::Zero();  // F (force), F / L (distributed), F L (moment), world frame
   int line = 0;
 };

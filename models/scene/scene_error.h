@@ -12,7 +12,9 @@ class InputError : public std::runtime_error {
  public:
   InputError(const std::string& file, int line, const std::string& key, const std::string& what)
       : std::runtime_error(file + ":" + std::to_string(line) + ": key '" + key + "': " + what),
-        file_(file), line_(line), key_(key) {}
+        file_(file),
+        line_(line),
+        key_(key) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& key() const { return key_; }

@@ -3,10 +3,11 @@
 // reader so that both report bad input in the same FILE:LINE: key 'x' style).
 #include "models/scene/yaml_fields.h"
 
-#include <cctype>
-#include <vector>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -16,12 +17,9 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-
-#include <yaml-cpp/eventhandler.h>
-#include <yaml-cpp/parser.h>
+#include <vector>
 
 namespace jb::yaml {
-
 
 [[noreturn]] void Fail(const Field& f, const std::string& what) {
   throw InputError(*f.file, f.line, f.key, what);
@@ -79,7 +77,6 @@ std::string Describe(const YAML::Node& n) {
 // ---------------------------------------------------------------------------------------------
 // Mappings and sequences.
 
-
 namespace {
 
 // Levenshtein distance, case-insensitive (a misspelt key: "lenght", "Gj", "elemnts").
@@ -130,8 +127,8 @@ MapView::MapView(const Field& self, const Keys& allowed, const std::string& expe
     const std::string key = kv.first.Scalar();
     const Field value{kv.second, Path(key), LineOf(kv.second, key_line), key_line, self.file};
     if (!Contains(allowed, key))
-      FailAtKey(value, "unknown key" + NearestKey(key, allowed) + ", allowed keys: " +
-                           Join(allowed));
+      FailAtKey(value,
+                "unknown key" + NearestKey(key, allowed) + ", allowed keys: " + Join(allowed));
     if (const Field* first = Find(key)) {
       FailAtKey(value, "duplicate key (first given at line " + std::to_string(first->key_line) +
                            "), expected each key once");
@@ -357,9 +354,9 @@ std::string ReadTextFile(const std::string& path, const std::string& expected) {
     throw InputError(path, 0, kFileKey, "is a directory, expected " + expected);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InputError(path, 0, kFileKey,
-                     std::string("cannot be opened (") + std::strerror(errno) + "), expected " +
-                         expected);
+    throw InputError(
+        path, 0, kFileKey,
+        std::string("cannot be opened (") + std::strerror(errno) + "), expected " + expected);
   }
   std::ostringstream text;
   text << in.rdbuf();

@@ -1,14 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "models/chord_retraction.h"
 #include "solvers/analyses/buckling.h"
-
-#include "solvers/measure/convergence.h"
 
 #include <cmath>
 #include <limits>
 
-
+#include "models/chord_retraction.h"
 #include "models/energy_model.h"
+#include "solvers/measure/convergence.h"
 #include "solvers/stops/slide_stops.h"
 
 namespace jb {
@@ -19,10 +17,10 @@ namespace {
 struct LoadPoint {
   double lambda = 0, mu = 0;
   bool ok = false;
-  int negative = 0;  // negative pivots of the LDL^T of the reduced tangent (its inertia)
+  int negative = 0;     // negative pivots of the LDL^T of the reduced tangent (its inertia)
   double mu_floor = 0;  // |mu| below this is a zero: 1e-12 |mu(0)|
-  VecX x, mode;      // mode: tangent coordinates
-  SparseMatrix H_hat;  // S H S with the held slides as identity rows (StiffnessFactor::matrix)
+  VecX x, mode;         // mode: tangent coordinates
+  SparseMatrix H_hat;   // S H S with the held slides as identity rows (StiffnessFactor::matrix)
   std::vector<int> held;
 };
 
@@ -58,10 +56,10 @@ double NearestEigenvalue(const StiffnessFactor& factor, const std::vector<int>& 
   return mu;
 }
 
-// Plain Newton steps x <- R(x, -H^-1 g) (models/chord_retraction.h) with the exact tangent (which may be indefinite)
-// down to the rounding floor of the convergence measure: the geometric stiffness enters H
-// through the stress of the state x, so mu(lambda) is resolved only as well as x(lambda) is
-// (with the solver's tolerance 1e-10 alone, a warm start from a load 1e-7 lambda away already
+// Plain Newton steps x <- R(x, -H^-1 g) (models/chord_retraction.h) with the exact tangent (which
+// may be indefinite) down to the rounding floor of the convergence measure: the geometric stiffness
+// enters H through the stress of the state x, so mu(lambda) is resolved only as well as x(lambda)
+// is (with the solver's tolerance 1e-10 alone, a warm start from a load 1e-7 lambda away already
 // passes and mu does not move). Succeeds when the measure is below the tolerance and no longer
 // decreases (or is below 1e-3 of it); false after 25 steps or a zero pivot.
 bool NewtonOnPath(const Problem& problem, const SolverOptions& so, VecX* x,
@@ -76,8 +74,10 @@ bool NewtonOnPath(const Problem& problem, const SolverOptions& so, VecX* x,
     measure.tangent().Assemble(y, &g, &H);
     const double r = measure.Measure(y, g, H).residual;
     if (r <= so.tolerance && (r <= 1e-3 * so.tolerance || !(r < 0.5 * last))) {
-      if (!(r < last) && k > 0) y = *x;  // the last step did not help: keep the one before
-      else *x = y;
+      if (!(r < last) && k > 0)
+        y = *x;  // the last step did not help: keep the one before
+      else
+        *x = y;
       result->solver_iterations += k;
       return true;
     }
@@ -112,8 +112,9 @@ class Evaluator {
       const Report r = solver_.Solve(problem, so_, &x);
       result_->solver_iterations += r.iterations;
       pt.ok = r.converged();
-      if (!pt.ok) result_->message = "equilibrium at lambda = " + std::to_string(lambda) +
-                                     " did not converge: " + r.BriefReport();
+      if (!pt.ok)
+        result_->message = "equilibrium at lambda = " + std::to_string(lambda) +
+                           " did not converge: " + r.BriefReport();
     } else {
       pt.ok = true;
     }
@@ -132,9 +133,8 @@ class Evaluator {
       return pt;
     }
     pt.negative = factor.negative_pivots();
-    const VecX start = previous_mode_.size() == problem.tangent_size()
-                           ? factor.ToScaled(previous_mode_)
-                           : VecX();
+    const VecX start =
+        previous_mode_.size() == problem.tangent_size() ? factor.ToScaled(previous_mode_) : VecX();
     VecX v_hat;
     // Resolved relative to the unloaded eigenvalue mu(0): the crossing is found to about
     // 1e-12 lambda_cr.
@@ -220,14 +220,15 @@ LinearBuckling EstimateLinearBuckling(const Scene& scene, const Solver& solver,
   return lb;
 }
 
-BucklingResult FindCriticalLoad(const Scene& scene, const Solver& solver,
-                                const SolverOptions& so, const BucklingOptions& bo) {
+BucklingResult FindCriticalLoad(const Scene& scene, const Solver& solver, const SolverOptions& so,
+                                const BucklingOptions& bo) {
   BucklingResult res;
   Evaluator ev(scene, solver, so, bo, &res);
   LoadPoint p0 = ev.At(0.0, VecX());
   if (!(p0.mu > 0) || p0.negative > 0) {
-    res.message = "the reduced Hessian is not positive definite without load (mu = " +
-                  std::to_string(p0.mu) + "): the scene has a free mechanism";
+    res.message =
+        "the reduced Hessian is not positive definite without load (mu = " + std::to_string(p0.mu) +
+        "): the scene has a free mechanism";
     return res;
   }
   LoadPoint p1 = ev.At(1e-3, p0.x);
@@ -247,9 +248,8 @@ BucklingResult FindCriticalLoad(const Scene& scene, const Solver& solver,
       break;
     }
     lo = p;
-    lambda = res.linear_estimate > 0 && lambda < res.linear_estimate
-                 ? 1.1 * res.linear_estimate
-                 : lambda + (step *= 1.5);
+    lambda = res.linear_estimate > 0 && lambda < res.linear_estimate ? 1.1 * res.linear_estimate
+                                                                     : lambda + (step *= 1.5);
   }
   if (!bracketed) {
     if (res.message.empty()) res.message = "no sign change of the smallest eigenvalue found";
@@ -321,9 +321,11 @@ nlohmann::json BucklingToJson(const Scene& scene, const BucklingOptions& options
       c.push_back(r.mode_tangent[p.blocks()[blk].tangent_offset]);
     joints.push_back(c);
   }
-  j["mode"] = {{"beams", beams}, {"joints", joints},
-               {"note", "nodes 1..N of each beam: dr (position) and omega (spatial rotation "
-                        "vector), scaled to unit max-norm"}};
+  j["mode"] = {{"beams", beams},
+               {"joints", joints},
+               {"note",
+                "nodes 1..N of each beam: dr (position) and omega (spatial rotation "
+                "vector), scaled to unit max-norm"}};
   return j;
 }
 

@@ -18,9 +18,8 @@
 // buckling_benchmark.cc).
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "models/scene/scene.h"
 #include "solvers/solver.h"

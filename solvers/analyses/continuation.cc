@@ -57,8 +57,8 @@ std::vector<NodalForce> ImperfectionForces(const Scene& scene, const Solver& sol
 
 }  // namespace
 
-std::vector<PathPoint> FollowPath(const Scene& scene, const Solver& solver,
-                                  const SolverOptions& so, const PathOptions& po,
+std::vector<PathPoint> FollowPath(const Scene& scene, const Solver& solver, const SolverOptions& so,
+                                  const PathOptions& po,
                                   const std::function<void(const PathPoint&)>& on_point) {
   std::vector<PathPoint> path;
   AssemblyOptions ao{po.elements_override, 0.0, {}};
@@ -87,9 +87,9 @@ std::string PathCsvHeader(const Scene& scene) {
 std::string PathCsvRow(const PathPoint& p) {
   std::ostringstream os;
   os.precision(17);
-  os << p.step << "," << p.lambda << "," << ToString(p.report.status) << ","
-     << p.report.iterations << "," << p.report.residual << "," << p.report.energy << ","
-     << p.tip_W.x() << "," << p.tip_W.y() << "," << p.tip_W.z() << "," << p.tip_rotation;
+  os << p.step << "," << p.lambda << "," << ToString(p.report.status) << "," << p.report.iterations
+     << "," << p.report.residual << "," << p.report.energy << "," << p.tip_W.x() << ","
+     << p.tip_W.y() << "," << p.tip_W.z() << "," << p.tip_rotation;
   for (double c : p.joint_coordinates) os << "," << c;
   // The inertia of the reduced tangent at the point (Report::negative_eigenvalues; -1 and an
   // empty `stable` when it could not be factored): where the path loses stability.

@@ -26,8 +26,8 @@ struct PathPoint {
   int step = 0;
   double lambda = 0;
   Report report;
-  Vec3 tip_W = Vec3::Zero();   // tip of the last beam
-  double tip_rotation = 0;     // angle of R_tip R_tip,ref^T, rad
+  Vec3 tip_W = Vec3::Zero();              // tip of the last beam
+  double tip_rotation = 0;                // angle of R_tip R_tip,ref^T, rad
   std::vector<double> joint_coordinates;  // per joint: angle, slide (0 when absent)
   VecX x;  // the state, on Problem(scene, {elements_override}) (for shape outputs)
 };

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/analyses/extrapolation.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-
-#include <Eigen/SVD>
 
 namespace jb {
 namespace {

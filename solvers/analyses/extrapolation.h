@@ -58,9 +58,8 @@ VecX ExtrapolateState(const Problem& coarse, const VecX& x_coarse, const Problem
 // Solves `scene` at N (the scene's counts, or options.elements_override) and at 2N with the
 // same solver and options, and extrapolates. The N solve starts from `start(problem)` when
 // given (a branch selector, e.g. a buckled mode shape), else from the reference state.
-ExtrapolationResult SolveExtrapolated(
-    const Scene& scene, const AssemblyOptions& options, const Solver& solver,
-    const SolverOptions& solver_options,
-    const std::function<VecX(const Problem&)>& start = nullptr);
+ExtrapolationResult SolveExtrapolated(const Scene& scene, const AssemblyOptions& options,
+                                      const Solver& solver, const SolverOptions& solver_options,
+                                      const std::function<VecX(const Problem&)>& start = nullptr);
 
 }  // namespace jb

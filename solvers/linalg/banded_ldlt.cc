@@ -47,8 +47,8 @@ bool BandedLdlt::FactorizeInPlace() {
     double* col = band_.data() + static_cast<size_t>(j) * b_;
     const int m = std::min(b_, n_ - 1 - j);
     for (int r = 0; r < m; ++r) {
-      w[r] = col[r];         // d_j L(j+1+r, j)
-      col[r] = w[r] / dj;    // L(j+1+r, j)
+      w[r] = col[r];       // d_j L(j+1+r, j)
+      col[r] = w[r] / dj;  // L(j+1+r, j)
     }
     for (int c = 0; c < m; ++c) {  // column j+1+c: rows j+1+c .. j+m
       const double f = col[c];
@@ -67,7 +67,7 @@ void BandedLdlt::Solve(double* x) const {
     for (int r = 0; r < m; ++r) x[j + 1 + r] -= col[r] * x[j];
   }
   for (int j = 0; j < n_; ++j) x[j] /= d_[j];  // D z = y
-  for (int j = n_ - 1; j >= 0; --j) {  // L^T x = z
+  for (int j = n_ - 1; j >= 0; --j) {          // L^T x = z
     const double* col = band_.data() + static_cast<size_t>(j) * b_;
     const int m = std::min(b_, n_ - 1 - j);
     double s = x[j];

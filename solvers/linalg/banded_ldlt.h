@@ -25,8 +25,10 @@ class BandedLdlt {
   // then FactorizeInPlace.
   void Clear();
   void Set(int i, int j, double value) {
-    if (i == j) d_[j] = value;
-    else band_[static_cast<size_t>(j) * b_ + (i - j - 1)] = value;
+    if (i == j)
+      d_[j] = value;
+    else
+      band_[static_cast<size_t>(j) * b_ + (i - j - 1)] = value;
   }
   bool FactorizeInPlace();
   const std::vector<double>& D() const { return d_; }

@@ -29,14 +29,15 @@ void StiffnessFactor::set_shift_metric(const SparseMatrix& M) {
       metric_[k] = scale_[M.innerIndexPtr()[k]] * M.valuePtr()[k] * scale_[j];
 }
 
-bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& held,
-                                double shift) {
+bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& held, double shift) {
   std::fill(held_.begin(), held_.end(), 0);
   for (int i : held) held_[i] = 1;
   if (!analyzed_) {
     use_banded_ = BandedLdlt::HalfBandwidth(work_) <= kMaxBand;
-    if (use_banded_) banded_.Analyze(work_);
-    else ldlt_.analyzePattern(work_);
+    if (use_banded_)
+      banded_.Analyze(work_);
+    else
+      ldlt_.analyzePattern(work_);
     analyzed_ = true;
     if (use_banded_ && !keep_matrix_) work_ = SparseMatrix();  // the band holds the values
   }
@@ -109,8 +110,10 @@ const SparseMatrix& StiffnessFactor::matrix() const {
 void StiffnessFactor::SolveScaled(const VecX& rhs, VecX* out) const {
   out->resize(rhs.size());
   for (int i = 0; i < rhs.size(); ++i) (*out)[i] = held_[i] ? 0.0 : scale_[i] * rhs[i];
-  if (use_banded_) banded_.Solve(out->data());
-  else *out = ldlt_.solve(*out);
+  if (use_banded_)
+    banded_.Solve(out->data());
+  else
+    *out = ldlt_.solve(*out);
   for (int i = 0; i < out->size(); ++i)
     if (held_[i]) (*out)[i] = 0;
 }
@@ -123,8 +126,10 @@ void StiffnessFactor::SolveScaledRaw(const VecX& b, VecX* out) const {
   if (out != &b) *out = b;
   for (int i = 0; i < out->size(); ++i)
     if (held_[i]) (*out)[i] = 0;
-  if (use_banded_) banded_.Solve(out->data());
-  else *out = ldlt_.solve(*out).eval();
+  if (use_banded_)
+    banded_.Solve(out->data());
+  else
+    *out = ldlt_.solve(*out).eval();
   for (int i = 0; i < out->size(); ++i)
     if (held_[i]) (*out)[i] = 0;
 }
@@ -134,8 +139,10 @@ VecX StiffnessFactor::SolveScaledRaw(const VecX& rhs) const {
   for (int i = 0; i < b.size(); ++i)
     if (held_[i]) b[i] = 0;
   VecX y = b;
-  if (use_banded_) banded_.Solve(y.data());
-  else y = ldlt_.solve(b);
+  if (use_banded_)
+    banded_.Solve(y.data());
+  else
+    y = ldlt_.solve(b);
   for (int i = 0; i < y.size(); ++i)
     if (held_[i]) y[i] = 0;
   return y;

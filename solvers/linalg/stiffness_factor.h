@@ -13,14 +13,13 @@
 // In the natural (chain) order the matrix is banded, so there is no fill outside the band: a
 // banded LDL^T (solvers/linalg/banded_ldlt.h: contiguous columns, no allocation after the first
 // factorisation) when the half bandwidth is at most kMaxBand, Eigen's SimplicialLDLT in the
-// natural order otherwise; the same arithmetic, so the same inertia. negative_pivots() counts the negative entries of D, the
-// number of negative eigenvalues of the reduced matrix by Sylvester's law of inertia (held
-// coordinates add positive pivots).
+// natural order otherwise; the same arithmetic, so the same inertia. negative_pivots() counts the
+// negative entries of D, the number of negative eigenvalues of the reduced matrix by Sylvester's
+// law of inertia (held coordinates add positive pivots).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/SparseCholesky>
+#include <vector>
 
 #include "models/tangent_model.h"
 #include "solvers/linalg/banded_ldlt.h"

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/linalg/zero_modes.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Eigenvalues>
 
 namespace jb {
 
@@ -22,8 +21,8 @@ double ZeroTolerance(const SparseMatrix& H, const VecX& scale) {
 namespace {
 
 // At most kMaxZeroModes + 1 columns: the small matrices live on the stack.
-using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxZeroModes + 1,
-                            kMaxZeroModes + 1>;
+using Small =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxZeroModes + 1, kMaxZeroModes + 1>;
 
 // Modified Gram-Schmidt, twice (orthonormal to rounding for these few columns), in place.
 void Orthonormalize(Eigen::MatrixXd* V) {
@@ -125,8 +124,7 @@ bool IsRigidTurn(const Problem& problem, const VecX& x, const VecX& t) {
   return misfit <= 1e-6 * size;
 }
 
-void KeepRigidTurns(const Problem& problem, const VecX& x, const StiffnessFactor& f,
-                    ZeroModes* z) {
+void KeepRigidTurns(const Problem& problem, const VecX& x, const StiffnessFactor& f, ZeroModes* z) {
   int kept = 0, negative = 0;
   for (int c = 0; c < z->count; ++c) {
     if (!IsRigidTurn(problem, x, f.ToTangent(z->modes.col(c)))) continue;
@@ -151,6 +149,5 @@ ZeroModes FindZeroModes(const StiffnessFactor& f, double tol) {
   ZeroModeFinder finder;
   return finder.Find(f, tol);
 }
-
 
 }  // namespace jb

@@ -40,8 +40,8 @@ namespace jb {
 inline constexpr int kMaxZeroModes = 3;
 
 struct ZeroModes {
-  int count = 0;     // eigenvalues with |mu| <= tol among the k + 1 nearest 0
-  int negative = 0;  // of which negative
+  int count = 0;          // eigenvalues with |mu| <= tol among the k + 1 nearest 0
+  int negative = 0;       // of which negative
   Eigen::MatrixXd modes;  // n x count, orthonormal
   VecX values;            // their eigenvalues
 };
@@ -68,8 +68,7 @@ class ZeroModeFinder {
 
 // Whether the tangent vector's position part is a rigid turn of x, dr_n = a x r_n + b (header).
 bool IsRigidTurn(const Problem& problem, const VecX& x, const VecX& mode_tangent);
-void KeepRigidTurns(const Problem& problem, const VecX& x, const StiffnessFactor& f,
-                    ZeroModes* z);
+void KeepRigidTurns(const Problem& problem, const VecX& x, const StiffnessFactor& f, ZeroModes* z);
 
 // One-shot form of Find.
 ZeroModes FindZeroModes(const StiffnessFactor& f, double tol);

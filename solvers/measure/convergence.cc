@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "solvers/measure/force_residual.h"
 #include "solvers/linalg/zero_modes.h"
+#include "solvers/measure/force_residual.h"
 #include "solvers/stops/slide_stops.h"
 
 namespace jb {

@@ -39,13 +39,13 @@ struct ConvergenceReport {
   // Inertia of the reduced tangent at x: negative eigenvalues (0: a stable state, a local
   // minimum of J_0 on K); -1 if the factorisation failed.
   int negative_eigenvalues = -1;
-  // Rounding-zero eigenvalues (neutral modes of a symmetry, solvers/linalg/zero_modes.h): not counted
-  // in negative_eigenvalues, projected out of the correction.
+  // Rounding-zero eigenvalues (neutral modes of a symmetry, solvers/linalg/zero_modes.h): not
+  // counted in negative_eigenvalues, projected out of the correction.
   int zero_eigenvalues = 0;
   // Which K the residual used: true for the exact tangent, positive definite on the complement
   // of its zero modes.
   bool tangent_positive_definite = false;
-  VecX correction;                         // S^-1 K^-1 g (dimensionless)
+  VecX correction;  // S^-1 K^-1 g (dimensionless)
 };
 
 inline constexpr double kMechanismShift = 1e-6;

@@ -43,12 +43,11 @@ std::vector<OptionSpec> CeresOptionSpecs() {
 ceres::Solver::Options CeresOptions(const Problem& problem, const SolverOptions& options) {
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
-  o.trust_region_strategy_type = options.Choice("trust_region") == "dogleg"
-                                     ? ceres::DOGLEG
-                                     : ceres::LEVENBERG_MARQUARDT;
+  o.trust_region_strategy_type =
+      options.Choice("trust_region") == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
   const std::string& linear_solver = options.Choice("linear_solver");
-  const bool dense = linear_solver == "dense-qr" ||
-                     (linear_solver == "auto" && problem.tangent_size() <= 24);
+  const bool dense =
+      linear_solver == "dense-qr" || (linear_solver == "auto" && problem.tangent_size() <= 24);
   o.linear_solver_type = dense ? ceres::DENSE_QR : ceres::SPARSE_NORMAL_CHOLESKY;
   o.max_num_iterations = options.max_iterations;
   o.max_solver_time_in_seconds = options.max_seconds;

@@ -27,8 +27,8 @@ ceres::Solver::Options CeresOptions(const Problem& problem, const SolverOptions&
 // tolerance; records trajectories.
 class ResidualCallback : public ceres::IterationCallback {
  public:
-  ResidualCallback(const ConvergenceMeasure& measure, const VecX* x,
-                   const SolverOptions& options, Report* report)
+  ResidualCallback(const ConvergenceMeasure& measure, const VecX* x, const SolverOptions& options,
+                   Report* report)
       : measure_(measure), x_(x), options_(options), report_(report) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override;
 

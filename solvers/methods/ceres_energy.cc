@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/methods/ceres_energy.h"
 
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/SparseCholesky>
-
 #include "models/terms.h"
-#include "solvers/methods/ceres_common.h"
 #include "solvers/budget.h"
+#include "solvers/methods/ceres_common.h"
 #include "solvers/stops/slide_stops.h"
 
 namespace jb {
@@ -56,8 +55,8 @@ bool HoldSlidesAtStops(const Problem& problem, const EnergyModel& energy, VecX* 
 // Newton correction quadratically. Returns the number of accepted steps; with
 // record_trajectory each accepted step's residual and energy are appended to the report (the
 // Ceres iterations' are appended by ResidualCallback).
-int Polish(const Problem& problem, const ConvergenceMeasure& measure,
-           const SolverOptions& options, VecX* x, ceres::Problem* cp, Report* report) {
+int Polish(const Problem& problem, const ConvergenceMeasure& measure, const SolverOptions& options,
+           VecX* x, ceres::Problem* cp, Report* report) {
   ceres::Problem::EvaluateOptions eo;
   std::vector<const Block*> free_blocks;
   for (const Block& b : problem.blocks()) {
@@ -176,8 +175,9 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
     if (report->status == SolverStatus::kFailed) {
       const int polished = Polish(problem, measure, options, x, &cp, report);
       iterations += polished;
-      if (polished > 0) report->message += "; then " + std::to_string(polished) +
-                                           " Newton (or Gauss-Newton) polishing steps";
+      if (polished > 0)
+        report->message +=
+            "; then " + std::to_string(polished) + " Newton (or Gauss-Newton) polishing steps";
       if (measure.Measure(*x).residual <= options.tolerance) break;
     }
     if (!HoldSlidesAtStops(problem, energy, x, &cp)) break;

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/methods/ceres_equilibrium.h"
 
+#include <ceres/ceres.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <ceres/ceres.h>
 
 #include "models/energy_model.h"
 #include "solvers/budget.h"
@@ -86,9 +86,8 @@ bool UpdateActiveSet(const Problem& problem, const EnergyModel& energy, VecX* x,
 
 int NumSlides(const Problem& problem) {
   const auto& blocks = problem.blocks();
-  return static_cast<int>(std::count_if(blocks.begin(), blocks.end(), [](const Block& b) {
-    return b.kind == BlockKind::kSlide;
-  }));
+  return static_cast<int>(std::count_if(
+      blocks.begin(), blocks.end(), [](const Block& b) { return b.kind == BlockKind::kSlide; }));
 }
 
 // Ceres' trust region (LM or dogleg) on 1/2 |R|^2 from *x, in passes of the active set of the
@@ -127,8 +126,8 @@ int RunCeres(const Problem& problem, const SolverOptions& options, const EnergyM
 // Its options: those of its Ceres phase, CeresOptions (solvers/methods/ceres_common.h).
 std::vector<OptionSpec> CeresEquilibriumSolver::OptionSpecs() const { return CeresOptionSpecs(); }
 
-void CeresEquilibriumSolver::DoSolve(const Problem& problem, const SolverOptions& options,
-                                     VecX* x, Report* report) const {
+void CeresEquilibriumSolver::DoSolve(const Problem& problem, const SolverOptions& options, VecX* x,
+                                     Report* report) const {
   const Budget budget(options);
   EnergyModel energy(problem);
   const ConvergenceMeasure measure(problem);
@@ -145,16 +144,15 @@ void CeresEquilibriumSolver::DoSolve(const Problem& problem, const SolverOptions
     trs.handoff = kHandoff;
     const TrustRegionResult tr = RunTrustRegion(problem, options, trs, budget, 0, x, report);
     iterations = tr.iterations;
-    start = "newton-rtr: " + std::to_string(tr.iterations) + " steps (" + ToString(tr.stop) +
-            "); ";
+    start = "newton-rtr: " + std::to_string(tr.iterations) + " steps (" + ToString(tr.stop) + "); ";
     const NewtonResult n = RunNewton(problem, options, measure, budget, iterations, x, report);
     iterations += n.steps;
     report->gradient_evaluations += n.residual_assemblies + n.jacobian_assemblies;
     report->jacobian_evaluations += n.jacobian_assemblies;
     char best[32];
     std::snprintf(best, sizeof best, "%.3g", n.best_residual);
-    report->message = start + "Newton: " + ToString(n.stop) + " after " +
-                      std::to_string(n.steps) + " steps, smallest residual " + best;
+    report->message = start + "Newton: " + ToString(n.stop) + " after " + std::to_string(n.steps) +
+                      " steps, smallest residual " + best;
     report->status = ToStatus(n.stop);
     // A cap, the tolerance or the rounding floor end the solve; a stalled or broken Newton
     // phase hands over to Ceres.

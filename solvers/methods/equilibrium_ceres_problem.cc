@@ -76,8 +76,7 @@ EquilibriumCeresProblem::EquilibriumCeresProblem(const Problem& problem, VecX* x
   impl_->cp = std::make_unique<ceres::Problem>(impl_->Options());
   AddParameterBlocks(problem, x, &impl_->quaternion, impl_->cp.get());
   for (size_t b = 0; b < problem.blocks().size(); ++b) {
-    impl_->costs.push_back(
-        std::make_unique<RowCost>(problem, &impl_->system, static_cast<int>(b)));
+    impl_->costs.push_back(std::make_unique<RowCost>(problem, &impl_->system, static_cast<int>(b)));
     std::vector<double*> params;
     for (int c : impl_->system.reads(static_cast<int>(b)))
       params.push_back(x->data() + problem.blocks()[c].offset);

@@ -6,9 +6,9 @@
 // Ceres keeps the block-sparse structure of the stiffness. Slides carry Ceres box bounds.
 #pragma once
 
-#include <memory>
-
 #include <ceres/problem.h>
+
+#include <memory>
 
 #include "models/problem.h"
 

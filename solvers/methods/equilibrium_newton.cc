@@ -67,8 +67,7 @@ double StepSize(const Problem& problem, const VecX& xi) {
     const double unit = b.kind == BlockKind::kPosition || b.kind == BlockKind::kSlide
                             ? problem.length_scale()
                             : 1.0;
-    s = std::max(s,
-                 xi.segment(b.tangent_offset, b.tangent_size).lpNorm<Eigen::Infinity>() / unit);
+    s = std::max(s, xi.segment(b.tangent_offset, b.tangent_size).lpNorm<Eigen::Infinity>() / unit);
   }
   return s;
 }
@@ -116,12 +115,15 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
     } else {
       ++since_best;
     }
-    if (!std::isfinite(r)) out.stop = StopReason::kNonFinite;
-    else if (r <= options.tolerance) out.stop = StopReason::kConverged;
+    if (!std::isfinite(r))
+      out.stop = StopReason::kNonFinite;
+    else if (r <= options.tolerance)
+      out.stop = StopReason::kConverged;
     else if (since_best >= kWatchdogSteps)
-      out.stop = largest_since_best < kRoundingStep ? StopReason::kRoundingFloor
-                                                    : StopReason::kWatchdog;
-    else out.stop = budget.Check(iterations_before + out.steps);
+      out.stop =
+          largest_since_best < kRoundingStep ? StopReason::kRoundingFloor : StopReason::kWatchdog;
+    else
+      out.stop = budget.Check(iterations_before + out.steps);
     if (out.stop != StopReason::kNone) break;
     HoldPushedSlides(problem, *x, g, &system);
     system.Assemble(*x, true);

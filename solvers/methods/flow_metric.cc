@@ -43,7 +43,8 @@ SparseMatrix FlowMetricWorkspace::Matrix(const SparseMatrix& pattern) const {
     const int* begin = G.innerIndexPtr() + G.outerIndexPtr()[j];
     const int* end = G.innerIndexPtr() + G.outerIndexPtr()[j + 1];
     const int* it = std::lower_bound(begin, end, i);
-    if (it == end || *it != i) throw std::logic_error("flow metric entry outside the tangent pattern");
+    if (it == end || *it != i)
+      throw std::logic_error("flow metric entry outside the tangent pattern");
     G.valuePtr()[it - G.innerIndexPtr()] += v;
   };
   const int n = static_cast<int>(nodes_.size());

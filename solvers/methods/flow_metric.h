@@ -40,8 +40,8 @@
 namespace jb {
 
 // kStiffness: the stiffness-weighted Sobolev metric of gradient-flow-h1 (`metric: stiffness`),
-// G = the fixed SPD stiffness of the scene (solvers/measure/convergence.h, ReferenceStiffness): every
-// component of (24) weighted by its section stiffness (GA, EA on r', EI, GJ on the rotation
+// G = the fixed SPD stiffness of the scene (solvers/measure/convergence.h, ReferenceStiffness):
+// every component of (24) weighted by its section stiffness (GA, EA on r', EI, GJ on the rotation
 // gradient) and the springs on the joint coordinates, made positive definite along mechanisms.
 enum class FlowMetric { kL2, kH1, kStiffness };
 
@@ -72,10 +72,10 @@ class FlowMetricWorkspace {
   std::vector<int> coordinate_blocks() const;
 
   // G as a sparse matrix in tangent coordinates, lower triangle on `pattern` (the TangentModel
-  // pattern), for the implicit integrator (solvers/methods/implicit_flow.h). l2: the diagonal above.
-  // h1: A (+) W with the joints rigid in the metric (a joint's coordinates carry their diagonal
-  // weight, and node 1 of a child beam is coupled to the parent's last node), the sparse form;
-  // the relative coordinates of the explicit steps make G dense in the joint columns.
+  // pattern), for the implicit integrator (solvers/methods/implicit_flow.h). l2: the diagonal
+  // above. h1: A (+) W with the joints rigid in the metric (a joint's coordinates carry their
+  // diagonal weight, and node 1 of a child beam is coupled to the parent's last node), the sparse
+  // form; the relative coordinates of the explicit steps make G dense in the joint columns.
   // kStiffness: the reference stiffness.
   SparseMatrix Matrix(const SparseMatrix& pattern) const;
 

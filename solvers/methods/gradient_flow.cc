@@ -8,9 +8,10 @@ namespace jb {
 
 std::vector<OptionSpec> GradientFlowSolver::OptionSpecs() const {
   std::vector<OptionSpec> specs = {
-      OptionSpec::Choice("integrator", "implicit", {"implicit", "explicit"},
-                         "linearly implicit Euler steps, or explicit Barzilai-Borwein/Armijo "
-                         "steps (default caps 2000000 iterations, 8 s for l2; 200000, 120 s for h1)")
+      OptionSpec::Choice(
+          "integrator", "implicit", {"implicit", "explicit"},
+          "linearly implicit Euler steps, or explicit Barzilai-Borwein/Armijo "
+          "steps (default caps 2000000 iterations, 8 s for l2; 200000, 120 s for h1)")
           .Labelled(),
   };
   if (metric_ == FlowMetric::kH1)
@@ -28,8 +29,8 @@ void GradientFlowSolver::DoSolve(const Problem& problem, const SolverOptions& op
     metric = FlowMetric::kStiffness;
   if (options.Choice("integrator") == "implicit") {
     const FlowMetricWorkspace workspace(problem, metric);
-    RunImplicitFlow(problem, workspace.Matrix(TangentModel(problem).pattern()),
-                    options, settings_.observer, x, report);
+    RunImplicitFlow(problem, workspace.Matrix(TangentModel(problem).pattern()), options,
+                    settings_.observer, x, report);
     return;
   }
   RunExplicitFlow(problem, metric, options, settings_, x, report);

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "solvers/methods/implicit_flow.h"
 
-#include "solvers/budget.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,11 +8,12 @@
 #include <limits>
 #include <sstream>
 
-#include "solvers/measure/convergence.h"
-#include "solvers/stops/slide_stops.h"
 #include "models/chord_retraction.h"
-#include "solvers/measure/force_residual.h"
+#include "solvers/budget.h"
 #include "solvers/linalg/stiffness_factor.h"
+#include "solvers/measure/convergence.h"
+#include "solvers/measure/force_residual.h"
+#include "solvers/stops/slide_stops.h"
 
 namespace jb {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "models/chord_retraction.h"
 #include "models/energy_model.h"
-#include "solvers/measure/convergence.h"
 #include "solvers/linalg/scaling.h"
 #include "solvers/linalg/zero_modes.h"
+#include "solvers/measure/convergence.h"
 #include "solvers/stops/slide_stops.h"
 
 namespace jb {
@@ -114,8 +114,8 @@ Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double
 // The Newton step -H_hat^-1 g_hat of the factored H into s->p, when H is positive definite or
 // positive definite on the complement of rounding-zero modes (solvers/linalg/zero_modes.h: a family
 // of equilibria; the step is then the one orthogonal to the family). False at a saddle.
-bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f, const Linearisation& l,
-                const VecX& scale, Step* s) {
+bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f,
+                const Linearisation& l, const VecX& scale, Step* s) {
   s->newton = false;
   if (f.positive_definite()) {
     f.SolveScaled(l.g, &s->p);
@@ -132,12 +132,15 @@ bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f,
 }
 
 void Linearise(const Problem& problem, const TangentModel& tangent,
-               const ChordRetraction& retraction, const VecX& x, const VecX& scale, Linearisation* l) {
+               const ChordRetraction& retraction, const VecX& x, const VecX& scale,
+               Linearisation* l) {
   l->energy = tangent.Assemble(x, &l->g, &l->K);
   // H = K + C on K's pattern: the values copied (no allocation once H has the pattern); K is
   // kept for the stop test, which would otherwise assemble it again.
-  if (l->H.nonZeros() != l->K.nonZeros()) l->H = l->K;
-  else std::copy(l->K.valuePtr(), l->K.valuePtr() + l->K.nonZeros(), l->H.valuePtr());
+  if (l->H.nonZeros() != l->K.nonZeros())
+    l->H = l->K;
+  else
+    std::copy(l->K.valuePtr(), l->K.valuePtr() + l->K.nonZeros(), l->H.valuePtr());
   retraction.AddCurvature(x, l->g, &l->H);
   l->held = ActiveStops(problem, x, l->g);
   l->g_hat = scale.cwiseProduct(l->g);
@@ -175,8 +178,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     // curvature (the extremes suite: a chain compressed beyond buckling stayed straight).
     if (measure <= std::max(10 * options.tolerance, settings.handoff)) {
       const ConvergenceReport m = conv.Measure(*x, l.g, l.K);
-      measure = m.tangent_positive_definite ? m.residual
-                                            : std::numeric_limits<double>::quiet_NaN();
+      measure = m.tangent_positive_definite ? m.residual : std::numeric_limits<double>::quiet_NaN();
     }
     if (options.record_trajectory) {
       report->residual_trajectory.push_back(measure);
@@ -204,8 +206,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
       }
       factor.Factorize(l.H, l.held);
       NewtonStep(problem, *x, factor, l, scale, &step);
-      if (!step.newton || Norm(w, step.p) > radius)
-        step = Subproblem(l, scale, w, radius, &factor);
+      if (!step.newton || Norm(w, step.p) > radius) step = Subproblem(l, scale, w, radius, &factor);
     }
     const double alpha = FractionToBoundary(problem, *x, scale, step.p);
     if (alpha < 1) {
@@ -219,13 +220,13 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     const double e_trial = energy.Energy(trial);
     // The rounding of J_0 (header, step 4): a sum of terms that nearly cancel (stored energy
     // against the work of the loads) is resolved to a few eps times their size, F_s L.
-    const double resolution =
-        1024 * std::numeric_limits<double>::epsilon() *
-        std::max({std::abs(l.energy), std::abs(e_trial),
-                  problem.force_scale() * problem.length_scale()});
+    const double resolution = 1024 * std::numeric_limits<double>::epsilon() *
+                              std::max({std::abs(l.energy), std::abs(e_trial),
+                                        problem.force_scale() * problem.length_scale()});
     const double rho = (e_trial - l.energy) / predicted;
     const bool noise = std::abs(predicted) < resolution;
-    const bool accept = std::isfinite(e_trial) && (noise ? step.newton : predicted < 0 && rho > 0.1);
+    const bool accept =
+        std::isfinite(e_trial) && (noise ? step.newton : predicted < 0 && rho > 0.1);
     const double pnorm = Norm(w, step.p);
     if (!accept || (!noise && !(rho >= 0.25)))
       radius = 0.25 * pnorm;

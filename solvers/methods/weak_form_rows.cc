@@ -19,8 +19,8 @@ WeakFormRows::WeakFormRows(const Problem& problem)
     Row& row = rows_[b];
     std::sort(row.reads.begin(), row.reads.end());
     row.self = Slot(static_cast<int>(b), static_cast<int>(b));
-    const bool moment = blocks[b].kind == BlockKind::kQuaternion ||
-                        blocks[b].kind == BlockKind::kAngle;
+    const bool moment =
+        blocks[b].kind == BlockKind::kQuaternion || blocks[b].kind == BlockKind::kAngle;
     row.scale = 1.0 / (problem.force_scale() * (moment ? problem.length_scale() : 1.0));
     row.r.setZero(blocks[b].tangent_size);
     for (int c : row.reads) {

@@ -45,9 +45,9 @@ class WeakFormRows {
 
  private:
   struct Row {
-    std::vector<int> reads;     // blocks sharing a term with this one, itself included
-    int self = 0;               // index of the block itself in `reads`
-    double scale = 1;           // 1 / s_b
+    std::vector<int> reads;  // blocks sharing a term with this one, itself included
+    int self = 0;            // index of the block itself in `reads`
+    double scale = 1;        // 1 / s_b
     bool held = false;
     VecX r;                     // tangent rows
     std::vector<RowMatrix> J;   // tangent rows x ambient columns, per block read

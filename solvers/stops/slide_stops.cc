@@ -36,8 +36,7 @@ void ClampSlides(const Problem& problem, VecX* x) {
     if (b.kind == BlockKind::kSlide) (*x)[b.offset] = std::clamp((*x)[b.offset], b.lower, b.upper);
 }
 
-double FractionToBoundary(const Problem& problem, const VecX& x, const VecX& scale,
-                          const VecX& p) {
+double FractionToBoundary(const Problem& problem, const VecX& x, const VecX& scale, const VecX& p) {
   double alpha = 1;
   for (const Block& b : problem.blocks()) {
     if (b.kind != BlockKind::kSlide) continue;

@@ -38,8 +38,7 @@ void ClampSlides(const Problem& problem, VecX* x);
 // bounds (the fraction to the boundary; scale = 1 for tangent steps). Clamping a slide alone
 // would leave the positions downstream of it moved by the whole step and stretch the first
 // element of the child beam.
-double FractionToBoundary(const Problem& problem, const VecX& x, const VecX& scale,
-                          const VecX& p);
+double FractionToBoundary(const Problem& problem, const VecX& x, const VecX& scale, const VecX& p);
 
 // Tangent indices of the slides of x on a bound that the step p pushes outward and that are
 // not in `held`: to be held and the step recomputed (a fraction to the boundary would be 0).

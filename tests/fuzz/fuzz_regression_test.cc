@@ -2,11 +2,11 @@
 // Replays every input of tests/fuzz/crashes/ (inputs the fuzzer found to crash, kept once
 // fixed) and of the fuzzer's seeds through the fuzzer's own function (tests/fuzz/fuzz_input.h):
 // each must be accepted or rejected with an InputError, never crash or escape otherwise.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/fuzz/fuzz_input.h"
 
@@ -32,7 +32,8 @@ TEST(FuzzRegression, EveryFoundInputIsAcceptedOrRejectedCleanly) {
 // The seeds are valid scenes: the fuzzer's function accepts them (a scene that reads assembles
 // and has a finite energy), so a rejection here would be a reader regression, not fuzz noise.
 TEST(FuzzRegression, TheExampleScenesRead) {
-  for (const auto& e : std::filesystem::directory_iterator(std::string(JB_SOURCE_DIR) + "/data/scenes"))
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(JB_SOURCE_DIR) + "/data/scenes"))
     EXPECT_NO_THROW(ReadSceneString(Read(e.path()), e.path().string())) << e.path();
 }
 

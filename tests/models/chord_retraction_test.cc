@@ -10,10 +10,10 @@
 //   * a rigid turn by 1.3 rad moves every node to exp(omega) r and leaves the elements' energy.
 #include "models/chord_retraction.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "models/rotation.h"
 #include "tests/test_scenes.h"
@@ -77,8 +77,7 @@ VecX RigidTurn(const Problem& p, const VecX& x, double theta) {
   for (size_t b = 0; b < p.beams().size(); ++b) {
     const BeamLayout& bl = p.beams()[b];
     for (int n = 1; n <= bl.elements; ++n) {
-      xi.segment<3>(p.blocks()[bl.PositionBlock(n)].tangent_offset) =
-          omega.cross(frames[b][n].r_W);
+      xi.segment<3>(p.blocks()[bl.PositionBlock(n)].tangent_offset) = omega.cross(frames[b][n].r_W);
       xi.segment<3>(p.blocks()[bl.QuaternionBlock(n)].tangent_offset) = omega;
     }
   }
@@ -100,7 +99,8 @@ TEST_P(ChordRetractionTest, CurvatureMakesTheQuadraticModelExactAlongRigidTurns)
   VecX xi = RigidTurn(p, x, 1.0);
   const VecX noise = RandomTangent(p.tangent_size(), 13);
   for (const Block& b : p.blocks())
-    if (b.kind == BlockKind::kPosition) xi.segment<3>(b.tangent_offset) += noise.segment<3>(b.tangent_offset);
+    if (b.kind == BlockKind::kPosition)
+      xi.segment<3>(b.tangent_offset) += noise.segment<3>(b.tangent_offset);
   const double quad = xi.dot(H.selfadjointView<Eigen::Lower>() * xi);
   double previous = 0;
   for (double t : {1e-2, 5e-3, 2.5e-3}) {

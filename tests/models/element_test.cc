@@ -2,9 +2,9 @@
 // Objectivity and exactness of the element strains.
 #include "models/element.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 namespace jb {
 namespace {
@@ -27,8 +27,9 @@ TEST(Element, StrainsAreObjective) {
   for (Kinematics k : {Kinematics::kMidpoint, Kinematics::kHelicoidal}) {
     for (int trial = 0; trial < 20; ++trial) {
       const Pose a{Vec3(u(gen), u(gen), u(gen)), Quat::UnitRandom()};
-      const Pose b{a.r + 0.1 * Vec3(u(gen), u(gen), u(gen)),
-                   (a.q * Quat(Eigen::AngleAxisd(0.3 * u(gen), Vec3(u(gen), u(gen), 1).normalized())))};
+      const Pose b{
+          a.r + 0.1 * Vec3(u(gen), u(gen), u(gen)),
+          (a.q * Quat(Eigen::AngleAxisd(0.3 * u(gen), Vec3(u(gen), u(gen), 1).normalized())))};
       const Quat Q = Quat::UnitRandom();
       const Vec3 c(u(gen), u(gen), u(gen));
       const Pose a2{Q * a.r + c, Q * a.q}, b2{Q * b.r + c, Q * b.q};
@@ -60,7 +61,7 @@ TEST(Element, HelicoidalKinematicsIsExactForConstantStrain) {
     const auto s = Strains(Kinematics::kHelicoidal, h, a, Pose{r, q});
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(s.kappa[i], kappa[i], 1e-9);  // reference: 2e4 products
-      EXPECT_NEAR(s.v[i], v[i], 1e-8);  // limited by the substepping reference, O((h/m)^2)
+      EXPECT_NEAR(s.v[i], v[i], 1e-8);          // limited by the substepping reference, O((h/m)^2)
     }
   }
 }

@@ -56,8 +56,8 @@ TEST(RotationExtremes, ElementsTurnedWithinOneThousandthOfPi) {
       if (kin == Kinematics::kHelicoidal)
         exact[n] = Vec3(std::sin(M * n * h), 1 - std::cos(M * n * h), 0) / M;
       else
-        exact[n] = exact[n - 1] + h * Vec3(std::cos((n - 0.5) * theta),
-                                           std::sin((n - 0.5) * theta), 0);
+        exact[n] =
+            exact[n - 1] + h * Vec3(std::cos((n - 0.5) * theta), std::sin((n - 0.5) * theta), 0);
     }
     for (const std::string& name : SolverNames()) {
       VecX x = p.x_ref();

@@ -41,16 +41,16 @@ double Error(const Scene& scene, const ShootingResult& ref, int n) {
   const std::unique_ptr<Problem> owner(p);
   double e = 0;
   for (size_t b = 0; b < scene.beams.size(); ++b)
-    e = std::max(e, (TipPosition(*p, x, b) - ref.beams[b].tip_position_W).norm() /
-                        scene.TotalLength());
+    e = std::max(
+        e, (TipPosition(*p, x, b) - ref.beams[b].tip_position_W).norm() / scene.TotalLength());
   for (size_t j = 0; j < scene.joints.size(); ++j) {
     const JointSpec& js = scene.joints[j];
     int k = 0;
     if (js.type == "pivot" || js.type == "cylindrical")
       e = std::max(e, std::abs(JointCoordinate(*p, x, j, k++) - ref.joint_angles[j]));
     if (js.type == "prismatic" || js.type == "cylindrical")
-      e = std::max(e, std::abs(JointCoordinate(*p, x, j, k) - ref.joint_slides[j]) /
-                          scene.TotalLength());
+      e = std::max(
+          e, std::abs(JointCoordinate(*p, x, j, k) - ref.joint_slides[j]) / scene.TotalLength());
   }
   return e;
 }
@@ -61,8 +61,8 @@ void ExpectSecondOrder(const Scene& scene, double finest_bound) {
   const double e16 = Error(scene, ref, 16), e32 = Error(scene, ref, 32),
                e64 = Error(scene, ref, 64);
   const double order_a = std::log2(e16 / e32), order_b = std::log2(e32 / e64);
-  std::printf("[%s] errors %.3e %.3e %.3e, orders %.3f %.3f\n", scene.name.c_str(), e16, e32,
-              e64, order_a, order_b);
+  std::printf("[%s] errors %.3e %.3e %.3e, orders %.3f %.3f\n", scene.name.c_str(), e16, e32, e64,
+              order_a, order_b);
   EXPECT_NEAR(order_a, 2.0, 0.15);
   EXPECT_NEAR(order_b, 2.0, 0.15);
   EXPECT_LE(e64, finest_bound);

@@ -91,9 +91,9 @@ TEST(SolverOptions, CommonOptionsAreFieldsAndTheRestAreValues) {
 
 // The built-in declarations: the options of today's front ends, with today's defaults.
 TEST(SolverRegistry, BuiltInSolversAndTheirOptions) {
-  EXPECT_EQ(SolverNames(), (std::vector<std::string>{"ceres-energy", "ceres-equilibrium",
-                                                     "gradient-flow-l2", "gradient-flow-h1",
-                                                     "newton-rtr"}));
+  EXPECT_EQ(SolverNames(),
+            (std::vector<std::string>{"ceres-energy", "ceres-equilibrium", "gradient-flow-l2",
+                                      "gradient-flow-h1", "newton-rtr"}));
   auto names = [](const std::string& solver) {
     std::vector<std::string> n;
     for (const OptionSpec& s : MakeSolver(solver)->OptionSpecs()) n.push_back(s.name);
@@ -170,7 +170,8 @@ std::string SceneWithSolver(const std::string& solver_block) {
          "  - {id: b1, length: 1, elements: 2, section: {EA: 1.0e3, GA: 1.0e3, EI: 1, GJ: 1}}\n"
          "loads:\n"
          "  - {type: tip_force, beam: b1, value: [0, -0.1, 0]}\n"
-         "solver: " + solver_block + "\n";  // line 6
+         "solver: " +
+         solver_block + "\n";  // line 6
 }
 
 void ExpectError(const std::function<void()>& f, int line, const std::string& key,
@@ -303,9 +304,9 @@ TEST(SolverRegistry, RejectsInconsistentRegistrations) {
   EXPECT_NE(rejected(OptionSpec::Bool("tolerance", false, "d")).find("common"), std::string::npos);
   EXPECT_NE(rejected(OptionSpec::Bool("Gain", false, "d")).find("snake_case"), std::string::npos);
   EXPECT_NE(rejected(OptionSpec::Int("gain", 5, 0, 1, "d")).find("default"), std::string::npos);
-  EXPECT_EQ(rejected(OptionSpec::Choice("trust_region", "dogleg", {"lm", "dogleg"}, "d")
-                         .Labelled()),
-            "");  // the same option, another default and doc
+  EXPECT_EQ(
+      rejected(OptionSpec::Choice("trust_region", "dogleg", {"lm", "dogleg"}, "d").Labelled()),
+      "");  // the same option, another default and doc
   EXPECT_EQ(SolverNames().size(), 5u);
 }
 

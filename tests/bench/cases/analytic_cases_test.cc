@@ -3,9 +3,9 @@
 // of convergence, within [1.8, 2.3] for the midpoint rule; an exact-at-any-N case is asserted
 // below 1e-10 instead. Each case must apply to each solver (a case the solver calls invalid
 // input fails).
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "bench/cases/analytic_case.h"
 #include "solvers/solver.h"

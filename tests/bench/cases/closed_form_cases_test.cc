@@ -14,9 +14,9 @@
 #include "models/energy_model.h"
 #include "models/scene/scene_reader.h"
 #include "solvers/measure/force_residual.h"
-#include "tests/test_scenes.h"
 #include "solvers/solver.h"
 #include "solvers/stops/slide_stops.h"
+#include "tests/test_scenes.h"
 
 namespace jb {
 namespace {

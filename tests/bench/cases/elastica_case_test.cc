@@ -20,8 +20,8 @@ TEST(Elastica, ShootingMatchesEllipticClosedFormForStiffRods) {
       // Axial shortening P/EA per unit length; with EA = GA the shear and axial corrections
       // of the buckled shape are of that order too.
       EXPECT_LT(err, 5 * c.P / EA) << deg << " deg, EA " << EA;
-      std::printf("[elastica %g deg EA=%g] P %.9f tip (%.9f, %.9f) closed form (%.9f, %.9f)\n",
-                  deg, EA, c.P, tip.x(), tip.y(), c.tip_x, c.deflection);
+      std::printf("[elastica %g deg EA=%g] P %.9f tip (%.9f, %.9f) closed form (%.9f, %.9f)\n", deg,
+                  EA, c.P, tip.x(), tip.y(), c.tip_x, c.deflection);
     }
   }
 }

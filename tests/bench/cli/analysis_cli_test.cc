@@ -14,28 +14,28 @@
 //     rotation);
 //   * failure paths: --steps 0 and a missing scene exit 2 with the key named; a scene without
 //     compression has no critical load (exit 1, critical_load_factor null).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 namespace {
 
 const std::string kColumn = JB_SOURCE_DIR "/data/scenes/euler_column.yaml";
 
 int Jb(const std::string& args, std::string* err = nullptr) {
-  const std::string err_file = ::testing::TempDir() + "jb_analysis_err_" +
-                               std::to_string(::getpid()) + ".txt";
-  const int rc = std::system((std::string(JB_BINARY) + " " + args + " >/dev/null 2>" + err_file).c_str());
+  const std::string err_file =
+      ::testing::TempDir() + "jb_analysis_err_" + std::to_string(::getpid()) + ".txt";
+  const int rc =
+      std::system((std::string(JB_BINARY) + " " + args + " >/dev/null 2>" + err_file).c_str());
   if (err) {
     std::ifstream in(err_file);
     *err = std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -97,8 +97,10 @@ TEST(AnalysisCli, PathReportsWhereTheStraightColumnLosesStability) {
 TEST(AnalysisCli, PathWithAnImperfectionFollowsTheBuckledBranch) {
   const std::string out = ::testing::TempDir() + "jb_path_imperfect.csv";
   std::remove(out.c_str());
-  ASSERT_EQ(Jb("path " + kColumn + " --elements 16 --to 3.5 --steps 5 --imperfection 1e-3 "
-                "--csv " + out),
+  ASSERT_EQ(Jb("path " + kColumn +
+               " --elements 16 --to 3.5 --steps 5 --imperfection 1e-3 "
+               "--csv " +
+               out),
             0);
   const auto rows = ReadCsv(out);
   ASSERT_EQ(rows.size(), 6u);
@@ -116,7 +118,9 @@ TEST(AnalysisCli, FailurePathsExitWithTheirCodes) {
   // Tension only: no load factor > 0 makes the tangent singular.
   const std::string out = ::testing::TempDir() + "jb_critical_none.json";
   std::remove(out.c_str());
-  EXPECT_EQ(Jb("critical " JB_SOURCE_DIR "/data/scenes/prismatic_stop.yaml --elements 8 --json " + out), 1);
+  EXPECT_EQ(
+      Jb("critical " JB_SOURCE_DIR "/data/scenes/prismatic_stop.yaml --elements 8 --json " + out),
+      1);
   std::ifstream in(out);
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_TRUE(j["critical_load_factor"].is_null());
@@ -131,10 +135,10 @@ namespace {
 TEST(HarnessCli, ShardAndJobsAreValidated) {
   std::string err;
   for (const char* shard : {"3/2", "a/b", "1-2", "0/0"}) {
-    EXPECT_EQ(Jb(std::string("run --quick --out ") + ::testing::TempDir() + "jb_shard --shard " +
-                     shard,
-                 &err),
-              2)
+    EXPECT_EQ(
+        Jb(std::string("run --quick --out ") + ::testing::TempDir() + "jb_shard --shard " + shard,
+           &err),
+        2)
         << shard;
     EXPECT_NE(err.find("--shard"), std::string::npos) << shard << ": " << err;
   }
@@ -146,8 +150,9 @@ TEST(HarnessCli, ShardAndJobsAreValidated) {
 // Dogleg and the explicit linear solvers of ceres-energy reach the tip of its default (LM,
 // automatic linear solver) on two_link_pivot.yaml: the same minimum, to the tolerance.
 TEST(HarnessCli, DoglegAndExplicitLinearSolversAgreeWithTheDefault) {
-  const std::string scene = JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 8 "
-                            "--tolerance 1e-9 --solver ceres-energy ";
+  const std::string scene = JB_SOURCE_DIR
+      "/data/scenes/two_link_pivot.yaml --elements 8 "
+      "--tolerance 1e-9 --solver ceres-energy ";
   auto tip = [&](const std::string& flags) {
     const std::string out = ::testing::TempDir() + "jb_ceres_variant.json";
     std::remove(out.c_str());
@@ -158,8 +163,8 @@ TEST(HarnessCli, DoglegAndExplicitLinearSolversAgreeWithTheDefault) {
     return std::vector<double>{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
   };
   const std::vector<double> base = tip("");
-  for (const char* flags : {"--trust-region dogleg", "--linear-solver dense-qr",
-                            "--linear-solver sparse-cholesky"}) {
+  for (const char* flags :
+       {"--trust-region dogleg", "--linear-solver dense-qr", "--linear-solver sparse-cholesky"}) {
     const std::vector<double> t = tip(flags);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(t[i], base[i], 2e-8) << flags;
   }

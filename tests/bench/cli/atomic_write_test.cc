@@ -6,17 +6,16 @@
 // event). A writer that wrote OUT in place would leave it truncated or cut; the control test
 // shows that this harness sees exactly that (a shell redirect into OUT, killed the same way).
 // The figures of paper/ are tested the same way in tests/python/test_atomic_writes.py.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "tests/bench/harness/runs_files.h"
 #include "tests/support/stalled_process.h"
@@ -57,9 +56,9 @@ void KillMidWriteAndExpectUnchanged(const std::vector<std::string>& argv, const 
 
 TEST(AtomicWrite, PathCsvKilledMidWriteLeavesThePreviousFile) {
   const std::string dir = FreshDir("path");
-  const std::vector<std::string> argv = {JB_BINARY, "path",  kScene,     "--to",     "2",
-                                         "--steps", "4",     "--elements", "8",     "--solver",
-                                         "newton-rtr", "--csv", dir + "/path.csv"};
+  const std::vector<std::string> argv = {
+      JB_BINARY,    "path", kScene,     "--to",       "2",     "--steps",        "4",
+      "--elements", "8",    "--solver", "newton-rtr", "--csv", dir + "/path.csv"};
   // The previous file: a complete run of the same command.
   const std::string cmd = std::string(JB_BINARY) + " path " + kScene +
                           " --to 2 --steps 4 --elements 8 --solver newton-rtr --csv " + dir +
@@ -88,9 +87,9 @@ TEST(AtomicWrite, MergeKilledMidWriteLeavesThePreviousFiles) {
 TEST(AtomicWrite, ControlAnInPlaceWriterKilledMidWriteIsSeen) {
   const std::string dir = FreshDir("control");
   WriteText(dir + "/out.txt", "previous contents\n");
-  StalledProcess p({"/bin/sh", "-c", "printf 'new contents, longer than before\\n' > " + dir +
-                                         "/out.txt"},
-                   dir + "/", 0, dir + ".stalled");
+  StalledProcess p(
+      {"/bin/sh", "-c", "printf 'new contents, longer than before\\n' > " + dir + "/out.txt"},
+      dir + "/", 0, dir + ".stalled");
   ASSERT_TRUE(p.WaitForStall()) << p.Describe();
   p.KillGroup(SIGKILL);
   p.Reap();

@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MIT
 // The command-line contract: exit status 0 (converged), 1 (not converged), 2 (bad input), the
 // JSON keys, and no output file on bad input.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <string>
-
-#include <unistd.h>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace {
 
@@ -36,8 +35,10 @@ bool Exists(const std::string& p) { return std::ifstream(p).good(); }
 TEST(Cli, SolveWritesTheContractJson) {
   const std::string out = ::testing::TempDir() + "jb_cli_out.json";
   std::remove(out.c_str());
-  const CliRun r = Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 8 --tolerance 1e-9 "
-                           "--json " + out);
+  const CliRun r = Jointbench("solve " JB_SOURCE_DIR
+                              "/data/scenes/two_link_pivot.yaml --elements 8 --tolerance 1e-9 "
+                              "--json " +
+                              out);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(out);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -60,8 +61,10 @@ TEST(Cli, SolveWritesTheContractJson) {
 // which converges with its default options on the slenderest extreme scene at N = 1024
 // (ceres-energy needed 1800 iterations and a minute there).
 TEST(Cli, SceneWithoutSolverBlockUsesNewtonRtr) {
-  const std::string out = ::testing::TempDir() + "jb_cli_default_" + std::to_string(::getpid()) + ".json";
-  const CliRun r = Jointbench("solve " JB_SOURCE_DIR "/data/extremes/slender-1e10.yaml --elements 1024 --json " + out);
+  const std::string out =
+      ::testing::TempDir() + "jb_cli_default_" + std::to_string(::getpid()) + ".json";
+  const CliRun r = Jointbench(
+      "solve " JB_SOURCE_DIR "/data/extremes/slender-1e10.yaml --elements 1024 --json " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(out);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -74,8 +77,8 @@ TEST(Cli, SceneWithoutSolverBlockUsesNewtonRtr) {
 TEST(Cli, NotConvergedExitsOneAndStillWritesJson) {
   const std::string out = ::testing::TempDir() + "jb_cli_nc.json";
   std::remove(out.c_str());
-  const CliRun r =
-      Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --max-iterations 1 --json " + out);
+  const CliRun r = Jointbench(
+      "solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --max-iterations 1 --json " + out);
   EXPECT_EQ(r.status, 1);
   std::ifstream in(out);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -95,23 +98,27 @@ TEST(Cli, BadInputExitsTwoWithFileLineKeyAndNoOutput) {
 }
 
 TEST(Cli, UnknownSolverIsBadInput) {
-  const CliRun r = Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --solver nope");
+  const CliRun r =
+      Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --solver nope");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("unknown solver 'nope'"), std::string::npos) << r.err;
 }
 
 TEST(Cli, FlowOptionsAreValidatedAndTheStiffnessMetricIsH1s) {
   const std::string scene = JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 4 ";
-  EXPECT_EQ(Jointbench("solve " + scene + "--solver gradient-flow-h1 --metric stiffness").status, 0);
+  EXPECT_EQ(Jointbench("solve " + scene + "--solver gradient-flow-h1 --metric stiffness").status,
+            0);
   // The explicit l2 flow is accepted and runs to an iteration cap: exit 1, status
   // max_iterations after exactly 50 steps. (Run to convergence it would race its 8 s time cap on
   // a loaded machine; its convergence is tested in tests/solvers/gradient_flow_test.cc without
   // a time cap.)
-  const std::string json = ::testing::TempDir() + "jb_cli_explicit_" + std::to_string(::getpid()) +
-                           ".json";
+  const std::string json =
+      ::testing::TempDir() + "jb_cli_explicit_" + std::to_string(::getpid()) + ".json";
   EXPECT_EQ(Jointbench("solve " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 1 "
                        "--solver gradient-flow-l2 --integrator explicit --max-iterations 50 "
-                       "--json " + json).status,
+                       "--json " +
+                       json)
+                .status,
             1);
   {
     std::ifstream in(json);

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
 // `jointbench joints` lists every registered joint type with its keys, and `solve --json` of a
 // scene with a universal joint writes its state and drawing hints beside the contract keys.
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "models/joints/joint_type.h"
 

@@ -4,17 +4,16 @@
 // from its flag into the options the solver gets (ChooseSolver), and through a suite entry;
 // the binary takes each flag, lists each option in `jointbench solvers` and in `--help`, and
 // rejects an option the chosen solver does not declare, or a bad value, with FILE:LINE: key.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <variant>
-
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "bench/cli/commands.h"
 #include "bench/harness/suite.h"
@@ -31,9 +30,8 @@ struct CliRun {
 
 CliRun Jb(const std::string& args) {
   const std::string base = ::testing::TempDir() + "jb_options_cli_" + std::to_string(::getpid());
-  const int rc = std::system((std::string(JB_BINARY) + " " + args + " >" + base + ".out 2>" +
-                              base + ".err")
-                                 .c_str());
+  const int rc = std::system(
+      (std::string(JB_BINARY) + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
   auto read = [](const std::string& p) {
     std::ifstream in(p);
     std::stringstream ss;
@@ -60,9 +58,12 @@ const char kBeam[] =
 // A value of the option other than its default (the front ends must carry it, not the default).
 OptionValue OtherValue(const OptionSpec& s) {
   switch (s.type) {
-    case OptionType::kChoice: return s.choices.back();
-    case OptionType::kBool: return !std::get<bool>(s.default_value);
-    case OptionType::kInt: return std::get<int>(s.default_value) + 1;
+    case OptionType::kChoice:
+      return s.choices.back();
+    case OptionType::kBool:
+      return !std::get<bool>(s.default_value);
+    case OptionType::kInt:
+      return std::get<int>(s.default_value) + 1;
     case OptionType::kDouble: {
       const double d = std::get<double>(s.default_value);
       return d == 0 ? 0.5 : 2 * d;  // written exactly by ToString (%g)
@@ -81,7 +82,8 @@ TEST(SolverOptionsCli, EveryOptionRoundTripsThroughSceneFlagAndSuite) {
     const std::string solver = d.solvers.empty() ? "newton-rtr" : d.solvers.front();
     const OptionValue v = OtherValue(s);
     SCOPED_TRACE(s.name + " = " + ToString(v) + " for " + solver);
-    const std::string block = "solver: {name: " + solver + ", " + s.name + ": " + ToString(v) + "}\n";
+    const std::string block =
+        "solver: {name: " + solver + ", " + s.name + ": " + ToString(v) + "}\n";
     if (s.scopes & kSceneScope) {
       const Scene scene = ReadSceneString(kBeam + block, "scene.yaml");
       EXPECT_EQ(ChooseSolver(scene, SolverFlags{}).options.Get(s.name), v);
@@ -96,10 +98,10 @@ TEST(SolverOptionsCli, EveryOptionRoundTripsThroughSceneFlagAndSuite) {
       EXPECT_EQ(c.name, solver);
     }
     if (s.scopes & kSuiteScope) {
-      const Suite suite = ReadSuiteString("name: s\ncases: [euler-column]\nsolvers: [{name: " +
-                                              solver + ", " + s.name + ": " + ToString(v) +
-                                              "}]\nmeshes: [8]\ntolerances: [1.0e-6]\n",
-                                          "suite.yaml");
+      const Suite suite = ReadSuiteString(
+          "name: s\ncases: [euler-column]\nsolvers: [{name: " + solver + ", " + s.name + ": " +
+              ToString(v) + "}]\nmeshes: [8]\ntolerances: [1.0e-6]\n",
+          "suite.yaml");
       EXPECT_EQ(suite.solvers[0].options.Get(s.name), v);
       EXPECT_EQ(suite.ToJson()["solvers"][0][s.name], Json(v));
     }
@@ -118,9 +120,9 @@ TEST(SolverOptionsCli, SuiteLabelsAndJsonKeepTheirForm) {
   EXPECT_EQ(s.solvers[2].label, "ceres-energy");
   const nlohmann::json j = s.ToJson()["solvers"];
   // Every entry keeps every key of before, an option its solver does not have at its default.
-  for (const char* k : {"name", "label", "trust_region", "linear_solver", "integrator", "metric",
-                        "max_iterations", "max_seconds", "max_elements", "extrapolate",
-                        "kinematics"})
+  for (const char* k :
+       {"name", "label", "trust_region", "linear_solver", "integrator", "metric", "max_iterations",
+        "max_seconds", "max_elements", "extrapolate", "kinematics"})
     for (const auto& e : j) EXPECT_TRUE(e.contains(k)) << k;
   EXPECT_EQ(j[0]["trust_region"], "dogleg");
   EXPECT_EQ(j[1]["metric"], "stiffness");
@@ -152,15 +154,16 @@ TEST(SolverOptionsCli, BinaryTakesListsAndChecksTheOptions) {
     EXPECT_NE(list.out.find("    " + d.spec.name + ": " + ToString(d.spec.type) + " " +
                             d.spec.Allowed() + ", default " + ToString(d.spec.default_value)),
               std::string::npos)
-        << d.spec.name << "\n" << list.out;
+        << d.spec.name << "\n"
+        << list.out;
     EXPECT_NE(list.out.find("        " + d.spec.doc + "\n"), std::string::npos) << d.spec.name;
     if (d.spec.scopes & kCommandLineScope)
       EXPECT_NE(help.out.find(d.spec.FlagName()), std::string::npos) << d.spec.name;
   }
   for (const char* command : {"critical", "path"})
-    for (const char* flag : {"--solver", "--tolerance", "--max-iterations", "--trust-region",
-                             "--linear-solver", "--integrator", "--metric", "--trajectory",
-                             "--verbose"})
+    for (const char* flag :
+         {"--solver", "--tolerance", "--max-iterations", "--trust-region", "--linear-solver",
+          "--integrator", "--metric", "--trajectory", "--verbose"})
       EXPECT_NE(Jb(std::string(command) + " --help").out.find(flag), std::string::npos) << flag;
   const CliRun md = Jb("solvers --markdown");
   EXPECT_EQ(md.status, 0);
@@ -168,8 +171,10 @@ TEST(SolverOptionsCli, BinaryTakesListsAndChecksTheOptions) {
 
   const std::string scene = WriteFile("beam.yaml", kBeam);
   const std::string json = ::testing::TempDir() + std::to_string(::getpid()) + "_solve.json";
-  const CliRun ok = Jb("solve " + scene + " --solver ceres-energy --trust-region dogleg "
-                    "--linear-solver dense-qr --max-seconds 60 --json " + json);
+  const CliRun ok = Jb("solve " + scene +
+                       " --solver ceres-energy --trust-region dogleg "
+                       "--linear-solver dense-qr --max-seconds 60 --json " +
+                       json);
   EXPECT_EQ(ok.status, 0) << ok.err;
   std::ifstream in(json);
   EXPECT_EQ(nlohmann::json::parse(in)["solver"]["name"], "ceres-energy");
@@ -197,8 +202,8 @@ TEST(SolverOptionsCli, BinaryTakesListsAndChecksTheOptions) {
       << tol.err;
 
   // The scene's block: its option of another solver at its key's line; a bad value at its own.
-  const std::string other =
-      WriteFile("other.yaml", std::string(kBeam) + "solver:\n  name: newton-rtr\n  integrator: explicit\n");
+  const std::string other = WriteFile(
+      "other.yaml", std::string(kBeam) + "solver:\n  name: newton-rtr\n  integrator: explicit\n");
   const CliRun o = Jb("solve " + other);
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.err.find(other + ":8: key 'solver.integrator': integrator is not an option of "
@@ -208,16 +213,16 @@ TEST(SolverOptionsCli, BinaryTakesListsAndChecksTheOptions) {
   // With --solver gradient-flow-h1 the block's integrator is an option of the solver chosen.
   const CliRun h1 = Jb("solve " + other + " --solver gradient-flow-h1 --tolerance 1e-6");
   EXPECT_NE(h1.status, 2) << h1.err;
-  const std::string value =
-      WriteFile("value.yaml", std::string(kBeam) + "solver: {name: ceres-energy, trust_region: lm2}\n");
+  const std::string value = WriteFile(
+      "value.yaml", std::string(kBeam) + "solver: {name: ceres-energy, trust_region: lm2}\n");
   const CliRun v = Jb("solve " + value);
   EXPECT_EQ(v.status, 2);
   EXPECT_NE(v.err.find(value + ":6: key 'solver.trust_region': got 'lm2', expected one of lm, "
                                "dogleg"),
             std::string::npos)
       << v.err;
-  const std::string typo =
-      WriteFile("typo.yaml", std::string(kBeam) + "solver: {name: ceres-energy, trust_regoin: lm}\n");
+  const std::string typo = WriteFile(
+      "typo.yaml", std::string(kBeam) + "solver: {name: ceres-energy, trust_regoin: lm}\n");
   const CliRun t = Jb("solve " + typo);
   EXPECT_EQ(t.status, 2);
   EXPECT_NE(t.err.find(typo + ":6: key 'solver.trust_regoin': unknown key (did you mean "
@@ -228,11 +233,12 @@ TEST(SolverOptionsCli, BinaryTakesListsAndChecksTheOptions) {
 }
 
 TEST(SolverOptionsCli, SuiteRunRecordsTheEntriesOptions) {
-  const std::string suite = WriteFile(
-      "suite.yaml",
-      "name: opts\ncases: [euler-column]\nsolvers:\n  - {name: ceres-energy, trust_region: dogleg}\n"
-      "  - {name: gradient-flow-h1, metric: stiffness, max_iterations: 200}\n"
-      "meshes: [4]\ntolerances: [1.0e-6]\n");
+  const std::string suite =
+      WriteFile("suite.yaml",
+                "name: opts\ncases: [euler-column]\nsolvers:\n  - {name: ceres-energy, "
+                "trust_region: dogleg}\n"
+                "  - {name: gradient-flow-h1, metric: stiffness, max_iterations: 200}\n"
+                "meshes: [4]\ntolerances: [1.0e-6]\n");
   const std::string out = ::testing::TempDir() + std::to_string(::getpid()) + "_suite_out";
   const CliRun r = Jb("run " + suite + " --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;

@@ -4,13 +4,13 @@
 // completes it, and the accuracy columns of every row equal those of an uninterrupted run. A
 // runs.csv whose last line was cut mid-write is resumed without gluing the next row onto the
 // fragment.
+#include <gtest/gtest.h>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "bench/harness/run_row.h"
 #include "tests/support/stalled_process.h"

@@ -11,13 +11,13 @@
 //     machine's timings and is not asserted).
 #include "bench/harness/race.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "bench/harness/run_row.h"
 #include "models/scene/scene_error.h"
@@ -45,10 +45,9 @@ std::string Line(const std::string& table, const std::string& start) {
 }
 
 TEST(Race, TableTakesTheCheapestConvergedRunPerLevel) {
-  const std::vector<RunRow> rows = {
-      Row("arc", "slow", 1e-9, 4e-3),       Row("arc", "fast", 5e-5, 1e-3),
-      Row("arc", "cheater", 1e-12, 1e-4, "max_iterations"),
-      Row("arc", "medium", 1e-7, 2e-3)};
+  const std::vector<RunRow> rows = {Row("arc", "slow", 1e-9, 4e-3), Row("arc", "fast", 5e-5, 1e-3),
+                                    Row("arc", "cheater", 1e-12, 1e-4, "max_iterations"),
+                                    Row("arc", "medium", 1e-7, 2e-3)};
   ReferencePoints ref;
   ref.name = "Ref";
   ref.cases["arc"] = {{5e-5, 6e-3}, {2e-7, 12e-3}, {1e-9, 40e-3}};
@@ -91,7 +90,8 @@ TEST(Race, SuiteHasEveryMethodOnce) {
 TEST(Race, QuickRaceWritesItsTableAndFigure) {
   const std::string out = ::testing::TempDir() + "jb_race_quick";
   std::filesystem::remove_all(out);
-  const std::string cmd = std::string(JB_BINARY) + " race --quick --out " + out + " >/dev/null 2>&1";
+  const std::string cmd =
+      std::string(JB_BINARY) + " race --quick --out " + out + " >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(out + "/race.md");
   const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -3,11 +3,11 @@
 // reproducibility, shards, resume, and suite files in the scene files' error style.
 #include "bench/harness/runner.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "bench/harness/merge.h"
@@ -61,8 +61,8 @@ TEST(Runner, WritesRowsAndRecordAndIsReproducible) {
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["format_version"], kRunRecordFormatVersion);
   EXPECT_EQ(kRunRecordFormatVersion, 1);
-  for (const char* k : {"machine", "compiler", "libraries", "git", "start_time", "end_time",
-                        "suite"})
+  for (const char* k :
+       {"machine", "compiler", "libraries", "git", "start_time", "end_time", "suite"})
     EXPECT_TRUE(j.contains(k)) << k;
   for (const char* k : {"ceres", "eigen", "gsl", "yaml-cpp"})
     EXPECT_TRUE(j["libraries"].contains(k)) << k;
@@ -118,7 +118,8 @@ TEST(Runner, ExtrapolatedRowsAreTheirOwnAndReadBack) {
 // solves show order 2.
 TEST(Runner, SceneRowsAgainstTheShootingReferenceIncludingExtrapolatedOnes) {
   const Suite s = ReadSuiteString(
-      "name: x\nscenes: [" JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml]\n"
+      "name: x\nscenes: [" JB_SOURCE_DIR
+      "/data/scenes/two_link_pivot.yaml]\n"
       "scene_reference: shooting\nsolvers: [newton-rtr, {name: newton-rtr, extrapolate: true}]\n"
       "meshes: [8, 16]\ntolerances: [1.0e-12]\n",
       "x.yaml");
@@ -155,8 +156,8 @@ TEST(Runner, ShardsPartitionTheSuiteAndResumeSkipsFinishedRows) {
   // `jointbench merge` of the shard folders equals the unsharded run in every accuracy column.
   const std::string merged = TempDir("merged");
   MergeShards(merged,
-              {::testing::TempDir() + "jb_runner_shard0",
-               ::testing::TempDir() + "jb_runner_shard1", ::testing::TempDir() + "jb_runner_shard2"},
+              {::testing::TempDir() + "jb_runner_shard0", ::testing::TempDir() + "jb_runner_shard1",
+               ::testing::TempDir() + "jb_runner_shard2"},
               MergeOptions{});
   const std::vector<RunRow> m = ReadRunsCsv(merged + "/runs.csv");
   ASSERT_EQ(m.size(), full.rows.size());

@@ -12,14 +12,13 @@
 //   * `jointbench summary DIR` writes summary.txt and summary.json, and names a missing runs.csv.
 #include "bench/harness/summary.h"
 
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
-
-#include <sys/wait.h>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/bench/harness/runs_files.h"
@@ -82,10 +81,10 @@ TEST(Summary, EachMeshAtItsTightestConvergedTolerance) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<RunRow> rows = {
       At("arc", "m", 8, 1.0 / 64, 1e-10),
-      At("arc", "m", 8, 1e-9, 1e-6),    // looser: its smaller error is luck, not used
+      At("arc", "m", 8, 1e-9, 1e-6),  // looser: its smaller error is luck, not used
       At("arc", "m", 8, 1e-20, 1e-12, "max_iterations"),  // tighter, but not converged
       At("arc", "m", 16, 1.0 / 256, 1e-10),
-      At("arc", "m", 16, nan, 1e-12),   // converged without an error: ignored
+      At("arc", "m", 16, nan, 1e-12),         // converged without an error: ignored
       At("arc", "m", 32, 1.0 / 1024, 1e-6)};  // the only tolerance at N = 32
   const OrderEstimate e = ObservedOrder(rows, "arc", "m");
   ASSERT_EQ(e.mesh_points.size(), 3u);
@@ -97,10 +96,9 @@ TEST(Summary, EachMeshAtItsTightestConvergedTolerance) {
 }
 
 TEST(Summary, ExactTooFewAndNoConvergedRun) {
-  const std::vector<RunRow> rows = {
-      At("a", "exact", 8, 3e-16), At("a", "exact", 16, 0.0),
-      At("a", "one", 8, 1e-4), At("a", "one", 16, 1e-13),
-      At("a", "failed", 8, 1e-4, 1e-10, "max_iterations")};
+  const std::vector<RunRow> rows = {At("a", "exact", 8, 3e-16), At("a", "exact", 16, 0.0),
+                                    At("a", "one", 8, 1e-4), At("a", "one", 16, 1e-13),
+                                    At("a", "failed", 8, 1e-4, 1e-10, "max_iterations")};
   EXPECT_EQ(ObservedOrder(rows, "a", "exact").status, OrderEstimate::Status::kExact);
   EXPECT_DOUBLE_EQ(ObservedOrder(rows, "a", "exact").max_error, 3e-16);
   const OrderEstimate one = ObservedOrder(rows, "a", "one");
@@ -167,8 +165,11 @@ TEST(Summary, JsonHoldsTheSchemaInIndexOrder) {
   EXPECT_EQ(a["n_min"], 8);
   EXPECT_EQ(a["n_max"], 16);
   EXPECT_EQ(a["max_error"], 4e-3);
-  EXPECT_EQ(a["points"][1], (nlohmann::json{{"elements", 16}, {"tolerance", 1e-10},
-                                            {"error", 1e-3}, {"in_fit", true}, {"index", 1}}));
+  EXPECT_EQ(a["points"][1], (nlohmann::json{{"elements", 16},
+                                            {"tolerance", 1e-10},
+                                            {"error", 1e-3},
+                                            {"in_fit", true},
+                                            {"index", 1}}));
   const nlohmann::json& b = pb["orders"][1];
   EXPECT_EQ(b["status"], "too_few_points");
   EXPECT_TRUE(b["order"].is_null());

@@ -90,10 +90,10 @@ TEST(JointSpecs, CodeSpecsAreCheckedAndCompleted) {
   EXPECT_EQ(JointSpec::Rigid().values.size(), 0u);
   EXPECT_THROW(MakeJointSpec("hinge", {}), std::invalid_argument);
   EXPECT_THROW(MakeJointSpec("pivot", {{"axis", 1}}), std::invalid_argument);  // kappa missing
-  EXPECT_THROW(JointSpec::Pivot(0, 0.0), std::invalid_argument);                // kappa > 0
-  EXPECT_THROW(JointSpec::Pivot(3, 1.0), std::invalid_argument);                // axis 1..3
+  EXPECT_THROW(JointSpec::Pivot(0, 0.0), std::invalid_argument);               // kappa > 0
+  EXPECT_THROW(JointSpec::Pivot(3, 1.0), std::invalid_argument);               // axis 1..3
   EXPECT_THROW(MakeJointSpec("pivot", {{"axis", 1}, {"kappa", 1}, {"bound", 1}}),
-               std::invalid_argument);                                         // not its key
+               std::invalid_argument);  // not its key
   EXPECT_THROW(MakeJointSpec("pivot", {{"axis", 1}, {"kappa", 1}, {"law", "cubic"}}),
                std::invalid_argument);
   EXPECT_THROW(JointSpec::Prismatic(Vec3::Zero(), 1.0), std::invalid_argument);
@@ -131,7 +131,8 @@ TEST(JointSpecs, ReaderMessagesComeFromTheRegistry) {
   for (const auto& k : AllJointKeys()) keys += (keys.empty() ? "" : ", ") + k;
   const std::string unknown = ReadError(TwoBeams("{type: pivot, axis: 1, kapa: 2}"));
   EXPECT_NE(unknown.find("key 'joints[0].kapa': unknown key (did you mean 'kappa'?), allowed "
-                         "keys: " + keys),
+                         "keys: " +
+                         keys),
             std::string::npos)
       << unknown;
   EXPECT_NE(ReadError(TwoBeams("{type: rigid, kappa: 2}"))
@@ -156,8 +157,8 @@ TEST(JointModels, ProblemBlocksAreTheModelsCoordinates) {
     ASSERT_EQ(static_cast<int>(cb.size()), m.NumCoordinates());
     for (int i = 0; i < m.NumCoordinates(); ++i) {
       const Block& b = p.blocks()[cb[i]];
-      EXPECT_EQ(b.kind, m.Kind(i) == CoordinateKind::kAngle ? BlockKind::kAngle
-                                                            : BlockKind::kSlide);
+      EXPECT_EQ(b.kind,
+                m.Kind(i) == CoordinateKind::kAngle ? BlockKind::kAngle : BlockKind::kSlide);
       EXPECT_EQ(b.lower, m.LowerBound(i));
       EXPECT_EQ(b.upper, m.UpperBound(i));
     }

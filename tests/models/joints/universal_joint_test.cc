@@ -52,7 +52,10 @@ Quat RandomRotation(std::mt19937& gen) {
 }
 
 void Put(const Quat& q, double* a) {
-  a[0] = q.w(); a[1] = q.x(); a[2] = q.y(); a[3] = q.z();
+  a[0] = q.w();
+  a[1] = q.x();
+  a[2] = q.y();
+  a[3] = q.z();
 }
 
 // q <- exp(omega) q.
@@ -68,8 +71,8 @@ TEST(UniversalJoint, ChildFrameIsTheClosedForm) {
   for (const auto& ij : pairs) {
     const Quat q_P_ref = RandomRotation(gen);
     const Mat3 R_PC = RandomRotation(gen).toRotationMatrix();  // unrestricted
-    const auto joint = MakeJointModel(Universal(ij[0] + 1, ij[1] + 1, 1, 2, "cosine", "linear"),
-                                      q_P_ref, R_PC);
+    const auto joint =
+        MakeJointModel(Universal(ij[0] + 1, ij[1] + 1, 1, 2, "cosine", "linear"), q_P_ref, R_PC);
     ASSERT_EQ(joint->NumCoordinates(), 2);
     EXPECT_EQ(joint->CoordinateName(0), "angle1");
     EXPECT_EQ(joint->CoordinateName(1), "angle2");
@@ -111,14 +114,13 @@ TEST(UniversalJoint, EachAngleHasItsOwnLaw) {
     return MakeJointModel(Universal(3, 1, K1, K2, a, b), Quat::Identity(), Mat3::Identity())
         ->Potential(q, c, none);
   };
-  EXPECT_NEAR(energy("cosine", "cosine"), K1 * (1 - std::cos(p1)) + K2 * (1 - std::cos(p2)),
-              1e-15);
+  EXPECT_NEAR(energy("cosine", "cosine"), K1 * (1 - std::cos(p1)) + K2 * (1 - std::cos(p2)), 1e-15);
   EXPECT_NEAR(energy("linear", "linear"), 0.5 * K1 * p1 * p1 + 0.5 * K2 * p2 * p2, 1e-15);
   EXPECT_NEAR(energy("linear", "cosine"), 0.5 * K1 * p1 * p1 + K2 * (1 - std::cos(p2)), 1e-15);
   // One word for both angles; the default law is cosine; kappa 0 is a free angle.
   const JointSpec one = MakeJointSpec(
-      "universal", {{"axes", std::vector<int>{1, 2}}, {"kappa", std::vector<double>{1, 0}},
-                    {"law", "linear"}});
+      "universal",
+      {{"axes", std::vector<int>{1, 2}}, {"kappa", std::vector<double>{1, 0}}, {"law", "linear"}});
   EXPECT_EQ(one.Words("law"), (std::vector<std::string>{"linear", "linear"}));
   const JointSpec dflt = MakeJointSpec(
       "universal", {{"axes", std::vector<int>{1, 2}}, {"kappa", std::vector<int>{1, 2}}});
@@ -137,8 +139,8 @@ TEST(UniversalJoint, GradientsAndPullBackMatchCentralDifferences) {
   load.M_W = Vec3(0.7, -0.4, 0.9);
   const double h = 1e-6;
   for (const char* law : {"cosine", "linear"}) {
-    const auto joint = MakeJointModel(Universal(2, 3, 1.3, 0.6, law, "linear"),
-                                      RandomRotation(gen), RandomRotation(gen).toRotationMatrix());
+    const auto joint = MakeJointModel(Universal(2, 3, 1.3, 0.6, law, "linear"), RandomRotation(gen),
+                                      RandomRotation(gen).toRotationMatrix());
     for (int trial = 0; trial < 4; ++trial) {
       const Quat q_P = RandomRotation(gen);
       double qP[4], c[2] = {u(gen), u(gen)}, g_w[3], g_c[2];
@@ -149,7 +151,8 @@ TEST(UniversalJoint, GradientsAndPullBackMatchCentralDifferences) {
         double cp[2] = {c[0], c[1]}, cm[2] = {c[0], c[1]};
         cp[k] += h;
         cm[k] -= h;
-        const double fd = (joint->Potential(qP, cp, load) - joint->Potential(qP, cm, load)) / (2 * h);
+        const double fd =
+            (joint->Potential(qP, cp, load) - joint->Potential(qP, cm, load)) / (2 * h);
         EXPECT_NEAR(g_c[k], fd, 1e-8) << law << " coordinate " << k;
       }
       for (int a = 0; a < 3; ++a) {
@@ -181,8 +184,8 @@ TEST(UniversalJoint, GradientsAndPullBackMatchCentralDifferences) {
         const Vec3 omega_C = rel.angle() * rel.axis() / (2 * h);
         const Vec3 dr_C = (Vec3(rp[0], rp[1], rp[2]) - Vec3(rm[0], rm[1], rm[2])) / (2 * h);
         const double lhs = f.dot(dr_C) + mu.dot(omega_C);
-        const double rhs = Vec3(g_wp[0], g_wp[1], g_wp[2]).dot(omega) + g_cp[0] * dphi[0] +
-                           g_cp[1] * dphi[1];
+        const double rhs =
+            Vec3(g_wp[0], g_wp[1], g_wp[2]).dot(omega) + g_cp[0] * dphi[0] + g_cp[1] * dphi[1];
         EXPECT_NEAR(lhs, rhs, 1e-7 * (1 + std::abs(rhs))) << law;
       }
     }
@@ -200,8 +203,10 @@ TEST(UniversalJoint, SquaresEqualThePotentialWhereSupported) {
     double K2;
     const TransmittedLoad* load;
     bool supported;
-  } cases[] = {{"linear", "linear", 0.8, &moment, true},  {"cosine", "cosine", 0.8, &none, true},
-               {"cosine", "linear", 0.0, &none, true},    {"cosine", "linear", 0.8, &moment, false},
+  } cases[] = {{"linear", "linear", 0.8, &moment, true},
+               {"cosine", "cosine", 0.8, &none, true},
+               {"cosine", "linear", 0.0, &none, true},
+               {"cosine", "linear", 0.8, &moment, false},
                {"linear", "linear", 0.0, &moment, false}};
   for (const Case& k : cases) {
     const auto joint = MakeJointModel(Universal(1, 3, 2.0, k.K2, k.law1, k.law2),
@@ -219,8 +224,7 @@ TEST(UniversalJoint, SquaresEqualThePotentialWhereSupported) {
       joint->Squares(qP, c, *k.load, res);
       double half = 0;
       for (double r : res) half += 0.5 * r * r;
-      EXPECT_NEAR(half + joint->SquaresConstant(*k.load), joint->Potential(qP, c, *k.load),
-                  1e-13)
+      EXPECT_NEAR(half + joint->SquaresConstant(*k.load), joint->Potential(qP, c, *k.load), 1e-13)
           << k.law1 << " " << k.law2;
     }
   }
@@ -301,8 +305,8 @@ Vec3 RigidAngles(PivotLaw law1, PivotLaw law2) {
     for (int k = 0; k < 2; ++k) {
       Vec3 e = Vec3::Zero();
       e[k] = 1e-7;
-      const Vec3 d = (RigidResidual(phi + e, law1, law2) - RigidResidual(phi - e, law1, law2)) /
-                     2e-7;
+      const Vec3 d =
+          (RigidResidual(phi + e, law1, law2) - RigidResidual(phi - e, law1, law2)) / 2e-7;
       J.col(k) = d.head<2>();
     }
     const Eigen::Vector2d step = J.lu().solve(r.head<2>());
@@ -385,8 +389,11 @@ std::string TwoBeams(const std::string& joint, const std::string& rotation = "id
   return "name: t\nbeams:\n"
          "  - {id: b1, length: 1, elements: 2, section: {EA: 1, GA: 1, EI: 1, GJ: 1}}\n"
          "  - {id: b2, length: 1, elements: 2, section: {EA: 1, GA: 1, EI: 1, GJ: 1},\n"
-         "     rotation: " + rotation + "}\n"
-         "joints:\n  - " + joint + "\n";
+         "     rotation: " +
+         rotation +
+         "}\n"
+         "joints:\n  - " +
+         joint + "\n";
 }
 
 void ExpectError(const std::string& joint, const std::string& key, const std::string& fragment) {

@@ -165,9 +165,9 @@ TEST(SceneReader, ReadsFullScene) {
   EXPECT_EQ(j1.Law(), PivotLaw::kCosine);
   // The code helpers build the same specs as the file.
   EXPECT_EQ(j1.values, JointSpec::Pivot(2, 1.5).values);
-  EXPECT_EQ(j0.values, JointSpec::Cylindrical(2, 2.0, Vec3(0, 2, 0), 50.0, 0.1,
-                                              PivotLaw::kLinear, true)
-                           .values);
+  EXPECT_EQ(
+      j0.values,
+      JointSpec::Cylindrical(2, 2.0, Vec3(0, 2, 0), 50.0, 0.1, PivotLaw::kLinear, true).values);
   ASSERT_EQ(s.loads.size(), 3u);
   EXPECT_EQ(s.loads[0].type, LoadType::kTipForce);
   EXPECT_EQ(s.loads[0].beam, 2);
@@ -270,8 +270,8 @@ TEST(SceneReader, RejectsUnknownKey) {
   ExpectInputError(Lines({"name: t", "beams:", "  - id: b1", "    lenght: 1.0"}), 4,
                    "beams[0].lenght",
                    "unknown key (did you mean 'length'?), allowed keys: id, length");
-  ExpectInputError(Lines({"name: t", "beams:", "  - id: b1", "    length: 1", "    elemnts: 2"}),
-                   5, "beams[0].elemnts", "(did you mean 'elements'?)");
+  ExpectInputError(Lines({"name: t", "beams:", "  - id: b1", "    length: 1", "    elemnts: 2"}), 5,
+                   "beams[0].elemnts", "(did you mean 'elements'?)");
   ExpectInputError(Lines({"name: t", "beams:", "  - id: b1", "    length: 1", "    zzz: 2"}), 5,
                    "beams[0].zzz", "unknown key, allowed keys");  // nothing near: no guess
   ExpectInputError(OneBeam({"solvers: {}"}), 7, "solvers", "allowed keys: name, beams");

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `critical` (solvers/analyses/buckling.h) on the sparse tangent at meshes the dense eigen-decomposition
-// could not reach: the clamped column of data/scenes/euler_column.yaml (EA = GA, so the Reissner
-// critical load is Euler's pi^2 EI / (4 L^2) exactly for this model) at N = 256 and 1024 has
-// the midpoint rule's order 2, and its mode is the first bending mode (no twist, in the plane
-// of the smaller EI).
+// `critical` (solvers/analyses/buckling.h) on the sparse tangent at meshes the dense
+// eigen-decomposition could not reach: the clamped column of data/scenes/euler_column.yaml (EA =
+// GA, so the Reissner critical load is Euler's pi^2 EI / (4 L^2) exactly for this model) at N = 256
+// and 1024 has the midpoint rule's order 2, and its mode is the first bending mode (no twist, in
+// the plane of the smaller EI).
 #include "solvers/analyses/buckling.h"
 
 #include <gtest/gtest.h>

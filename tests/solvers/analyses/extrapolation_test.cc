@@ -13,7 +13,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "bench/cases/analytic_case.h"
@@ -66,9 +65,10 @@ TEST_P(ExtrapolationOrder, IsFourAndTheEstimateIsTheFineError) {
   ASSERT_NE(c, nullptr);
   const Level a = Solve(*c, 16), b = Solve(*c, 32);
   const double order = std::log2(a.extrapolated / b.extrapolated);
-  std::printf("%s: extrapolated error %.3g (16/32), %.3g (32/64), order %.2f; 2N error %.3g, "
-              "estimate %.3g\n",
-              GetParam(), a.extrapolated, b.extrapolated, order, b.fine, b.estimate);
+  std::printf(
+      "%s: extrapolated error %.3g (16/32), %.3g (32/64), order %.2f; 2N error %.3g, "
+      "estimate %.3g\n",
+      GetParam(), a.extrapolated, b.extrapolated, order, b.fine, b.estimate);
   EXPECT_GT(order, 3.5);
   EXPECT_LT(order, 4.6);
   for (const Level& l : {a, b}) {
@@ -101,15 +101,16 @@ TEST(Extrapolation, PureBendingTipAtOrderFour) {
     EXPECT_LT((D.transpose() * D - Mat3::Identity()).norm(), 1e-14);
     EXPECT_NEAR(D.determinant(), 1.0, 1e-14);
   }
-  std::printf("pure bending: extrapolated tip error %.3g (16/32), %.3g (32/64), order %.2f\n",
-              e[0], e[1], std::log2(e[0] / e[1]));
+  std::printf("pure bending: extrapolated tip error %.3g (16/32), %.3g (32/64), order %.2f\n", e[0],
+              e[1], std::log2(e[0] / e[1]));
   EXPECT_NEAR(std::log2(e[0] / e[1]), 4.0, 0.3);
 }
 
 TEST(Extrapolation, CliWritesTheContractKeys) {
   const std::string out = ::testing::TempDir() + "jb_extrapolate.json";
   std::remove(out.c_str());
-  const std::string cmd = std::string(JB_BINARY) + " solve " JB_SOURCE_DIR
+  const std::string cmd = std::string(JB_BINARY) +
+                          " solve " JB_SOURCE_DIR
                           "/data/scenes/two_link_pivot.yaml --elements 8 --extrapolate --json " +
                           out + " 2>/dev/null";
   ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
@@ -157,8 +158,8 @@ TEST(Extrapolation, CaseRunsMeasureTheExtrapolatedStateAtOrderFour) {
       e[i] = x.error;
       plain[i] = c->Run(*solver, o, 32 << i).error;  // the 2N solve alone
     }
-    std::printf("%s: extrapolated %.3g, %.3g (order %.2f); 2N alone %.3g, %.3g\n", name, e[0],
-                e[1], std::log2(e[0] / e[1]), plain[0], plain[1]);
+    std::printf("%s: extrapolated %.3g, %.3g (order %.2f); 2N alone %.3g, %.3g\n", name, e[0], e[1],
+                std::log2(e[0] / e[1]), plain[0], plain[1]);
     EXPECT_GT(std::log2(e[0] / e[1]), 3.5) << name;
     EXPECT_LT(e[1], 0.05 * plain[1]) << name;
   }

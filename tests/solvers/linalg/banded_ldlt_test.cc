@@ -6,10 +6,10 @@
 // factor StiffnessFactor uses.
 #include "solvers/linalg/banded_ldlt.h"
 
-#include <random>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <random>
 
 #include "solvers/linalg/stiffness_factor.h"
 #include "tests/test_scenes.h"

@@ -29,7 +29,10 @@ Scene StiffCantilever(int elements, double EA) {
 }
 
 TEST(ConvergenceMeasure, CertifiesStiffAndFineModelsToTheirRoundingFloor) {
-  struct Case { int elements; double EA; };
+  struct Case {
+    int elements;
+    double EA;
+  };
   for (const Case c : {Case{256, 1e10}, Case{10000, 1e7}}) {
     const Problem p(StiffCantilever(c.elements, c.EA));
     SolverOptions o;

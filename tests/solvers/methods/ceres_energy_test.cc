@@ -3,10 +3,10 @@
 // spring, kappa sin(phi) = F l2 cos(phi) (cosine law) and kappa phi = F l2 cos(phi) (linear
 // law); and the shooting solution of the continuum equations (7) for elastic links, at the
 // second order of the midpoint rule.
-#include <cmath>
-
 #include <gsl/gsl_roots.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "bench/cases/reference/shooting.h"
 #include "models/energy_model.h"
@@ -66,8 +66,8 @@ TEST(CeresEnergy, NearlyRigidLinksMatchTheClosedForm) {
       const double phi = JointAngle(s, r.x);
       const double exact = -RigidLinkAngle(law, 2.0, F * 1.0);  // clockwise about +z
       EXPECT_NEAR(phi, exact, 4 * F / 1e4) << "law " << int(law) << " F " << F;
-      std::printf("[rigid links law=%d F=%g] phi %.9f closed form %.9f, %d iterations\n",
-                  int(law), F, phi, exact, r.report.iterations);
+      std::printf("[rigid links law=%d F=%g] phi %.9f closed form %.9f, %d iterations\n", int(law),
+                  F, phi, exact, r.report.iterations);
     }
   }
 }
@@ -87,8 +87,7 @@ TEST(CeresEnergy, ElasticTwoLinkChainConvergesToShootingAtOrderTwo) {
     const Vec3 tip = NodeFrames(p, r.x)[1].back().r_W;
     err[i] = (tip - shot.beams[1].tip_position_W).norm();
     std::printf("[elastic two-link N=%d] tip error %.3e, phi %.9f (shooting %.9f), %d it\n",
-                meshes[i], err[i], JointAngle(s, r.x), shot.joint_angles[0],
-                r.report.iterations);
+                meshes[i], err[i], JointAngle(s, r.x), shot.joint_angles[0], r.report.iterations);
   }
   const double order = std::log2(err[0] / err[1]);
   EXPECT_GE(order, 1.8);

@@ -7,7 +7,9 @@
 //   * Newton-like convergence: superlinear residual decrease, and an iteration count that does
 //     not grow with the number of elements.
 #include "solvers/methods/ceres_equilibrium.h"
-#include "solvers/methods/equilibrium_ceres_problem.h"
+
+#include <ceres/ceres.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,12 +17,10 @@
 #include <filesystem>
 #include <random>
 
-#include <ceres/ceres.h>
-#include <gtest/gtest.h>
-
 #include "models/energy_model.h"
 #include "models/scene/scene_reader.h"
 #include "solvers/measure/force_residual.h"
+#include "solvers/methods/equilibrium_ceres_problem.h"
 #include "tests/test_scenes.h"
 
 namespace jb {
@@ -101,15 +101,15 @@ TEST_P(EquilibriumSystemTest, JacobianMatchesCentralDifferencesOnTheManifold) {
       Retract(p, x, t * xi, &xp);
       Retract(p, x, -t * xi, &xm);
       const VecX R = EvaluateWithCeres(p, x).residual;
-      VecX fd = (EvaluateWithCeres(p, xp).residual - EvaluateWithCeres(p, xm).residual) /
-                (2 * t);
+      VecX fd = (EvaluateWithCeres(p, xp).residual - EvaluateWithCeres(p, xm).residual) / (2 * t);
       // The Jacobian is the exact tangent stiffness H (models/tangent_model.h), the symmetric
       // Hessian of the pull-back; the derivative of the rows along the retraction differs from
       // it by the connection term: H xi = D R xi + 1/2 R_q x xi_q on each rotation block.
       for (const Block& b : p.blocks())
         if (b.kind == BlockKind::kQuaternion)
           fd.segment<3>(b.tangent_offset) +=
-              0.5 * Vec3(R.segment<3>(b.tangent_offset)).cross(Vec3(xi.segment<3>(b.tangent_offset)));
+              0.5 *
+              Vec3(R.segment<3>(b.tangent_offset)).cross(Vec3(xi.segment<3>(b.tangent_offset)));
       const VecX an = J * d;
       EXPECT_LE((an - fd).norm(), 1e-6 * fd.norm()) << "seed " << seed << " trial " << trial;
     }
@@ -196,8 +196,8 @@ TEST(CeresEquilibrium, ExampleScenesAgreeWithCeresEnergy) {
 TEST(CeresEquilibrium, ActiveStopHoldsTheSlideOnTheBound) {
   Problem p(ReadSceneFile(std::string(JB_SOURCE_DIR) + "/data/scenes/prismatic_stop.yaml"));
   for (bool newton : {true, false}) {
-    const Solved s = Solve(p, CeresEquilibriumSolver(newton), Tolerance(AttainableTolerance(p)),
-                           p.x_ref());
+    const Solved s =
+        Solve(p, CeresEquilibriumSolver(newton), Tolerance(AttainableTolerance(p)), p.x_ref());
     std::printf("[prismatic stop, newton phase %d] %s\n  %s\n", int(newton),
                 s.report.BriefReport().c_str(), s.report.message.c_str());
     ASSERT_TRUE(s.report.converged()) << s.report.FullReport();
@@ -241,8 +241,8 @@ TEST(CeresEquilibrium, CeresTrustRegionAloneConvergesFromNearTheSolution) {
   Problem p(ReadSceneFile(std::string(JB_SOURCE_DIR) + "/data/scenes/two_link_pivot.yaml"));
   const Solved near = Solve(p, "ceres-equilibrium", Tolerance(1e-3));
   ASSERT_TRUE(near.report.converged());
-  const Solved s = Solve(p, CeresEquilibriumSolver(false),
-                         Tolerance(AttainableTolerance(p), true), near.x);
+  const Solved s =
+      Solve(p, CeresEquilibriumSolver(false), Tolerance(AttainableTolerance(p), true), near.x);
   std::printf("[two-link pivot, Ceres LM alone from residual %.1e] %s\n  residuals:%s\n",
               near.report.residual, s.report.BriefReport().c_str(), Trajectory(s.report).c_str());
   ASSERT_TRUE(s.report.converged()) << s.report.FullReport();
@@ -258,8 +258,8 @@ TEST(CeresEquilibrium, IterationCountIndependentOfTheMesh) {
     Problem p(scene, AssemblyOptions{n, 1.0, {}});
     const Solved s = Solve(p, "ceres-equilibrium", Tolerance(AttainableTolerance(p), true));
     std::printf("[two-link pivot N=%d] tolerance %.1e: %s\n  %s\n  residuals:%s\n", n,
-                AttainableTolerance(p), s.report.BriefReport().c_str(),
-                s.report.message.c_str(), Trajectory(s.report).c_str());
+                AttainableTolerance(p), s.report.BriefReport().c_str(), s.report.message.c_str(),
+                Trajectory(s.report).c_str());
     ASSERT_TRUE(s.report.converged()) << s.report.FullReport();
     // newton-rtr's globalisation (~50 steps, the trust region in a mesh-independent norm)
     // plus a few Newton steps.

@@ -19,8 +19,8 @@
 
 #include "models/energy_model.h"
 #include "solvers/measure/force_residual.h"
-#include "tests/test_scenes.h"
 #include "solvers/stops/slide_stops.h"
+#include "tests/test_scenes.h"
 
 namespace jb {
 namespace {
@@ -212,8 +212,10 @@ TEST_P(H1OnEveryJoint, ReachesTheNodesOfCeresEnergy) {
     const auto f = NodeFrames(p, r.x), f_ref = NodeFrames(p, ref.x);
     for (size_t b = 0; b < f.size(); ++b)
       for (size_t n = 0; n < f[b].size(); ++n) {
-        EXPECT_LT((f[b][n].r_W - f_ref[b][n].r_W).norm(), 1e-7) << integrator << " " << b << " " << n;
-        EXPECT_LT(f[b][n].q.angularDistance(f_ref[b][n].q), 1e-7) << integrator << " " << b << " " << n;
+        EXPECT_LT((f[b][n].r_W - f_ref[b][n].r_W).norm(), 1e-7)
+            << integrator << " " << b << " " << n;
+        EXPECT_LT(f[b][n].q.angularDistance(f_ref[b][n].q), 1e-7)
+            << integrator << " " << b << " " << n;
       }
   }
 }
@@ -224,20 +226,20 @@ INSTANTIATE_TEST_SUITE_P(Joints, H1OnEveryJoint, ::testing::ValuesIn(JointCases(
 // 2. The energy never increases over accepted steps, down to the residual 1e-8.
 TEST(GradientFlow, EnergyNeverIncreases) {
   for (const char* integrator : kIntegrators)
-  for (FlowMetric m : {FlowMetric::kL2, FlowMetric::kH1}) {
-    Problem p(TwoLinkPivot(4));
-    const Outcome r = SolveFlow(p, m, 1e-8, 200000, true, integrator);
-    ASSERT_TRUE(r.report.converged()) << Name(m);
-    const auto& e = r.report.energy_trajectory;
-    ASSERT_EQ(e.size(), static_cast<size_t>(r.report.iterations) + 1);
-    ASSERT_EQ(r.report.residual_trajectory.size(), e.size());
-    EXPECT_NEAR(e.front(), 0.0, 1e-15);  // J_0(x_ref) = 0, to the rounding of the offset
-    for (size_t k = 1; k < e.size(); ++k) ASSERT_LE(e[k], e[k - 1]) << Name(m) << " step " << k;
-    EXPECT_LT(e.back(), -0.9);
-    // The recorded energy is the evaluated J_0 up to its rounding (see Backtrack).
-    EXPECT_NEAR(e.back(), r.report.energy, 1e-13);
-    EXPECT_EQ(r.report.residual_trajectory.back(), r.report.residual);
-  }
+    for (FlowMetric m : {FlowMetric::kL2, FlowMetric::kH1}) {
+      Problem p(TwoLinkPivot(4));
+      const Outcome r = SolveFlow(p, m, 1e-8, 200000, true, integrator);
+      ASSERT_TRUE(r.report.converged()) << Name(m);
+      const auto& e = r.report.energy_trajectory;
+      ASSERT_EQ(e.size(), static_cast<size_t>(r.report.iterations) + 1);
+      ASSERT_EQ(r.report.residual_trajectory.size(), e.size());
+      EXPECT_NEAR(e.front(), 0.0, 1e-15);  // J_0(x_ref) = 0, to the rounding of the offset
+      for (size_t k = 1; k < e.size(); ++k) ASSERT_LE(e[k], e[k - 1]) << Name(m) << " step " << k;
+      EXPECT_LT(e.back(), -0.9);
+      // The recorded energy is the evaluated J_0 up to its rounding (see Backtrack).
+      EXPECT_NEAR(e.back(), r.report.energy, 1e-13);
+      EXPECT_EQ(r.report.residual_trajectory.back(), r.report.residual);
+    }
 }
 
 // 3. Slides stay inside [-B, B] at every iterate and end on the stop.
@@ -247,25 +249,26 @@ TEST(GradientFlow, SlideStaysWithinItsStopAndEndsOnIt) {
   const Outcome ref = Solve(p, *MakeSolver("ceres-energy"), 1e-10, 2000);
   ASSERT_TRUE(ref.report.converged());
   for (const char* integrator : kIntegrators)
-  for (FlowMetric m : {FlowMetric::kL2, FlowMetric::kH1}) {
-    GradientFlowSettings settings;
-    double worst = 0, largest_slide = 0;
-    int calls = 0;
-    settings.observer = [&](int, const VecX& x) {
-      ++calls;
-      worst = std::max(worst, BoundViolation(p, x));
-      largest_slide = std::max(largest_slide, x[slide.offset]);
-    };
-    const Outcome r = Solve(p, GradientFlowSolver(m, settings), 1e-8, 200000, false, integrator);
-    ASSERT_TRUE(r.report.converged()) << Name(m) << "\n" << r.report.FullReport();
-    EXPECT_EQ(calls, r.report.iterations + 1);
-    EXPECT_EQ(worst, 0.0) << Name(m);
-    EXPECT_EQ(r.report.bound_violation, 0.0);
-    EXPECT_NEAR(r.x[slide.offset], kStop, 1e-12) << Name(m);  // min(F.c / kappa, B) = B
-    EXPECT_LE(largest_slide, kStop);
-    EXPECT_TRUE(AtBound(slide, r.x[slide.offset]));
-    EXPECT_LT((NodeFrames(p, r.x)[1].back().r_W - NodeFrames(p, ref.x)[1].back().r_W).norm(), 1e-6);
-  }
+    for (FlowMetric m : {FlowMetric::kL2, FlowMetric::kH1}) {
+      GradientFlowSettings settings;
+      double worst = 0, largest_slide = 0;
+      int calls = 0;
+      settings.observer = [&](int, const VecX& x) {
+        ++calls;
+        worst = std::max(worst, BoundViolation(p, x));
+        largest_slide = std::max(largest_slide, x[slide.offset]);
+      };
+      const Outcome r = Solve(p, GradientFlowSolver(m, settings), 1e-8, 200000, false, integrator);
+      ASSERT_TRUE(r.report.converged()) << Name(m) << "\n" << r.report.FullReport();
+      EXPECT_EQ(calls, r.report.iterations + 1);
+      EXPECT_EQ(worst, 0.0) << Name(m);
+      EXPECT_EQ(r.report.bound_violation, 0.0);
+      EXPECT_NEAR(r.x[slide.offset], kStop, 1e-12) << Name(m);  // min(F.c / kappa, B) = B
+      EXPECT_LE(largest_slide, kStop);
+      EXPECT_TRUE(AtBound(slide, r.x[slide.offset]));
+      EXPECT_LT((NodeFrames(p, r.x)[1].back().r_W - NodeFrames(p, ref.x)[1].back().r_W).norm(),
+                1e-6);
+    }
 }
 
 // 4. Mesh independence of h1; l2 grows like 1/h^2. L2 is run at a looser tolerance (its count at
@@ -290,8 +293,8 @@ TEST(GradientFlow, H1IterationCountIsMeshIndependentL2IsNot) {
               std::log(double(h1_64) / h1_16) / std::log(4.0));
 }
 
-// 4b. The implicit integrator (solvers/methods/implicit_flow.h): the number of steps does not grow with
-// N for any metric, and the tail is Newton's (1 / tau = O(|dJ_0|)): quadratic.
+// 4b. The implicit integrator (solvers/methods/implicit_flow.h): the number of steps does not grow
+// with N for any metric, and the tail is Newton's (1 / tau = O(|dJ_0|)): quadratic.
 TEST(GradientFlow, ImplicitStepsAreMeshIndependentAndEndQuadratically) {
   for (FlowMetric m : kAllMetrics) {
     int counts[2];

@@ -61,8 +61,8 @@ TEST(NewtonRtr, StepsDoNotGrowWithSlendernessOrMesh) {
       VecX x_rtr = p.x_ref();
       const Report ref = NewtonRtrSolver().Solve(p, o, &x_rtr);
       ASSERT_TRUE(ref.converged()) << EA << " " << N << "\n" << ref.FullReport();
-      for (const char* name : {"newton-rtr", "ceres-equilibrium", "gradient-flow-h1",
-                               "gradient-flow-l2"}) {
+      for (const char* name :
+           {"newton-rtr", "ceres-equilibrium", "gradient-flow-h1", "gradient-flow-l2"}) {
         VecX x = p.x_ref();
         const Report r = MakeSolver(name)->Solve(p, o, &x);
         EXPECT_TRUE(r.converged()) << name << " EA " << EA << " N " << N << "\n" << r.FullReport();

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The shooting reference solver against independent closed forms (docs/design.md, analytic
 // cases and references).
-#include "bench/cases/elliptic.h"
 #include "bench/cases/reference/shooting.h"
 
 #include <gsl/gsl_errno.h>
@@ -12,6 +11,8 @@
 
 #include <cmath>
 #include <functional>
+
+#include "bench/cases/elliptic.h"
 
 namespace jb {
 namespace {
@@ -207,10 +208,9 @@ TEST(ShootingCylindrical, PivotAndSlideTogether) {
   const double kappa = 1.0, kappa_slide = 10.0, l2 = 1.0, stiff = 1e9;
   const Vec3 F(0.8, -1.5, 0);
   for (bool convected : {false, true}) {
-    const JointSpec joint =
-        JointSpec::Cylindrical(1, kappa, Vec3::UnitX(), kappa_slide,
-                               std::numeric_limits<double>::infinity(), PivotLaw::kCosine,
-                               convected);
+    const JointSpec joint = JointSpec::Cylindrical(1, kappa, Vec3::UnitX(), kappa_slide,
+                                                   std::numeric_limits<double>::infinity(),
+                                                   PivotLaw::kCosine, convected);
     const Scene scene = TwoLinks(joint, stiff, stiff, stiff, F);
     const ShootingResult res = SolveByShooting(scene, ShootingOptions{});
     ASSERT_TRUE(res.converged) << res.BriefReport();
@@ -275,9 +275,8 @@ TEST(ShootingPrismatic, PivotSupportConvectedVersusSpaceFixedAxis) {
   const double alpha = std::atan2(F.y(), F.x()), stretch = 1 + F.norm() / EA;
   const Vec3 along_F = F.normalized();
   for (bool convected : {true, false}) {
-    const JointSpec joint = JointSpec::Prismatic(Vec3::UnitX(), kappa,
-                                                 std::numeric_limits<double>::infinity(),
-                                                 convected);
+    const JointSpec joint = JointSpec::Prismatic(
+        Vec3::UnitX(), kappa, std::numeric_limits<double>::infinity(), convected);
     Scene scene = TwoLinks(joint, EA, 60.0, 5.0, F);
     scene.support.type = SupportType::kPivot;
     scene.support.axis_W = Vec3::UnitZ();
