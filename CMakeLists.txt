@@ -161,6 +161,10 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
   endif()
 endif()
 
+# The tree is formatted by .clang-format (tools/check-format.sh lists the files that are not).
+add_test(NAME format COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check-format.sh)
+set_tests_properties(format PROPERTIES TIMEOUT ${JB_TEST_TIMEOUT})
+
 if(JB_FUZZ)
   add_executable(jointbench_fuzz_scene tests/fuzz/scene_fuzzer.cc)
   target_link_libraries(jointbench_fuzz_scene PRIVATE jointbench_lib)

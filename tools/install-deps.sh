@@ -17,7 +17,7 @@
 set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libceres-dev libgsl-dev libgtest-dev
           libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev python3-matplotlib
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-vtk9)
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-vtk9 clang-format)
 slurm=0
 for arg in "$@"; do
   case "$arg" in
