@@ -82,7 +82,10 @@ SolverChoice ChooseSolver(const Scene& scene, const SolverFlags& f) {
       c.options.Set(name, value);
     }
   const std::vector<DeclaredOption> flags = DeclaredOptions(kCommandLineScope);
-  for (const auto& [name, text] : f.given) {
+  for (const auto& given : f.given) {
+    // Not a structured binding: clang before 16 cannot capture one in the lambda below.
+    const std::string& name = given.first;
+    const std::string& text = given.second;
     const auto d = std::find_if(flags.begin(), flags.end(),
                                 [&](const DeclaredOption& o) { return o.spec.name == name; });
     if (d == flags.end())
