@@ -154,8 +154,8 @@ def test_scene_is_immutable():
 # pipe read by the main thread: the solve cannot run more than a page of iteration lines ahead of
 # the main thread's reading, so it cannot end (it needs ~1800 iterations, and its cap is 1e5)
 # until the main thread, a second Python thread, has read five iteration lines (each read is
-# Python code that needs the GIL: a tick) and cancelled it with SIGINT. If the solve held the
-# GIL, the main thread could not run until the solve had returned: no tick while it runs, and
+# Python code that needs the GIL, counted as an event) and cancelled it with SIGINT. If the solve held the
+# GIL, the main thread could not run until the solve had returned: no read while it runs, and
 # the solve blocks on the full pipe (the parent's timeout then fails the test: 1 s is usual).
 GIL_CHILD = r"""
 import fcntl, json, os, signal, sys, threading
@@ -178,19 +178,19 @@ def solve():
         os.dup2(saved, 2)  # closes the pipe's write end: the reader sees its end
 worker = threading.Thread(target=solve)
 worker.start()
-ticks, text = 0, b""
+reads, text = 0, b""
 while text.count(b"  iteration ") < 5:
     chunk = os.read(r, 4096)
     if not chunk:
         break  # the solve ended by itself
-    ticks += 1
+    reads += 1
     text += chunk
 in_progress = "end" not in outcome  # read by this thread while the solve runs
 os.kill(os.getpid(), signal.SIGINT)  # the solve's handler: a cancel
 while os.read(r, 65536):
     pass
 worker.join()
-print(json.dumps({"ticks": ticks, "lines": text.count(b"  iteration "),
+print(json.dumps({"reads": reads, "lines": text.count(b"  iteration "),
                   "in_progress": in_progress, "end": outcome.get("end")}))
 """
 
@@ -206,7 +206,7 @@ def test_gil_is_released_during_a_solve():
     d = json.loads(p.stdout)
     # Five iteration lines read by the other thread while the solve ran, then its cancel ended
     # the solve: both threads ran Python code concurrently with the solve.
-    assert d["lines"] >= 5 and d["ticks"] >= 1, d
+    assert d["lines"] >= 5 and d["reads"] >= 1, d
     assert d["in_progress"] and d["end"] == "interrupted", d
 
 
