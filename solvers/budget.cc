@@ -59,6 +59,13 @@ StopReason Budget::Check(int iterations) const {
   return StopReason::kNone;
 }
 
+bool Budget::Stop(int iterations, Report* report) const {
+  const StopReason cap = Check(iterations);
+  if (cap == StopReason::kNone) return false;
+  report->status = ToStatus(cap);
+  return true;
+}
+
 double Budget::seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }

@@ -46,6 +46,8 @@ class Budget {
   // kMaxIterations when `iterations` (done so far in the whole solve) has reached the cap,
   // kMaxTime when the time has, kInterrupted on a cancel request, kNone otherwise.
   StopReason Check(int iterations) const;
+  // Check, with the solver status of a cap written into *report: true when the loop must stop.
+  bool Stop(int iterations, Report* report) const;
   double seconds() const;
   // What remains for a nested solver with caps of its own (Ceres): never negative.
   double seconds_left() const;

@@ -159,10 +159,7 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
     const bool probe = stops && pass == 0 && options.max_iterations > kStopProbeIterations;
     co.max_num_iterations = probe ? kStopProbeIterations : budget.iterations_left(iterations);
     co.max_solver_time_in_seconds = budget.seconds_left();
-    if (const StopReason cap = budget.Check(iterations); cap != StopReason::kNone) {
-      report->status = ToStatus(cap);
-      break;
-    }
+    if (budget.Stop(iterations, report)) break;
     ceres::Solver::Summary summary;
     ceres::Solve(co, &cp, &summary);
     FillFromCeresSummary(summary, report);

@@ -187,10 +187,7 @@ void RunExplicitFlow(const Problem& problem, FlowMetric metric, const SolverOpti
   int iteration = 0;
   report->status = SolverStatus::kConverged;
   while (residual > options.tolerance) {
-    if (const StopReason cap = budget.Check(iteration); cap != StopReason::kNone) {
-      report->status = ToStatus(cap);
-      break;
-    }
+    if (budget.Stop(iteration, report)) break;
     const double gd = Direction(problem, *x, &ws);
     if (!(gd > 0) || !std::isfinite(gd)) {
       report->status = SolverStatus::kFailed;

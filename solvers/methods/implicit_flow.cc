@@ -86,10 +86,7 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
   int iteration = 0;
   report->status = SolverStatus::kConverged;
   while (residual > options.tolerance) {
-    if (const StopReason cap = budget.Check(iteration); cap != StopReason::kNone) {
-      report->status = ToStatus(cap);
-      break;
-    }
+    if (budget.Stop(iteration, report)) break;
     if (!(inv_tau < kLargestInverseStep)) {
       AtFloor("step underflow at residual", residual, report);
       break;
