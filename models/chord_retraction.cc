@@ -143,10 +143,10 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
       const int tq = blocks[pl.QuaternionBlock(last)].tangent_offset;
       const auto& cb = p.joint_layout(static_cast<int>(b) - 1).coord_blocks;
       const JointModel& joint = p.joint(static_cast<int>(b) - 1);
-      double coords[2] = {0, 0}, r_new[3];
-      for (size_t i = 0; i < cb.size(); ++i) coords[i] = (*x_out)[blocks[cb[i]].offset];
+      double coords[kMaxJointAmbient], r_new[3];
+      JointCoordinates(p, static_cast<int>(b) - 1, *x_out, coords);
       joint.ChildFrame(x_out->data() + jr, x_out->data() + jq, coords, r_new, q0_new);
-      JetD rP[3], qP[4], cJ[2], rC[3], qC[4];
+      JetD rP[3], qP[4], cJ[kMaxJointAmbient], rC[3], qC[4];
       double dq[4];
       QuatRate(xi.data() + tq, x.data() + jq, dq);
       for (int i = 0; i < 3; ++i) {
@@ -157,11 +157,12 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
         qP[i] = JetD(x[jq + i]);
         qP[i].v[0] = dq[i];
       }
-      for (int i = 0; i < 2; ++i) cJ[i] = JetD(0.0);
-      for (size_t i = 0; i < cb.size(); ++i) {
-        cJ[i] = JetD(x[blocks[cb[i]].offset]);
-        cJ[i].v[0] = xi[blocks[cb[i]].tangent_offset];
-      }
+      double c_old[kMaxJointAmbient], dxi[kMaxJointTangent];
+      JointCoordinates(p, static_cast<int>(b) - 1, x, c_old);
+      for (size_t i = 0, t = 0; i < cb.size(); ++i)
+        for (int c = 0; c < blocks[cb[i]].tangent_size; ++c)
+          dxi[t++] = xi[blocks[cb[i]].tangent_offset + c];
+      SeedCoordinates(joint, c_old, dxi, cJ);
       joint.ChildFrame(rP, qP, cJ, rC, qC);
       const Vec3 r0 = old_frames[b][0].r_W;
       for (int i = 0; i < 3; ++i) start_shift[i] = (r_new[i] - r0[i]) - rC[i].v[0];

@@ -9,6 +9,27 @@
 namespace jb {
 namespace {
 
+// A joint's coordinates at the reference state: scalars 0, rotations the identity.
+void ReferenceCoordinates(const JointModel& joint, double* coords) {
+  for (int i = 0; i < joint.NumCoordinates(); ++i) {
+    const int n = AmbientSize(joint.Kind(i));
+    for (int c = 0; c < n; ++c) coords[c] = c == 0 && n == 4 ? 1.0 : 0.0;
+    coords += n;
+  }
+}
+
+BlockKind CoordinateBlockKind(CoordinateKind k) {
+  switch (k) {
+    case CoordinateKind::kAngle:
+      return BlockKind::kAngle;
+    case CoordinateKind::kSlide:
+      return BlockKind::kSlide;
+    case CoordinateKind::kRotation:
+      return BlockKind::kQuaternion;
+  }
+  return BlockKind::kAngle;
+}
+
 Block MakeBlock(BlockKind kind, int& offset, int& tangent_offset) {
   Block b;
   b.kind = kind;
@@ -89,10 +110,16 @@ void Problem::BuildReference() {
       const Vec3 rP = parent.r_ref.back();
       const Quat qP = parent.q_ref.back();
       joints_.push_back(MakeJointModel(scene_.joints[b - 1], qP, bs.rotation));
-      const std::vector<double> zero(joints_.back()->NumCoordinates(), 0.0);
-      double qPa[4], qC[4];
+      const JointModel& joint = *joints_.back();
+      if (joint.TangentSize() > kMaxJointTangent || joint.AmbientSize() > kMaxJointAmbient)
+        throw std::invalid_argument(
+            "joint " + std::to_string(b - 1) + " (" + scene_.joints[b - 1].type + ") has " +
+            std::to_string(joint.TangentSize()) + " tangent coordinates; at most " +
+            std::to_string(kMaxJointTangent) + " are supported");
+      double zero[kMaxJointAmbient], qPa[4], qC[4];
+      ReferenceCoordinates(joint, zero);
       PutQuat(qP, qPa);
-      joints_.back()->ChildFrame(rP.data(), qPa, zero.data(), r.data(), qC);
+      joint.ChildFrame(rP.data(), qPa, zero, r.data(), qC);
       q = GetQuat(qC);
     }
     bl.r_ref.assign(1, r);
@@ -135,10 +162,11 @@ void Problem::AddBlocks() {
       jl.parent = static_cast<int>(b) - 1;
       const JointModel& joint = *joints_[b - 1];
       for (int i = 0; i < joint.NumCoordinates(); ++i) {
-        const bool angle = joint.Kind(i) == CoordinateKind::kAngle;
-        Block blk = MakeBlock(angle ? BlockKind::kAngle : BlockKind::kSlide, offset, tangent);
-        blk.lower = joint.LowerBound(i);
-        blk.upper = joint.UpperBound(i);
+        Block blk = MakeBlock(CoordinateBlockKind(joint.Kind(i)), offset, tangent);
+        if (blk.kind != BlockKind::kQuaternion) {
+          blk.lower = joint.LowerBound(i);
+          blk.upper = joint.UpperBound(i);
+        }
         jl.coord_blocks.push_back(static_cast<int>(blocks_.size()));
         blocks_.push_back(blk);
       }
@@ -153,6 +181,9 @@ void Problem::AddBlocks() {
   }
   x_ref_ = VecX::Zero(offset);
   tangent_size_ = tangent;
+  for (const JointLayout& jl : joint_layout_)  // rotation coordinates at the identity
+    for (int blk : jl.coord_blocks)
+      if (blocks_[blk].kind == BlockKind::kQuaternion) x_ref_[blocks_[blk].offset] = 1.0;
   for (const BeamLayout& bl : beams_) {
     for (int n = 1; n <= bl.elements; ++n) {
       x_ref_.segment<3>(blocks_[bl.PositionBlock(n)].offset) = bl.r_ref[n];
@@ -294,9 +325,8 @@ void NodeFrames(const Problem& problem, const VecX& x,
       const NodeFrame& p = frames[b - 1].back();
       double qP[4];
       PutQuat(p.q, qP);
-      double coords[2] = {0, 0};
-      const auto& cb = problem.joint_layout(static_cast<int>(b) - 1).coord_blocks;
-      for (size_t i = 0; i < cb.size(); ++i) coords[i] = x[blocks[cb[i]].offset];
+      double coords[kMaxJointAmbient];
+      JointCoordinates(problem, static_cast<int>(b) - 1, x, coords);
       problem.joint(static_cast<int>(b) - 1).ChildFrame(p.r_W.data(), qP, coords, r, q);
     }
     f0.r_W = Vec3(r[0], r[1], r[2]);
@@ -309,6 +339,17 @@ void NodeFrames(const Problem& problem, const VecX& x,
       frames[b].push_back(f);
     }
   }
+}
+
+void JointCoordinates(const Problem& problem, int k, const double* x, double* coords) {
+  const double* p[kMaxJointAmbient];
+  const auto& cb = problem.joint_layout(k).coord_blocks;
+  for (size_t i = 0; i < cb.size(); ++i) p[i] = x + problem.blocks()[cb[i]].offset;
+  GatherCoordinates(problem.joint(k), p, coords);
+}
+
+void JointCoordinates(const Problem& problem, int k, const VecX& x, double* coords) {
+  JointCoordinates(problem, k, x.data(), coords);
 }
 
 void Retract(const Problem& problem, const VecX& x, const VecX& xi, VecX* x_out) {

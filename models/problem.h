@@ -5,8 +5,10 @@
 //
 // Unknowns x (ambient coordinates), as parameter blocks:
 //   per beam, nodes 1..N: position r_W (3) and unit quaternion q (4, w x y z) of R_WB;
-//   per pivot support: the angle phi_0 (1); per joint: the coordinates its JointModel declares
-//   (NumCoordinates, Kind, bounds; the built-ins: angle, then slide).
+//   per pivot support: the angle phi_0 (1); per joint: the coordinate blocks its JointModel
+//   declares (NumCoordinates, Kind, bounds): angle and slide blocks (1), rotation blocks as
+//   quaternion blocks (4, at the identity in the reference state; tangent omega in the
+//   parent's end frame, q <- exp(omega) q as for the nodes).
 // Node 0 of the first beam is the support's frame; node 0 of a later beam is the child frame of
 // its joint. Tangent coordinates: dr (3), spatial rotation vector omega (3) with
 // q <- exp(omega) q, and the scalars.
@@ -156,6 +158,11 @@ struct NodeFrame {
 std::vector<std::vector<NodeFrame>> NodeFrames(const Problem& problem, const VecX& x);
 // The same into *frames, reusing its storage (no allocation once it has the sizes).
 void NodeFrames(const Problem& problem, const VecX& x, std::vector<std::vector<NodeFrame>>* frames);
+
+// The ambient coordinates of joint k at x (JointModel's `coords`: its blocks' values in order,
+// rotation quaternions normalised), into coords[0 .. joint(k).AmbientSize()).
+void JointCoordinates(const Problem& problem, int k, const VecX& x, double* coords);
+void JointCoordinates(const Problem& problem, int k, const double* x, double* coords);
 
 // Retraction on the product manifold: x <- x (+) xi (positions and scalars add; quaternions
 // q <- exp(omega) q, renormalised).

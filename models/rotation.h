@@ -136,4 +136,47 @@ inline void QuatHalf(const T* q, T* half) {
   QuatNormalize(h, half);
 }
 
+// Rotation vector of a unit quaternion without the shortest-rotation flip of QuatLog: the angle
+// 2 atan2(|v|, w) lies in [0, 2 pi), so q and -q (one rotation) give vectors a turn apart. It is
+// continuous on the unit sphere except at q = -1: the accumulated rotation of a joint whose
+// quaternion starts at the identity and moves continuously.
+template <typename T>
+inline void QuatLogUnwrapped(const T* q, T* theta) {
+  using std::atan2;
+  using std::sqrt;
+  const T s2 = q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  T factor;  // angle / |v|
+  if (s2 < T(kSmallAngleThreshold * kSmallAngleThreshold) && q[0] > T(0)) {
+    factor = T(2) / q[0] * (T(1) - s2 / (T(3) * q[0] * q[0]));
+  } else {
+    const T s = sqrt(s2);
+    factor = T(2) * atan2(s, q[0]) / s;
+  }
+  for (int i = 0; i < 3; ++i) theta[i] = factor * q[i + 1];
+}
+
+// out = J_l(theta)^{-T} g, with J_l^{-1}(theta) = I - hat(theta)/2 + c(t) hat(theta)^2,
+// c(t) = 1/t^2 - (1 + cos t) / (2 t sin t), t = |theta|: the left Jacobian of SO(3),
+// log(exp(omega) exp(theta)) = theta + J_l^{-1}(theta) omega + O(omega^2). Hence, for a function
+// f of theta = log q, g = grad_theta f gives grad_omega f = J_l^{-T} g under q <- exp(omega) q.
+// Series c = 1/12 + t^2/720 + t^4/30240 below t = 1e-2 (truncation below 1e-17 relative).
+template <typename T>
+inline void LeftJacobianInverseTranspose(const T* theta, const T* g, T* out) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T t2 = Dot3(theta, theta);
+  T c;
+  if (t2 < T(1e-4)) {
+    c = T(1.0 / 12) + t2 / T(720) + t2 * t2 / T(30240);
+  } else {
+    const T t = sqrt(t2);
+    c = T(1) / t2 - (T(1) + cos(t)) / (T(2) * t * sin(t));
+  }
+  T a[3], b[3];
+  Cross(theta, g, a);
+  Cross(theta, a, b);
+  for (int i = 0; i < 3; ++i) out[i] = g[i] + T(0.5) * a[i] + c * b[i];
+}
+
 }  // namespace jb

@@ -11,8 +11,8 @@
 namespace jb {
 namespace {
 
-// The largest term reads r_N, q_N, phi, delta, r_1, q_1: 14 tangent coordinates.
-constexpr int kMaxTermTangent = 14;
+// The largest term reads r_N, q_N, the joint's coordinates, r_1, q_1.
+constexpr int kMaxTermTangent = 12 + kMaxJointTangent;
 constexpr int kElementTangent = 12;
 static_assert(kMaxTermTangent <= kJetStride, "boundary terms use the joints' JetD");
 
@@ -27,9 +27,9 @@ T BoundaryGradient(const Problem& problem, const Term& term, T const* const* p, 
   }
   if (term.kind == TermKind::kJoint) {
     const JointModel& j = problem.joint(term.joint);
-    T qP[4], coords[2] = {T(0), T(0)};
+    T qP[4], coords[kMaxJointAmbient];
     QuatNormalize(p[0], qP);
-    for (int i = 0; i < j.NumCoordinates(); ++i) coords[i] = p[1 + i][0];
+    GatherCoordinates(j, p + 1, coords);
     return j.PotentialGradient(qP, coords, term.load, g, g + 3);
   }
   T r0[3], q0[4], g12[kElementTangent];
@@ -47,15 +47,15 @@ T BoundaryGradient(const Problem& problem, const Term& term, T const* const* p, 
     return e;
   }
   const JointModel& j = problem.joint(term.joint);  // the joint's child frame
-  const int nc = j.NumCoordinates();
-  T qP[4], coords[2] = {T(0), T(0)};
+  const int nc = j.NumCoordinates(), nt = j.TangentSize();
+  T qP[4], coords[kMaxJointAmbient];
   QuatNormalize(p[1], qP);
-  for (int i = 0; i < nc; ++i) coords[i] = p[2 + i][0];
+  GatherCoordinates(j, p + 2, coords);
   j.ChildFrame(p[0], qP, coords, r0, q0);
   const T e = ElementGradient(term.data, r0, q0, p[2 + nc], p[3 + nc], g12);
   for (int i = 0; i < 3; ++i) g[i] = g12[i];
   j.PullBack(qP, coords, g12, g12 + 3, g + 3, g + 6);
-  for (int i = 0; i < 6; ++i) g[6 + nc + i] = g12[6 + i];
+  for (int i = 0; i < 6; ++i) g[6 + nt + i] = g12[6 + i];
   return e;
 }
 

@@ -40,9 +40,9 @@ struct BoundaryTerm {
       return;
     }
     const JointModel& j = problem->joint(term->joint);
-    T qP[4], coords[2] = {T(0), T(0)};
+    T qP[4], coords[kMaxJointAmbient];
     QuatNormalize(p[1], qP);
-    for (int i = 0; i < j.NumCoordinates(); ++i) coords[i] = p[2 + i][0];
+    GatherCoordinates(j, p + 2, coords);
     j.ChildFrame(p[0], qP, coords, r0, q0);
     *next = 2 + j.NumCoordinates();
   }
@@ -65,9 +65,9 @@ struct BoundaryTerm {
       return true;
     }
     const JointModel& j = problem->joint(term->joint);
-    T qP[4], coords[2] = {T(0), T(0)};
+    T qP[4], coords[kMaxJointAmbient];
     QuatNormalize(p[0], qP);
-    for (int i = 0; i < j.NumCoordinates(); ++i) coords[i] = p[1 + i][0];
+    GatherCoordinates(j, p + 1, coords);
     if (form == Form::kPotential)
       out[0] = j.Potential(qP, coords, term->load);
     else

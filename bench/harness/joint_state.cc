@@ -11,16 +11,16 @@ JointState JointStateAt(const Problem& problem, const VecX& x, int k) {
   const JointLayout& layout = problem.joint_layout(k);
   JointState s;
   s.type = problem.scene().joints[k].type;
-  std::vector<double> coords;
-  for (int i = 0; i < j.NumCoordinates(); ++i) {
-    const Block& b = problem.blocks()[layout.coord_blocks[i]];
-    const double v = x[b.offset];
-    const std::string name = j.CoordinateName(i);
-    coords.push_back(v);
-    s.values.emplace_back(name, v);
-    if (name == "angle") s.angle = v;
-    if (name == "slide") s.slide = v;
-    s.at_bound = s.at_bound || AtBound(b, v);
+  double coords[kMaxJointAmbient];
+  JointCoordinates(problem, k, x, coords);
+  for (const NamedValue& v : j.State(coords)) {
+    s.values.emplace_back(v.name, v.value);
+    if (v.name == "angle") s.angle = v.value;
+    if (v.name == "slide") s.slide = v.value;
+  }
+  for (int blk : layout.coord_blocks) {
+    const Block& b = problem.blocks()[blk];
+    s.at_bound = s.at_bound || AtBound(b, x[b.offset]);
   }
   if (const JointType* t = FindJointType(s.type)) s.draw_kind = t->draw_kind;
   const BeamLayout& parent = problem.beams()[layout.parent];
@@ -28,7 +28,7 @@ JointState JointStateAt(const Problem& problem, const VecX& x, int k) {
   const Quat qn =
       Quat(x[qb.offset], x[qb.offset + 1], x[qb.offset + 2], x[qb.offset + 3]).normalized();
   const double q_P[4] = {qn.w(), qn.x(), qn.y(), qn.z()};
-  s.draw_axes = j.DrawAxes(q_P, coords.data());
+  s.draw_axes = j.DrawAxes(q_P, coords);
   return s;
 }
 

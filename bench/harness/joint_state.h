@@ -16,7 +16,7 @@ namespace jb {
 struct JointState {
   std::string type;  // the scene's joint type
   // The joint's own state: its coordinates by name (pivot: angle; prismatic: slide; cylindrical:
-  // angle, slide; universal: angle1, angle2).
+  // angle, slide; universal: angle1, angle2; spherical: rotation_1..3), JointModel::State.
   std::vector<std::pair<std::string, double>> values;
   // The output contract's values: those named `angle` and `slide`, 0 without one.
   double angle = 0, slide = 0;

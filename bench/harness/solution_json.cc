@@ -41,8 +41,11 @@ nlohmann::json ExtrapolationToJson(const ExtrapolationResult& r) {
                       {{"position", Vec(b.tip_position)},
                        {"directors", {Vec(D.col(0)), Vec(D.col(1)), Vec(D.col(2))}}}}});
   }
-  for (const ExtrapolatedJoint& j : r.joints)
-    joints.push_back({{"angle", j.angle}, {"slide", j.slide}});
+  for (const ExtrapolatedJoint& j : r.joints) {
+    nlohmann::json o = {{"angle", j.angle}, {"slide", j.slide}};
+    for (const NamedValue& v : j.values) o[v.name] = v.value;
+    joints.push_back(o);
+  }
   return {{"beams", beams}, {"joints", joints}, {"error_estimate", r.error_estimate}};
 }
 

@@ -15,6 +15,7 @@ struct Cell {
   int kind = 0, beam = 0;
   Vec3 strain = Vec3::Zero(), curvature = Vec3::Zero(), force = Vec3::Zero(), moment = Vec3::Zero();
   double angle = 0, slide = 0;
+  Vec3 rotation = Vec3::Zero();  // joints: the relative turn, a world rotation vector
   int at_bound = 0;
 };
 
@@ -79,6 +80,15 @@ std::string ShapeVtp(const Problem& problem, const VecX& x) {
     c.angle = s.angle;
     c.slide = s.slide;
     c.at_bound = s.at_bound;
+    // The child's start frame relative to the parent's end frame, against the reference, in
+    // world components: R_P (R_rel R_rel,ref^T) R_P^T with R_rel = R_P^T R_C (any joint type).
+    const BeamLayout& pl = problem.beams()[child - 1];
+    const Quat qP = frames[child - 1].back().q, qP0 = pl.q_ref.back();
+    const Quat qC0 = problem.beams()[child].q_ref.front();
+    const Quat turn =
+        qP * ((qP.conjugate() * f.q) * (qP0.conjugate() * qC0).conjugate()) * qP.conjugate();
+    const Eigen::AngleAxisd aa(turn.normalized());
+    c.rotation = aa.angle() * aa.axis();
     cells.push_back(c);
   }
   std::vector<std::pair<int, int>> lines;
@@ -137,7 +147,8 @@ std::string ShapeVtp(const Problem& problem, const VecX& x) {
   Array(os, "Int32", "node", 1, node_of_point);
   Array(os, "Float64", "s", 1, arc);
   os << "      </PointData>\n      <CellData>\n";
-  std::vector<double> kind, beam, strain, curvature, force, moment, angle, slide, at_bound;
+  std::vector<double> kind, beam, strain, curvature, force, moment, angle, slide, rotation,
+      at_bound;
   for (const Cell& c : cells) {
     kind.push_back(c.kind);
     beam.push_back(c.beam);
@@ -146,6 +157,7 @@ std::string ShapeVtp(const Problem& problem, const VecX& x) {
       curvature.push_back(c.curvature[i]);
       force.push_back(c.force[i]);
       moment.push_back(c.moment[i]);
+      rotation.push_back(c.rotation[i]);
     }
     angle.push_back(c.angle);
     slide.push_back(c.slide);
@@ -159,6 +171,7 @@ std::string ShapeVtp(const Problem& problem, const VecX& x) {
   Array(os, "Float64", "moment", 3, moment);
   Array(os, "Float64", "joint_angle", 1, angle);
   Array(os, "Float64", "joint_slide", 1, slide);
+  Array(os, "Float64", "joint_rotation", 3, rotation);
   Array(os, "Int32", "joint_at_bound", 1, at_bound);
   os << "      </CellData>\n";
   std::vector<double> vconn, voff, lconn, loff;

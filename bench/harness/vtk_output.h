@@ -18,6 +18,8 @@
 //           conjugate of the chord, n = R_e C (v - e3) for the midpoint rule, R_e = R_n exp(h
 //           kappa / 2), and n = R_n T(h kappa)^-T C (v - e3) for the helicoidal kinematics),
 //           moment (m = R_e D (kappa - u0), spatial, F L), joint_angle (rad), joint_slide (L),
+//           joint_rotation (the turn of the child's start frame relative to the parent's end
+//           frame against the reference, a world rotation vector, rad: any joint type),
 //           joint_at_bound (1 on the stop);
 //           fields that do not apply to a cell are 0.
 #pragma once

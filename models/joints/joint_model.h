@@ -4,9 +4,18 @@
 // construction, never by penalty.
 //
 // Contract of an implementation:
-//   * NumCoordinates() in {0, 1, 2}; coordinate kinds, names and box bounds (slides:
-//     -B <= delta <= B). These declare the joint's unknowns: Problem builds its coordinate blocks
-//     from them alone (models/problem.cc), and outputs name its state after them.
+//   * NumCoordinates(): the number of coordinate blocks; each block's kind, name and box bounds
+//     (slides: -B <= delta <= B; bounds apply to the scalar kinds only). These declare the
+//     joint's unknowns: Problem builds its coordinate blocks from them alone
+//     (models/problem.cc), and outputs name its state after them (State). A block is
+//       angle, slide: one scalar (ambient 1, tangent 1), additive;
+//       rotation:     a unit quaternion q_J = (w, x, y, z) of a rotation relative to the parent's
+//                     end frame (ambient 4, tangent 3): q_J <- exp(omega) q_J with omega in the
+//                     parent's end frame's components, the nodes' retraction (models/problem.h);
+//                     its identity is the reference state.
+//     The coordinates `coords` below are the blocks' ambient values one after the other (a
+//     rotation's quaternion of unit norm); gradients g_coords are in tangent coordinates, block
+//     after block. At most kMaxJointTangent tangent coordinates in all.
 //   * ChildFrame: the child's start frame (r_C, q_C) from the parent's end frame (r_P, q_P) and
 //     the coordinates; at coordinates 0 and the parent's reference frame it is the child's
 //     reference frame.
@@ -32,6 +41,7 @@
 
 #include <ceres/jet.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,7 +50,27 @@
 
 namespace jb {
 
-enum class CoordinateKind { kAngle, kSlide };
+enum class CoordinateKind { kAngle, kSlide, kRotation };
+
+// Ambient and tangent sizes of a coordinate block.
+inline constexpr int AmbientSize(CoordinateKind k) {
+  return k == CoordinateKind::kRotation ? 4 : 1;
+}
+inline constexpr int TangentSize(CoordinateKind k) {
+  return k == CoordinateKind::kRotation ? 3 : 1;
+}
+
+// Bounds of a joint's coordinates: the term of a child's first element reads the parent's last
+// node (6 tangent coordinates), the joint's and the child's first node (6) in one JetD.
+inline constexpr int kMaxJointTangent = 4;
+inline constexpr int kMaxJointAmbient = 8;
+
+// One named scalar of a joint's state (the solve JSON's joints[k] keys, runs.csv, VTK, Python).
+struct NamedValue {
+  std::string name;
+  double value = 0;
+  bool length = false;  // a length (a slide, L), else an angle (rad)
+};
 
 // Stride of the dynamic automatic differentiation of the terms that involve joints.
 inline constexpr int kJetStride = 16;
@@ -57,8 +87,16 @@ class JointModel {
   virtual ~JointModel() = default;
   virtual int NumCoordinates() const = 0;
   virtual CoordinateKind Kind(int i) const = 0;
-  // The coordinate's name in outputs ("angle", "slide"; the solve JSON's joints[k] keys).
+  // The coordinate's name in outputs ("angle", "slide", "rotation").
   virtual std::string CoordinateName(int i) const = 0;
+  // Totals over the blocks.
+  int AmbientSize() const;
+  int TangentSize() const;
+  // The state as named scalars, from the ambient coordinates: by default a scalar block is its
+  // value under CoordinateName, a rotation block the rotation vector theta = log q_J in the
+  // parent's end frame (|theta| < 2 pi, accumulated: q_J and -q_J differ by a turn) as
+  // NAME_1, NAME_2, NAME_3.
+  virtual std::vector<NamedValue> State(const double* coords) const;
   virtual double LowerBound(int i) const = 0;
   virtual double UpperBound(int i) const = 0;
 
@@ -148,5 +186,29 @@ class JointModelT : public JointModel {
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
 };
+
+// Coordinates moving along a tangent direction: out[i].a = coords[i] and out[i].v[0] the
+// first-order change of the ambient coordinates along dxi (tangent coordinates, block after
+// block): dxi on a scalar, [0, omega/2] q_J on a rotation (d/dt exp(t omega) q_J).
+void SeedCoordinates(const JointModel& joint, const double* coords, const double* dxi, JetD* out);
+
+// The ambient coordinates of `joint` from its blocks' values p[0], p[1], ... (one pointer per
+// block, as a term's parameter blocks), rotation quaternions normalised.
+template <typename T>
+void GatherCoordinates(const JointModel& joint, T const* const* p, T* coords) {
+  int a = 0;
+  for (int i = 0; i < joint.NumCoordinates(); ++i) {
+    const CoordinateKind k = joint.Kind(i);
+    if (k == CoordinateKind::kRotation) {
+      using std::sqrt;
+      const T n =
+          sqrt(p[i][0] * p[i][0] + p[i][1] * p[i][1] + p[i][2] * p[i][2] + p[i][3] * p[i][3]);
+      for (int c = 0; c < 4; ++c) coords[a + c] = p[i][c] / n;
+    } else {
+      coords[a] = p[i][0];
+    }
+    a += AmbientSize(k);
+  }
+}
 
 }  // namespace jb

@@ -77,7 +77,9 @@ std::string Canonical(const JointKey& key, JointValue* v) {
       return v->Is<bool>() ? "" : expected;
     case KeyKind::kNumbers: {
       std::vector<double> xs;
-      if (v->Is<std::vector<double>>())
+      if (key.broadcast && (v->Is<double>() || v->Is<int>()))
+        xs.assign(key.size, v->Is<double>() ? v->As<double>() : v->As<int>());
+      else if (v->Is<std::vector<double>>())
         xs = v->As<std::vector<double>>();
       else if (v->Is<std::vector<int>>())
         for (int i : v->As<std::vector<int>>()) xs.push_back(i);
@@ -237,6 +239,12 @@ JointKey JointKey::Default(JointValue v, std::string text) const {
   return k;
 }
 
+JointKey JointKey::OrOne() const {
+  JointKey k = *this;
+  k.broadcast = true;
+  return k;
+}
+
 JointKey NumberKey(std::string name, std::string expected, std::string doc) {
   JointKey k;
   k.name = std::move(name);
@@ -310,7 +318,8 @@ std::string KeyTypeText(const JointKey& k) {
     case KeyKind::kBool:
       return "true | false";
     case KeyKind::kNumbers:
-      return "list of " + size + " numbers, each" + RangeText(k);
+      return (k.broadcast ? "number, or list of " : "list of ") + size + " numbers, each" +
+             RangeText(k);
     case KeyKind::kDirectorPair:
       return "pair [i, j] of director indices 1..3, i != j";
     case KeyKind::kChoices:

@@ -41,7 +41,7 @@ enum class KeyKind {
   kUnitVector,    // a non-zero 3-vector, normalised
   kChoice,        // one word of `choices`
   kBool,          // true | false
-  kNumbers,       // a list of `size` numbers, each in the range
+  kNumbers,       // a list of `size` numbers, each in the range (or one for all: broadcast)
   kDirectorPair,  // [i, j], two different director indices
   kChoices,       // one word of `choices` for all `size` items, or a list of `size` of them
 };
@@ -58,10 +58,12 @@ struct JointKey {
   bool min_exclusive = false;
   std::vector<std::string> choices;  // kChoice, kChoices
   int size = 0;                      // kNumbers, kChoices
+  bool broadcast = false;            // kNumbers: one number stands for all `size` items
 
   JointKey Above(double m) const;                               // numbers > m
   JointKey AtLeast(double m) const;                             // numbers >= m
   JointKey Default(JointValue v, std::string text = "") const;  // optional, with this default
+  JointKey OrOne() const;  // kNumbers: a single number is taken for every item
   bool Accepts(double x) const { return min_exclusive ? x > min : x >= min; }
 };
 

@@ -10,6 +10,7 @@
   X(PrismaticJointType)   \
   X(CylindricalJointType) \
   X(UniversalJointType)   \
+  X(SphericalJointType)   \
   // one line per type, above
 
 namespace jb {

@@ -289,6 +289,8 @@ JointValue ReadJointValue(const Field& f, const JointKey& key) {
       return Bool(f);
     case KeyKind::kNumbers: {
       std::vector<double> xs;
+      if (key.broadcast && f.node.IsScalar())
+        return std::vector<double>(key.size, KeyNumber(f, key));
       for (const Field& item : KeyItems(f, key)) xs.push_back(KeyNumber(item, key));
       return xs;
     }

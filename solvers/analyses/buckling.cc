@@ -317,8 +317,9 @@ nlohmann::json BucklingToJson(const Scene& scene, const BucklingOptions& options
   nlohmann::json joints = nlohmann::json::array();
   for (int k = 0; k < p.num_joints(); ++k) {
     nlohmann::json c = nlohmann::json::array();
-    for (int blk : p.joint_layout(k).coord_blocks)
-      c.push_back(r.mode_tangent[p.blocks()[blk].tangent_offset]);
+    for (int blk : p.joint_layout(k).coord_blocks)  // every tangent coordinate
+      for (int i = 0; i < p.blocks()[blk].tangent_size; ++i)
+        c.push_back(r.mode_tangent[p.blocks()[blk].tangent_offset + i]);
     joints.push_back(c);
   }
   j["mode"] = {{"beams", beams},

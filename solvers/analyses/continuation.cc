@@ -9,6 +9,23 @@
 namespace jb {
 namespace {
 
+// Per joint, the path's columns: the contract's angle and slide (0 when the joint has none),
+// then the joint's other named state values (JointModel::State), in its order.
+std::vector<NamedValue> PathJointValues(const Problem& p, const VecX& x, int k) {
+  double coords[kMaxJointAmbient];
+  JointCoordinates(p, k, x, coords);
+  std::vector<NamedValue> out = {{"angle", 0}, {"slide", 0, true}};
+  for (const NamedValue& v : p.joint(k).State(coords)) {
+    if (v.name == "angle")
+      out[0].value = v.value;
+    else if (v.name == "slide")
+      out[1].value = v.value;
+    else
+      out.push_back(v);
+  }
+  return out;
+}
+
 PathPoint Measure(const Problem& p, const VecX& x, int step, double lambda, const Report& r) {
   PathPoint pt;
   pt.step = step;
@@ -19,16 +36,8 @@ PathPoint Measure(const Problem& p, const VecX& x, int step, double lambda, cons
   const NodeFrame& tip = frames.back().back();
   pt.tip_W = tip.r_W;
   pt.tip_rotation = Eigen::AngleAxisd(tip.q * p.beams().back().q_ref.back().conjugate()).angle();
-  for (int k = 0; k < p.num_joints(); ++k) {
-    double angle = 0, slide = 0;
-    const JointModel& j = p.joint(k);
-    for (int i = 0; i < j.NumCoordinates(); ++i) {
-      const double v = x[p.blocks()[p.joint_layout(k).coord_blocks[i]].offset];
-      (j.Kind(i) == CoordinateKind::kAngle ? angle : slide) = v;
-    }
-    pt.joint_coordinates.push_back(angle);
-    pt.joint_coordinates.push_back(slide);
-  }
+  for (int k = 0; k < p.num_joints(); ++k)
+    for (const NamedValue& v : PathJointValues(p, x, k)) pt.joint_coordinates.push_back(v.value);
   return pt;
 }
 
@@ -79,8 +88,12 @@ std::vector<PathPoint> FollowPath(const Scene& scene, const Solver& solver, cons
 
 std::string PathCsvHeader(const Scene& scene) {
   std::string h = "step,lambda,status,iterations,residual,energy,tip_x,tip_y,tip_z,tip_rotation";
-  for (size_t k = 0; k < scene.joints.size(); ++k)
-    h += ",joint" + std::to_string(k + 1) + "_angle,joint" + std::to_string(k + 1) + "_slide";
+  AssemblyOptions one;
+  one.elements_override = 1;  // the joints' models only
+  const Problem p(scene, one);
+  for (int k = 0; k < p.num_joints(); ++k)
+    for (const NamedValue& v : PathJointValues(p, p.x_ref(), k))
+      h += ",joint" + std::to_string(k + 1) + "_" + v.name;
   return h + ",negative_eigenvalues,stable";
 }
 

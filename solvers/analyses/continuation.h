@@ -26,9 +26,11 @@ struct PathPoint {
   int step = 0;
   double lambda = 0;
   Report report;
-  Vec3 tip_W = Vec3::Zero();              // tip of the last beam
-  double tip_rotation = 0;                // angle of R_tip R_tip,ref^T, rad
-  std::vector<double> joint_coordinates;  // per joint: angle, slide (0 when absent)
+  Vec3 tip_W = Vec3::Zero();  // tip of the last beam
+  double tip_rotation = 0;    // angle of R_tip R_tip,ref^T, rad
+  // Per joint: angle, slide (0 when absent), then its other named state values (a universal
+  // joint's angle1, angle2; a spherical joint's rotation_1..3), as PathCsvHeader names them.
+  std::vector<double> joint_coordinates;
   VecX x;  // the state, on Problem(scene, {elements_override}) (for shape outputs)
 };
 

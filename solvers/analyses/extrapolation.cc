@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "models/rotation.h"
+
 namespace jb {
 namespace {
 
@@ -27,7 +29,7 @@ Mat3 NearestRotation(const Mat3& A) {
 struct Quantities {  // what is extrapolated, as a flat list with its scale
   std::vector<Vec3> tips;
   std::vector<Mat3> directors;
-  std::vector<double> angles, slides;
+  std::vector<std::vector<NamedValue>> joints;  // each joint's named state
 };
 
 Quantities Read(const Problem& p, const VecX& x) {
@@ -37,14 +39,9 @@ Quantities Read(const Problem& p, const VecX& x) {
     q.directors.push_back(beam.back().q.toRotationMatrix());
   }
   for (int k = 0; k < p.num_joints(); ++k) {
-    double angle = 0, slide = 0;
-    const auto& cb = p.joint_layout(k).coord_blocks;
-    for (int i = 0; i < p.joint(k).NumCoordinates(); ++i) {
-      const double v = x[p.blocks()[cb[i]].offset];
-      (p.joint(k).Kind(i) == CoordinateKind::kAngle ? angle : slide) = v;
-    }
-    q.angles.push_back(angle);
-    q.slides.push_back(slide);
+    double coords[kMaxJointAmbient];
+    JointCoordinates(p, k, x, coords);
+    q.joints.push_back(p.joint(k).State(coords));
   }
   return q;
 }
@@ -95,7 +92,8 @@ VecX ProlongToRefinedMesh(const Problem& coarse, const VecX& x_coarse, const Pro
     const auto& cf = fine.joint_layout(k).coord_blocks;
     const auto& cc = coarse.joint_layout(k).coord_blocks;
     for (size_t i = 0; i < cf.size(); ++i)
-      x[blocks[cf[i]].offset] = x_coarse[coarse.blocks()[cc[i]].offset];
+      x.segment(blocks[cf[i]].offset, blocks[cf[i]].size) =
+          x_coarse.segment(coarse.blocks()[cc[i]].offset, blocks[cf[i]].size);
   }
   if (fine.support().block >= 0)
     x[blocks[fine.support().block].offset] =
@@ -126,10 +124,23 @@ VecX ExtrapolateState(const Problem& coarse, const VecX& x_coarse, const Problem
       StoreQuat(q, x.data() + blocks[bl.QuaternionBlock(m)].offset);
     }
   }
+  // Scalars (4 a - c) / 3; a rotation block through its rotation vector, exp((4 theta_f -
+  // theta_c) / 3) (accumulated vectors, QuatLogUnwrapped: a joint's quaternion is continuous).
   auto extrapolate = [&](int fine_block, int coarse_block) {
-    const double a = x_fine[blocks[fine_block].offset];
-    const double c = x_coarse[coarse.blocks()[coarse_block].offset];
-    x[blocks[fine_block].offset] = (4 * a - c) / 3;
+    const Block& bf = blocks[fine_block];
+    const double* a = x_fine.data() + bf.offset;
+    const double* c = x_coarse.data() + coarse.blocks()[coarse_block].offset;
+    if (bf.kind != BlockKind::kQuaternion) {
+      x[bf.offset] = (4 * a[0] - c[0]) / 3;
+      return;
+    }
+    double ta[3], tc[3], t[3], qa[4], qc[4];
+    QuatNormalize(a, qa);
+    QuatNormalize(c, qc);
+    QuatLogUnwrapped(qa, ta);
+    QuatLogUnwrapped(qc, tc);
+    for (int i = 0; i < 3; ++i) t[i] = (4 * ta[i] - tc[i]) / 3;
+    QuatExp(t, x.data() + bf.offset);
   };
   for (int k = 0; k < fine.num_joints(); ++k)
     for (size_t i = 0; i < fine.joint_layout(k).coord_blocks.size(); ++i)
@@ -167,9 +178,18 @@ ExtrapolationResult SolveExtrapolated(const Scene& scene, const AssemblyOptions&
     e = std::max(e, (f.directors[b] - c.directors[b]).lpNorm<Eigen::Infinity>());
     r.beams.push_back(eb);
   }
-  for (size_t k = 0; k < f.angles.size(); ++k) {
-    r.joints.push_back({(4 * f.angles[k] - c.angles[k]) / 3, (4 * f.slides[k] - c.slides[k]) / 3});
-    e = std::max({e, std::abs(f.angles[k] - c.angles[k]), std::abs(f.slides[k] - c.slides[k]) / L});
+  for (size_t k = 0; k < f.joints.size(); ++k) {
+    ExtrapolatedJoint j;
+    for (size_t i = 0; i < f.joints[k].size(); ++i) {
+      NamedValue v = f.joints[k][i];
+      const double cv = c.joints[k][i].value;
+      e = std::max(e, std::abs(v.value - cv) / (v.length ? L : 1.0));
+      v.value = (4 * v.value - cv) / 3;
+      if (v.name == "angle") j.angle = v.value;
+      if (v.name == "slide") j.slide = v.value;
+      j.values.push_back(v);
+    }
+    r.joints.push_back(j);
   }
   r.error_estimate = e / 3;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

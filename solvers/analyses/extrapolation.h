@@ -25,7 +25,8 @@ struct ExtrapolatedBeam {
   Mat3 tip_directors = Mat3::Identity();  // columns d1, d2, d3 (spatial)
 };
 struct ExtrapolatedJoint {
-  double angle = 0, slide = 0;
+  double angle = 0, slide = 0;     // the values named angle and slide (0 when absent)
+  std::vector<NamedValue> values;  // every named state value (JointModel::State)
 };
 
 struct ExtrapolationResult {

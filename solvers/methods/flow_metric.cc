@@ -97,26 +97,28 @@ void FlowMetricWorkspace::BuildChain() {
   // Scalar coordinates, weighted by the mass of the rigid motion of the chain downstream.
   std::vector<double> l_down(nb + 1, 0.0);
   for (int b = nb - 1; b >= 0; --b) l_down[b] = l_down[b + 1] + problem_.scene().beams[b].length;
-  auto add = [&](int block, int first_node, int joint, int index, double length) {
+  // One coordinate per tangent direction; rotations weigh as angles.
+  auto add = [&](int block, int component, int first_node, int joint, int index, double length) {
     Coordinate c;
     c.block = block;
-    c.tangent = blocks[block].tangent_offset;
+    c.tangent = blocks[block].tangent_offset + component;
     c.first_node = first_node;
     c.joint = joint;
     c.index = index;
-    c.weight = blocks[block].kind == BlockKind::kAngle ? 2.0 * length / L : length / (L * L * L);
+    c.weight = blocks[block].kind == BlockKind::kSlide ? length / (L * L * L) : 2.0 * length / L;
     coordinates_.push_back(c);
   };
   const SupportModel& s = problem_.support();
   if (s.block >= 0) {
-    add(s.block, 0, -1, 0, l_down[0]);
+    add(s.block, 0, 0, -1, 0, l_down[0]);
     // q_0 = Rot_W(u_0, phi_0) q_ref; the l2 metric has J = I.
     if (metric_ == FlowMetric::kH1) coordinates_.back().T.tail<3>() = s.u0_W;
   }
   for (int j = 0; j < problem_.num_joints(); ++j) {
-    const auto& cb = problem_.joint_layout(j).coord_blocks;
-    for (size_t i = 0; i < cb.size(); ++i)
-      add(cb[i], first[j + 1], j, static_cast<int>(i), l_down[j + 1]);
+    int index = 0;
+    for (int blk : problem_.joint_layout(j).coord_blocks)
+      for (int c = 0; c < blocks[blk].tangent_size; ++c)
+        add(blk, c, first[j + 1], j, index++, l_down[j + 1]);
   }
 }
 
@@ -157,13 +159,15 @@ void FlowMetricWorkspace::ChildFrameTangent(const VecX& x, Coordinate* c) const 
   const double* q = x.data() + blocks[parent.QuaternionBlock(parent.elements)].offset;
   double qn[4];
   QuatNormalize(q, qn);
-  JetD r_P[3], q_P[4], coords[2], r_C[3], q_C[4];
+  JetD r_P[3], q_P[4], coords[kMaxJointAmbient], r_C[3], q_C[4];
   for (int i = 0; i < 3; ++i) r_P[i] = JetD(r[i]);
   for (int i = 0; i < 4; ++i) q_P[i] = JetD(qn[i]);
-  const auto& cb = problem_.joint_layout(c->joint).coord_blocks;
-  for (size_t i = 0; i < cb.size(); ++i) coords[i] = JetD(x[blocks[cb[i]].offset]);
-  coords[c->index].v[0] = 1.0;
-  problem_.joint(c->joint).ChildFrame(r_P, q_P, coords, r_C, q_C);
+  const JointModel& joint = problem_.joint(c->joint);
+  double c0[kMaxJointAmbient], dxi[kMaxJointTangent] = {};
+  JointCoordinates(problem_, c->joint, x, c0);
+  dxi[c->index] = 1.0;
+  SeedCoordinates(joint, c0, dxi, coords);
+  joint.ChildFrame(r_P, q_P, coords, r_C, q_C);
   // omega = 2 vec(dq q^*) for q <- exp(omega) q.
   double dq[4], qc[4], w[4];
   for (int i = 0; i < 4; ++i) dq[i] = q_C[i].v[0], qc[i] = q_C[i].a;

@@ -87,7 +87,7 @@ class FlowMetricWorkspace {
     int block = 0, tangent = 0;
     int first_node = 0;  // chain index of the first node downstream of it
     int joint = -1;      // -1: the pivot support
-    int index = 0;       // coordinate index within the joint
+    int index = 0;       // tangent coordinate index within the joint
     double weight = 1;
     Eigen::Matrix<double, 6, 1> T = Eigen::Matrix<double, 6, 1>::Zero();
     bool held = false;
