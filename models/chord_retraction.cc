@@ -124,7 +124,24 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
     Vec3 start_shift = Vec3::Zero();
     double q0_new[4], dq0[4] = {0, 0, 0, 0};
     PutQuat(old_frames[b][0].q, q0_new);
-    if (b == 0) {
+    if (b == 0 && p.support().joint) {  // a ground joint: its child frame at new coordinates
+      const SupportModel& s = p.support();
+      const JointModel& joint = *s.joint;
+      double c_new[kMaxJointAmbient], c_old[kMaxJointAmbient], dxi[kMaxJointTangent], r_new[3];
+      SupportCoordinates(p, *x_out, c_new);
+      SupportCoordinates(p, x, c_old);
+      s.JointFrame(c_new, r_new, q0_new);
+      size_t t = 0;
+      for (int blk : s.coord_blocks)
+        for (int c = 0; c < blocks[blk].tangent_size; ++c)
+          dxi[t++] = xi[blocks[blk].tangent_offset + c];
+      JetD cJ[kMaxJointAmbient], rC[3], qC[4];
+      SeedCoordinates(joint, c_old, dxi, cJ);
+      s.JointFrame(cJ, rC, qC);
+      const Vec3 r0 = old_frames[b][0].r_W;
+      for (int i = 0; i < 3; ++i) start_shift[i] = (r_new[i] - r0[i]) - rC[i].v[0];
+      for (int i = 0; i < 4; ++i) dq0[i] = qC[i].v[0];
+    } else if (b == 0) {
       const SupportModel& s = p.support();
       if (s.block >= 0) {
         double r_unused[3];

@@ -156,6 +156,23 @@ void Problem::AddBlocks() {
     support_.block = static_cast<int>(blocks_.size());
     blocks_.push_back(MakeBlock(BlockKind::kAngle, offset, tangent));
   }
+  if (sup.type == SupportType::kJoint) {
+    support_.joint = MakeJointModel(sup.joint, support_.q_ref, Mat3::Identity());
+    const JointModel& joint = *support_.joint;
+    if (joint.TangentSize() > kMaxJointTangent || joint.AmbientSize() > kMaxJointAmbient)
+      throw std::invalid_argument(
+          "the support (" + sup.joint.type + ") has " + std::to_string(joint.TangentSize()) +
+          " tangent coordinates; at most " + std::to_string(kMaxJointTangent) + " are supported");
+    for (int i = 0; i < joint.NumCoordinates(); ++i) {
+      Block blk = MakeBlock(CoordinateBlockKind(joint.Kind(i)), offset, tangent);
+      if (blk.kind != BlockKind::kQuaternion) {
+        blk.lower = joint.LowerBound(i);
+        blk.upper = joint.UpperBound(i);
+      }
+      support_.coord_blocks.push_back(static_cast<int>(blocks_.size()));
+      blocks_.push_back(blk);
+    }
+  }
   for (size_t b = 0; b < beams_.size(); ++b) {
     if (b > 0) {
       JointLayout jl;
@@ -181,9 +198,8 @@ void Problem::AddBlocks() {
   }
   x_ref_ = VecX::Zero(offset);
   tangent_size_ = tangent;
-  for (const JointLayout& jl : joint_layout_)  // rotation coordinates at the identity
-    for (int blk : jl.coord_blocks)
-      if (blocks_[blk].kind == BlockKind::kQuaternion) x_ref_[blocks_[blk].offset] = 1.0;
+  for (const Block& b : blocks_)  // rotation coordinates at the identity (nodes set below)
+    if (b.kind == BlockKind::kQuaternion) x_ref_[b.offset] = 1.0;
   for (const BeamLayout& bl : beams_) {
     for (int n = 1; n <= bl.elements; ++n) {
       x_ref_.segment<3>(blocks_[bl.PositionBlock(n)].offset) = bl.r_ref[n];
@@ -240,11 +256,14 @@ void Problem::AddTerms() {
   for (const EndMoment& m : end_moments_) {
     for (int b = 0; b <= m.beam; ++b) moment_from[b] += m.M_W;
   }
-  // Support term: the pivot support turns everything by phi_0 about u_0.
-  if (support_.type == SupportType::kPivot) {
+  // Support term: the pivot support turns everything by phi_0 about u_0; a joint support is a
+  // joint that transmits every load.
+  if (support_.type == SupportType::kPivot ||
+      (support_.type == SupportType::kJoint && !support_.coord_blocks.empty())) {
     Term t;
     t.kind = TermKind::kSupport;
-    t.blocks = {support_.block};
+    t.blocks = support_.type == SupportType::kPivot ? std::vector<int>{support_.block}
+                                                    : support_.coord_blocks;
     t.load.M_W = moment_from[0];
     for (const Vec3& f : F[0]) t.load.n_W += f;
     t.load.n_W += after[0];
@@ -286,6 +305,7 @@ void Problem::AddTerms() {
         t.blocks = {bl.PositionBlock(e), bl.QuaternionBlock(e)};
       } else if (b == 0) {
         if (support_.type == SupportType::kPivot) t.blocks = {support_.block};
+        if (support_.type == SupportType::kJoint) t.blocks = support_.coord_blocks;
       } else {
         const BeamLayout& p = beams_[b - 1];
         t.blocks = {p.PositionBlock(p.elements), p.QuaternionBlock(p.elements)};
@@ -319,8 +339,14 @@ void NodeFrames(const Problem& problem, const VecX& x,
     double r[3], q[4];
     if (b == 0) {
       const SupportModel& s = problem.support();
-      const double* phi = s.block >= 0 ? x.data() + blocks[s.block].offset : nullptr;
-      s.Frame(phi, r, q);
+      if (s.joint) {
+        double coords[kMaxJointAmbient];
+        SupportCoordinates(problem, x, coords);
+        s.JointFrame(coords, r, q);
+      } else {
+        const double* phi = s.block >= 0 ? x.data() + blocks[s.block].offset : nullptr;
+        s.Frame(phi, r, q);
+      }
     } else {
       const NodeFrame& p = frames[b - 1].back();
       double qP[4];
@@ -346,6 +372,13 @@ void JointCoordinates(const Problem& problem, int k, const double* x, double* co
   const auto& cb = problem.joint_layout(k).coord_blocks;
   for (size_t i = 0; i < cb.size(); ++i) p[i] = x + problem.blocks()[cb[i]].offset;
   GatherCoordinates(problem.joint(k), p, coords);
+}
+
+void SupportCoordinates(const Problem& problem, const VecX& x, double* coords) {
+  const double* p[kMaxJointAmbient];
+  const auto& cb = problem.support().coord_blocks;
+  for (size_t i = 0; i < cb.size(); ++i) p[i] = x.data() + problem.blocks()[cb[i]].offset;
+  GatherCoordinates(*problem.support().joint, p, coords);
 }
 
 void JointCoordinates(const Problem& problem, int k, const VecX& x, double* coords) {

@@ -49,7 +49,7 @@ struct BeamLayout {
   int QuaternionBlock(int node) const { return first_block + 2 * (node - 1) + 1; }
 };
 
-// Clamp (8) or pivot support (9) at the first beam's start, r(0) = 0.
+// Clamp (8), pivot support (9) or a joint to the ground at the first beam's start.
 struct SupportModel {
   SupportType type = SupportType::kClamp;
   Quat q_ref = Quat::Identity();  // reference frame at s = 0
@@ -57,9 +57,23 @@ struct SupportModel {
   double sign = 1;
   Vec3 u0_W = Vec3::UnitZ();
   int block = -1;  // the angle's block, pivot support only
+  // Joint support: the joint's model, parent frame (0, q_ref) fixed, R_PC = I, and the blocks
+  // of its coordinates (in the model's order).
+  std::shared_ptr<const JointModel> joint;
+  std::vector<int> coord_blocks;
   // Frame of node 0: q = q_ref Rot(e_{j0}, sign phi_0) = Rot_W(u_0, phi_0) q_ref.
   template <typename T>
   void Frame(const T* phi, T* r, T* q) const;
+  // Joint support: node 0 is the joint's child frame at coords (double or JetD).
+  template <typename T>
+  void JointFrame(const T* coords, T* r, T* q) const {
+    const T r0[3] = {T(0), T(0), T(0)};
+    const T q0[4] = {T(q_ref.w()), T(q_ref.x()), T(q_ref.y()), T(q_ref.z())};
+    joint->ChildFrame(r0, q0, coords, r, q);
+  }
+  void ParentFrame(double* q) const {
+    q[0] = q_ref.w(), q[1] = q_ref.x(), q[2] = q_ref.y(), q[3] = q_ref.z();
+  }
 };
 
 struct JointLayout {
@@ -72,10 +86,11 @@ enum class TermKind { kElement, kJoint, kSupport };
 
 // One energy term and the blocks it reads, in the order its functor expects:
 //   element, interior:      r_n, q_n, r_{n+1}, q_{n+1}
-//   element 0, clamp:       r_1, q_1;   pivot support: phi_0, r_1, q_1
+//   element 0, clamp:       r_1, q_1;   pivot support: phi_0, r_1, q_1;
+//                           joint support: its coordinates, r_1, q_1
 //   element 0 of beam b>0:  r_N, q_N (of beam b-1), joint coordinates, r_1, q_1
 //   joint:                  q_N (of the parent), joint coordinates
-//   support (pivot):        phi_0
+//   support (pivot):        phi_0;   joint support: its coordinates
 struct Term {
   TermKind kind = TermKind::kElement;
   int beam = 0, element = 0, joint = -1;
@@ -158,6 +173,9 @@ struct NodeFrame {
 std::vector<std::vector<NodeFrame>> NodeFrames(const Problem& problem, const VecX& x);
 // The same into *frames, reusing its storage (no allocation once it has the sizes).
 void NodeFrames(const Problem& problem, const VecX& x, std::vector<std::vector<NodeFrame>>* frames);
+
+// The ambient coordinates of the joint support at x (as JointCoordinates).
+void SupportCoordinates(const Problem& problem, const VecX& x, double* coords);
 
 // The ambient coordinates of joint k at x (JointModel's `coords`: its blocks' values in order,
 // rotation quaternions normalised), into coords[0 .. joint(k).AmbientSize()).

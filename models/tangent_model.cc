@@ -20,6 +20,14 @@ static_assert(kMaxTermTangent <= kJetStride, "boundary terms use the joints' Jet
 // the local tangent coordinates. T = double or JetD (the joints' virtual overloads).
 template <typename T>
 T BoundaryGradient(const Problem& problem, const Term& term, T const* const* p, T* g) {
+  const SupportModel& support = problem.support();
+  if (term.kind == TermKind::kSupport && support.joint) {  // a joint whose parent is fixed
+    T qP[4], coords[kMaxJointAmbient], g_unused[3];
+    const double* q = support.q_ref.coeffs().data();  // x, y, z, w
+    qP[0] = T(q[3]), qP[1] = T(q[0]), qP[2] = T(q[1]), qP[3] = T(q[2]);
+    GatherCoordinates(*support.joint, p, coords);
+    return support.joint->PotentialGradient(qP, coords, term.load, g_unused, g);
+  }
   if (term.kind == TermKind::kSupport) {  // -M . u_0 phi_0
     const T m = T(term.load.M_W.dot(problem.support().u0_W));
     g[0] = -m;
@@ -33,6 +41,19 @@ T BoundaryGradient(const Problem& problem, const Term& term, T const* const* p, 
     return j.PotentialGradient(qP, coords, term.load, g, g + 3);
   }
   T r0[3], q0[4], g12[kElementTangent];
+  if (term.beam == 0 && support.joint) {  // node 0 is the ground joint's child frame
+    const JointModel& j = *support.joint;
+    const int nc = j.NumCoordinates(), nt = j.TangentSize();
+    T coords[kMaxJointAmbient], g_unused[3];
+    GatherCoordinates(j, p, coords);
+    support.JointFrame(coords, r0, q0);
+    const T e = ElementGradient(term.data, r0, q0, p[nc], p[nc + 1], g12);
+    const double* q = support.q_ref.coeffs().data();
+    const T qP[4] = {T(q[3]), T(q[0]), T(q[1]), T(q[2])};
+    j.PullBack(qP, coords, g12, g12 + 3, g_unused, g);
+    for (int i = 0; i < 6; ++i) g[nt + i] = g12[6 + i];
+    return e;
+  }
   if (term.beam == 0) {  // the support's frame: clamp (8), or pivot (9) omega_0 = u_0 dphi_0
     const SupportModel& s = problem.support();
     const bool pivot = s.type == SupportType::kPivot;

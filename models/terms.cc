@@ -33,6 +33,14 @@ struct BoundaryTerm {
 
   template <typename T>
   void StartFrame(T const* const* p, int* next, T* r0, T* q0) const {
+    if (term->beam == 0 && problem->support().joint) {
+      const SupportModel& s = problem->support();
+      T coords[kMaxJointAmbient];
+      GatherCoordinates(*s.joint, p, coords);
+      s.JointFrame(coords, r0, q0);
+      *next = s.joint->NumCoordinates();
+      return;
+    }
     if (term->beam == 0) {
       const SupportModel& s = problem->support();
       const T* phi = s.type == SupportType::kPivot ? p[(*next)++] : nullptr;
@@ -57,6 +65,18 @@ struct BoundaryTerm {
         out[0] = ElementPotential(term->data, r0, q0, p[next], p[next + 1]);
       else
         ElementSquares(term->data, r0, q0, p[next], p[next + 1], out);
+      return true;
+    }
+    if (term->kind == TermKind::kSupport && problem->support().joint) {  // a ground joint
+      const SupportModel& s = problem->support();
+      T qP[4], coords[kMaxJointAmbient];
+      qP[0] = T(s.q_ref.w()), qP[1] = T(s.q_ref.x()), qP[2] = T(s.q_ref.y()),
+      qP[3] = T(s.q_ref.z());
+      GatherCoordinates(*s.joint, p, coords);
+      if (form == Form::kPotential)
+        out[0] = s.joint->Potential(qP, coords, term->load);
+      else
+        s.joint->Squares(qP, coords, term->load, out);
       return true;
     }
     if (term->kind == TermKind::kSupport) {  // -M . u_0 phi_0; no squares (see MakeSquaresCost)
@@ -85,6 +105,8 @@ std::unique_ptr<ceres::CostFunction> Interior(const ElementData& d, Form form) {
 int NumSquares(const Problem& problem, const Term& t) {
   if (t.kind == TermKind::kElement) return NumElementSquares(t.data);
   if (t.kind == TermKind::kJoint) return problem.joint(t.joint).NumSquares();
+  if (t.kind == TermKind::kSupport && problem.support().joint)
+    return problem.support().joint->NumSquares();
   return 0;
 }
 
@@ -99,7 +121,8 @@ std::unique_ptr<ceres::CostFunction> Boundary(const Problem& problem, const Term
 bool IsInterior(const Term& t) { return t.kind == TermKind::kElement && t.element > 0; }
 
 std::string TermName(const Problem& problem, const Term& t) {
-  if (t.kind == TermKind::kSupport) return "the pivot support";
+  if (t.kind == TermKind::kSupport)
+    return problem.support().joint ? "the support" : "the pivot support";
   return "joint " + std::to_string(t.joint + 1);
 }
 
@@ -117,7 +140,13 @@ bool HasSquaresForm(const Problem& problem, std::string* why) {
       if (why) *why = TermName(problem, t) + ": " + reason;
       return false;
     }
-    if (t.kind == TermKind::kSupport && std::abs(t.load.M_W.dot(problem.support().u0_W)) > 0) {
+    if (t.kind == TermKind::kSupport && problem.support().joint &&
+        !problem.support().joint->SquaresSupported(t.load, &reason)) {
+      if (why) *why = TermName(problem, t) + ": " + reason;
+      return false;
+    }
+    if (t.kind == TermKind::kSupport && !problem.support().joint &&
+        std::abs(t.load.M_W.dot(problem.support().u0_W)) > 0) {
       if (why)
         *why = TermName(problem, t) +
                ": an end moment about the support's free axis has no equilibrium (the potential "
@@ -130,6 +159,11 @@ bool HasSquaresForm(const Problem& problem, std::string* why) {
 
 std::unique_ptr<ceres::CostFunction> MakeSquaresCost(const Problem& problem, const Term& t) {
   std::string why;
+  if (t.kind == TermKind::kSupport && problem.support().joint) {
+    if (!problem.support().joint->SquaresSupported(t.load, &why))
+      throw std::invalid_argument(TermName(problem, t) + ": " + why);
+    return Boundary(problem, t, Form::kSquares);
+  }
   if (t.kind == TermKind::kSupport) {
     if (std::abs(t.load.M_W.dot(problem.support().u0_W)) > 0)
       throw std::invalid_argument(TermName(problem, t) + ": unbounded potential");
@@ -155,6 +189,8 @@ std::unique_ptr<ceres::CostFunction> MakeSquaresCost(const Problem& problem, con
 double SquaresConstant(const Problem& problem, const Term& t) {
   if (t.kind == TermKind::kElement) return ElementSquaresConstant(t.data);
   if (t.kind == TermKind::kJoint) return problem.joint(t.joint).SquaresConstant(t.load);
+  if (t.kind == TermKind::kSupport && problem.support().joint)
+    return problem.support().joint->SquaresConstant(t.load);
   return 0;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench/cases/case_scenes.h"
+#include "models/joints/joint_type.h"
 #include "models/problem.h"
 #include "models/scene/scene.h"
 
@@ -75,6 +76,27 @@ inline std::vector<NamedScene> JointScenes(int elements) {
   cases.push_back({"Cylindrical",
                    two(JointSpec::Cylindrical(2, 3.0, Vec3(1, 0, 0), 40, 0.2, PivotLaw::kCosine))});
   cases.push_back({"Rigid", two(JointSpec::Rigid())});
+  cases.push_back(
+      {"Universal", two(MakeJointSpec("universal", {{"axes", std::vector<int>{1, 2}},
+                                                    {"kappa", std::vector<double>{2.0, 0.7}},
+                                                    {"law", "linear"}}))});
+  cases.push_back({"SphericalIsotropic", two(MakeJointSpec("spherical", {{"kappa", 2.0}}))});
+  {
+    Scene s = two(MakeJointSpec("spherical", {{"kappa", std::vector<double>{2.0, 0.7, 1.3}}}));
+    s.beams[1].rotation = Eigen::AngleAxisd(0.5, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    s.loads.push_back(Load(LoadType::kTipMoment, 1, Vec3(0.1, 0.2, -0.3)));
+    cases.push_back({"SphericalAnisotropicMoment", s});
+  }
+  {  // supports as joints to the ground
+    Scene s = two(JointSpec::Pivot(0, 2.0, PivotLaw::kLinear));
+    s.support.type = SupportType::kJoint;
+    s.support.joint = MakeJointSpec("spherical", {{"kappa", std::vector<double>{3.0, 1.0, 2.0}}});
+    cases.push_back({"BallSupport", s});
+    s.support.joint = MakeJointSpec("universal", {{"axes", std::vector<int>{2, 1}},
+                                                  {"kappa", std::vector<double>{3.0, 1.5}},
+                                                  {"law", "linear"}});
+    cases.push_back({"UniversalSupport", s});
+  }
   Scene s = two(JointSpec::Pivot(0, 2.0, PivotLaw::kLinear));
   s.support.type = SupportType::kPivot;
   s.support.axis_W = Vec3(0, 0, -1);  // -d1: a reversed axis

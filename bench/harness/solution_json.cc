@@ -77,8 +77,15 @@ nlohmann::json SolutionToJson(const Problem& problem, const VecX& x, const Repor
   j["joints"] = nlohmann::json::array();
   for (int k = 0; k < problem.num_joints(); ++k) j["joints"].push_back(JointJson(problem, x, k));
   const SupportModel& s = problem.support();
-  j["support"] = {{"type", s.type == SupportType::kClamp ? "clamp" : "pivot"},
+  j["support"] = {{"type", s.type == SupportType::kClamp   ? "clamp"
+                           : s.type == SupportType::kPivot ? "pivot"
+                                                           : problem.scene().support.joint.type},
                   {"angle", s.block >= 0 ? x[problem.blocks()[s.block].offset] : 0.0}};
+  if (s.joint) {  // a ground joint: its named state, as a joint's
+    double coords[kMaxJointAmbient];
+    SupportCoordinates(problem, x, coords);
+    for (const NamedValue& v : s.joint->State(coords)) j["support"][v.name] = v.value;
+  }
   return j;
 }
 

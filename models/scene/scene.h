@@ -43,11 +43,15 @@ struct BeamSpec {
   int line = 0;  // line of the beam's entry in the scene file, for messages
 };
 
-enum class SupportType { kClamp, kPivot };
+// kJoint: a joint to the ground, `joint` of any registered type except pivot (the pivot
+// support (9) keeps its own keys): its parent frame is the first beam's reference frame at the
+// origin, fixed, and R_PC = I, so node 0 of the first beam is the joint's child frame.
+enum class SupportType { kClamp, kPivot, kJoint };
 
 struct SupportSpec {
   SupportType type = SupportType::kClamp;
   Vec3 axis_W = Vec3::UnitZ();  // u_0 of (9), unit; only for kPivot
+  JointSpec joint;              // only for kJoint
   int line = 0;
 };
 

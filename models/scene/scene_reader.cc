@@ -237,16 +237,40 @@ void CheckPivotAxis(const Field& f, const Vec3& u0, const Mat3& R_ref) {
                 Fmt(best) + "), expected u_0 = +-d_j (9)");
 }
 
+std::string OrList(const Keys& words);
+
+JointSpec ReadJointKeys(const MapView& m, const Field& f, const std::string& type_name,
+                        const JointChain& chain);
+
+// The support's type words: clamp, pivot, then every joint type but pivot (a joint to the
+// ground).
+Keys SupportTypeNames() {
+  Keys names = {"clamp", "pivot"};
+  for (const std::string& t : JointTypeNames())
+    if (t != "pivot") names.push_back(t);
+  return names;
+}
+
 SupportSpec ReadSupport(const Field& f, const Mat3& R_ref) {
-  const MapView m(f, {"type", "axis"}, "a support mapping such as {type: clamp}");
+  Keys keys = AllJointKeys();
+  keys.push_back("axis");
+  const MapView m(f, keys, "a support mapping such as {type: clamp}");
   SupportSpec s;
   s.line = f.line;
-  s.type = Choice<SupportType>(m.Required("type", "clamp or pivot"),
-                               {{"clamp", SupportType::kClamp}, {"pivot", SupportType::kPivot}});
+  const Keys names = SupportTypeNames();
+  const std::string type = OneOf(m.Required("type", OrList(names)), names);
+  s.type = type == "clamp"   ? SupportType::kClamp
+           : type == "pivot" ? SupportType::kPivot
+                             : SupportType::kJoint;
+  if (s.type == SupportType::kJoint) {
+    s.joint = ReadJointKeys(m, f, type, JointChain{Mat3::Identity(), 0});
+    return s;
+  }
   if (s.type == SupportType::kClamp) {
     m.Restrict({"type"}, "a clamp support");
     return s;
   }
+  m.Restrict({"type", "axis"}, "a pivot support");
   const Field axis = m.Required("axis", "the pivot axis u_0 of (9), a 3-vector");
   s.axis_W = UnitVector(axis);
   CheckPivotAxis(axis, s.axis_W, R_ref);
@@ -325,10 +349,17 @@ std::string OrList(const Keys& words) {
 
 JointSpec ReadJoint(const Field& f, const std::vector<BeamSpec>& beams, int k) {
   const MapView m(f, AllJointKeys(), "a joint mapping such as {type: pivot, axis: 1, kappa: 2.0}");
+  const Keys names = JointTypeNames();
+  const std::string type = OneOf(m.Required("type", OrList(names)), names);
+  return ReadJointKeys(m, f, type, JointChain{beams[k + 1].rotation, k + 1});
+}
+
+// The keys of a joint of type `type_name` in mapping m (field f), checked against the chain.
+JointSpec ReadJointKeys(const MapView& m, const Field& f, const std::string& type_name,
+                        const JointChain& chain) {
   JointSpec j;
   j.line = f.line;
-  const Keys names = JointTypeNames();
-  j.type = OneOf(m.Required("type", OrList(names)), names);
+  j.type = type_name;
   const JointType& type = *FindJointType(j.type);
   Keys allowed = {"type"};
   for (const JointKey& key : type.keys) allowed.push_back(key.name);
@@ -342,7 +373,7 @@ JointSpec ReadJoint(const Field& f, const std::vector<BeamSpec>& beams, int k) {
     }
   }
   if (type.check) {
-    if (const auto error = type.check(j, JointChain{beams[k + 1].rotation, k + 1})) {
+    if (const auto error = type.check(j, chain)) {
       const std::optional<Field> at = m.Optional(error->key);
       Fail(at ? *at : f, error->message);
     }

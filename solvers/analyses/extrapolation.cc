@@ -98,6 +98,10 @@ VecX ProlongToRefinedMesh(const Problem& coarse, const VecX& x_coarse, const Pro
   if (fine.support().block >= 0)
     x[blocks[fine.support().block].offset] =
         x_coarse[coarse.blocks()[coarse.support().block].offset];
+  const auto& sf = fine.support().coord_blocks;
+  for (size_t i = 0; i < sf.size(); ++i)
+    x.segment(blocks[sf[i]].offset, blocks[sf[i]].size) = x_coarse.segment(
+        coarse.blocks()[coarse.support().coord_blocks[i]].offset, blocks[sf[i]].size);
   return x;
 }
 
@@ -146,6 +150,8 @@ VecX ExtrapolateState(const Problem& coarse, const VecX& x_coarse, const Problem
     for (size_t i = 0; i < fine.joint_layout(k).coord_blocks.size(); ++i)
       extrapolate(fine.joint_layout(k).coord_blocks[i], coarse.joint_layout(k).coord_blocks[i]);
   if (fine.support().block >= 0) extrapolate(fine.support().block, coarse.support().block);
+  for (size_t i = 0; i < fine.support().coord_blocks.size(); ++i)
+    extrapolate(fine.support().coord_blocks[i], coarse.support().coord_blocks[i]);
   for (const Block& blk : blocks)  // an extrapolated slide stays within its stops
     if (blk.kind == BlockKind::kSlide)
       x[blk.offset] = std::clamp(x[blk.offset], blk.lower, blk.upper);

@@ -114,6 +114,12 @@ void FlowMetricWorkspace::BuildChain() {
     // q_0 = Rot_W(u_0, phi_0) q_ref; the l2 metric has J = I.
     if (metric_ == FlowMetric::kH1) coordinates_.back().T.tail<3>() = s.u0_W;
   }
+  if (s.joint) {  // a ground joint: its coordinates move the whole chain
+    int index = 0;
+    for (int blk : s.coord_blocks)
+      for (int c = 0; c < blocks[blk].tangent_size; ++c)
+        add(blk, c, 0, kSupportJoint, index++, l_down[0]);
+  }
   for (int j = 0; j < problem_.num_joints(); ++j) {
     int index = 0;
     for (int blk : problem_.joint_layout(j).coord_blocks)
@@ -154,6 +160,21 @@ std::vector<int> FlowMetricWorkspace::coordinate_blocks() const {
 // forward-mode differentiation of JointModel::ChildFrame (the joint's own kinematics).
 void FlowMetricWorkspace::ChildFrameTangent(const VecX& x, Coordinate* c) const {
   const auto& blocks = problem_.blocks();
+  if (c->joint == kSupportJoint) {  // the parent frame is fixed: (0, q_ref)
+    const SupportModel& s = problem_.support();
+    double c0[kMaxJointAmbient], dxi[kMaxJointTangent] = {};
+    SupportCoordinates(problem_, x, c0);
+    dxi[c->index] = 1.0;
+    JetD coords[kMaxJointAmbient], r_C[3], q_C[4];
+    SeedCoordinates(*s.joint, c0, dxi, coords);
+    s.JointFrame(coords, r_C, q_C);
+    double dq[4], qc[4], w[4];
+    for (int i = 0; i < 4; ++i) dq[i] = q_C[i].v[0], qc[i] = q_C[i].a;
+    qc[1] = -qc[1], qc[2] = -qc[2], qc[3] = -qc[3];
+    QuatMul(dq, qc, w);
+    for (int i = 0; i < 3; ++i) c->T[i] = r_C[i].v[0], c->T[3 + i] = 2.0 * w[1 + i];
+    return;
+  }
   const BeamLayout& parent = problem_.beams()[c->joint];
   const double* r = x.data() + blocks[parent.PositionBlock(parent.elements)].offset;
   const double* q = x.data() + blocks[parent.QuaternionBlock(parent.elements)].offset;
@@ -182,7 +203,7 @@ void FlowMetricWorkspace::SetPoint(const VecX& x, const std::vector<bool>& held)
     Coordinate& c = coordinates_[i];
     c.held = held[i];
     if (c.held) held_tangent.push_back(c.tangent);
-    if (metric_ == FlowMetric::kH1 && c.joint >= 0) ChildFrameTangent(x, &c);  // l2: J = I
+    if (metric_ == FlowMetric::kH1 && c.joint != -1) ChildFrameTangent(x, &c);  // l2: J = I
   }
   if (metric_ == FlowMetric::kStiffness && held_tangent != stiffness_held_)
     FactorStiffness(held_tangent);

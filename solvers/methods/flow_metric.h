@@ -83,10 +83,11 @@ class FlowMetricWorkspace {
   struct Node {            // one unknown node of the chain, in chain order
     int pos = 0, rot = 0;  // tangent offsets of dr and omega
   };
+  static constexpr int kSupportJoint = -2;
   struct Coordinate {
     int block = 0, tangent = 0;
     int first_node = 0;  // chain index of the first node downstream of it
-    int joint = -1;      // -1: the pivot support
+    int joint = -1;      // -1: the pivot support; kSupportJoint: a joint support
     int index = 0;       // tangent coordinate index within the joint
     double weight = 1;
     Eigen::Matrix<double, 6, 1> T = Eigen::Matrix<double, 6, 1>::Zero();

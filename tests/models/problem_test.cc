@@ -67,12 +67,56 @@ TEST_P(ProblemTest, GradientInTheReferenceStateIsTheLoad) {
 }
 
 // J + Q - L computed directly from node frames and coordinates, as in (17), (25), (26), (34).
+// The two-angle and ball joints' own closed forms, independent of their models: the relative
+// rotation R_P^T R_C R_PC^T (Rot(e_i, phi1) Rot(e_j, phi2) or exp(hat(theta))), the spring and
+// the accumulated rotation vector (phi1 a1 + phi2 a2, R_P theta). `coords` are the joint's
+// ambient values; theta from the quaternion with the angle 2 atan2(|v|, w), unwrapped.
+Vec3 BallTheta(const double* q) {
+  const Vec3 v(q[1], q[2], q[3]);
+  const double s = v.norm();
+  return s == 0 ? Vec3::Zero() : Vec3(2 * std::atan2(s, q[0]) / s * v);
+}
+struct TurnJoint {
+  Mat3 relative = Mat3::Identity();
+  double Q = 0;
+  Vec3 theta_W = Vec3::Zero();
+};
+TurnJoint Turn(const JointSpec& js, const Mat3& R_P, const double* c) {
+  TurnJoint t;
+  if (js.type == "universal") {
+    const auto ij = js.Directors("axes");
+    const auto& K = js.Numbers("kappa");
+    const auto& law = js.Words("law");
+    const Mat3 R1 = Eigen::AngleAxisd(c[0], Vec3::Unit(ij[0])).toRotationMatrix();
+    t.relative = R1 * Eigen::AngleAxisd(c[1], Vec3::Unit(ij[1])).toRotationMatrix();
+    for (int k = 0; k < 2; ++k)
+      t.Q += law[k] == "cosine" ? K[k] * (1 - std::cos(c[k])) : 0.5 * K[k] * c[k] * c[k];
+    t.theta_W = c[0] * R_P.col(ij[0]) + c[1] * (R_P * R1).col(ij[1]);
+  } else if (js.type == "spherical") {
+    const Vec3 theta = BallTheta(c);
+    const auto& K = js.Numbers("kappa");
+    const double angle = theta.norm();
+    if (angle > 0) t.relative = Eigen::AngleAxisd(angle, theta / angle).toRotationMatrix();
+    for (int i = 0; i < 3; ++i) t.Q += 0.5 * K[i] * theta[i] * theta[i];
+    t.theta_W = R_P * theta;
+  }
+  return t;
+}
+bool IsTurn(const JointSpec& js) { return js.type == "universal" || js.type == "spherical"; }
+
 double DirectEnergy(const Problem& p, const VecX& x) {
   const auto frames = NodeFrames(p, x);
   double J = 0, Q = 0, L = 0;
   std::vector<Vec3> theta(frames.size(), Vec3::Zero());  // accumulated rotation to beam tips
   Vec3 acc = Vec3::Zero();
   if (p.support().block >= 0) acc += x[p.blocks()[p.support().block].offset] * p.support().u0_W;
+  if (p.support().joint) {
+    double c[8];
+    SupportCoordinates(p, x, c);
+    const TurnJoint t = Turn(p.scene().support.joint, p.support().q_ref.toRotationMatrix(), c);
+    Q += t.Q;
+    acc += t.theta_W;
+  }
   for (size_t b = 0; b < frames.size(); ++b) {
     const Section& sec = p.scene().beams[b].section;
     ElementData d;
@@ -90,6 +134,13 @@ double DirectEnergy(const Problem& p, const VecX& x) {
         const double kappa = js.Number("kappa");
         Q += js.Word("law") == "cosine" ? kappa * (1 - std::cos(phi)) : 0.5 * kappa * phi * phi;
         acc += phi * (frames[b - 1].back().q * Vec3::Unit(js.Director("axis")));
+      }
+      if (IsTurn(js)) {
+        double c[8];
+        JointCoordinates(p, static_cast<int>(b) - 1, x, c);
+        const TurnJoint t = Turn(js, frames[b - 1].back().q.toRotationMatrix(), c);
+        Q += t.Q;
+        acc += t.theta_W;
       }
       if (HasSlide(js)) {
         const Vec3 delta = frames[b - 1].back().r_W - frames[b].front().r_W;  // Delta of (34)
@@ -172,15 +223,28 @@ TEST_P(ProblemTest, ConstraintsOfKHoldAtRandomConfigurations) {
     EXPECT_LT(fr[0][0].r_W.norm(), 1e-15);
     const SupportModel& s = p.support();
     const Mat3 R0 = fr[0][0].q.toRotationMatrix();
-    if (s.type == SupportType::kClamp)
+    if (s.type == SupportType::kClamp) {
       EXPECT_LT((R0 - s.q_ref.toRotationMatrix()).norm(), 1e-14);
-    else
+    } else if (s.type == SupportType::kJoint) {  // the ground joint's turn of R_ref
+      double c[8];
+      SupportCoordinates(p, x, c);
+      const Mat3 R_ref = s.q_ref.toRotationMatrix();
+      EXPECT_LT((R0 - R_ref * Turn(p.scene().support.joint, R_ref, c).relative).norm(), 1e-14);
+    } else {
       EXPECT_LT((s.sign * R0.col(s.axis_index) - s.u0_W).norm(), 1e-14);
+    }
     for (int k = 0; k < p.num_joints(); ++k) {
       const JointSpec& js = p.scene().joints[k];
       const Mat3 RP = fr[k].back().q.toRotationMatrix(), RC = fr[k + 1][0].q.toRotationMatrix();
       const Vec3 delta = fr[k].back().r_W - fr[k + 1][0].r_W;
-      if (HasAngle(js)) {  // (13): the shared director
+      if (IsTurn(js)) {  // R_C = R_P (relative turn) R_PC
+        double c[8];
+        JointCoordinates(p, k, x, c);
+        EXPECT_LT((RP.transpose() * RC * p.scene().beams[k + 1].rotation.transpose() -
+                   Turn(js, RP, c).relative)
+                      .norm(),
+                  1e-14);
+      } else if (HasAngle(js)) {  // (13): the shared director
         const int a = js.Director("axis");
         EXPECT_LT((RC.col(a) - RP.col(a)).norm(), 1e-14);
       } else {  // (30): frames rigidly linked

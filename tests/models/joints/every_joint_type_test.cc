@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: MIT
+// One parameterised suite over every registered joint type (JointTypes(): the built-ins and any
+// type registered at run time), built from the type's description alone: its keys give an
+// example joint (ExampleValues below), so a new type is covered with no change here.
+//   * scene round trip: the example written as a scene mapping reads back to the spec built in
+//     code; each number key below its range is an error `FILE:LINE: key 'joints[0].KEY'`;
+//   * the analytic tangent gradient of a two-beam chain against central differences of the
+//     energy along the retraction, and the exact tangent against central differences of the
+//     gradient (random states, an oblique tip force and an end moment);
+//   * the retraction of each of the joint's blocks: identity at 0, first order = the tangent,
+//     unit quaternions stay unit;
+//   * the outputs: the solve JSON's joints[0] carries the type, the draw kind of the type and
+//     every named state value of the model; the VTK shape has the joint's vertex cell.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <sstream>
+
+#include "bench/harness/solution_json.h"
+#include "bench/harness/vtk_output.h"
+#include "models/energy_model.h"
+#include "models/joints/joint_model.h"
+#include "models/joints/joint_type.h"
+#include "models/scene/scene_error.h"
+#include "models/scene/scene_reader.h"
+#include "models/tangent_model.h"
+#include "solvers/solver.h"
+#include "tests/test_scenes.h"
+
+namespace jb {
+namespace {
+
+using namespace jb::testing;
+
+// A value for each key from its kind and range: numbers 1.5 above their minimum (so a spring
+// is stiff enough and a bound leaves room), director 1, a unit vector off every axis, the
+// first choice, pairs (1, 2). Optional keys keep their default except numbers.
+std::vector<std::pair<std::string, JointValue>> ExampleValues(const JointType& type) {
+  std::vector<std::pair<std::string, JointValue>> v;
+  for (const JointKey& k : type.keys) {
+    const double number = std::isfinite(k.min) ? k.min + 1.5 : 1.5;
+    switch (k.kind) {
+      case KeyKind::kNumber:
+        v.emplace_back(k.name, number);
+        break;
+      case KeyKind::kDirector:
+        v.emplace_back(k.name, 1);
+        break;
+      case KeyKind::kUnitVector:
+        v.emplace_back(k.name, Vec3(1, 0.2, 0.1));
+        break;
+      case KeyKind::kChoice:
+      case KeyKind::kChoices:
+      case KeyKind::kBool:
+        if (k.required) v.emplace_back(k.name, k.default_value);
+        break;
+      case KeyKind::kNumbers: {
+        std::vector<double> xs;
+        for (int i = 0; i < k.size; ++i) xs.push_back(number + 0.4 * i);
+        v.emplace_back(k.name, xs);
+        break;
+      }
+      case KeyKind::kDirectorPair:
+        v.emplace_back(k.name, std::vector<int>{1, 2});
+        break;
+    }
+  }
+  return v;
+}
+
+Scene ExampleChain(const JointType& type, int elements) {
+  Scene s = Chain(2, elements, IsoSection(1e3, 5e2, 2.0, 1.5));
+  s.joints[0] = MakeJointSpec(type.name, ExampleValues(type));
+  s.loads = {Load(LoadType::kTipForce, 1, Vec3(0.3, -1.0, 0.5)),
+             Load(LoadType::kTipMoment, 1, Vec3(0.1, 0.2, -0.3))};
+  return s;
+}
+
+std::string SceneText(const std::string& joint) {
+  return "name: t\nbeams:\n"
+         "  - {id: a, length: 1, elements: 2, section: {EA: 1, GA: 1, EI: 1, GJ: 1}}\n"
+         "  - {id: b, length: 1, elements: 2, section: {EA: 1, GA: 1, EI: 1, GJ: 1}}\n"
+         "joints:\n  - " +
+         joint + "\n";
+}
+
+std::string Mapping(const std::string& type,
+                    const std::vector<std::pair<std::string, JointValue>>& values) {
+  std::string m = "{type: " + type;
+  for (const auto& [key, value] : values) m += ", " + key + ": " + JointValueText(value);
+  return m + "}";
+}
+
+class EveryJointType : public ::testing::TestWithParam<std::string> {
+ protected:
+  const JointType& type() const { return *FindJointType(GetParam()); }
+};
+
+TEST_P(EveryJointType, SceneRoundTripAndRangeMessages) {
+  const auto values = ExampleValues(type());
+  const Scene s = ReadSceneString(SceneText(Mapping(type().name, values)), "e.yaml");
+  ASSERT_EQ(s.joints.size(), 1u);
+  EXPECT_EQ(s.joints[0].type, type().name);
+  EXPECT_EQ(s.joints[0].values, MakeJointSpec(type().name, values).values);
+  for (const JointKey& k : type().keys) {
+    if (k.kind != KeyKind::kNumber || !std::isfinite(k.min)) continue;
+    auto bad = values;
+    for (auto& [key, value] : bad)
+      if (key == k.name) value = k.min - 1;
+    try {
+      ReadSceneString(SceneText(Mapping(type().name, bad)), "e.yaml");
+      ADD_FAILURE() << "no error for " << k.name << " = " << k.min - 1;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "joints[0]." + k.name) << e.what();
+      EXPECT_EQ(e.line(), 6) << e.what();
+      EXPECT_NE(std::string(e.what()).find("e.yaml:6:"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_P(EveryJointType, TangentGradientAndStiffnessMatchCentralDifferences) {
+  const Problem p(ExampleChain(type(), 3));
+  const EnergyModel energy(p);
+  const TangentModel tangent(p);
+  const int n = p.tangent_size();
+  for (unsigned seed = 1; seed <= 2; ++seed) {
+    const VecX x = RandomConfiguration(p, 0.5, seed);
+    VecX g, g_ad, gp, gm;
+    tangent.Gradient(x, &g);
+    energy.Gradient(x, &g_ad);
+    EXPECT_LE((g - g_ad).norm(), 1e-10 * (1 + g_ad.norm()));
+    // Energy along the retraction.
+    const double h = 1e-6;
+    VecX xi = VecX::Zero(n), xp, xm, g_fd(n);
+    for (int j = 0; j < n; ++j) {
+      xi[j] = h;
+      Retract(p, x, xi, &xp);
+      xi[j] = -h;
+      Retract(p, x, xi, &xm);
+      xi[j] = 0;
+      g_fd[j] = (energy.Energy(xp) - energy.Energy(xm)) / (2 * h);
+    }
+    EXPECT_LE((g - g_fd).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + g.lpNorm<Eigen::Infinity>()))
+        << "seed " << seed;
+    // The exact tangent against differences of the gradient (symmetrised: the retraction's
+    // second-order term is antisymmetric away from equilibrium).
+    SparseMatrix H;
+    tangent.Assemble(x, &g, &H);
+    Eigen::MatrixXd L = Eigen::MatrixXd(H), Hd = L + L.transpose();
+    Hd.diagonal() = L.diagonal();
+    Eigen::MatrixXd Hfd(n, n);
+    for (int j = 0; j < n; ++j) {
+      xi[j] = h;
+      Retract(p, x, xi, &xp);
+      xi[j] = -h;
+      Retract(p, x, xi, &xm);
+      xi[j] = 0;
+      tangent.Gradient(xp, &gp);
+      tangent.Gradient(xm, &gm);
+      Hfd.col(j) = (gp - gm) / (2 * h);
+    }
+    const Eigen::MatrixXd Hsym = 0.5 * (Hfd + Hfd.transpose());
+    EXPECT_LE((Hd - Hsym).norm(), 1e-6 * Hsym.norm()) << "seed " << seed;
+  }
+}
+
+TEST_P(EveryJointType, RetractionOfEachBlock) {
+  const Problem p(ExampleChain(type(), 2));
+  const VecX x = RandomConfiguration(p, 0.5, 7);
+  VecX same;
+  Retract(p, x, VecX::Zero(p.tangent_size()), &same);
+  for (int blk : p.joint_layout(0).coord_blocks) {
+    const Block& b = p.blocks()[blk];
+    EXPECT_LE((same.segment(b.offset, b.size) - x.segment(b.offset, b.size)).norm(), 1e-15);
+    for (int c = 0; c < b.tangent_size; ++c) {
+      const double t = 1e-6;
+      VecX xi = VecX::Zero(p.tangent_size()), xp, xm;
+      xi[b.tangent_offset + c] = t;
+      Retract(p, x, xi, &xp);
+      xi[b.tangent_offset + c] = -t;
+      Retract(p, x, xi, &xm);
+      const VecX dx = (xp - xm).segment(b.offset, b.size) / (2 * t);
+      if (b.kind == BlockKind::kQuaternion) {
+        EXPECT_NEAR(xp.segment(b.offset, 4).norm(), 1.0, 1e-15);
+        // d/dt exp(t e_c) q = [0, e_c / 2] q.
+        double w[4] = {0, 0, 0, 0}, dq[4];
+        w[1 + c] = 0.5;
+        QuatMul(w, x.data() + b.offset, dq);
+        for (int i = 0; i < 4; ++i) EXPECT_NEAR(dx[i], dq[i], 1e-9);
+      } else {
+        EXPECT_NEAR(dx[0], 1.0, 1e-9);
+      }
+    }
+  }
+}
+
+TEST_P(EveryJointType, JsonAndVtkCarryTheState) {
+  const Problem p(ExampleChain(type(), 2));
+  const VecX x = RandomConfiguration(p, 0.4, 3);
+  Report r;
+  const nlohmann::json j = SolutionToJson(p, x, r);
+  const nlohmann::json& joint = j.at("joints").at(0);
+  EXPECT_EQ(joint.at("type"), type().name);
+  EXPECT_EQ(joint.at("draw").at("kind"), type().draw_kind);
+  double coords[kMaxJointAmbient];
+  JointCoordinates(p, 0, x, coords);
+  for (const NamedValue& v : p.joint(0).State(coords)) {
+    ASSERT_TRUE(joint.contains(v.name)) << v.name << " in " << joint.dump();
+    EXPECT_EQ(joint.at(v.name).get<double>(), v.value) << v.name;
+  }
+  const std::string vtp = ShapeVtp(p, x);
+  EXPECT_NE(vtp.find("Name=\"joint_rotation\""), std::string::npos);
+  EXPECT_NE(vtp.find("1 joints"), std::string::npos) << vtp.substr(0, 200);
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, EveryJointType, ::testing::ValuesIn(JointTypeNames()),
+                         [](const ::testing::TestParamInfo<std::string>& i) {
+                           std::string n = i.param;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace jb
