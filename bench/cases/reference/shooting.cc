@@ -8,40 +8,67 @@
 // beyond s under the dead loads gives n(s) = (sum of the loads beyond s) and m(s) = (sum of
 // their moments about r(s)), hence (7) n' = -f, m' = -r' x n, and the free end (10)
 // n(l) = F_tip, m(l) = M_tip of the last beam. A tip force F_k (tip moment M_k) of a beam k
-// that is not the last acts on the parent side of joint k, at r_k(l_k), so n and m jump there:
-//   n_k(l_k) = n_{k+1}(0) + F_k,  m_k(l_k) = m_{k+1}(0) + M_k (+ the slide term below).
+// that is not the last acts on the parent side of joint k, at r_k(l_k), so n and m jump there.
 //
-// Joint k in reduced coordinates (docs/design.md), parent end (r_P, R_P), child start (r_C, R_C):
-//   R_C = R_P Rot(e_a, phi) R_PC (13),  r_C = r_P + delta c (30),
-// with c = slide_axis (space-fixed, the report) or c = R_P R_Pref^T slide_axis (convected:
-// R_Pref is the parent's end frame in the reference configuration, where c = slide_axis).
-// Stationarity of J + Q - L (29): hold every strain fixed and vary one joint coordinate or the
-// parent's end pose. Everything beyond the joint then moves rigidly, J does not change, and the
-// work of the dead loads beyond the joint is dL = n_C(0).dr_C + m_C(0).dtheta_C, dtheta_C the
-// spin of the child's start frame about r_C. Hence:
-//  * phi: dr_C = 0, dtheta_C = a dphi with a = R_P e_a (the shared director (13)):
-//      a . m_C(0) = dQ/dphi = kappa sin(phi) (cosine law Q = kappa (1 - cos phi), which is (25)
-//      with A_2 = -B_2 in the reference) or kappa phi (linear law).
+// Joint k, crossed through its JointModel alone (models/joints/joint_model.h), whatever its
+// type: parent end (r_P, R_P), coordinates xi (the model's blocks: angles, slides, rotations),
+// child start (r_C, R_C) = ChildFrame(r_P, R_P, xi). Its tangent map is
+//   dr_C = dr_P + [J_r] (omega_P, dxi),   omega_C = [J_w] (omega_P, dxi)
+// and PullBack(q_P, xi, f_C, mu_C) is its transpose: (g_omega_P, g_xi) = J^T [f_C; mu_C] (the
+// r_P part is f_C). Q(xi, R_P) = PotentialGradient(q_P, xi, no load) is the joint's spring and
+// (gQ_omega_P, gQ_xi) its gradient (the transmitted loads are the shot's n, m, not the model's
+// TransmittedLoad). Stationarity of J + Q - L (29): hold every strain fixed and vary xi or the
+// parent's end pose. Everything beyond the joint moves rigidly with the child's start frame, J
+// does not change, and the dead loads beyond it do the work dL = n_C . dr_C + m_C . omega_C
+// (n_C, m_C = n, m at the child's s = 0), plus F_k . dr_P + M_k . omega_P at the parent's tip.
+// Hence, per tangent coordinate of xi and for the parent's end:
+//   (E)  g_xi(n_C, m_C) = gQ_xi                          (J^T [n_C; m_C] = grad Q)
+//   (P)  n_P = n_C + F_k,   m_P = g_omega_P(n_C, m_C) - gQ_omega_P + M_k
+// with n_P, m_P = n, m at the parent's s = l. For the built-in joints (models/joints/
+// composed_joint.h, universal_joint.cc, spherical_joint.cc) this is:
+//  * pivot (13)-(15): g_phi = a . m_C, a = R_P e_a, so (E) is a . m_C = kappa sin(phi) (cosine law
+//    Q = kappa (1 - cos phi), which is (25) with A_2 = -B_2 in the reference) or kappa phi.
 //    Example: links along +x, axis +z, child of length l2 under a tip force (0, -F, 0):
 //    a . m_C(0) = ((l2 cos phi, l2 sin phi, 0) x (0, -F, 0)).z = -F l2 cos phi, so
-//    kappa sin phi = -F l2 cos phi: a downward load gives phi < 0.
-//  * delta: dr_C = c ddelta, dtheta_C = 0:  c . n_C(0) = dQ/ddelta = kappa_slide delta (31).
-//    An active stop (33) replaces this equation by delta = +-B; the stop's reaction is the
-//    missing force along c, admissible while (c . n_C(0) - kappa_slide delta) delta >= 0.
-//  * parent's end translation dr_P: dr_C = dr_P, so n_P(l) = n_C(0) + F_k (12), (30), (35).
-//  * parent's end spin dtheta_P about r_P: dtheta_C = dtheta_P, and
-//      - space-fixed c: r_C does not move, so m_P(l) = m_C(0) + M_k: the report's moment
-//        continuity (30); the moment delta c x n_C of the offset is taken by the guide, which is
-//        fixed in space (hence the report's "first approximation");
-//      - convected c: dr_C = dtheta_P x (delta c), so m_P(l) = m_C(0) + delta c x n_C(0) + M_k,
-//        the moment about r_P, as across a rigid offset.
+//    kappa sin phi = -F l2 cos phi: a downward load gives phi < 0;
+//  * slide (30)-(31): g_delta = c . n_C, so (E) is c . n_C = kappa_slide delta; (P) gives
+//      - space-fixed c: r_C does not turn with R_P, g_omega_P = m_C, m_P = m_C + M_k: the report's
+//        moment continuity (30); the moment delta c x n_C of the offset is taken by the guide,
+//        which is fixed in space (hence the report's "first approximation");
+//      - convected c = R_P c_mat: dr_C = omega_P x (delta c), g_omega_P = m_C + delta c x n_C,
+//        the moment about r_P, as across a rigid offset;
+//  * universal: g_phi_k = a_k . m_C, (E) is Q_k'(phi_k) = a_k . m_C, g_omega_P = m_C;
+//  * spherical: g_omega = R_P^T m_C (omega in the parent's end frame), (E) is
+//    J_l^-T(theta) K theta = R_P^T m_C, g_omega_P = m_C.
+// The shot runs from s = 0, so it knows m_P and needs m_C. PullBack is linear in (f_C, mu_C),
+// g_omega_P(n_C, m_C) = A m_C + g_omega_P(n_C, 0) with A = d g_omega_P / d mu_C (three
+// PullBacks of unit moments); A = I for every joint whose child turns with the parent
+// (omega_C = omega_P + ...), all the built-in ones, and the crossing solves
+//   m_C = A^-1 (m_P - M_k - g_omega_P(n_C, 0) + gQ_omega_P),   n_C = n_P - F_k.
+// An active stop (33) (a scalar coordinate at LowerBound or UpperBound of the model) replaces
+// its equation (E) by xi_i = bound; the stop's reaction is the missing generalised force,
+// admissible while g_xi - gQ_xi pushes outward (>= 0 at the upper bound, <= 0 at the lower).
 // Pivot support (9): R(0) = R_ref Rot(e_j0, phi0) with R_ref e_j0 = +-u0; phi0 spins the whole
 // chain about u0 through the origin, so u0 . m(0) = 0.
 //
-// Unknowns: n(0), m(0), [phi0], then per joint [phi], [delta] (a slide held at its stop is no
-// unknown). Equations: n(l) - F and m(l) - M at the last beam's end (10), [u0 . m(0)] (9), per
-// joint [a . m_C - dQ/dphi], [c . n_C - kappa_slide delta]. Everything is made dimensionless
-// with the chain's length L and a load scale S: forces / S, moments / (S L), slides / L.
+// Unknowns: n(0), m(0), [phi0], then per joint its tangent coordinates, block after block (a
+// scalar held at its stop is no unknown): an angle or a slide additively, a rotation block as
+// omega in q_J = exp(omega) q_J,base (the block's retraction; q_J,base the rotation at the start
+// of the root solve: a chart about the warm start, so a rotation may grow beyond pi across load
+// steps; offset by 1 so that GSL's relative finite-difference step stays ~1e-8 rad). Equations:
+// n(l) - F and m(l) - M at the last beam's end (10), [u0 . m(0)] (9), per joint (E) per free
+// tangent coordinate. Everything is made dimensionless with the chain's length L and a load scale
+// S: forces / S, moments / (S L), slides / L (and slide equations, forces, / S; the others,
+// moments, / (S L)).
+//
+// Why the coordinates are outer unknowns rather than solved joint by joint inside the shot:
+// (E) with the transmitted n_C, m_C known has several roots (kappa sin phi = a . m_C has two in
+// a turn, a spherical joint's J_l^-T K theta = m as many), and an inner Newton would have to pick
+// one and could jump between roots from one shot to the next, making the shot a discontinuous
+// function of the outer unknowns. As outer unknowns of the one GSL root solve (the same unknowns
+// and equations the four joints of the report always had here), the coordinates move
+// continuously from the warm start along the load path, and the finite-difference Jacobian
+// sees a smooth function.
 #include "bench/cases/reference/shooting.h"
 
 #include <gsl/gsl_errno.h>
@@ -53,6 +80,11 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
+
+#include "models/joints/joint_model.h"
+#include "models/joints/joint_type.h"
+#include "models/rotation.h"
 
 namespace jb {
 namespace {
@@ -88,18 +120,12 @@ struct BeamOde {
   Vec3 f_W;           // distributed dead force per unit length
 };
 
-// A joint of a built-in type (rigid, pivot, prismatic, cylindrical), from its scene keys.
+// A joint of any registered type, through its model (models/joints/joint_model.h).
 struct JointData {
-  bool has_angle = false, has_slide = false;
-  int axis_index = 2;  // the shared director (13), 0-based
-  PivotLaw law = PivotLaw::kCosine;
-  double kappa = 0;                                        // pivot spring (14)
-  double kappa_slide = 0;                                  // slide spring (31)
-  double bound = std::numeric_limits<double>::infinity();  // stop (33)
-  bool convected = false;
-  Mat3 R_PC;
-  Vec3 c_ref_W = Vec3::UnitX();  // slide axis in the reference configuration (unit)
-  Vec3 c_mat = Vec3::UnitX();    // convected axis in the parent's end frame: R_Pref^T c_ref_W
+  std::shared_ptr<const JointModel> model;  // MakeJointModel(spec, q_P_ref, R_PC)
+  std::vector<CoordinateKind> kinds;        // per block
+  std::vector<double> zero;                 // the reference coordinates (0, identity)
+  int tangent = 0;                          // tangent coordinates in all
 };
 
 // The scene, prepared for shooting at one load level.
@@ -118,11 +144,11 @@ struct Chain {
 struct Coordinates {
   Vec3 n0 = Vec3::Zero(), m0 = Vec3::Zero();
   double phi0 = 0;
-  std::vector<double> phi, delta;  // per joint
+  std::vector<std::vector<double>> joint;  // per joint, its ambient coordinates
 };
 
-// Which slides are held at their stop (then no unknown, no equation).
-using StopSet = std::vector<bool>;
+// Which scalar blocks are held at a stop (then no unknown, no equation): per joint, per block.
+using StopSet = std::vector<std::vector<bool>>;
 
 struct BeamState {
   Vec3 r, n, m;
@@ -132,8 +158,9 @@ struct BeamState {
 // One integration of the whole chain from s = 0.
 struct Shot {
   std::vector<ShootingBeamResult> poses;
-  Vec3 n_end, m_end;                            // at the last beam's end
-  std::vector<double> axis_moment, axis_force;  // a . m_C(0), c . n_C(0) per joint
+  Vec3 n_end, m_end;  // at the last beam's end
+  // Per joint and tangent coordinate: g_xi(n_C, m_C) - gQ_xi, the generalised force of (E).
+  std::vector<std::vector<double>> joint_force;
 };
 
 // ---------------------------------------------------------------- the ODE (6)-(7)
@@ -259,47 +286,50 @@ bool PrepareBeams(const Scene& scene, double lambda, Chain* chain, std::string* 
   return true;
 }
 
-// Joints, with the reference end frames needed by convected slide axes.
+// The reference coordinates of a model: scalars 0, rotations the identity.
+std::vector<double> ZeroCoordinates(const JointModel& model) {
+  std::vector<double> zero;
+  for (int i = 0; i < model.NumCoordinates(); ++i) {
+    if (model.Kind(i) == CoordinateKind::kRotation) {
+      zero.insert(zero.end(), {1.0, 0.0, 0.0, 0.0});
+    } else {
+      zero.push_back(0.0);
+    }
+  }
+  return zero;
+}
+
+void ToArray(const Quat& q, double* a) {
+  a[0] = q.w();
+  a[1] = q.x();
+  a[2] = q.y();
+  a[3] = q.z();
+}
+
+// Joints, each its model built from the parent's reference end frame (curved beams:
+// R_start exp(l u0)) and the child's reference rotation R_PC.
 bool PrepareJoints(const Scene& scene, Chain* chain, std::string* error) {
   Mat3 R_start = chain->R_ref0;
   for (size_t k = 0; k + 1 < scene.beams.size(); ++k) {
     const BeamOde& beam = chain->beams[k];
     const Mat3 R_end = R_start * ExpSO3(beam.length * beam.u0_mat);
-    const JointSpec& spec = scene.joints[k];
     JointData joint;
-    joint.R_PC = scene.beams[k + 1].rotation;
-    joint.has_angle = spec.type == "pivot" || spec.type == "cylindrical";
-    joint.has_slide = spec.type == "prismatic" || spec.type == "cylindrical";
-    if (!joint.has_angle && !joint.has_slide && spec.type != "rigid") {
-      *error = "joint " + std::to_string(k) + ": a " + spec.type +
-               " joint is not supported by the shooting reference (rigid, pivot, prismatic and "
-               "cylindrical joints only)";
+    try {
+      joint.model = MakeJointModel(scene.joints[k], Quat(R_end), scene.beams[k + 1].rotation);
+    } catch (const std::exception& e) {
+      *error = "joint " + std::to_string(k) + ": " + e.what();
       return false;
     }
-    if (joint.has_slide) {
-      const bool cylindrical = spec.type == "cylindrical";
-      const Vec3 c = spec.Vector(cylindrical ? "slide_axis" : "axis");
-      joint.kappa_slide = spec.Number(cylindrical ? "kappa_slide" : "kappa");
-      joint.bound = spec.Number("bound");
-      joint.convected = spec.Flag("convected");
-      if (c.norm() == 0 || !(joint.bound >= 0) || !(joint.kappa_slide >= 0)) {
-        *error = "joint " + std::to_string(k) + ": bad slide axis, bound or kappa_slide";
-        return false;
-      }
-      joint.c_ref_W = c.normalized();
-      joint.c_mat = R_end.transpose() * joint.c_ref_W;
-    }
-    if (joint.has_angle) {
-      joint.axis_index = spec.Director("axis");
-      joint.kappa = spec.Number("kappa");
-      joint.law = spec.Law("law");
-      if (joint.axis_index < 0 || joint.axis_index > 2 || !(joint.kappa >= 0)) {
-        *error = "joint " + std::to_string(k) + ": bad pivot axis index or kappa";
-        return false;
-      }
-    }
-    chain->joints.push_back(joint);
-    R_start = R_end * joint.R_PC;
+    for (int i = 0; i < joint.model->NumCoordinates(); ++i)
+      joint.kinds.push_back(joint.model->Kind(i));
+    joint.zero = ZeroCoordinates(*joint.model);
+    joint.tangent = joint.model->TangentSize();
+    // The child's reference start frame: ChildFrame at the reference coordinates.
+    double q_P[4], q_C[4], r0[3] = {0, 0, 0}, r_C[3];
+    ToArray(Quat(R_end), q_P);
+    joint.model->ChildFrame(r0, q_P, joint.zero.data(), r_C, q_C);
+    R_start = Quat(q_C[0], q_C[1], q_C[2], q_C[3]).normalized().toRotationMatrix();
+    chain->joints.push_back(std::move(joint));
   }
   return true;
 }
@@ -349,30 +379,54 @@ Mat3 StartFrame(const Chain& chain, double phi0) {
   return chain.R_ref0 * RotAbout(chain.j0, phi0);  // (9)
 }
 
-// Child's start state from the parent's end state across joint k (see the derivation above).
-BeamState CrossJoint(const Chain& chain, size_t k, const Coordinates& x, const BeamState& end,
-                     Shot* shot) {
+// Child's start state from the parent's end state across joint k: (P) inverted for m_C, and the
+// generalised forces of (E) (see the derivation above). False if the crossing is singular.
+bool CrossJoint(const Chain& chain, size_t k, const Coordinates& x, const BeamState& end,
+                BeamState* child, Shot* shot) {
   const JointData& joint = chain.joints[k];
-  const double phi = joint.has_angle ? x.phi[k] : 0.0;
-  const double delta = joint.has_slide ? x.delta[k] : 0.0;
-  const Vec3 c_W = joint.convected ? Vec3(end.R * joint.c_mat) : joint.c_ref_W;
-  BeamState child;
-  child.n = end.n - chain.tip_force_W[k];  // (12), (30), (35) with the parent's tip force
-  child.m = end.m - chain.tip_moment_W[k];
-  if (joint.has_slide && joint.convected) child.m -= delta * c_W.cross(child.n);
-  child.r = end.r + delta * c_W;
-  const Mat3 R_joint = joint.has_angle ? RotAbout(joint.axis_index, phi) : Mat3::Identity();
-  child.R = end.R * R_joint * joint.R_PC;  // (13), (30)
-  shot->axis_moment[k] = end.R.col(joint.axis_index).dot(child.m);
-  shot->axis_force[k] = c_W.dot(child.n);
-  return child;
+  const JointModel& model = *joint.model;
+  const double* xi = x.joint[k].data();
+  double q_P[4];
+  ToArray(Quat(end.R), q_P);
+  const int nt = joint.tangent;
+  double g_w[3], g_xi[kMaxJointTangent], gQ_w[3], gQ_xi[kMaxJointTangent];
+  model.PotentialGradient(q_P, xi, TransmittedLoad{}, gQ_w, gQ_xi);
+  child->n = end.n - chain.tip_force_W[k];  // (P), (12), (30), (35) with the parent's tip force
+  // A = d g_omega_P / d mu_C and g_omega_P(n_C, 0).
+  const double zero[3] = {0, 0, 0};
+  Mat3 A;
+  for (int c = 0; c < 3; ++c) {
+    double e[3] = {0, 0, 0};
+    e[c] = 1;
+    model.PullBack(q_P, xi, zero, e, g_w, g_xi);
+    A.col(c) = Vec3(g_w[0], g_w[1], g_w[2]);
+  }
+  model.PullBack(q_P, xi, child->n.data(), zero, g_w, g_xi);
+  const Vec3 b = end.m - chain.tip_moment_W[k] - Vec3(g_w[0], g_w[1], g_w[2]) +
+                 Vec3(gQ_w[0], gQ_w[1], gQ_w[2]);
+  if (A == Mat3::Identity()) {
+    child->m = b;
+  } else {
+    const Eigen::FullPivLU<Mat3> lu(A);
+    if (!lu.isInvertible()) return false;
+    child->m = lu.solve(b);
+  }
+  // (E): the generalised forces J^T [n_C; m_C] - grad Q on the coordinates.
+  model.PullBack(q_P, xi, child->n.data(), child->m.data(), g_w, g_xi);
+  shot->joint_force[k].assign(nt, 0.0);
+  for (int i = 0; i < nt; ++i) shot->joint_force[k][i] = g_xi[i] - gQ_xi[i];
+  // The child's start frame.
+  double q_C[4], r_C[3];
+  model.ChildFrame(end.r.data(), q_P, xi, r_C, q_C);
+  child->r = Vec3(r_C[0], r_C[1], r_C[2]);
+  child->R = Quat(q_C[0], q_C[1], q_C[2], q_C[3]).normalized().toRotationMatrix();
+  return std::isfinite(child->m.sum() + child->r.sum());
 }
 
 bool ShootChain(const Chain& chain, const Coordinates& x, OdeWorkspace* ws, Shot* shot) {
   const size_t nb = chain.beams.size();
   shot->poses.assign(nb, ShootingBeamResult{});
-  shot->axis_moment.assign(chain.joints.size(), 0.0);
-  shot->axis_force.assign(chain.joints.size(), 0.0);
+  shot->joint_force.assign(chain.joints.size(), {});
   BeamState state{Vec3::Zero(), x.n0, x.m0, StartFrame(chain, x.phi0)};
   for (size_t k = 0; k < nb; ++k) {
     shot->poses[k].start_position_W = state.r;
@@ -380,15 +434,26 @@ bool ShootChain(const Chain& chain, const Coordinates& x, OdeWorkspace* ws, Shot
     if (!IntegrateBeam(chain.beams[k], &state, ws)) return false;
     shot->poses[k].tip_position_W = state.r;
     shot->poses[k].tip_R_W = state.R;
-    if (k + 1 < nb) state = CrossJoint(chain, k, x, state, shot);
+    if (k + 1 < nb) {
+      BeamState child;
+      if (!CrossJoint(chain, k, x, state, &child, shot)) return false;
+      state = child;
+    }
   }
   shot->n_end = state.n;
   shot->m_end = state.m;
   return true;
 }
 
-double PivotLawDerivative(const JointData& joint, double phi) {
-  return joint.law == PivotLaw::kCosine ? joint.kappa * std::sin(phi) : joint.kappa * phi;
+// Walks the blocks of joint k: f(block, kind, ambient offset, tangent offset).
+template <typename F>
+void ForEachBlock(const JointData& joint, F&& f) {
+  int a = 0, t = 0;
+  for (size_t i = 0; i < joint.kinds.size(); ++i) {
+    f(i, joint.kinds[i], a, t);
+    a += AmbientSize(joint.kinds[i]);
+    t += TangentSize(joint.kinds[i]);
+  }
 }
 
 // The dimensionless equations (see the top of the file).
@@ -399,39 +464,63 @@ std::vector<double> Equations(const Chain& chain, const StopSet& stops, const Co
   std::vector<double> e = {dn[0], dn[1], dn[2], dm[0], dm[1], dm[2]};
   if (chain.pivot_support) e.push_back(chain.u0_W.dot(x.m0) / (chain.S * chain.L));  // (9)
   for (size_t k = 0; k < chain.joints.size(); ++k) {
-    const JointData& joint = chain.joints[k];
-    if (joint.has_angle) {  // (14)
-      e.push_back((shot.axis_moment[k] - PivotLawDerivative(joint, x.phi[k])) /
-                  (chain.S * chain.L));
-    }
-    if (joint.has_slide && !stops[k])  // (31)
-      e.push_back((shot.axis_force[k] - joint.kappa_slide * x.delta[k]) / chain.S);
+    ForEachBlock(chain.joints[k], [&](size_t i, CoordinateKind kind, int, int t) {
+      if (stops[k][i]) return;
+      // (E): a slide's is a force (31), an angle's or a rotation's a moment (14).
+      const double scale = kind == CoordinateKind::kSlide ? chain.S : chain.S * chain.L;
+      for (int c = 0; c < TangentSize(kind); ++c) e.push_back(shot.joint_force[k][t + c] / scale);
+    });
   }
   return e;
 }
 
 // ---------------------------------------------------------------- unknowns <-> coordinates
 
+// A rotation block's unknowns are u = omega + kChartOffset: GSL's finite-difference Jacobian
+// steps each unknown by sqrt(eps) |u| (sqrt(eps) only at u = 0 exactly), so an omega near zero
+// (a rotation component that vanishes at the root, or rounding of a warm start) would get a
+// step of ~1e-24 and a meaningless column; about u = 1 the step is the absolute 1.5e-8 rad.
+constexpr double kChartOffset = 1.0;
+
+// The unknowns of `x`, the chart of its rotation blocks centred on x itself: scalars (slides
+// / L) as they are, a rotation block's omega = 0 (q_J = exp(omega) q_J,base, q_J,base = x's).
 std::vector<double> Pack(const Chain& chain, const StopSet& stops, const Coordinates& x) {
   const Vec3 n = x.n0 / chain.S, m = x.m0 / (chain.S * chain.L);
   std::vector<double> v = {n[0], n[1], n[2], m[0], m[1], m[2]};
   if (chain.pivot_support) v.push_back(x.phi0);
   for (size_t k = 0; k < chain.joints.size(); ++k) {
-    if (chain.joints[k].has_angle) v.push_back(x.phi[k]);
-    if (chain.joints[k].has_slide && !stops[k]) v.push_back(x.delta[k] / chain.L);
+    ForEachBlock(chain.joints[k], [&](size_t i, CoordinateKind kind, int a, int) {
+      if (stops[k][i]) return;
+      if (kind == CoordinateKind::kRotation) {
+        v.insert(v.end(), 3, kChartOffset);
+      } else {
+        v.push_back(x.joint[k][a] / (kind == CoordinateKind::kSlide ? chain.L : 1.0));
+      }
+    });
   }
   return v;
 }
 
-void Unpack(const Chain& chain, const StopSet& stops, const gsl_vector* v, Coordinates* x) {
+void Unpack(const Chain& chain, const StopSet& stops, const gsl_vector* v, const Coordinates& base,
+            Coordinates* x) {
   size_t i = 0;
   auto next = [&]() { return gsl_vector_get(v, i++); };
   for (int a = 0; a < 3; ++a) x->n0[a] = next() * chain.S;
   for (int a = 0; a < 3; ++a) x->m0[a] = next() * chain.S * chain.L;
   if (chain.pivot_support) x->phi0 = next();
   for (size_t k = 0; k < chain.joints.size(); ++k) {
-    if (chain.joints[k].has_angle) x->phi[k] = next();
-    if (chain.joints[k].has_slide && !stops[k]) x->delta[k] = next() * chain.L;
+    ForEachBlock(chain.joints[k], [&](size_t b, CoordinateKind kind, int a, int) {
+      if (stops[k][b]) return;
+      if (kind == CoordinateKind::kRotation) {
+        double omega[3], dq[4], q[4];
+        for (double& w : omega) w = next() - kChartOffset;
+        QuatExp(omega, dq);
+        QuatMul(dq, &base.joint[k][a], q);
+        QuatNormalize(q, &x->joint[k][a]);
+      } else {
+        x->joint[k][a] = next() * (kind == CoordinateKind::kSlide ? chain.L : 1.0);
+      }
+    });
   }
 }
 
@@ -446,14 +535,15 @@ double MaxNorm(const std::vector<double>& e) {
 struct RootContext {
   const Chain* chain;
   const StopSet* stops;
-  Coordinates x;  // the coordinates held fixed, overwritten with the unknowns at each call
+  Coordinates base;  // the start of the solve: the chart of the rotation blocks
+  Coordinates x;     // the coordinates held fixed, overwritten with the unknowns at each call
   OdeWorkspace* ws;
   Shot shot;
 };
 
 int RootFunction(const gsl_vector* v, void* params, gsl_vector* f) {
   auto& ctx = *static_cast<RootContext*>(params);
-  Unpack(*ctx.chain, *ctx.stops, v, &ctx.x);
+  Unpack(*ctx.chain, *ctx.stops, v, ctx.base, &ctx.x);
   if (!ShootChain(*ctx.chain, ctx.x, ctx.ws, &ctx.shot)) return GSL_EBADFUNC;
   const std::vector<double> e = Equations(*ctx.chain, *ctx.stops, ctx.x, ctx.shot);
   for (size_t i = 0; i < e.size(); ++i) {
@@ -478,7 +568,7 @@ RootOutcome SolveRoots(const Chain& chain, const StopSet& stops, const ShootingO
   RootOutcome out;
   const std::vector<double> x0 = Pack(chain, stops, *x);
   const size_t n = x0.size();
-  RootContext ctx{&chain, &stops, *x, ws, Shot{}};
+  RootContext ctx{&chain, &stops, *x, *x, ws, Shot{}};
   gsl_multiroot_function fn{RootFunction, n, &ctx};
   SolverPtr solver(gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, n),
                    gsl_multiroot_fsolver_free);
@@ -504,36 +594,56 @@ RootOutcome SolveRoots(const Chain& chain, const StopSet& stops, const ShootingO
       break;
     }
   }
-  Unpack(chain, stops, solver->x, x);
+  Unpack(chain, stops, solver->x, ctx.base, x);
   return out;
 }
 
-// Updates the stop set from the solution *x: holds a slide beyond its bound at the bound, and
-// releases a held slide whose stop would pull (wrong-signed reaction). True if it changed.
+// Updates the stop set from the solution *x: holds a scalar coordinate beyond a bound of its
+// model at that bound (33), and releases a held one whose stop would pull (its generalised force
+// of (E) pointing inward). True if it changed.
 bool UpdateStops(const Chain& chain, OdeWorkspace* ws, StopSet* stops, Coordinates* x) {
   Shot shot;
   if (!ShootChain(chain, *x, ws, &shot)) return false;
   bool changed = false;
   for (size_t k = 0; k < chain.joints.size(); ++k) {
-    const JointData& joint = chain.joints[k];
-    if (!joint.has_slide) continue;
-    double& delta = x->delta[k];
-    if (!(*stops)[k] && std::abs(delta) > joint.bound * (1 + kStopSlack)) {  // (33)
-      delta = std::copysign(joint.bound, delta);
-      (*stops)[k] = changed = true;
-    } else if ((*stops)[k] && (shot.axis_force[k] - joint.kappa_slide * delta) * delta < 0) {
-      (*stops)[k] = false;
-      changed = true;
-    }
+    const JointModel& model = *chain.joints[k].model;
+    ForEachBlock(chain.joints[k], [&](size_t i, CoordinateKind kind, int a, int t) {
+      if (kind == CoordinateKind::kRotation) return;  // bounds apply to scalar kinds only
+      const double lo = model.LowerBound(int(i)), hi = model.UpperBound(int(i));
+      double& xi = x->joint[k][a];
+      std::vector<bool>::reference held = (*stops)[k][i];
+      if (!held && xi > hi + kStopSlack * std::abs(hi)) {
+        xi = hi;
+        held = changed = true;
+      } else if (!held && xi < lo - kStopSlack * std::abs(lo)) {
+        xi = lo;
+        held = changed = true;
+      } else if (held) {
+        // Held at the bound it equals; the reaction must push outward: the generalised force
+        // beyond the spring's is >= 0 at the upper bound, <= 0 at the lower.
+        const double side = xi == hi ? 1.0 : -1.0;
+        if (shot.joint_force[k][t] * side < 0) {
+          held = false;
+          changed = true;
+        }
+      }
+    });
   }
   return changed;
+}
+
+// Every scalar block free.
+StopSet NoStops(const Chain& chain) {
+  StopSet stops;
+  for (const JointData& joint : chain.joints) stops.emplace_back(joint.kinds.size(), false);
+  return stops;
 }
 
 // One load level: solve with every stop inactive (33), then hold the slides that went beyond
 // their bound at the bound, release held ones whose reaction pulls, and solve again.
 RootOutcome SolveWithStops(const Chain& chain, const ShootingOptions& options, OdeWorkspace* ws,
                            Coordinates* x, StopSet* stops) {
-  stops->assign(chain.joints.size(), false);
+  *stops = NoStops(chain);
   RootOutcome total;
   for (size_t pass = 0; pass <= chain.joints.size() + 1; ++pass) {
     const RootOutcome o = SolveRoots(chain, *stops, options, ws, x);
@@ -564,7 +674,14 @@ Vec3 DeterminateBaseMoment(const Chain& chain) {
     }
     R = R * ExpSO3(beam.length * beam.u0_mat);
     m0 += r.cross(chain.tip_force_W[k]) + chain.tip_moment_W[k];
-    if (k + 1 < chain.beams.size()) R = R * chain.joints[k].R_PC;
+    if (k + 1 < chain.beams.size()) {  // the child's reference frame (ChildFrame at rest)
+      const JointData& joint = chain.joints[k];
+      double q_P[4], q_C[4], r_C[3];
+      ToArray(Quat(R), q_P);
+      joint.model->ChildFrame(r.data(), q_P, joint.zero.data(), r_C, q_C);
+      r = Vec3(r_C[0], r_C[1], r_C[2]);
+      R = Quat(q_C[0], q_C[1], q_C[2], q_C[3]).normalized().toRotationMatrix();
+    }
   }
   return m0;
 }
@@ -576,17 +693,37 @@ Vec3 TotalForce(const Chain& chain) {
   return n0;
 }
 
+// Whether a guess gives the coordinates of every joint: ambient coordinates of the right sizes,
+// or (the joints' blocks named "angle" and "slide") joint_angles and joint_slides.
+bool GuessFits(const Chain& chain, const ShootingResult& guess) {
+  const size_t nj = chain.joints.size();
+  if (guess.joint_coordinates.size() == nj) {
+    for (size_t k = 0; k < nj; ++k)
+      if (guess.joint_coordinates[k].size() != chain.joints[k].zero.size()) return false;
+    return true;
+  }
+  return guess.joint_angles.size() == nj && guess.joint_slides.size() == nj;
+}
+
 Coordinates InitialGuess(const Chain& chain, const ShootingResult* guess) {
   Coordinates x;
   const size_t nj = chain.joints.size();
-  x.phi.assign(nj, 0.0);
-  x.delta.assign(nj, 0.0);
+  for (const JointData& joint : chain.joints) x.joint.push_back(joint.zero);
   x.m0 = DeterminateBaseMoment(chain);
-  if (guess != nullptr && guess->joint_angles.size() == nj && guess->joint_slides.size() == nj) {
+  if (guess != nullptr && GuessFits(chain, *guess)) {
     x.m0 = guess->base_moment_W;
     x.phi0 = guess->support_angle;
-    x.phi = guess->joint_angles;
-    x.delta = guess->joint_slides;
+    if (guess->joint_coordinates.size() == nj) {
+      x.joint = guess->joint_coordinates;
+    } else {
+      for (size_t k = 0; k < nj; ++k) {
+        ForEachBlock(chain.joints[k], [&](size_t i, CoordinateKind, int a, int) {
+          const std::string name = chain.joints[k].model->CoordinateName(int(i));
+          if (name == "angle") x.joint[k][a] = guess->joint_angles[k];
+          if (name == "slide") x.joint[k][a] = guess->joint_slides[k];
+        });
+      }
+    }
   }
   if (chain.pivot_support) x.m0 -= chain.u0_W.dot(x.m0) * chain.u0_W;  // (9)
   return x;
@@ -602,8 +739,17 @@ void FillResult(const Chain& chain, const Coordinates& x, const StopSet& stops,
                 const RootOutcome& outcome, OdeWorkspace* ws, ShootingResult* result) {
   result->converged = outcome.converged;
   result->message = outcome.converged ? "converged" : outcome.message;
-  result->joint_angles = x.phi;
-  result->joint_slides = x.delta;
+  result->joint_coordinates = x.joint;
+  result->joint_angles.assign(chain.joints.size(), 0.0);
+  result->joint_slides.assign(chain.joints.size(), 0.0);
+  result->joint_states.clear();
+  for (size_t k = 0; k < chain.joints.size(); ++k) {
+    result->joint_states.push_back(chain.joints[k].model->State(x.joint[k].data()));
+    for (const NamedValue& v : result->joint_states[k]) {
+      if (v.name == "angle") result->joint_angles[k] = v.value;
+      if (v.name == "slide") result->joint_slides[k] = v.value;
+    }
+  }
   result->support_angle = x.phi0;
   result->base_force_W = x.n0;
   result->base_moment_W = x.m0;

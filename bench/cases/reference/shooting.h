@@ -7,6 +7,11 @@
 // with an adaptive Runge-Kutta-Prince-Dormand 8(9) method (gsl_odeiv2 rk8pd) and solves the
 // boundary and joint conditions for the unknown internal force n(0), moment m(0) and joint
 // coordinates with Powell's hybrid method (gsl_multiroot hybrids, finite-difference Jacobian).
+// Joints of every registered type are crossed through their JointModel alone (models/joints/
+// joint_model.h: ChildFrame, PullBack, PotentialGradient, the blocks' kinds and bounds), with no
+// code per type: the child's start frame is ChildFrame, the transmitted force and moment follow
+// from PullBack (the transpose of the joint's tangent map), and the joint's equilibrium is
+// J^T [n; m] = grad Q on its tangent coordinates (shooting.cc derives the signs).
 // Its accuracy is that of the ODE tolerance (about 1e-11 relative), far below any mesh error,
 // so the harness uses it as the "exact" solution of cases that have no closed form.
 //
@@ -20,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "models/joints/joint_model.h"
 #include "models/scene/scene.h"
 #include "models/types.h"
 
@@ -49,10 +55,17 @@ struct ShootingResult {
   int iterations = 0;   // root-finder iterations, summed over load steps and active sets
   double residual = 0;  // max norm of the dimensionless equations at the returned state
   std::vector<ShootingBeamResult> beams;
-  // One entry per joint (scene.joints order); 0 for a joint without that coordinate.
+  // One entry per joint (scene.joints order): the state values named "angle" and "slide" of
+  // joint_states[k], 0 for a joint without one (a universal joint's are angle1, angle2):
   // joint_angles[k] = phi of R_C = R_P Rot(e_a, phi) R_PC (about the shared director d_a);
   // joint_slides[k] = delta of r_C = r_P + delta c (c the slide axis, unit).
   std::vector<double> joint_angles, joint_slides;
+  // Per joint: its state as named values (JointModel::State of the solved coordinates: a
+  // universal joint's angle1, angle2; a spherical joint's rotation_1..3, theta in the parent's
+  // end frame), and its ambient coordinates (the model's blocks one after the other, rotations
+  // as unit quaternions (w, x, y, z)).
+  std::vector<std::vector<NamedValue>> joint_states;
+  std::vector<std::vector<double>> joint_coordinates;
   // Pivot support only: phi0 of R(0) = R_ref Rot(e_j0, phi0), positive about the reference
   // director d_j0 (which is +axis_W or -axis_W).
   double support_angle = 0;
@@ -67,7 +80,10 @@ struct ShootingResult {
 // Equilibrium of the scene's chain under dead loads (load_factor * loads), by shooting from
 // s = 0. `initial_guess` (its base moment, joint coordinates and support angle; the base force is
 // always the total applied force) may be null: the guess is then the statically determinate
-// internal force and moment of the undeformed chain, with joint coordinates 0.
+// internal force and moment of the undeformed chain, with joint coordinates 0 (rotations the
+// identity). A guess's joint coordinates are its joint_coordinates when they fit the joints'
+// models, else its joint_angles and joint_slides for the blocks named "angle" and "slide"; a
+// guess that gives neither is ignored.
 // Scene::kinematics and the beams' element counts are ignored (there is no mesh).
 ShootingResult SolveByShooting(const Scene& scene, const ShootingOptions& options,
                                const ShootingResult* initial_guess = nullptr);

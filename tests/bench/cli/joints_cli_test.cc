@@ -3,12 +3,15 @@
 // scene with a universal joint writes its state and drawing hints beside the contract keys.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "models/joints/joint_type.h"
 
@@ -74,7 +77,7 @@ TEST(JointsCommand, SolveJsonOfAUniversalJoint) {
   EXPECT_GT(j["angle2"].get<double>(), 0.1);
   EXPECT_EQ(j["draw"]["kind"], "cross");
   EXPECT_EQ(j["draw"]["axes"].size(), 2u);
-  // A universal joint is not crossed by the shooting reference: a clear error, not a crash.
+  // The shooting reference crosses a universal joint: the scene's error is a number.
   const std::string suite = ::testing::TempDir() + "jb_universal_suite.yaml";
   std::ofstream(suite) << "name: s\nscenes: [" << scene << "]\nsolvers: [newton-rtr]\n"
                        << "meshes: [4]\ntolerances: [1.0e-8]\nscene_reference: shooting\n";
@@ -86,7 +89,13 @@ TEST(JointsCommand, SolveJsonOfAUniversalJoint) {
   std::getline(rows, header);
   std::getline(rows, row);
   EXPECT_NE(row.find(",newton-rtr,4,1e-08,converged,"), std::string::npos) << row;
-  EXPECT_NE(row.find(",nan,"), std::string::npos) << row;  // no reference: error NaN
+  std::vector<std::string> cols;
+  for (std::stringstream ss(row); std::getline(ss, header, ',');) cols.push_back(header);
+  ASSERT_GT(cols.size(), 8u) << row;
+  const double error = std::stod(cols[7]);  // column 8: the error against the reference
+  EXPECT_TRUE(std::isfinite(error)) << row;
+  EXPECT_GT(error, 0.0) << row;  // N = 4 on elastic links: a mesh error
+  EXPECT_LT(error, 0.05) << row;
 }
 
 }  // namespace

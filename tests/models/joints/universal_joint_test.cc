@@ -10,8 +10,9 @@
 //   * a rigid-like link on two different springs under a tip force: the solved angles are the
 //     root of the 2 x 2 rigid-link equilibrium Q1'(phi1) = a1 . m, Q2'(phi2) = a2 . m, with every
 //     solver and at every mesh (no discretisation error in the joint angles of stiff links);
-//   * the scene keys and their messages, the outputs' state and drawing hints, and the shooting
-//     reference's refusal.
+//   * the shooting reference crosses the joint through its model: it agrees with the shooting of
+//     the joint written as two pivots in series and, for stiff links, with the rigid-link root;
+//   * the scene keys and their messages, the outputs' state and drawing hints.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -383,6 +384,62 @@ TEST(UniversalJoint, TwoPivotsInSeriesAreTheUniversalJoint) {
   EXPECT_LT((tight - loose).norm(), 1e-8);
 }
 
+// The shooting reference across the universal joint itself (its model's ChildFrame, PullBack and
+// spring gradient, no code of its type in the shooting): for stiff links the rigid-link root
+// above, for both laws; for elastic links (EI = 10, where no closed form exists) the shooting of
+// the two pivots in series 1e-12 apart, angles and tip.
+TEST(UniversalJoint, ShootingCrossesTheJointItself) {
+  const auto two_pivots = [](const Scene& scene) {
+    Scene s = scene;
+    s.beams.insert(s.beams.begin() + 1, s.beams[1]);
+    s.beams[1].id = "gap";
+    s.beams[1].length = 1e-12;
+    s.joints = {JointSpec::Pivot(0, kK1, PivotLaw::kLinear),
+                JointSpec::Pivot(1, kK2, PivotLaw::kLinear)};
+    s.loads = {Load(LoadType::kTipForce, 2, kForce)};
+    return s;
+  };
+  const double stiff = 1e9;
+  for (const PivotLaw law1 : {PivotLaw::kLinear, PivotLaw::kCosine}) {
+    Scene s = StiffTwoSprings(4, law1, PivotLaw::kLinear);
+    for (BeamSpec& b : s.beams) b.section = IsoSection(stiff, stiff, stiff, stiff);
+    const ShootingResult r = SolveByShooting(s, ShootingOptions{});
+    ASSERT_TRUE(r.converged) << r.BriefReport();
+    ASSERT_EQ(r.joint_states.size(), 1u);
+    ASSERT_EQ(r.joint_states[0].size(), 2u);
+    EXPECT_EQ(r.joint_states[0][0].name, "angle1");
+    EXPECT_EQ(r.joint_states[0][1].name, "angle2");
+    EXPECT_EQ(r.joint_angles[0], 0.0);  // no single `angle`
+    const Vec3 phi(r.joint_states[0][0].value, r.joint_states[0][1].value, 0);
+    const Vec3 rigid = RigidAngles(law1, PivotLaw::kLinear);
+    std::printf("[universal shooting %s] phi %.12f %.12f, rigid %.12f %.12f, %d iterations\n",
+                PivotLawName(law1), phi[0], phi[1], rigid[0], rigid[1], r.iterations);
+    EXPECT_LT((phi - rigid).norm(), 1e-7);
+  }
+  // Elastic links: the case universal-two-springs' scene.
+  Scene s = Chain(2, 4, IsoSection(1e3, 1e3, 10, 10));
+  s.beams[1].length = kL2;
+  s.joints[0] = Universal(1, 2, kK1, kK2, "linear", "linear");
+  s.loads = {Load(LoadType::kTipForce, 1, kForce)};
+  const ShootingResult direct = SolveByShooting(s, ShootingOptions{});
+  const ShootingResult series = SolveByShooting(two_pivots(s), ShootingOptions{});
+  ASSERT_TRUE(direct.converged) << direct.BriefReport();
+  ASSERT_TRUE(series.converged) << series.BriefReport();
+  const double e1 = std::abs(direct.joint_coordinates[0][0] - series.joint_angles[0]);
+  const double e2 = std::abs(direct.joint_coordinates[0][1] - series.joint_angles[1]);
+  const double e_tip = (direct.beams[1].tip_position_W - series.beams[2].tip_position_W).norm();
+  std::printf("[universal elastic] direct %.12f %.12f, two pivots %.12f %.12f, |dtip| %.2e\n",
+              direct.joint_coordinates[0][0], direct.joint_coordinates[0][1],
+              series.joint_angles[0], series.joint_angles[1], e_tip);
+  EXPECT_GT(std::abs(direct.joint_coordinates[0][0] -
+                     RigidAngles(PivotLaw::kLinear, PivotLaw::kLinear)[0]),
+            1e-3);  // elastic links: not the rigid root
+  EXPECT_LT(e1, 1e-9);
+  EXPECT_LT(e2, 1e-9);
+  EXPECT_LT(e_tip, 1e-9);
+  EXPECT_LT((direct.base_moment_W - series.base_moment_W).norm(), 1e-9);
+}
+
 // ---------------------------------------------------------------- scene keys and outputs
 
 std::string TwoBeams(const std::string& joint, const std::string& rotation = "identity") {
@@ -452,14 +509,6 @@ TEST(UniversalJoint, StateAndDrawingHints) {
   ASSERT_EQ(st.draw_axes.size(), 2u);
   EXPECT_LT((st.draw_axes[0] - R_P.col(0)).norm(), 1e-14);
   EXPECT_LT((st.draw_axes[1] - R_P * Rot(0, st.values[0].second).col(1)).norm(), 1e-14);
-}
-
-TEST(UniversalJoint, ShootingReferenceSaysItIsNotSupported) {
-  const ShootingResult r = SolveByShooting(TwoLinksOnACross(4, "linear"), ShootingOptions{});
-  EXPECT_FALSE(r.converged);
-  EXPECT_NE(r.BriefReport().find("universal joint is not supported by the shooting reference"),
-            std::string::npos)
-      << r.BriefReport();
 }
 
 }  // namespace
