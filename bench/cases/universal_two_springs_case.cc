@@ -7,12 +7,10 @@
 // (models/joints/universal_joint.cc); for rigid links m_C(0) = l2 d x F and the angles are
 // the root of a 2 x 2 system (tests/models/joints/universal_joint_test.cc).
 //
-// The links are elastic (EI = GJ = 10), so the joint angles converge at the midpoint rule's
+// The links are elastic (EI = 10, GJ = 10), so the joint angles converge at the midpoint rule's
 // order 2 to the continuum's. The exact angles are the shooting reference
-// (bench/cases/reference/shooting.h) of the same chain with the joint written as what it is,
-// two pivots in series: pivot about d1, a link of length kGap, pivot about its d2, which is the
-// universal joint's second axis R_P Rot(e_1, phi1) e_2 as kGap -> 0. The gap's moment arm and
-// its compliance change the angles by O(kGap |F| / K) ~ 1e-12, far below the errors measured.
+// (bench/cases/reference/shooting.h) of the same scene, which crosses the universal joint
+// through its JointModel (its coordinates angle1, angle2 are shooting unknowns).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -31,7 +29,7 @@ class UniversalTwoSpringsCase : public AnalyticCase {
   std::string Description() const override {
     return "two links on a universal joint (about d1, then d2 turned by phi1) with linear "
            "springs K1 != K2, out-of-plane tip force: K_k phi_k = a_k . m_C; exact = shooting "
-           "of the chain with the joint as two pivots 1e-12 apart (EI = 10)";
+           "across the universal joint (EI = 10)";
   }
   std::string ErrorMeasure() const override {
     return "relative joint angle error max_k |phi_k - phi_k,exact| / max_k |phi_k,exact| "
@@ -52,31 +50,22 @@ class UniversalTwoSpringsCase : public AnalyticCase {
   }
 
   double Error(const Problem& problem, const VecX& x) const override {
-    const ShootingResult exact = cases::ShootingExact(TwoPivots(problem.scene()));
-    if (!exact.converged) return std::numeric_limits<double>::infinity();
-    const double scale = std::max(std::abs(exact.joint_angles[0]), std::abs(exact.joint_angles[1]));
+    const ShootingResult exact = cases::ShootingExact(problem.scene());
+    if (!exact.converged || exact.joint_coordinates.size() != 1 ||
+        exact.joint_coordinates[0].size() != 2)
+      return std::numeric_limits<double>::infinity();
+    const std::vector<double>& phi = exact.joint_coordinates[0];  // angle1, angle2
+    const double scale = std::max(std::abs(phi[0]), std::abs(phi[1]));
     double e = 0;
     for (int k = 0; k < 2; ++k)
-      e = std::max(e, std::abs(JointCoordinate(problem, x, 0, k) - exact.joint_angles[k]));
+      e = std::max(e, std::abs(JointCoordinate(problem, x, 0, k) - phi[k]));
     return e / scale;
   }
 
  private:
   static constexpr double kL2 = 1.0, kK1 = 0.8, kK2 = 1.5, kEI = 10.0, kEA = 1e3;
-  static constexpr double kGap = 1e-12;
   static Vec3 Force() { return Vec3(0.2, -0.6, 0.5); }
   static Section Links() { return cases::IsoSection(kEA, kEA, kEI, kEI); }
-
-  // The scene with its universal joint as pivot (d1, K1) + a link of length kGap + pivot (d2 of
-  // that link, K2); the child's rotation is the identity, so both pivots keep their director.
-  static Scene TwoPivots(const Scene& scene) {
-    Scene s = scene;
-    s.beams.insert(s.beams.begin() + 1, cases::Beam("gap", kGap, 1, Links()));
-    s.joints = {JointSpec::Pivot(0, kK1, PivotLaw::kLinear),
-                JointSpec::Pivot(1, kK2, PivotLaw::kLinear)};
-    for (LoadSpec& l : s.loads) l.beam += l.beam >= 1 ? 1 : 0;
-    return s;
-  }
 };
 
 }  // namespace
