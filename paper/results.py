@@ -20,7 +20,7 @@ class SummaryError(Exception):
 FAMILIES = (
     ("bending", ("pure-bending-", "cantilever-", "curved-")),
     ("jointed", ("two-link-", "rigid-links-", "pivot-", "prismatic-", "cylindrical-",
-                 "universal-")),
+                 "universal-", "ball-")),
     ("buckling", ("buckling-", "euler-", "spring-hinged-")),
     ("elastica", ("elastica-",)),
 )

@@ -23,5 +23,6 @@ void AddBucklingCases(CaseList* cases);
 void AddElasticaCases(CaseList* cases);
 void AddTwoLinkPivotCases(CaseList* cases);
 void AddUniversalTwoSpringsCases(CaseList* cases);
+void AddBallChainObliqueCases(CaseList* cases);
 
 }  // namespace jb

@@ -18,6 +18,7 @@ std::vector<std::unique_ptr<AnalyticCase>> AllCases() {
   AddElasticaCases(&cases);
   AddTwoLinkPivotCases(&cases);
   AddUniversalTwoSpringsCases(&cases);
+  AddBallChainObliqueCases(&cases);
   return cases;
 }
 

@@ -164,7 +164,7 @@ Suite QuickSuite() {
   Suite s;
   s.name = "quick";
   for (const char* c : {"pure-bending-quarter", "euler-column", "rigid-links-pivot-cosine",
-                        "prismatic-stop-active"})
+                        "prismatic-stop-active", "ball-chain-oblique"})
     if (MakeCase(c)) s.cases.push_back(c);
   for (const auto& n : SolverNames()) s.solvers.push_back(Builtin(n, 32, 60));
   s.meshes = {8, 16, 32};
