@@ -335,6 +335,11 @@ bool PrepareJoints(const Scene& scene, Chain* chain, std::string* error) {
 }
 
 bool PrepareSupport(const Scene& scene, Chain* chain, std::string* error) {
+  if (scene.support.type == SupportType::kJoint) {  // not yet crossed at s = 0
+    *error = "a support of joint type '" + scene.support.joint.type +
+             "' is not supported by the shooting reference (clamp and pivot supports are)";
+    return false;
+  }
   if (scene.support.type != SupportType::kPivot) return true;
   chain->pivot_support = true;
   chain->u0_W = scene.support.axis_W.normalized();

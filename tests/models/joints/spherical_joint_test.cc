@@ -17,6 +17,7 @@
 #include <cmath>
 #include <random>
 
+#include "bench/cases/reference/shooting.h"
 #include "bench/harness/joint_state.h"
 #include "models/energy_model.h"
 #include "models/joints/joint_model.h"
@@ -359,6 +360,18 @@ TEST(SphericalJoint, BallSupportIsAJointToTheGround) {
     EXPECT_EQ(f0.r_W, Vec3::Zero());
     EXPECT_LT((f0.q.toRotationMatrix() - s.beams[0].rotation * ExpMat(theta)).norm(), 1e-12);
   }
+}
+
+TEST(SphericalJoint, ShootingReferenceRefusesAJointSupport) {
+  Scene s = Chain(1, 4, IsoSection(1e3, 5e2, 2.0, 1.5));
+  s.support.type = SupportType::kJoint;
+  s.support.joint = Spherical({2.0});
+  s.loads = {Load(LoadType::kTipForce, 0, kForce)};
+  const ShootingResult r = SolveByShooting(s, ShootingOptions{});
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.BriefReport().find("support of joint type 'spherical' is not supported"),
+            std::string::npos)
+      << r.BriefReport();
 }
 
 TEST(SphericalJoint, SupportKeys) {
