@@ -15,8 +15,17 @@ find_package(GSL REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+# Tests (BUILD_TESTING, from CTest) and the microbenchmarks (JB_BENCHMARKS) are on by default
+# and optional: an install for plug-in authors needs neither GTest nor Google Benchmark.
+include(CTest)
+option(JB_BENCHMARKS "build the microbenchmarks jointbench_micro (needs Google Benchmark)" ON)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+endif()
+if(JB_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+include(GNUInstallDirs)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # The tangent stiffness is forward-mode AD over 12 directions (models/tangent_model.h), whose
@@ -30,6 +39,7 @@ if(JB_ARCH)
   check_cxx_compiler_flag(-march=${JB_ARCH} JB_HAS_MARCH)
   if(JB_HAS_MARCH)
     add_compile_options(-march=${JB_ARCH})
+    set(JB_MARCH_FLAG -march=${JB_ARCH})
   else()
     message(STATUS "jointbench: -march=${JB_ARCH} not supported by the compiler; not used")
   endif()
@@ -51,37 +61,85 @@ endif()
 
 # Sources are globbed per folder so that adding a joint, a solver or a case is adding one file.
 # The library holds everything but the command-line entry point and the microbenchmarks.
+# It is shared (libjointbench.so): a plug-in (models/plugin.h, docs/plugins.md) loaded with
+# dlopen links it too and so registers its joint types and solvers into the one registry of
+# the process. -fno-semantic-interposition lets the compiler inline and call directly within the
+# library as in a static one (nothing interposes its symbols).
 file(GLOB_RECURSE JB_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/models/*.cc ${CMAKE_SOURCE_DIR}/solvers/*.cc
      ${CMAKE_SOURCE_DIR}/bench/cases/*.cc ${CMAKE_SOURCE_DIR}/bench/harness/*.cc
      ${CMAKE_SOURCE_DIR}/bench/cli/*.cc)
 list(FILTER JB_LIB_SOURCES EXCLUDE REGEX ".*/bench/cli/main\\.cc$")
-add_library(jointbench_lib STATIC ${JB_LIB_SOURCES})
-target_include_directories(jointbench_lib PUBLIC ${CMAKE_SOURCE_DIR})
+add_library(jointbench_lib SHARED ${JB_LIB_SOURCES})
+add_library(jointbench::jointbench ALIAS jointbench_lib)
+set_target_properties(jointbench_lib PROPERTIES OUTPUT_NAME jointbench EXPORT_NAME jointbench
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION})
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fno-semantic-interposition JB_HAS_NO_INTERPOSITION)
+if(JB_HAS_NO_INTERPOSITION)
+  target_compile_options(jointbench_lib PRIVATE -fno-semantic-interposition)
+endif()
+target_include_directories(jointbench_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/jointbench>)
 target_link_libraries(jointbench_lib PUBLIC Eigen3::Eigen Ceres::ceres GSL::gsl yaml-cpp
-                      CLI11::CLI11 nlohmann_json::nlohmann_json)
-# Version strings recorded in run records (bench/harness/run_record.cc).
+                      CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# What a plug-in must share with the library travels with the target (the installed one too):
+# the C++ standard, the -march level (the Eigen alignment follows from it), and the version and
+# -march that models/plugin.h embeds in the ABI string checked when a plug-in is loaded.
+target_compile_features(jointbench_lib PUBLIC cxx_std_20)
+target_compile_options(jointbench_lib PUBLIC ${JB_MARCH_FLAG})
+target_compile_definitions(jointbench_lib PUBLIC JB_VERSION="${PROJECT_VERSION}"
+                           JB_MARCH="${JB_MARCH_FLAG}")
+# Version strings recorded in run records (bench/harness/run_record.cc), and the source folder
+# of the tests: of this build tree only, not of the installed target.
 find_package(Git QUIET)
 target_compile_definitions(jointbench_lib PUBLIC
-  JB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  JB_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  JB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} $<$<BOOL:${JB_HAS_MARCH}>:-march=${JB_ARCH}>"
-  JB_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  JB_CERES_VERSION="${Ceres_VERSION}"
-  JB_GSL_VERSION="${GSL_VERSION}"
-  JB_YAMLCPP_VERSION="${yaml-cpp_VERSION}")
+  $<BUILD_INTERFACE:JB_SOURCE_DIR="${CMAKE_SOURCE_DIR}">
+  $<BUILD_INTERFACE:JB_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}">
+  $<BUILD_INTERFACE:JB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} ${JB_MARCH_FLAG}">
+  $<BUILD_INTERFACE:JB_BUILD_TYPE="${CMAKE_BUILD_TYPE}">
+  $<BUILD_INTERFACE:JB_CERES_VERSION="${Ceres_VERSION}">
+  $<BUILD_INTERFACE:JB_GSL_VERSION="${GSL_VERSION}">
+  $<BUILD_INTERFACE:JB_YAMLCPP_VERSION="${yaml-cpp_VERSION}">)
 
 add_executable(jointbench bench/cli/main.cc)
 target_link_libraries(jointbench PRIVATE jointbench_lib)
+# Installed next to its library: bin/jointbench finds lib/libjointbench.so.
+file(RELATIVE_PATH JB_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(jointbench PROPERTIES INSTALL_RPATH "$ORIGIN/${JB_BIN_TO_LIB}")
+
+# `cmake --install build --prefix PREFIX`: bin/jointbench, lib/libjointbench.so*, the headers
+# under include/jointbench/ with their in-tree paths (#include "models/joints/joint_model.h"),
+# and the package lib/cmake/jointbench/ (find_package(jointbench CONFIG), target
+# jointbench::jointbench). examples/joint-plugin/ is a project built against it.
+install(TARGETS jointbench_lib EXPORT jointbenchTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS jointbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(dir models solvers bench/cases bench/harness bench/cli)
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jointbench/${dir}
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+set(JB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/jointbench)
+install(EXPORT jointbenchTargets NAMESPACE jointbench:: DESTINATION ${JB_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/jointbenchConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/jointbenchConfig.cmake
+                              INSTALL_DESTINATION ${JB_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_BINDIR)
+# A plug-in must be built for this very version (models/plugin.h): ExactVersion.
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/jointbenchConfigVersion.cmake
+                                 COMPATIBILITY ExactVersion)
+install(FILES ${CMAKE_BINARY_DIR}/jointbenchConfig.cmake
+              ${CMAKE_BINARY_DIR}/jointbenchConfigVersion.cmake DESTINATION ${JB_CMAKE_DIR})
 
 file(GLOB_RECURSE JB_MICRO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/micro/*.cc)
 # The microbenchmarks interpose malloc (bench/micro/allocation_benchmark.cc): not with ASan.
-if(JB_MICRO_SOURCES AND NOT JB_SANITIZE)
+if(JB_BENCHMARKS AND JB_MICRO_SOURCES AND NOT JB_SANITIZE)
   add_executable(jointbench_micro ${JB_MICRO_SOURCES})
   target_link_libraries(jointbench_micro PRIVATE jointbench_lib benchmark::benchmark)
 endif()
 
-enable_testing()
+if(BUILD_TESTING)
 # Test timeouts (ctest TIMEOUT, seconds): a hung test fails at its timeout instead of hanging
 # CI. Each value is several times the test's duration on 2 loaded cores, and a test's outcome
 # never depends on its speed below it (tests assert counts and events, not elapsed time):
@@ -126,6 +184,7 @@ gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      TEST_FILTER "*Long*" TEST_SUFFIX ".long"
                      PROPERTIES LABELS long TIMEOUT ${JB_LONG_TEST_TIMEOUT})
+endif()
 
 # The Python module (bench/python/module.cc) into build/python/, against Debian's
 # /usr/bin/python3 and pybind11-dev; its tests (tests/python, python3-pytest) run from ctest, one
@@ -144,6 +203,7 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
     target_link_libraries(jointbench_python PRIVATE jointbench_lib)
     set_target_properties(jointbench_python PROPERTIES OUTPUT_NAME jointbench
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    if(BUILD_TESTING)
     foreach(entry module:600 figures:1200 vtk:600 atomic_writes:600)
       string(REPLACE ":" ";" entry "${entry}")
       list(GET entry 0 name)
@@ -155,6 +215,7 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
       set_tests_properties(python.${name} PROPERTIES TIMEOUT ${timeout}
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;JB_BINARY=$<TARGET_FILE:jointbench>;JB_WRITE_STALL=$<TARGET_FILE:jb_write_stall>")
     endforeach()
+    endif()
   else()
     message(WARNING "JB_PYTHON: pybind11-dev or python3-dev missing (tools/install-deps.sh "
                     "installs them); the Python module is not built")
@@ -162,8 +223,10 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
 endif()
 
 # The tree is formatted by .clang-format (tools/check-format.sh lists the files that are not).
-add_test(NAME format COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check-format.sh)
-set_tests_properties(format PROPERTIES TIMEOUT ${JB_TEST_TIMEOUT})
+if(BUILD_TESTING)
+  add_test(NAME format COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check-format.sh)
+  set_tests_properties(format PROPERTIES TIMEOUT ${JB_TEST_TIMEOUT})
+endif()
 
 if(JB_FUZZ)
   add_executable(jointbench_fuzz_scene tests/fuzz/scene_fuzzer.cc)
