@@ -149,6 +149,7 @@ if(BUILD_TESTING)
 #         runs, the N = 1e4 measure, the flows' step counts): 75 to 180 s in that run;
 #   1800  the `long` mesh sweeps;
 #   600   python.module, python.vtk, python.atomic_writes (one pytest process per file);
+#   300   python.plugin, plugin.install (a few seconds; about 30 s);
 #   1200  python.figures (figures.py and latexmk, each bounded at 300 s inside the test).
 # The solvers' own time caps (600 s by default, Solver::Caps) are above the unit tests' timeout;
 # the tests that use a smaller one (the explicit flows' 8 s and 120 s) set an iteration cap that
@@ -167,9 +168,45 @@ add_library(jb_write_stall MODULE tests/support/write_stall.cc)
 set_property(TARGET jb_write_stall PROPERTY COMPILE_OPTIONS "")
 set_property(TARGET jb_write_stall PROPERTY LINK_OPTIONS "")
 target_link_libraries(jb_write_stall PRIVATE ${CMAKE_DL_LIBS})
+# Plug-ins of the tests (tests/models/plugin_test.cc): the example's cubic-pivot
+# (examples/joint-plugin/cubic_pivot.cc, built here against the build tree), a solver
+# (restarted-newton, with an option of its own), and bad ones that
+# the loader must refuse: no entry symbol, another version, another ABI (-march), a register
+# function that throws. The version and ABI ones only need models/plugin.h and Eigen's headers;
+# the ABI one is compiled with another -march and nothing else.
+add_library(jb_cubic_pivot MODULE examples/joint-plugin/cubic_pivot.cc)
+target_link_libraries(jb_cubic_pivot PRIVATE jointbench_lib)
+add_library(jb_plugin_solver MODULE tests/support/plugins/solver_plugin.cc)
+target_link_libraries(jb_plugin_solver PRIVATE jointbench_lib)
+add_library(jb_plugin_duplicate MODULE tests/support/plugins/duplicate_type.cc)
+target_link_libraries(jb_plugin_duplicate PRIVATE jointbench_lib)
+add_library(jb_plugin_no_entry MODULE tests/support/plugins/no_entry.cc)
+add_library(jb_plugin_other_version MODULE tests/support/plugins/other_version.cc)
+target_include_directories(jb_plugin_other_version PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(jb_plugin_other_version PRIVATE Eigen3::Eigen)
+target_compile_definitions(jb_plugin_other_version PRIVATE JB_VERSION="${PROJECT_VERSION}"
+                           JB_MARCH="${JB_MARCH_FLAG}")
+set(JB_OTHER_ARCH x86-64)
+if(JB_ARCH STREQUAL "x86-64")
+  set(JB_OTHER_ARCH x86-64-v2)
+endif()
+add_library(jb_plugin_other_abi MODULE tests/support/plugins/other_abi.cc)
+set_property(TARGET jb_plugin_other_abi PROPERTY COMPILE_OPTIONS -march=${JB_OTHER_ARCH})
+set_property(TARGET jb_plugin_other_abi PROPERTY LINK_OPTIONS "")
+target_include_directories(jb_plugin_other_abi PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(jb_plugin_other_abi PRIVATE Eigen3::Eigen)
+target_compile_definitions(jb_plugin_other_abi PRIVATE JB_VERSION="${PROJECT_VERSION}"
+                           JB_MARCH="-march=${JB_OTHER_ARCH}")
+set(JB_TEST_PLUGINS jb_cubic_pivot jb_plugin_solver jb_plugin_duplicate jb_plugin_no_entry jb_plugin_other_version
+                    jb_plugin_other_abi)
 target_compile_definitions(jointbench_tests PRIVATE
-  JB_BINARY="$<TARGET_FILE:jointbench>" JB_WRITE_STALL="$<TARGET_FILE:jb_write_stall>")
-add_dependencies(jointbench_tests jointbench jb_write_stall)
+  JB_BINARY="$<TARGET_FILE:jointbench>" JB_WRITE_STALL="$<TARGET_FILE:jb_write_stall>"
+  JB_CUBIC_PIVOT="$<TARGET_FILE:jb_cubic_pivot>" JB_PLUGIN_SOLVER="$<TARGET_FILE:jb_plugin_solver>"
+  JB_PLUGIN_DUPLICATE="$<TARGET_FILE:jb_plugin_duplicate>"
+  JB_PLUGIN_NO_ENTRY="$<TARGET_FILE:jb_plugin_no_entry>"
+  JB_PLUGIN_OTHER_VERSION="$<TARGET_FILE:jb_plugin_other_version>"
+  JB_PLUGIN_OTHER_ABI="$<TARGET_FILE:jb_plugin_other_abi>" JB_OTHER_MARCH="-march=${JB_OTHER_ARCH}")
+add_dependencies(jointbench_tests jointbench jb_write_stall ${JB_TEST_PLUGINS})
 include(GoogleTest)
 # Tests whose name contains "Long" sweep meshes and are labelled `long`; CI runs `-LE long`.
 gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
@@ -184,6 +221,14 @@ gtest_discover_tests(jointbench_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      TEST_FILTER "*Long*" TEST_SUFFIX ".long"
                      PROPERTIES LABELS long TIMEOUT ${JB_LONG_TEST_TIMEOUT})
+# The out-of-tree plug-in as a researcher builds it (tests/plugin/install_test.sh): this build
+# installed to a temporary prefix, examples/joint-plugin configured and built against that
+# prefix only, the installed jointbench solving its scene with --plugin and with `plugins:`.
+# About 30 s (the install, one compile); 300 s bounds a hang.
+add_test(NAME plugin.install
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/plugin/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
+set_tests_properties(plugin.install PROPERTIES LABELS plugin TIMEOUT ${JB_TEST_TIMEOUT})
 endif()
 
 # The Python module (bench/python/module.cc) into build/python/, against Debian's
@@ -204,7 +249,7 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
     set_target_properties(jointbench_python PROPERTIES OUTPUT_NAME jointbench
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
     if(BUILD_TESTING)
-    foreach(entry module:600 figures:1200 vtk:600 atomic_writes:600)
+    foreach(entry module:600 figures:1200 vtk:600 atomic_writes:600 plugin:300)
       string(REPLACE ":" ";" entry "${entry}")
       list(GET entry 0 name)
       list(GET entry 1 timeout)
@@ -213,7 +258,7 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
                        ${CMAKE_SOURCE_DIR}/tests/python/test_${name}.py
                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
       set_tests_properties(python.${name} PROPERTIES TIMEOUT ${timeout}
-        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;JB_BINARY=$<TARGET_FILE:jointbench>;JB_WRITE_STALL=$<TARGET_FILE:jb_write_stall>")
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;JB_BINARY=$<TARGET_FILE:jointbench>;JB_WRITE_STALL=$<TARGET_FILE:jb_write_stall>;JB_CUBIC_PIVOT=$<TARGET_FILE:jb_cubic_pivot>")
     endforeach()
     endif()
   else()

@@ -5,12 +5,41 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bench/cli/commands.h"
+#include "models/plugin.h"
 
 namespace jb {
+namespace {
+
+// The values of every `--plugin PATH` and `--plugin=PATH` before a `--`, in order.
+std::vector<std::string> PluginArguments(int argc, char** argv) {
+  std::vector<std::string> paths;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (a == "--plugin" && i + 1 < argc)
+      paths.push_back(argv[++i]);
+    else if (a.rfind("--plugin=", 0) == 0)
+      paths.push_back(a.substr(9));
+  }
+  return paths;
+}
+
+}  // namespace
 
 int RunCli(int argc, char** argv) {
+  // Plug-ins first, before the commands are made: their solvers' options become flags
+  // (SolverFlags), and their joint types must be known when a scene is read.
+  for (const std::string& path : PluginArguments(argc, argv)) {
+    try {
+      LoadPlugin(path);
+    } catch (const PluginError& e) {
+      std::cerr << "jointbench: " << e.what() << "\n";
+      return 2;
+    }
+  }
   CLI::App app{"jointbench: joint models in chains of geometrically exact beams"};
   app.require_subcommand(1);
   RegisterSolveCommand(app);
@@ -22,6 +51,13 @@ int RunCli(int argc, char** argv) {
   RegisterRunCommand(app, command_line);
   RegisterHarnessCommands(app);
   RegisterRaceCommand(app, command_line);
+  // Every command, and any added later, takes --plugin (loaded above; here for parsing and help).
+  std::vector<std::string> plugins;
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; }))
+    command
+        ->add_option("--plugin", plugins,
+                     "load the plug-in PATH.so first (repeatable; docs/plugins.md)")
+        ->type_name("PATH.so");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

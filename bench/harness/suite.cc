@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "bench/cases/analytic_case.h"
+#include "models/scene/scene_reader.h"
 #include "models/scene/yaml_fields.h"
 
 namespace jb {
@@ -12,8 +13,9 @@ namespace {
 
 using namespace yaml;
 
-const Keys kSuiteKeys = {"name",       "cases",       "scenes", "solvers",     "meshes",
-                         "tolerances", "repetitions", "warmup", "max_seconds", "scene_reference"};
+const Keys kSuiteKeys = {"name",        "cases",           "scenes",      "solvers",
+                         "meshes",      "tolerances",      "repetitions", "warmup",
+                         "max_seconds", "scene_reference", "plugins"};
 // A solver entry's own keys; the rest are the options of the registered solvers in a suite's
 // scope (DeclaredOptions(kSuiteScope): max_iterations, max_seconds and the solvers' own).
 const Keys kSolverEntryKeys = {"name", "label", "max_elements", "extrapolate", "kinematics"};
@@ -81,6 +83,7 @@ Suite ReadSuite(const YAML::Node& root, const std::string& file) {
   const MapView top(rf, kSuiteKeys, "a suite mapping with keys " + Join(kSuiteKeys));
   Suite s;
   s.file = file;
+  s.plugins = LoadPlugins(top);  // first: the solver entries may name theirs
   s.name = NonEmptyString(top.Required("name", "a suite name"), "a suite name");
   if (auto f = top.Optional("cases")) s.cases = ReadCases(*f);
   if (auto f = top.Optional("scenes"))
@@ -89,6 +92,9 @@ Suite ReadSuite(const YAML::Node& root, const std::string& file) {
       if (path.is_relative() && std::filesystem::exists(std::filesystem::path(file).parent_path()))
         path = std::filesystem::path(file).parent_path() / path;  // relative to the suite file
       s.scenes.push_back(path.lexically_normal().string());
+      // The scene's own plug-ins, now: the runs read it on worker threads, which must not
+      // register anything.
+      LoadScenePlugins(s.scenes.back());
     }
   if (auto f = top.Optional("scene_reference")) {
     s.scene_reference = OneOf(*f, {"none", "shooting"});

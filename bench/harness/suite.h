@@ -43,7 +43,8 @@ struct SuiteSolver {
 
 struct Suite {
   std::string name;
-  std::string file;  // "" when built in
+  std::string file;                  // "" when built in
+  std::vector<std::string> plugins;  // `plugins:`, resolved, loaded when the suite was read
   std::vector<std::string> cases;
   std::vector<std::string> scenes;
   std::vector<SuiteSolver> solvers;

@@ -7,7 +7,9 @@
 // critical loads by solvers/analyses/buckling.h, load paths by solvers/analyses/continuation.h (the
 // columns of `path --csv`), suites by bench/harness/runner.h.
 //
-//   load_scene(path), scene_from_yaml(text, name="<string>") -> Scene (immutable)
+//   load_plugin(path), plugins() -> list of (path, name): plug-ins (models/plugin.h)
+//   load_scene(path, plugins=[]), scene_from_yaml(text, name="<string>", plugins=[]) -> Scene
+//     (immutable); `plugins` are loaded first, as `--plugin` (a scene's own `plugins:` too)
 //   solve(scene, solver=None, tolerance=None, elements=None, extrapolate=False, **options)
 //     options: every solver option of the command line (solver_options(): max_iterations,
 //     max_seconds, trajectory, verbose, trust_region, linear_solver, integrator, metric, ...),
@@ -15,15 +17,17 @@
 //   solvers(), solver_options(), cases(),
 //   critical(scene, elements=None, solver=None, **options) -> dict (options: also tolerance),
 //   path(scene, to, steps, elements=None, imperfection=0.0, solver=None, **options) -> list,
-//   run_suite(suite=None, out="results/run", quick=False, jobs=1, resume=False) -> dict
+//   run_suite(suite=None, out="results/run", quick=False, jobs=1, resume=False, plugins=[])
+//     -> dict
 //
 // Errors: a bad scene raises jointbench.SceneError (a ValueError) with the command line's
-// "FILE:LINE: key 'x': ..." message; bad options raise ValueError with the command line's
-// message; an unknown keyword raises TypeError. The GIL is released during solves and suites.
-// Ctrl-C: during solve/critical/path a SIGINT handler requests a cancel (solvers/cancel.h),
-// the solver stops at its next iteration and KeyboardInterrupt is raised; during run_suite the
-// runner's own handler finishes the runs in progress, keeps runs.csv valid (resume with
-// resume=True) and KeyboardInterrupt is raised after.
+// "FILE:LINE: key 'x': ..." message, a plug-in that cannot be loaded jointbench.PluginError (a
+// ValueError) with the command line's "plug-in PATH: ..." message; bad options raise ValueError
+// with the command line's message; an unknown keyword raises TypeError. The GIL is released during
+// solves and suites. Ctrl-C: during solve/critical/path a SIGINT handler requests a cancel
+// (solvers/cancel.h), the solver stops at its next iteration and KeyboardInterrupt is raised;
+// during run_suite the runner's own handler finishes the runs in progress, keeps runs.csv valid
+// (resume with resume=True) and KeyboardInterrupt is raised after.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -39,6 +43,7 @@
 #include "bench/harness/runner.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/suite.h"
+#include "models/plugin.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
 #include "solvers/analyses/buckling.h"
@@ -316,8 +321,13 @@ py::list Path(const PyScene& s, double to, int steps, const py::object& elements
   return out;
 }
 
+void LoadPlugins(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths) LoadPlugin(p);
+}
+
 py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick, int jobs,
-                    bool resume) {
+                    bool resume, const std::vector<std::string>& plugins) {
+  LoadPlugins(plugins);
   if (quick && !suite.is_none()) throw py::value_error("give a suite file or quick=True, not both");
   if (jobs < 1) throw py::value_error("jobs must be >= 1, got " + std::to_string(jobs));
   const Suite s = quick             ? QuickSuite()
@@ -360,11 +370,14 @@ PYBIND11_MODULE(jointbench, m) {
       "jointbench: equilibria of chains of geometrically exact beams with joints "
       "(the C++ core's scenes, solvers and suites; docs/design.md)";
   static py::exception<InputError> scene_error(m, "SceneError", PyExc_ValueError);
+  static py::exception<PluginError> plugin_error(m, "PluginError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
       scene_error(e.what());
+    } catch (const PluginError& e) {
+      plugin_error(e.what());
     }
   });
 
@@ -416,17 +429,34 @@ PYBIND11_MODULE(jointbench, m) {
            [](const PyResult& r) { return "<jointbench.Result " + r.report.BriefReport() + ">"; });
 
   m.def(
+      "load_plugin", [](const std::string& path) { LoadPlugin(path); }, py::arg("path"),
+      "load a plug-in PATH.so (its joint types and solvers); raises PluginError");
+  m.def(
+      "plugins",
+      [] {
+        py::list out;
+        for (const LoadedPlugin& p : LoadedPlugins()) out.append(py::make_tuple(p.path, p.name));
+        return out;
+      },
+      "the loaded plug-ins: (canonical path, name) in load order");
+  m.def(
       "load_scene",
-      [](const std::string& path) {
+      [](const std::string& path, const std::vector<std::string>& plugins) {
+        LoadPlugins(plugins);
         return PyScene{std::make_shared<const Scene>(ReadSceneFile(path))};
       },
-      py::arg("path"), "read a scene file (YAML); raises SceneError");
+      py::arg("path"), py::arg("plugins") = std::vector<std::string>{},
+      "read a scene file (YAML), after loading `plugins`; raises SceneError, PluginError");
   m.def(
       "scene_from_yaml",
-      [](const std::string& text, const std::string& name) {
+      [](const std::string& text, const std::string& name,
+         const std::vector<std::string>& plugins) {
+        LoadPlugins(plugins);
         return PyScene{std::make_shared<const Scene>(ReadSceneString(text, name))};
       },
-      py::arg("text"), py::arg("name") = "<string>", "a scene from YAML text");
+      py::arg("text"), py::arg("name") = "<string>",
+      py::arg("plugins") = std::vector<std::string>{},
+      "a scene from YAML text, after loading `plugins`");
   m.def("solve", &Solve, py::arg("scene"), py::arg("solver") = py::none(),
         py::arg("tolerance") = py::none(), py::arg("elements") = py::none(),
         py::arg("extrapolate") = false,
@@ -446,6 +476,7 @@ PYBIND11_MODULE(jointbench, m) {
         "load stepping from 0 to `to`: one dict per step, the columns of `path --csv`");
   m.def("run_suite", &RunSuitePy, py::arg("suite") = py::none(), py::arg("out") = "results/run",
         py::arg("quick") = false, py::arg("jobs") = 1, py::arg("resume") = false,
+        py::arg("plugins") = std::vector<std::string>{},
         "run a suite (None: the default one) into `out` (runs.csv, run.json, summary.txt, "
         "summary.json); returns its rows");
 }

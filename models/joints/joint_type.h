@@ -20,6 +20,7 @@
 //   }
 #pragma once
 
+#include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -109,8 +110,15 @@ struct JointType {
   const JointKey* FindKey(const std::string& key) const;
 };
 
-// The registered types, in registration order (models/joints/registry.cc).
-const std::vector<JointType>& JointTypes();
+// The registered types, in registration order: the built-ins (models/joints/registry.cc), then
+// those of RegisterJointType. References to the elements stay valid when types are added.
+const std::deque<JointType>& JointTypes();
+// Adds a type after the built-ins, for plug-ins (models/plugin.h): `jointbench joints`, the
+// scene reader, its messages and MakeJointModel see it from then on. Throws
+// std::invalid_argument, naming the type, for an empty or registered name, a missing `make`, a
+// `draw_kind` not among those above, or a key named "type" or declared twice. Not to be called
+// while another thread reads the registry (plug-ins are loaded at start-up).
+void RegisterJointType(JointType type);
 const JointType* FindJointType(const std::string& name);  // nullptr if unknown
 std::vector<std::string> JointTypeNames();
 // Every key of every type, "type" first, each once: the keys a joint mapping may hold.

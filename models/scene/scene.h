@@ -81,6 +81,8 @@ struct SolverSpec {
 struct Scene {
   std::string name;
   std::string file;  // path the scene was read from ("" when built in code)
+  // `plugins:`, resolved (relative to the file's folder), loaded when the scene was read.
+  std::vector<std::string> plugins;
   std::vector<BeamSpec> beams;
   SupportSpec support;
   std::vector<JointSpec> joints;  // joints.size() == beams.size() - 1; joint k: beams k, k+1

@@ -33,7 +33,8 @@ constexpr double kRotationTolerance = 1e-9;  // |R R^T - I|, |det R - 1|, |R e_i
 
 using namespace yaml;
 
-const Keys kTopKeys = {"name", "beams", "support", "joints", "loads", "solver", "kinematics"};
+const Keys kTopKeys = {"name",  "beams",  "support",    "joints",
+                       "loads", "solver", "kinematics", "plugins"};
 const Keys kBeamKeys = {"id", "length", "elements", "section", "direction", "normal", "rotation"};
 const Keys kStiffnessForm = {"EA", "GA", "EI", "GJ"};
 const Keys kModulusForm = {"E", "G", "S", "I"};
@@ -453,6 +454,7 @@ Scene ReadScene(const YAML::Node& root, const std::string& file) {
   const MapView top(root_field, kTopKeys, "a scene mapping with keys " + Join(kTopKeys));
   Scene scene;
   scene.file = file;
+  scene.plugins = LoadPlugins(top);  // first: joints and the solver block may be theirs
   scene.name = NonEmptyString(top.Required("name", "a scene name"), "a scene name");
   scene.beams = ReadBeams(top.Required("beams", "a sequence of beams"));
   if (auto f = top.Optional("support")) scene.support = ReadSupport(*f, scene.beams[0].rotation);
@@ -475,6 +477,20 @@ Scene ReadSceneString(const std::string& yaml_text, const std::string& file_labe
   } catch (const YAML::Exception& e) {  // not expected: the reader checks types before use
     FailYaml(file_label, e);
   }
+}
+
+std::vector<std::string> LoadScenePlugins(const std::string& path) {
+  std::optional<MapView> top;
+  YAML::Node root;
+  try {
+    root =
+        LoadSingleDocument(yaml::ReadTextFile(path, "a readable YAML scene file"), path, "scene");
+    const Field root_field{root, kRootKey, LineOf(root, 1), LineOf(root, 1), &path};
+    top.emplace(root_field, kTopKeys, "a scene mapping with keys " + Join(kTopKeys));
+  } catch (const InputError&) {
+    return {};  // reported by ReadSceneFile
+  }
+  return LoadPlugins(*top);
 }
 
 Scene ReadSceneFile(const std::string& path) {

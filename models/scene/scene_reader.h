@@ -22,6 +22,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "models/scene/scene.h"
 
@@ -31,6 +32,14 @@ namespace jb {
 Scene ReadSceneFile(const std::string& path);
 
 // Same, from a string; `file_label` is used as FILE in messages and stored in Scene::file.
+// Relative paths of `plugins:` are relative to the folder of `file_label` (to the working
+// directory when it has none).
 Scene ReadSceneString(const std::string& yaml_text, const std::string& file_label);
+
+// Loads the `plugins:` of the scene file at `path` (what ReadSceneFile does first) and nothing
+// else; returns their paths. A file that cannot be read, is not YAML or not a mapping, or
+// has a bad key elsewhere is left to ReadSceneFile (returns {}); a bad `plugins:` throws
+// InputError as ReadSceneFile would.
+std::vector<std::string> LoadScenePlugins(const std::string& path);
 
 }  // namespace jb

@@ -19,6 +19,8 @@
 #include <sstream>
 #include <vector>
 
+#include "models/plugin.h"
+
 namespace jb::yaml {
 
 [[noreturn]] void Fail(const Field& f, const std::string& what) {
@@ -362,6 +364,24 @@ std::string ReadTextFile(const std::string& path, const std::string& expected) {
   text << in.rdbuf();
   if (in.bad()) throw InputError(path, 0, kFileKey, "cannot be read, expected " + expected);
   return text.str();
+}
+
+std::vector<std::string> LoadPlugins(const MapView& top) {
+  std::vector<std::string> paths;
+  const std::optional<Field> f = top.Optional("plugins");
+  if (!f) return paths;
+  const std::filesystem::path dir = std::filesystem::path(*f->file).parent_path();
+  for (const Field& item : Items(*f, "a list of plug-in files PATH.so")) {
+    std::filesystem::path path = NonEmptyString(item, "a plug-in file PATH.so");
+    if (path.is_relative() && !dir.empty()) path = dir / path;  // relative to the file's folder
+    paths.push_back(path.lexically_normal().string());
+    try {
+      LoadPlugin(paths.back());
+    } catch (const PluginError& e) {
+      Fail(item, e.what());
+    }
+  }
+  return paths;
 }
 
 }  // namespace jb::yaml

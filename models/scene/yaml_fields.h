@@ -79,6 +79,11 @@ int Integer(const Field& f, const std::string& expected);
 int PositiveInteger(const Field& f, const std::string& what);
 bool Bool(const Field& f);
 std::string NonEmptyString(const Field& f, const std::string& expected);
+// The top-level `plugins: [PATH.so, ...]` of a scene or suite (absent: none): each path,
+// relative ones to the folder of the file, is loaded now with LoadPlugin (models/plugin.h), so
+// that the rest of the file sees its joint types and solvers; a plug-in that cannot be loaded
+// fails at its item (`FILE:LINE: key 'plugins[i]': plug-in PATH: ...`). Returns the paths.
+std::vector<std::string> LoadPlugins(const MapView& top);
 std::string OneOf(const Field& f, const Keys& names);
 Vec3 Vector3(const Field& f);
 Vec3 UnitVector(const Field& f);  // non-zero, normalised
