@@ -132,7 +132,11 @@ struct JointData {
 struct Chain {
   std::vector<BeamOde> beams;
   std::vector<Vec3> tip_force_W, tip_moment_W;  // per beam, scaled by lambda
+  // The crossings: a joint support first when there is one (joint_support), then the scene's
+  // joints, joints[k + Offset()] between beams k and k + 1.
   std::vector<JointData> joints;
+  bool joint_support = false;
+  size_t Offset() const { return joint_support ? 1 : 0; }
   Mat3 R_ref0 = Mat3::Identity();  // beam 0 at s = 0 in the reference configuration
   bool pivot_support = false;
   int j0 = 0;                 // director of the pivot support
@@ -335,10 +339,21 @@ bool PrepareJoints(const Scene& scene, Chain* chain, std::string* error) {
 }
 
 bool PrepareSupport(const Scene& scene, Chain* chain, std::string* error) {
-  if (scene.support.type == SupportType::kJoint) {  // not yet crossed at s = 0
-    *error = "a support of joint type '" + scene.support.joint.type +
-             "' is not supported by the shooting reference (clamp and pivot supports are)";
-    return false;
+  if (scene.support.type == SupportType::kJoint) {  // a joint whose parent frame is fixed
+    JointData joint;
+    try {
+      joint.model = MakeJointModel(scene.support.joint, Quat(chain->R_ref0), Mat3::Identity());
+    } catch (const std::exception& e) {
+      *error = std::string("support: ") + e.what();
+      return false;
+    }
+    for (int i = 0; i < joint.model->NumCoordinates(); ++i)
+      joint.kinds.push_back(joint.model->Kind(i));
+    joint.zero = ZeroCoordinates(*joint.model);
+    joint.tangent = joint.model->TangentSize();
+    chain->joints.insert(chain->joints.begin(), std::move(joint));
+    chain->joint_support = true;
+    return true;
   }
   if (scene.support.type != SupportType::kPivot) return true;
   chain->pivot_support = true;
@@ -388,9 +403,10 @@ Mat3 StartFrame(const Chain& chain, double phi0) {
 // generalised forces of (E) (see the derivation above). False if the crossing is singular.
 bool CrossJoint(const Chain& chain, size_t k, const Coordinates& x, const BeamState& end,
                 BeamState* child, Shot* shot) {
-  const JointData& joint = chain.joints[k];
+  const size_t j = k + chain.Offset();  // the crossing's index
+  const JointData& joint = chain.joints[j];
   const JointModel& model = *joint.model;
-  const double* xi = x.joint[k].data();
+  const double* xi = x.joint[j].data();
   double q_P[4];
   ToArray(Quat(end.R), q_P);
   const int nt = joint.tangent;
@@ -418,8 +434,8 @@ bool CrossJoint(const Chain& chain, size_t k, const Coordinates& x, const BeamSt
   }
   // (E): the generalised forces J^T [n_C; m_C] - grad Q on the coordinates.
   model.PullBack(q_P, xi, child->n.data(), child->m.data(), g_w, g_xi);
-  shot->joint_force[k].assign(nt, 0.0);
-  for (int i = 0; i < nt; ++i) shot->joint_force[k][i] = g_xi[i] - gQ_xi[i];
+  shot->joint_force[j].assign(nt, 0.0);
+  for (int i = 0; i < nt; ++i) shot->joint_force[j][i] = g_xi[i] - gQ_xi[i];
   // The child's start frame.
   double q_C[4], r_C[3];
   model.ChildFrame(end.r.data(), q_P, xi, r_C, q_C);
@@ -433,6 +449,20 @@ bool ShootChain(const Chain& chain, const Coordinates& x, OdeWorkspace* ws, Shot
   shot->poses.assign(nb, ShootingBeamResult{});
   shot->joint_force.assign(chain.joints.size(), {});
   BeamState state{Vec3::Zero(), x.n0, x.m0, StartFrame(chain, x.phi0)};
+  if (chain.joint_support) {  // node 0 is the ground joint's child frame; (E) with n(0), m(0)
+    const JointModel& model = *chain.joints[0].model;
+    const double* xi = x.joint[0].data();
+    double q_P[4], q_C[4], r_C[3], g_w[3], g_xi[kMaxJointTangent], gQ_w[3], gQ_xi[kMaxJointTangent];
+    const double r0[3] = {0, 0, 0};
+    ToArray(Quat(chain.R_ref0), q_P);
+    model.ChildFrame(r0, q_P, xi, r_C, q_C);
+    state.r = Vec3(r_C[0], r_C[1], r_C[2]);
+    state.R = Quat(q_C[0], q_C[1], q_C[2], q_C[3]).normalized().toRotationMatrix();
+    model.PotentialGradient(q_P, xi, TransmittedLoad{}, gQ_w, gQ_xi);
+    model.PullBack(q_P, xi, x.n0.data(), x.m0.data(), g_w, g_xi);
+    shot->joint_force[0].assign(chain.joints[0].tangent, 0.0);
+    for (int i = 0; i < chain.joints[0].tangent; ++i) shot->joint_force[0][i] = g_xi[i] - gQ_xi[i];
+  }
   for (size_t k = 0; k < nb; ++k) {
     shot->poses[k].start_position_W = state.r;
     shot->poses[k].start_R_W = state.R;
@@ -680,7 +710,7 @@ Vec3 DeterminateBaseMoment(const Chain& chain) {
     R = R * ExpSO3(beam.length * beam.u0_mat);
     m0 += r.cross(chain.tip_force_W[k]) + chain.tip_moment_W[k];
     if (k + 1 < chain.beams.size()) {  // the child's reference frame (ChildFrame at rest)
-      const JointData& joint = chain.joints[k];
+      const JointData& joint = chain.joints[k + chain.Offset()];
       double q_P[4], q_C[4], r_C[3];
       ToArray(Quat(R), q_P);
       joint.model->ChildFrame(r.data(), q_P, joint.zero.data(), r_C, q_C);
@@ -701,10 +731,11 @@ Vec3 TotalForce(const Chain& chain) {
 // Whether a guess gives the coordinates of every joint: ambient coordinates of the right sizes,
 // or (the joints' blocks named "angle" and "slide") joint_angles and joint_slides.
 bool GuessFits(const Chain& chain, const ShootingResult& guess) {
-  const size_t nj = chain.joints.size();
+  const size_t nj = chain.joints.size() - chain.Offset();
   if (guess.joint_coordinates.size() == nj) {
     for (size_t k = 0; k < nj; ++k)
-      if (guess.joint_coordinates[k].size() != chain.joints[k].zero.size()) return false;
+      if (guess.joint_coordinates[k].size() != chain.joints[k + chain.Offset()].zero.size())
+        return false;
     return true;
   }
   return guess.joint_angles.size() == nj && guess.joint_slides.size() == nj;
@@ -712,20 +743,22 @@ bool GuessFits(const Chain& chain, const ShootingResult& guess) {
 
 Coordinates InitialGuess(const Chain& chain, const ShootingResult* guess) {
   Coordinates x;
-  const size_t nj = chain.joints.size();
+  const size_t o = chain.Offset(), nj = chain.joints.size() - o;
   for (const JointData& joint : chain.joints) x.joint.push_back(joint.zero);
   x.m0 = DeterminateBaseMoment(chain);
   if (guess != nullptr && GuessFits(chain, *guess)) {
     x.m0 = guess->base_moment_W;
     x.phi0 = guess->support_angle;
+    if (o == 1 && guess->support_coordinates.size() == chain.joints[0].zero.size())
+      x.joint[0] = guess->support_coordinates;
     if (guess->joint_coordinates.size() == nj) {
-      x.joint = guess->joint_coordinates;
+      for (size_t k = 0; k < nj; ++k) x.joint[k + o] = guess->joint_coordinates[k];
     } else {
       for (size_t k = 0; k < nj; ++k) {
-        ForEachBlock(chain.joints[k], [&](size_t i, CoordinateKind, int a, int) {
-          const std::string name = chain.joints[k].model->CoordinateName(int(i));
-          if (name == "angle") x.joint[k][a] = guess->joint_angles[k];
-          if (name == "slide") x.joint[k][a] = guess->joint_slides[k];
+        ForEachBlock(chain.joints[k + o], [&](size_t i, CoordinateKind, int a, int) {
+          const std::string name = chain.joints[k + o].model->CoordinateName(int(i));
+          if (name == "angle") x.joint[k + o][a] = guess->joint_angles[k];
+          if (name == "slide") x.joint[k + o][a] = guess->joint_slides[k];
         });
       }
     }
@@ -744,12 +777,17 @@ void FillResult(const Chain& chain, const Coordinates& x, const StopSet& stops,
                 const RootOutcome& outcome, OdeWorkspace* ws, ShootingResult* result) {
   result->converged = outcome.converged;
   result->message = outcome.converged ? "converged" : outcome.message;
-  result->joint_coordinates = x.joint;
-  result->joint_angles.assign(chain.joints.size(), 0.0);
-  result->joint_slides.assign(chain.joints.size(), 0.0);
+  const size_t o = chain.Offset(), nj = chain.joints.size() - o;
+  result->joint_coordinates.assign(x.joint.begin() + o, x.joint.end());
+  result->joint_angles.assign(nj, 0.0);
+  result->joint_slides.assign(nj, 0.0);
   result->joint_states.clear();
-  for (size_t k = 0; k < chain.joints.size(); ++k) {
-    result->joint_states.push_back(chain.joints[k].model->State(x.joint[k].data()));
+  if (o == 1) {
+    result->support_coordinates = x.joint[0];
+    result->support_state = chain.joints[0].model->State(x.joint[0].data());
+  }
+  for (size_t k = 0; k < nj; ++k) {
+    result->joint_states.push_back(chain.joints[k + o].model->State(x.joint[k + o].data()));
     for (const NamedValue& v : result->joint_states[k]) {
       if (v.name == "angle") result->joint_angles[k] = v.value;
       if (v.name == "slide") result->joint_slides[k] = v.value;

@@ -69,6 +69,10 @@ struct ShootingResult {
   // Pivot support only: phi0 of R(0) = R_ref Rot(e_j0, phi0), positive about the reference
   // director d_j0 (which is +axis_W or -axis_W).
   double support_angle = 0;
+  // Joint support only (support: {type: spherical, ...}): its ambient coordinates and named
+  // state, crossed at s = 0 like a joint whose parent frame is the first beam's reference frame.
+  std::vector<double> support_coordinates;
+  std::vector<NamedValue> support_state;
   // n(0) and m(0) of beam 0 (about r(0) = 0): minus the support's reaction force and moment.
   Vec3 base_force_W = Vec3::Zero();
   Vec3 base_moment_W = Vec3::Zero();

@@ -362,16 +362,42 @@ TEST(SphericalJoint, BallSupportIsAJointToTheGround) {
   }
 }
 
-TEST(SphericalJoint, ShootingReferenceRefusesAJointSupport) {
-  Scene s = Chain(1, 4, IsoSection(1e3, 5e2, 2.0, 1.5));
-  s.support.type = SupportType::kJoint;
-  s.support.joint = Spherical({2.0});
-  s.loads = {Load(LoadType::kTipForce, 0, kForce)};
-  const ShootingResult r = SolveByShooting(s, ShootingOptions{});
-  EXPECT_FALSE(r.converged);
-  EXPECT_NE(r.BriefReport().find("support of joint type 'spherical' is not supported"),
-            std::string::npos)
-      << r.BriefReport();
+// The shooting reference crosses a joint support at s = 0 (its parent frame fixed): for a stiff
+// link it gives the rigid root, and for a flexible one the discretised solution converges to it
+// at order 2.
+TEST(SphericalJoint, ShootingCrossesABallSupport) {
+  const Vec3 K(0.8, 1.5, 2.2);
+  auto scene = [&](double stiff, int n) {
+    Scene s = Chain(1, n, IsoSection(stiff, stiff, stiff, stiff));
+    s.beams[0].length = kL2;
+    s.support.type = SupportType::kJoint;
+    s.support.joint = Spherical({K[0], K[1], K[2]});
+    s.loads = {Load(LoadType::kTipForce, 0, kForce)};
+    return s;
+  };
+  const ShootingResult rigid = SolveByShooting(scene(1e8, 4), ShootingOptions{});
+  ASSERT_TRUE(rigid.converged) << rigid.BriefReport();
+  ASSERT_EQ(rigid.support_state.size(), 3u);
+  const Vec3 theta_rigid(rigid.support_state[0].value, rigid.support_state[1].value,
+                         rigid.support_state[2].value);
+  EXPECT_LT((theta_rigid - RigidRotation(K)).norm(), 1e-6);
+  const double EI = 2.0;
+  const ShootingResult ref = SolveByShooting(scene(EI, 4), ShootingOptions{});
+  ASSERT_TRUE(ref.converged) << ref.BriefReport();
+  const Vec3 tip = ref.beams[0].tip_position_W;
+  std::vector<double> errors;
+  for (int n : {8, 16, 32}) {
+    const Problem p(scene(EI, n));
+    VecX x = p.x_ref();
+    SolverOptions o;
+    o.tolerance = 1e-12;
+    ASSERT_TRUE(MakeSolver("newton-rtr")->Solve(p, o, &x).converged());
+    errors.push_back((NodeFrames(p, x)[0].back().r_W - tip).norm());
+  }
+  const double order = std::log2(errors[1] / errors[2]);
+  std::printf("[ball support] tip errors %.3e %.3e %.3e, order %.3f\n", errors[0], errors[1],
+              errors[2], order);
+  EXPECT_NEAR(order, 2.0, 0.1);
 }
 
 TEST(SphericalJoint, SupportKeys) {
