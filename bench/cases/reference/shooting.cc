@@ -312,22 +312,31 @@ void ToArray(const Quat& q, double* a) {
 
 // Joints, each its model built from the parent's reference end frame (curved beams:
 // R_start exp(l u0)) and the child's reference rotation R_PC.
+// A crossing's model and block layout; false with "WHAT: reason" in *error if the model fails.
+bool MakeJointData(const JointSpec& spec, const Quat& q_P_ref, const Mat3& R_PC,
+                   const std::string& what, JointData* joint, std::string* error) {
+  try {
+    joint->model = MakeJointModel(spec, q_P_ref, R_PC);
+  } catch (const std::exception& e) {
+    *error = what + ": " + e.what();
+    return false;
+  }
+  for (int i = 0; i < joint->model->NumCoordinates(); ++i)
+    joint->kinds.push_back(joint->model->Kind(i));
+  joint->zero = ZeroCoordinates(*joint->model);
+  joint->tangent = joint->model->TangentSize();
+  return true;
+}
+
 bool PrepareJoints(const Scene& scene, Chain* chain, std::string* error) {
   Mat3 R_start = chain->R_ref0;
   for (size_t k = 0; k + 1 < scene.beams.size(); ++k) {
     const BeamOde& beam = chain->beams[k];
     const Mat3 R_end = R_start * ExpSO3(beam.length * beam.u0_mat);
     JointData joint;
-    try {
-      joint.model = MakeJointModel(scene.joints[k], Quat(R_end), scene.beams[k + 1].rotation);
-    } catch (const std::exception& e) {
-      *error = "joint " + std::to_string(k) + ": " + e.what();
+    if (!MakeJointData(scene.joints[k], Quat(R_end), scene.beams[k + 1].rotation,
+                       "joint " + std::to_string(k), &joint, error))
       return false;
-    }
-    for (int i = 0; i < joint.model->NumCoordinates(); ++i)
-      joint.kinds.push_back(joint.model->Kind(i));
-    joint.zero = ZeroCoordinates(*joint.model);
-    joint.tangent = joint.model->TangentSize();
     // The child's reference start frame: ChildFrame at the reference coordinates.
     double q_P[4], q_C[4], r0[3] = {0, 0, 0}, r_C[3];
     ToArray(Quat(R_end), q_P);
@@ -341,16 +350,9 @@ bool PrepareJoints(const Scene& scene, Chain* chain, std::string* error) {
 bool PrepareSupport(const Scene& scene, Chain* chain, std::string* error) {
   if (scene.support.type == SupportType::kJoint) {  // a joint whose parent frame is fixed
     JointData joint;
-    try {
-      joint.model = MakeJointModel(scene.support.joint, Quat(chain->R_ref0), Mat3::Identity());
-    } catch (const std::exception& e) {
-      *error = std::string("support: ") + e.what();
+    if (!MakeJointData(scene.support.joint, Quat(chain->R_ref0), Mat3::Identity(), "support",
+                       &joint, error))
       return false;
-    }
-    for (int i = 0; i < joint.model->NumCoordinates(); ++i)
-      joint.kinds.push_back(joint.model->Kind(i));
-    joint.zero = ZeroCoordinates(*joint.model);
-    joint.tangent = joint.model->TangentSize();
     chain->joints.insert(chain->joints.begin(), std::move(joint));
     chain->joint_support = true;
     return true;
