@@ -159,7 +159,7 @@ set(JB_HEAVY_TEST_TIMEOUT 900)
 set(JB_LONG_TEST_TIMEOUT 1800)
 set(JB_HEAVY_TESTS "Race.QuickRace*:Interrupt.SignalLeaves*:ConvergenceMeasure.CertifiesStiff*:GradientFlow.H1IterationCount*")
 file(GLOB_RECURSE JB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
-add_executable(jointbench_tests ${JB_TEST_SOURCES})
+add_executable(jointbench_tests ${JB_TEST_SOURCES} tests/support/screw_joint.cc)
 target_link_libraries(jointbench_tests PRIVATE jointbench_lib GTest::gtest GTest::gtest_main)
 # libjb_write_stall.so (tests/support/write_stall.cc): preloaded into a writer so that a test
 # can kill or signal it in the middle of a write. Built without the sanitizer and fuzzer flags:

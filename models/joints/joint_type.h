@@ -113,6 +113,8 @@ struct JointType {
 // The registered types, in registration order: the built-ins (models/joints/registry.cc), then
 // those of RegisterJointType. References to the elements stay valid when types are added.
 const std::deque<JointType>& JointTypes();
+// How many of JointTypes() are built in (the first ones).
+size_t BuiltInJointTypeCount();
 // Adds a type after the built-ins, for plug-ins (models/plugin.h): `jointbench joints`, the
 // scene reader, its messages and MakeJointModel see it from then on. Throws
 // std::invalid_argument, naming the type, for an empty or registered name, a missing `make`, a

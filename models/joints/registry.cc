@@ -38,6 +38,12 @@ std::deque<JointType>& Registry() {
 
 const std::deque<JointType>& JointTypes() { return Registry(); }
 
+size_t BuiltInJointTypeCount() {
+#define JB_COUNT_JOINT_TYPE(F) +1
+  return 0 JB_JOINT_TYPES(JB_COUNT_JOINT_TYPE);
+#undef JB_COUNT_JOINT_TYPE
+}
+
 void RegisterJointType(JointType type) {
   const std::string what = "RegisterJointType(\"" + type.name + "\"): ";
   if (type.name.empty()) throw std::invalid_argument(what + "the type has no name");

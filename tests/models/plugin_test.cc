@@ -35,6 +35,14 @@ std::string PluginMessage(const std::string& path) {
   return "";
 }
 
+// Whether the plug-in at `path` is among the loaded ones (other tests of the process may have
+// loaded others).
+bool IsLoaded(const std::string& path) {
+  for (const LoadedPlugin& l : LoadedPlugins())
+    if (l.path == std::filesystem::weakly_canonical(path).string()) return true;
+  return false;
+}
+
 bool Contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
 }
@@ -116,22 +124,29 @@ double CubicRoot(double k1, double k3, double M) {
 }
 
 TEST(Plugin, ExampleRegistersItsJointTypeOnce) {
-  ASSERT_EQ(FindJointType("cubic-pivot"), nullptr);
-  const size_t builtins = JointTypes().size();
+  // Another test of this process may have loaded it (the whole binary run in one process).
+  const bool loaded = FindJointType("cubic-pivot") != nullptr;
+  const size_t before = JointTypes().size(), loaded_before = LoadedPlugins().size();
   LoadPlugin(JB_CUBIC_PIVOT);
   const JointType* t = FindJointType("cubic-pivot");
   ASSERT_NE(t, nullptr);
-  EXPECT_EQ(JointTypes().size(), builtins + 1);
-  EXPECT_EQ(JointTypes().back().name, "cubic-pivot");  // after the built-ins
+  EXPECT_EQ(JointTypes().size(), before + (loaded ? 0 : 1));
+  if (!loaded) EXPECT_EQ(JointTypes().back().name, "cubic-pivot");  // after the built-ins
+  EXPECT_GE(t - &JointTypes()[0], static_cast<std::ptrdiff_t>(BuiltInJointTypeCount()));
   EXPECT_EQ(t->draw_kind, "pivot");
   // The same file again, and under another spelling of its path: no-ops.
   LoadPlugin(JB_CUBIC_PIVOT);
   const std::filesystem::path p(JB_CUBIC_PIVOT);
   LoadPlugin((p.parent_path() / "." / p.filename()).string());
-  EXPECT_EQ(JointTypes().size(), builtins + 1);
-  ASSERT_EQ(LoadedPlugins().size(), 1u);
-  EXPECT_EQ(LoadedPlugins()[0].name, "cubic-pivot");
-  EXPECT_EQ(LoadedPlugins()[0].path, std::filesystem::canonical(JB_CUBIC_PIVOT).string());
+  EXPECT_EQ(JointTypes().size(), before + (loaded ? 0 : 1));
+  ASSERT_EQ(LoadedPlugins().size(), loaded_before + (loaded ? 0 : 1));
+  int entries = 0;
+  for (const LoadedPlugin& l : LoadedPlugins()) {
+    if (l.name != "cubic-pivot") continue;
+    ++entries;
+    EXPECT_EQ(l.path, std::filesystem::canonical(JB_CUBIC_PIVOT).string());
+  }
+  EXPECT_EQ(entries, 1);
   // Its keys are validated as a built-in's.
   const JointSpec spec = MakeJointSpec("cubic-pivot", {{"axis", 1}, {"k1", 1.0}});
   EXPECT_EQ(spec.Number("k3"), 0.0);  // the default
@@ -260,7 +275,7 @@ TEST(Plugin, OtherVersion) {
                               ": built for jointbench 0.0.1-other, this is jointbench " +
                               HostVersion()))
       << m;
-  EXPECT_TRUE(LoadedPlugins().empty());
+  EXPECT_FALSE(IsLoaded(JB_PLUGIN_OTHER_VERSION));
   const CliRun r = Jointbench(std::string("critical x.yaml --plugin ") + JB_PLUGIN_OTHER_VERSION);
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(Contains(r.err, "built for jointbench 0.0.1-other")) << r.err;
@@ -274,7 +289,7 @@ TEST(Plugin, OtherAbi) {
   EXPECT_TRUE(Contains(m, std::string("march: the plug-in's '") + JB_OTHER_MARCH +
                               "', this jointbench's '" + JB_MARCH + "'"))
       << m;
-  EXPECT_TRUE(LoadedPlugins().empty());
+  EXPECT_FALSE(IsLoaded(JB_PLUGIN_OTHER_ABI));
   const CliRun r =
       Jointbench(std::string("path x.yaml --to 1 --steps 1 --plugin=") + JB_PLUGIN_OTHER_ABI);
   EXPECT_EQ(r.status, 2);

@@ -34,7 +34,9 @@ TEST(JointsCommand, ListsEveryRegisteredTypeWithItsKeys) {
   const auto [out, status] = Jointbench("joints");
   ASSERT_EQ(status, 0);
   size_t at = 0;
-  for (const JointType& t : JointTypes()) {
+  // The command's process has the built-ins only; this one may have registered more.
+  for (size_t i = 0; i < BuiltInJointTypeCount(); ++i) {
+    const JointType& t = JointTypes()[i];
     const size_t p = out.find("\n" + t.name + "\n    " + t.doc + "\n");
     ASSERT_NE(out.find(t.name + "\n    " + t.doc + "\n"), std::string::npos) << t.name;
     if (p != std::string::npos) {

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
-// One parameterised suite over every registered joint type (JointTypes(): the built-ins and any
-// type registered at run time), built from the type's description alone: its keys give an
-// example joint (ExampleValues below), so a new type is covered with no change here.
+// One parameterised suite over every joint type, built from the type's description alone: its
+// keys give an example joint (ExampleValues below), so a new type is covered with no change
+// here. It runs on the built-ins (JointTypeNames()), on a type the test binary registers outside
+// models/ (tests/support/screw_joint.h) and on the example plug-in (examples/joint-plugin,
+// loaded with LoadPlugin); those two are registered by the fixture, in the tests' processes only.
 //   * scene round trip: the example written as a scene mapping reads back to the spec built in
 //     code; each number key below its range is an error `FILE:LINE: key 'joints[0].KEY'`;
 //   * the analytic tangent gradient of a two-beam chain against central differences of the
@@ -10,22 +12,33 @@
 //   * the retraction of each of the joint's blocks: identity at 0, first order = the tangent,
 //     unit quaternions stay unit;
 //   * the outputs: the solve JSON's joints[0] carries the type, the draw kind of the type and
-//     every named state value of the model; the VTK shape has the joint's vertex cell.
+//     every named state value of the model; the VTK shape has the joint's vertex cell;
+//   * every solver with its default options on the example chain (3D, an oblique tip force) at 8
+//   and 16 elements per beam against the shooting reference (an ODE
+//     integration crossing the joint through its model, bench/cases/reference/shooting.h): the
+//     beams' tips and the joint's coordinates converge at order 2. A solver that needs a form
+//     the joint does not have (ceres-energy and a potential with no sum-of-squares form) must
+//     refuse with the joint's reason.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <sstream>
 
+#include "bench/cases/analytic_case.h"
+#include "bench/cases/case_scenes.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/vtk_output.h"
 #include "models/energy_model.h"
 #include "models/joints/joint_model.h"
 #include "models/joints/joint_type.h"
+#include "models/plugin.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
 #include "models/tangent_model.h"
+#include "models/terms.h"
 #include "solvers/solver.h"
+#include "tests/support/screw_joint.h"
 #include "tests/test_scenes.h"
 
 namespace jb {
@@ -69,11 +82,14 @@ std::vector<std::pair<std::string, JointValue>> ExampleValues(const JointType& t
   return v;
 }
 
-Scene ExampleChain(const JointType& type, int elements) {
+// Two beams and the example joint under an oblique tip force and, with `moment`, an end moment
+// (the scene's conservative moment about a fixed axis; the shooting reference's moments are dead,
+// the same only in a plane, so the order test has none).
+Scene ExampleChain(const JointType& type, int elements, bool moment = true) {
   Scene s = Chain(2, elements, IsoSection(1e3, 5e2, 2.0, 1.5));
   s.joints[0] = MakeJointSpec(type.name, ExampleValues(type));
-  s.loads = {Load(LoadType::kTipForce, 1, Vec3(0.3, -1.0, 0.5)),
-             Load(LoadType::kTipMoment, 1, Vec3(0.1, 0.2, -0.3))};
+  s.loads = {Load(LoadType::kTipForce, 1, Vec3(0.3, -1.0, 0.5))};
+  if (moment) s.loads.push_back(Load(LoadType::kTipMoment, 1, Vec3(0.1, 0.2, -0.3)));
   return s;
 }
 
@@ -94,6 +110,11 @@ std::string Mapping(const std::string& type,
 
 class EveryJointType : public ::testing::TestWithParam<std::string> {
  protected:
+  void SetUp() override {
+    if (GetParam() == kScrewJointType) RegisterScrewJoint();
+    if (GetParam() == "cubic-pivot") LoadPlugin(JB_CUBIC_PIVOT);
+    ASSERT_NE(FindJointType(GetParam()), nullptr) << GetParam();
+  }
   const JointType& type() const { return *FindJointType(GetParam()); }
 };
 
@@ -214,13 +235,73 @@ TEST_P(EveryJointType, JsonAndVtkCarryTheState) {
   EXPECT_NE(vtp.find("1 joints"), std::string::npos) << vtp.substr(0, 200);
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, EveryJointType, ::testing::ValuesIn(JointTypeNames()),
-                         [](const ::testing::TestParamInfo<std::string>& i) {
-                           std::string n = i.param;
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+// max over the beams' tips (/ total length) and the joint's blocks (an angle in rad, a slide
+// / total length, a rotation by the angle between the two quaternions).
+double ChainError(const Problem& p, const VecX& x, const ShootingResult& ref, double length) {
+  double e = 0;
+  for (int b = 0; b < 2; ++b)
+    e = std::max(e, (TipPosition(p, x, b) - ref.beams[b].tip_position_W).norm() / length);
+  double c[kMaxJointAmbient];
+  JointCoordinates(p, 0, x, c);
+  const std::vector<double>& r = ref.joint_coordinates.at(0);
+  const JointModel& joint = p.joint(0);
+  for (int i = 0, a = 0; i < joint.NumCoordinates(); a += AmbientSize(joint.Kind(i)), ++i) {
+    switch (joint.Kind(i)) {
+      case CoordinateKind::kRotation:
+        e = std::max(e, Quat(c[a], c[a + 1], c[a + 2], c[a + 3])
+                            .angularDistance(Quat(r[a], r[a + 1], r[a + 2], r[a + 3])));
+        break;
+      case CoordinateKind::kSlide:
+        e = std::max(e, std::abs(c[a] - r[a]) / length);
+        break;
+      case CoordinateKind::kAngle:
+        e = std::max(e, std::abs(c[a] - r[a]));
+        break;
+    }
+  }
+  return e;
+}
+
+TEST_P(EveryJointType, EverySolverConvergesAtOrderTwoToTheShootingReference) {
+  const Scene scene = ExampleChain(type(), 8, false);
+  const ShootingResult ref = cases::ShootingExact(scene);
+  ASSERT_TRUE(ref.converged) << ref.BriefReport();
+  for (const std::string& solver : SolverNames()) {
+    double e[2];
+    for (int level = 0; level < 2; ++level) {
+      const Problem p(ExampleChain(type(), 8 << level, false));
+      VecX x = p.x_ref();
+      const Report r = MakeSolver(solver)->Solve(p, SolverOptions{}, &x);
+      std::string why;
+      if (solver == "ceres-energy" && !HasSquaresForm(p, &why)) {
+        EXPECT_EQ(r.status, SolverStatus::kInvalidInput) << r.FullReport();
+        EXPECT_NE(r.message.find(why), std::string::npos) << r.message;
+        e[level] = std::nan("");
+        continue;
+      }
+      ASSERT_TRUE(r.converged()) << solver << " at " << (8 << level) << "\n" << r.FullReport();
+      e[level] = ChainError(p, x, ref, scene.TotalLength());
+    }
+    if (std::isnan(e[0])) continue;
+    const double order = std::log2(e[0] / e[1]);
+    std::printf("[%s %s] errors %.3e %.3e, order %.3f\n", GetParam().c_str(), solver.c_str(), e[0],
+                e[1], order);
+    EXPECT_NEAR(order, 2.0, 0.2) << solver << ": errors " << e[0] << ", " << e[1];
+  }
+}
+
+std::string ParamName(const ::testing::TestParamInfo<std::string>& i) {
+  std::string n = i.param;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltIn, EveryJointType, ::testing::ValuesIn(JointTypeNames()), ParamName);
+INSTANTIATE_TEST_SUITE_P(TestBinary, EveryJointType,
+                         ::testing::Values(std::string(kScrewJointType)), ParamName);
+INSTANTIATE_TEST_SUITE_P(Plugin, EveryJointType, ::testing::Values(std::string("cubic-pivot")),
+                         ParamName);
 
 }  // namespace
 }  // namespace jb
