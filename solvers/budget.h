@@ -18,7 +18,7 @@ enum class StopReason {
   kMaxIterations,         // the iteration cap
   kMaxTime,               // the time cap
   kInterrupted,           // a cancel request
-  kNonFinite,             // the gradient or the residual is not finite
+  kNonFinite,             // the gradient, the residual or a step is not finite
   kSingularTangent,       // the tangent stiffness could not be factored
   kTrustRegionCollapsed,  // the trust radius fell below 1e-15
   kWatchdog,              // no decrease of the measure for a fixed number of steps

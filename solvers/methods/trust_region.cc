@@ -169,7 +169,10 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   bool last_newton = false;
   for (;;) {
     factor.Factorize(l.H, l.held);
-    double measure = std::numeric_limits<double>::quiet_NaN();
+    // +inf where there is no Newton correction to measure (H or K not positive definite): not a
+    // NaN, which would hide a real non-finite value among the iterates.
+    const double kNone = std::numeric_limits<double>::infinity();
+    double measure = kNone;
     if (NewtonStep(problem, *x, factor, l, scale, &step)) measure = MaxNorm(step.p);
     // The step is Newton's for H + C (the chord retraction's curvature); the stop is decided by
     // the convergence measure itself (K alone), as Solver::Solve reports it.
@@ -178,15 +181,20 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     // curvature (the extremes suite: a chain compressed beyond buckling stayed straight).
     if (measure <= std::max(10 * options.tolerance, settings.handoff)) {
       const ConvergenceReport m = conv.Measure(*x, l.g, l.K);
-      measure = m.tangent_positive_definite ? m.residual : std::numeric_limits<double>::quiet_NaN();
+      measure = m.tangent_positive_definite ? m.residual : kNone;
     }
     if (options.record_trajectory) {
       report->residual_trajectory.push_back(measure);
       report->energy_trajectory.push_back(l.energy);
     }
-    if (options.verbose)
-      std::cerr << "  rtr " << out.iterations << "  energy " << l.energy << "  newton correction "
-                << measure << "  radius " << radius << "\n";
+    if (options.verbose) {
+      std::cerr << "  rtr " << out.iterations << "  energy " << l.energy << "  newton correction ";
+      if (measure == kNone)
+        std::cerr << "none (not positive definite)";
+      else
+        std::cerr << measure;
+      std::cerr << "  radius " << radius << "\n";
+    }
     if (measure <= options.tolerance ||
         (settings.handoff > 0 && last_newton && measure <= settings.handoff)) {
       out.stop = measure <= options.tolerance ? StopReason::kConverged : StopReason::kHandoff;
@@ -207,6 +215,10 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
       factor.Factorize(l.H, l.held);
       NewtonStep(problem, *x, factor, l, scale, &step);
       if (!step.newton || Norm(w, step.p) > radius) step = Subproblem(l, scale, w, radius, &factor);
+    }
+    if (!step.p.allFinite() || std::isnan(measure)) {  // a bug, reported as such
+      out.stop = StopReason::kNonFinite;
+      break;
     }
     const double alpha = FractionToBoundary(problem, *x, scale, step.p);
     if (alpha < 1) {

@@ -31,7 +31,7 @@
 // about (EA/EI)(L/h)^2, which CG cannot take without a preconditioner as good as the
 // factorisation itself, and the banded factorisation costs O(N).
 // Stops: kConverged, kHandoff (TrustRegionSettings::handoff), the Budget's caps,
-// kNonFinite (gradient), kTrustRegionCollapsed (Delta < 1e-15).
+// kNonFinite (the gradient, the step or the measure), kTrustRegionCollapsed (Delta < 1e-15).
 #pragma once
 
 #include "solvers/budget.h"

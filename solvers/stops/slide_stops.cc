@@ -55,8 +55,11 @@ std::vector<int> BlockedSlides(const Problem& problem, const VecX& x, const VecX
     if (b.kind != BlockKind::kSlide) continue;
     const int i = b.tangent_offset;
     if (std::find(held.begin(), held.end(), i) != held.end()) continue;
-    const double v = x[b.offset];
-    if ((v >= b.upper && p[i] > 0) || (v <= b.lower && p[i] < 0)) blocked.push_back(i);
+    // On the stop within its rounding band, not only exactly: a step cut by the fraction to the
+    // boundary can leave the slide an ulp inside, where a step outward would be cut to ~1e-16
+    // and the trust region would collapse.
+    const int side = StopSide(b, x[b.offset]);
+    if ((side > 0 && p[i] > 0) || (side < 0 && p[i] < 0)) blocked.push_back(i);
   }
   return blocked;
 }

@@ -40,8 +40,9 @@ void ClampSlides(const Problem& problem, VecX* x);
 // element of the child beam.
 double FractionToBoundary(const Problem& problem, const VecX& x, const VecX& scale, const VecX& p);
 
-// Tangent indices of the slides of x on a bound that the step p pushes outward and that are
-// not in `held`: to be held and the step recomputed (a fraction to the boundary would be 0).
+// Tangent indices of the slides of x on a bound (StopSide, band 0) that the step p pushes
+// outward and that are not in `held`: to be held and the step recomputed (a fraction to the
+// boundary would be 0).
 std::vector<int> BlockedSlides(const Problem& problem, const VecX& x, const VecX& p,
                                const std::vector<int>& held);
 
