@@ -8,6 +8,7 @@
 
 #include "solvers/cancel.h"
 #include "solvers/measure/convergence.h"
+#include "solvers/saddle_escape.h"
 
 namespace jb {
 
@@ -142,15 +143,57 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
   const auto wall0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
   DoSolve(problem, resolved, x, &report);
-  report.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
-  report.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   // The common, honest part of the report: one residual for every solver.
   const ConvergenceMeasure measure(problem);
   VecX g;
   SparseMatrix H;
   report.energy = measure.tangent().Assemble(*x, &g, &H);
-  const ConvergenceReport c = measure.Measure(*x, g, H);
+  ConvergenceReport c = measure.Measure(*x, g, H);
+  // A converged saddle: move off it along its most negative mode and solve again
+  // (solvers/saddle_escape.h); kept when the new state is converged with a lower energy.
+  int escapes = 0;
+  for (;
+       resolved.escape_saddles && escapes < 3 && report.status != SolverStatus::kInvalidInput &&
+       std::isfinite(c.residual) && c.residual <= resolved.tolerance && c.negative_eigenvalues > 0;
+       ++escapes) {
+    VecX y;
+    if (!MoveOffSaddle(problem, *x, &y)) break;
+    Report again;
+    again.solver = report.solver;
+    DoSolve(problem, resolved, &y, &again);
+    VecX g_y;
+    SparseMatrix H_y;
+    const double e_y = measure.tangent().Assemble(y, &g_y, &H_y);
+    const ConvergenceReport c_y = measure.Measure(y, g_y, H_y);
+    report.iterations += again.iterations;
+    report.energy_evaluations += again.energy_evaluations;
+    report.gradient_evaluations += again.gradient_evaluations;
+    report.jacobian_evaluations += again.jacobian_evaluations;
+    report.residual_trajectory.insert(report.residual_trajectory.end(),
+                                      again.residual_trajectory.begin(),
+                                      again.residual_trajectory.end());
+    report.energy_trajectory.insert(report.energy_trajectory.end(), again.energy_trajectory.begin(),
+                                    again.energy_trajectory.end());
+    if (!(std::isfinite(c_y.residual) && c_y.residual <= resolved.tolerance && e_y < report.energy))
+      break;
+    *x = y;
+    report.status = again.status;
+    report.message = again.message;
+    report.energy = e_y;
+    c = c_y;
+  }
+  if (escapes > 0)
+    report.message += "; moved off " + std::to_string(escapes) + " saddle" +
+                      (escapes > 1 ? "s" : "") + " (escape_saddles)";
+  if (std::isfinite(c.residual) && c.residual <= resolved.tolerance && c.negative_eigenvalues > 0)
+    report.message +=
+        "; the equilibrium is unstable (" + std::to_string(c.negative_eigenvalues) +
+        " negative eigenvalues)" +
+        (resolved.escape_saddles ? ": no move along its most negative mode reached a stable state"
+                                 : "; escape_saddles is off");
+  report.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  report.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   report.residual = c.residual;
   report.force_residual = c.force_residual;
   report.negative_eigenvalues = c.negative_eigenvalues;

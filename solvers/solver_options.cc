@@ -268,6 +268,9 @@ const std::vector<OptionSpec>& CommonOptionSpecs() {
           .In(kCommandLineScope),
       OptionSpec::Bool("verbose", false, "print the residual at every iteration on stderr")
           .In(kCommandLineScope),
+      OptionSpec::Bool("escape_saddles", true,
+                       "at an unstable equilibrium, move along the most negative mode and solve "
+                       "again (up to 3 times)"),
   };
   return specs;
 }
@@ -305,6 +308,8 @@ void SolverOptions::Set(const std::string& name, const OptionValue& v) {
     record_trajectory = std::get<bool>(v);
   else if (name == "verbose")
     verbose = std::get<bool>(v);
+  else if (name == "escape_saddles")
+    escape_saddles = std::get<bool>(v);
   else
     values.Set(name, v);
 }
@@ -315,6 +320,7 @@ OptionValue SolverOptions::Get(const std::string& name) const {
   if (name == "max_seconds") return max_seconds;
   if (name == "trajectory") return record_trajectory;
   if (name == "verbose") return verbose;
+  if (name == "escape_saddles") return escape_saddles;
   if (const OptionValue* v = values.Find(name)) return *v;
   throw std::logic_error("solver option '" + name + "' has no value");
 }

@@ -109,6 +109,7 @@ struct SolverOptions {
   double max_seconds = 0;          // 0: the solver's default
   bool record_trajectory = false;  // `trajectory`: residual and energy after every iteration
   bool verbose = false;            // the residual at every iteration on standard error
+  bool escape_saddles = true;      // leave an unstable equilibrium (solvers/saddle_escape.h)
   // The solver's own options (Solver::OptionSpecs()), by name.
   OptionValues values;
 

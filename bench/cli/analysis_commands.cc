@@ -33,7 +33,8 @@ int RunCritical(const CriticalArgs& a) {
     const BucklingResult r = FindCriticalLoad(scene, *MakeSolver(c.name), c.options, bo);
     if (r.found)
       std::cerr << "critical load factor " << r.lambda_cr << " (linearised estimate "
-                << r.linear_estimate << ", " << r.evaluations << " equilibria)\n";
+                << r.linear_estimate << ", " << r.evaluations << " equilibria"
+                << (r.message.empty() ? "" : "; " + r.message) << ")\n";
     else
       std::cerr << "no critical load found: " << r.message << "\n";
     if (!a.json_path.empty()) WriteJsonFile(a.json_path, BucklingToJson(scene, bo, r));

@@ -98,7 +98,10 @@ class Evaluator {
             const BucklingOptions& bo, BucklingResult* result)
       : scene_(scene), solver_(solver), so_(so), bo_(bo), result_(result) {}
 
-  LoadPoint At(double lambda, VecX x) {
+  // `fallback`: when Newton from the warm start fails, run the solver (off in the refinement of
+  // a bracket, where a failure means that the tangent is singular to rounding, and a descent
+  // would leave the fundamental path or crawl along the flat mode for its whole budget).
+  LoadPoint At(double lambda, VecX x, bool fallback = true) {
     ++result_->evaluations;
     Problem problem(scene_, {bo_.elements_override, lambda});
     if (x.size() != problem.num_parameters()) x = problem.x_ref();
@@ -109,6 +112,10 @@ class Evaluator {
     // branch): Newton first when warm-started, the solver otherwise or if Newton fails.
     const bool warm = x.size() == problem.num_parameters() && lambda > 0;
     if (!(warm && NewtonOnPath(problem, so_, &x, result_))) {
+      if (warm && !fallback) {
+        pt.ok = false;
+        return pt;
+      }
       const Report r = solver_.Solve(problem, so_, &x);
       result_->solver_iterations += r.iterations;
       pt.ok = r.converged();
@@ -256,14 +263,26 @@ BucklingResult FindCriticalLoad(const Scene& scene, const Solver& solver, const 
     return res;
   }
   // Illinois method on mu(lambda).
+  res.message.clear();
   double fl = lo.mu, fh = hi.mu;
   int side = 0;
   LoadPoint best = hi;
   while (res.evaluations < bo.max_evaluations &&
          hi.lambda - lo.lambda > bo.relative_tolerance * hi.lambda) {
     const double l = (lo.lambda * fh - hi.lambda * fl) / (fh - fl);
-    LoadPoint p = ev.At(l, lo.x);
-    if (!p.ok) return res;
+    LoadPoint p = ev.At(l, lo.x, false);
+    if (!p.ok) {
+      // So near the crossing that the straight path's equilibrium cannot be resolved (the
+      // Newton correction along the mode is g.v / mu with mu ~ 1e-11 mu(0)): the secant point
+      // l of the bracket is the estimate, as accurate as the bracket [lo, hi] allows.
+      best = std::abs(lo.mu) < std::abs(hi.mu) ? lo : hi;
+      best.lambda = l;
+      best.mu = 0;
+      res.message = "resolved to the bracket [" + std::to_string(lo.lambda) + ", " +
+                    std::to_string(hi.lambda) + "]: the tangent at lambda = " + std::to_string(l) +
+                    " is singular to rounding";
+      break;
+    }
     best = p;
     if (p.mu > 0) {
       lo = p;
@@ -279,7 +298,6 @@ BucklingResult FindCriticalLoad(const Scene& scene, const Solver& solver, const 
     if (std::abs(p.mu) <= p.mu_floor) break;  // a zero of mu to 1e-12 of its unloaded value
   }
   res.found = true;
-  res.message.clear();
   res.lambda_cr = best.lambda;
   res.smallest_eigenvalue = best.mu;
   res.mode_tangent = best.mode / best.mode.lpNorm<Eigen::Infinity>();

@@ -74,11 +74,16 @@ std::vector<PathPoint> FollowPath(const Scene& scene, const Solver& solver, cons
   Problem p0(scene, ao);
   VecX x = p0.x_ref();
   if (po.imperfection != 0) ao.extra_forces = ImperfectionForces(scene, solver, so, po, p0);
+  // A path follows the branch it is on, stable or not: no escape from a saddle (a perfect
+  // column stays straight and reports where it loses stability; an imperfection leads it onto
+  // the buckled branch).
+  SolverOptions tracking = so;
+  tracking.escape_saddles = false;
   for (int k = 1; k <= po.steps; ++k) {
     const double lambda = po.lambda_end * k / po.steps;
     ao.load_factor = lambda;
     Problem p(scene, ao);
-    const Report r = solver.Solve(p, so, &x);
+    const Report r = solver.Solve(p, tracking, &x);
     path.push_back(Measure(p, x, k, lambda, r));
     if (on_point) on_point(path.back());
     if (!r.converged()) break;

@@ -4,6 +4,9 @@
 // with an optional load imperfection: dead nodal forces along the linearised buckling mode's
 // displacements, of total size `imperfection` times the load magnitude F_s, scaled by lambda
 // with the loads (a perturbed start would decay back to the fundamental path below lambda_cr).
+// The path follows its branch, stable or not: the solves run with escape_saddles off
+// (solvers/saddle_escape.h), so that a perfect column stays straight and reports where it
+// loses stability.
 #pragma once
 
 #include <functional>

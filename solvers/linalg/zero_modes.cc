@@ -18,6 +18,10 @@ double ZeroTolerance(const SparseMatrix& H, const VecX& scale) {
   return 64 * std::numeric_limits<double>::epsilon() * dmax / std::sqrt(n);
 }
 
+double FamilyTolerance(const SparseMatrix& H, const VecX& scale, const VecX& g) {
+  return ZeroTolerance(H, scale) + g.cwiseProduct(scale).norm();
+}
+
 namespace {
 
 // At most kMaxZeroModes + 1 columns: the small matrices live on the stack.

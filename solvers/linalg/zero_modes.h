@@ -47,6 +47,14 @@ struct ZeroModes {
 };
 
 double ZeroTolerance(const SparseMatrix& H, const VecX& scale);
+// The tolerance for the neutral mode of a family at a state that is an equilibrium only to the
+// solver's tolerance: ZeroTolerance + |S g|_2 (g the tangent gradient). Off the family by a
+// correction delta the mode's curvature is of the size of the gradient, not of the rounding
+// (measured on a buckled isotropic column converged to 3e-11: mu = -3e-12 to -1.7e-11 with
+// |S g| = 5e-11 and ZeroTolerance 2.3e-12), and a tolerance of rounding alone would call such a
+// converged state unstable. Only rigid turns pass KeepRigidTurns, so a physical mode is never
+// taken for a zero by this larger magnitude.
+double FamilyTolerance(const SparseMatrix& H, const VecX& scale, const VecX& g);
 
 // The search with its workspace: no heap allocation per call once sized, unless modes are found
 // (the convergence measure runs it at every call; bench/micro/allocation_benchmark.cc).

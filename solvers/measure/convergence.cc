@@ -36,7 +36,7 @@ ConvergenceReport ConvergenceMeasure::Measure(const VecX& x, const VecX& g,
   }
   const std::vector<int> held = ActiveStops(problem_, x, g);
   if (factor_.Factorize(H, held)) {
-    zero_modes_.Find(factor_, ZeroTolerance(H, factor_.scale()));
+    zero_modes_.Find(factor_, FamilyTolerance(H, factor_.scale(), g));
     const ZeroModes& zero = zero_modes_.KeepRigidTurns(problem_, x, factor_);
     r.negative_eigenvalues = NegativeEigenvalues(factor_, zero);
     r.zero_eigenvalues = zero.count;

@@ -121,7 +121,7 @@ bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f,
     f.SolveScaled(l.g, &s->p);
   } else {
     if (!f.ok() || f.zero_pivots() > 0 || f.negative_pivots() > kMaxZeroModes) return false;
-    l.zero_modes.Find(f, ZeroTolerance(l.H, scale));
+    l.zero_modes.Find(f, FamilyTolerance(l.H, scale, l.g));
     const ZeroModes& z = l.zero_modes.KeepRigidTurns(problem, x, f);
     if (NegativeEigenvalues(f, z) != 0) return false;
     l.zero_modes.ProjectedSolve(f, l.g, &s->p);
@@ -163,7 +163,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   TrustRegionResult out;
   double radius = settings.initial_radius;
   Linearisation l;
-  VecX trial(x->size()), tangent_step(problem.tangent_size());
+  VecX trial(x->size()), tangent_step(problem.tangent_size()), g_trial;
   Step step;
   Linearise(problem, tangent, retraction, *x, scale, &l);
   bool last_newton = false;
@@ -237,8 +237,19 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
                                         problem.force_scale() * problem.length_scale()});
     const double rho = (e_trial - l.energy) / predicted;
     const bool noise = std::abs(predicted) < resolution;
-    const bool accept =
-        std::isfinite(e_trial) && (noise ? step.newton : predicted < 0 && rho > 0.1);
+    bool accept = std::isfinite(e_trial) && (noise ? step.newton : predicted < 0 && rho > 0.1);
+    if (!accept && noise && e_trial <= l.energy + resolution) {
+      // Within the rounding of J_0 the energy cannot rank a step that is not Newton's, as near a
+      // family of equilibria (a buckled isotropic column turning its plane), whose neutral mode
+      // has a curvature of the size of the gradient, so that H is indefinite until the very
+      // end: the step is accepted if it lowers the gradient's dual norm (else the radius would
+      // shrink to collapse one step away from the family).
+      tangent.Gradient(trial, &g_trial);
+      g_trial.array() *= scale.array();
+      for (int i : l.held) g_trial[i] = 0;
+      accept =
+          g_trial.allFinite() && Norm(w.cwiseInverse(), g_trial) < Norm(w.cwiseInverse(), l.g_hat);
+    }
     const double pnorm = Norm(w, step.p);
     if (!accept || (!noise && !(rho >= 0.25)))
       radius = 0.25 * pnorm;

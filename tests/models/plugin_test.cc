@@ -132,7 +132,9 @@ TEST(Plugin, ExampleRegistersItsJointTypeOnce) {
   ASSERT_NE(t, nullptr);
   EXPECT_EQ(JointTypes().size(), before + (loaded ? 0 : 1));
   if (!loaded) EXPECT_EQ(JointTypes().back().name, "cubic-pivot");  // after the built-ins
-  EXPECT_GE(t - &JointTypes()[0], static_cast<std::ptrdiff_t>(BuiltInJointTypeCount()));
+  size_t index = 0;
+  while (JointTypes()[index].name != "cubic-pivot") ++index;
+  EXPECT_GE(index, BuiltInJointTypeCount());  // after the built-ins
   EXPECT_EQ(t->draw_kind, "pivot");
   // The same file again, and under another spelling of its path: no-ops.
   LoadPlugin(JB_CUBIC_PIVOT);

@@ -108,7 +108,7 @@ TEST(SolverRegistry, BuiltInSolversAndTheirOptions) {
   std::vector<std::string> flags;
   for (const DeclaredOption& d : DeclaredOptions(kCommandLineScope)) flags.push_back(d.spec.name);
   EXPECT_EQ(flags, (V{"tolerance", "max_iterations", "max_seconds", "trajectory", "verbose",
-                      "trust_region", "linear_solver", "integrator", "metric"}));
+                      "escape_saddles", "trust_region", "linear_solver", "integrator", "metric"}));
   const SolverOptions d = MakeSolver("gradient-flow-h1")->WithDefaults({});
   EXPECT_EQ(d.Choice("integrator"), "implicit");
   EXPECT_EQ(d.Choice("metric"), "report");
@@ -123,7 +123,7 @@ TEST(SolverRegistry, SolveRejectsAnOptionItsSolverDoesNotDeclare) {
   EXPECT_FALSE(MakeSolver("gradient-flow-l2")->CheckOptions(o, &error));
   EXPECT_EQ(error,
             "metric is not an option of gradient-flow-l2 (its options: tolerance, max_iterations, "
-            "max_seconds, trajectory, verbose, integrator); metric is an option of "
+            "max_seconds, trajectory, verbose, escape_saddles, integrator); metric is an option of "
             "gradient-flow-h1");
   EXPECT_TRUE(MakeSolver("gradient-flow-h1")->CheckOptions(o, &error));
   o.values.Set("metric", std::string("h2"));
@@ -210,9 +210,10 @@ TEST(SolverRegistry, ANewOptionIsOneLineOfItsSolver) {
   EXPECT_EQ(MakeSolver(c.name)->Solve(problem, SolverOptions{}, &y).message, "echo_gain 0.5");
   SolverFlags other;
   other.solver = "newton-rtr";
-  ExpectError([&] { ChooseSolver(scene, other); }, 6, "solver.echo_gain",
-              "echo_gain is not an option of newton-rtr (its options: tolerance, max_iterations, "
-              "max_seconds, trajectory, verbose); echo_gain is an option of test-echo");
+  ExpectError(
+      [&] { ChooseSolver(scene, other); }, 6, "solver.echo_gain",
+      "echo_gain is not an option of newton-rtr (its options: tolerance, max_iterations, "
+      "max_seconds, trajectory, verbose, escape_saddles); echo_gain is an option of test-echo");
 
   // The command line: --echo-gain, parsed and checked by ChooseSolver.
   CLI::App app;

@@ -142,7 +142,8 @@ TEST(SolverOptionsCli, SuiteEntryRejectsAnotherSolversOption) {
     EXPECT_EQ(std::string(e.what()),
               "suite.yaml:4: key 'solvers[0].trust_region': trust_region is not an option of "
               "newton-rtr (its options: tolerance, max_iterations, max_seconds, trajectory, "
-              "verbose); trust_region is an option of ceres-energy, ceres-equilibrium");
+              "verbose, escape_saddles); trust_region is an option of ceres-energy, "
+              "ceres-equilibrium");
   }
 }
 
@@ -185,7 +186,7 @@ TEST(SolverOptionsCli, BinaryTakesListsAndChecksTheOptions) {
   EXPECT_EQ(metric.status, 2);
   EXPECT_NE(metric.err.find(scene + ":0: key '--metric': metric is not an option of newton-rtr "
                                     "(its options: tolerance, max_iterations, max_seconds, "
-                                    "trajectory, verbose); metric is an option of "
+                                    "trajectory, verbose, escape_saddles); metric is an option of "
                                     "gradient-flow-h1"),
             std::string::npos)
       << metric.err;
