@@ -70,7 +70,17 @@ file(GLOB_RECURSE JB_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/bench/cases/*.cc ${CMAKE_SOURCE_DIR}/bench/harness/*.cc
      ${CMAKE_SOURCE_DIR}/bench/cli/*.cc)
 list(FILTER JB_LIB_SOURCES EXCLUDE REGEX ".*/bench/cli/main\\.cc$")
-add_library(jointbench_lib SHARED ${JB_LIB_SOURCES})
+# The git revision and dirtiness of the tree as it is built (bench/harness/build_info.h): the
+# script runs at every build and rewrites its output only when the text changes.
+find_package(Git QUIET)
+set(JB_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/build_info_values.cc)
+add_custom_target(jb_build_info ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${JB_BUILD_INFO}
+          -DGIT=${GIT_EXECUTABLE} -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${JB_BUILD_INFO}
+  COMMENT "build info: git revision of the tree" VERBATIM)
+add_library(jointbench_lib SHARED ${JB_LIB_SOURCES} ${JB_BUILD_INFO})
+add_dependencies(jointbench_lib jb_build_info)
 add_library(jointbench::jointbench ALIAS jointbench_lib)
 set_target_properties(jointbench_lib PROPERTIES OUTPUT_NAME jointbench EXPORT_NAME jointbench
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION})
@@ -92,7 +102,6 @@ target_compile_definitions(jointbench_lib PUBLIC JB_VERSION="${PROJECT_VERSION}"
                            JB_MARCH="${JB_MARCH_FLAG}")
 # Version strings recorded in run records (bench/harness/run_record.cc), and the source folder
 # of the tests: of this build tree only, not of the installed target.
-find_package(Git QUIET)
 target_compile_definitions(jointbench_lib PUBLIC
   $<BUILD_INTERFACE:JB_SOURCE_DIR="${CMAKE_SOURCE_DIR}">
   $<BUILD_INTERFACE:JB_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}">

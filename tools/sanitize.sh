@@ -20,8 +20,9 @@ export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The end-to-end sweeps that take over 3 s in Release (10 to 50 times that under the
 # sanitizers: the quick race, the signal-and-resume runs, the N = 1e4 measure, the explicit
-# flows' step counts) run in the Release job only.
-heavy='Race.QuickRace|Interrupt.SignalLeaves|ConvergenceMeasure.CertifiesStiff|GradientFlow.H1IterationCount'
+# flows' step counts, the 200 random chains of the property test, each under three solvers) run in
+# the Release job only.
+heavy='Race.QuickRace|Interrupt.SignalLeaves|ConvergenceMeasure.CertifiesStiff|GradientFlow.H1IterationCount|RandomChains\.'
 # The atomic-write tests check the file protocol of the Release binary with a preloaded write()
 # (tests/support/write_stall.cc); under ASan write() is the sanitizer's interceptor first, which
 # is not what they test.

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "bench/cli/commands.h"
+#include "bench/harness/build_info.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/vtk_output.h"
 #include "models/scene/scene_error.h"
@@ -37,7 +38,11 @@ int RunCritical(const CriticalArgs& a) {
                 << (r.message.empty() ? "" : "; " + r.message) << ")\n";
     else
       std::cerr << "no critical load found: " << r.message << "\n";
-    if (!a.json_path.empty()) WriteJsonFile(a.json_path, BucklingToJson(scene, bo, r));
+    if (!a.json_path.empty()) {
+      nlohmann::json j = BucklingToJson(scene, bo, r);
+      j["provenance"] = Provenance();
+      WriteJsonFile(a.json_path, j);
+    }
     return r.found ? 0 : 1;
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";

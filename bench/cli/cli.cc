@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench/cli/commands.h"
+#include "bench/harness/build_info.h"
 #include "models/plugin.h"
 
 namespace jb {
@@ -42,6 +43,8 @@ int RunCli(int argc, char** argv) {
   }
   CLI::App app{"jointbench: joint models in chains of geometrically exact beams"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", VersionLine(),
+                       "print the version, the git revision and build of this binary, and exit");
   RegisterSolveCommand(app);
   RegisterSolversCommand(app);
   RegisterJointsCommand(app);
@@ -63,6 +66,8 @@ int RunCli(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

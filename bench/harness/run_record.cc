@@ -5,12 +5,12 @@
 #include <sys/utsname.h>
 
 #include <Eigen/Core>
-#include <array>
 #include <chrono>
-#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <thread>
+
+#include "bench/harness/build_info.h"
 
 namespace jb {
 namespace {
@@ -34,16 +34,6 @@ std::string FileValue(const std::string& path, const std::string& key, char sep)
   return "unknown";
 }
 
-std::string Command(const std::string& cmd) {
-  std::array<char, 256> buf{};
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return "";
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  pclose(p);
-  return Trim(out);
-}
-
 }  // namespace
 
 std::string NowIso8601() {
@@ -56,9 +46,6 @@ std::string NowIso8601() {
 nlohmann::json BuildEnvironmentRecord() {
   utsname u{};
   uname(&u);
-  const std::string git = std::string("git -C '") + JB_SOURCE_DIR + "' ";
-  const std::string rev = Command(git + "rev-parse HEAD 2>/dev/null");
-  const std::string dirty = Command(git + "status --porcelain --untracked-files=no 2>/dev/null");
   return {
       {"format_version", kRunRecordFormatVersion},
       {"machine",
@@ -74,7 +61,8 @@ nlohmann::json BuildEnvironmentRecord() {
                       "." + std::to_string(EIGEN_MINOR_VERSION)},
         {"gsl", GSL_VERSION},
         {"yaml-cpp", JB_YAMLCPP_VERSION}}},
-      {"git", {{"revision", rev.empty() ? "unknown" : rev}, {"dirty", !dirty.empty()}}}};
+      // The revision the binary was built from (cmake/build_info.cmake), not the tree's now.
+      {"git", {{"revision", BuildRevision()}, {"dirty", BuildDirty()}}}};
 }
 
 }  // namespace jb

@@ -18,6 +18,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cases/reference/shooting.h"
+#include "bench/harness/build_info.h"
 #include "bench/harness/run_record.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/summary.h"
@@ -229,6 +230,7 @@ class Progress {
 void WriteRecord(const Suite& suite, const RunnerOptions& o, const std::string& start,
                  const std::string& end, const RunnerResult& r) {
   nlohmann::json j = BuildEnvironmentRecord();
+  j["provenance"] = Provenance();
   j["start_time"] = start;
   j["end_time"] = end.empty() ? nlohmann::json(nullptr) : nlohmann::json(end);
   j["command_line"] = o.command_line;

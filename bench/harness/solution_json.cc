@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "bench/harness/build_info.h"
 #include "bench/harness/joint_state.h"
 #include "solvers/measure/force_residual.h"
 
@@ -60,6 +61,7 @@ nlohmann::json SolutionToJson(const Problem& problem, const VecX& x, const Repor
   j["energy"] = report.energy;
   j["residual"] = report.residual;
   j["elements"] = problem.total_elements();
+  j["provenance"] = Provenance();
   const auto frames = NodeFrames(problem, x);
   j["beams"] = nlohmann::json::array();
   for (size_t b = 0; b < frames.size(); ++b) {

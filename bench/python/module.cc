@@ -40,6 +40,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
+#include "bench/harness/build_info.h"
 #include "bench/harness/runner.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/suite.h"
@@ -369,6 +370,10 @@ PYBIND11_MODULE(jointbench, m) {
   m.doc() =
       "jointbench: equilibria of chains of geometrically exact beams with joints "
       "(the C++ core's scenes, solvers and suites; docs/design.md)";
+  // The version of the C++ core this module was built with, and where it comes from
+  // (bench/harness/build_info.h): the same values as `jointbench --version`.
+  m.attr("__version__") = BuildVersion();
+  m.attr("__revision__") = std::string(BuildRevision());
   static py::exception<InputError> scene_error(m, "SceneError", PyExc_ValueError);
   static py::exception<PluginError> plugin_error(m, "PluginError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {

@@ -35,7 +35,7 @@ BINARY = os.environ.get("JB_BINARY", os.path.join(ROOT, "build", "jointbench"))
 TWO_LINK = os.path.join(ROOT, "data", "scenes", "two_link_pivot.yaml")
 COLUMN = os.path.join(ROOT, "data", "scenes", "euler_column.yaml")
 SLENDER = os.path.join(ROOT, "data", "extremes", "slender-1e10.yaml")
-TIMES = {"wall_seconds", "cpu_seconds"}
+TIMES = {"wall_seconds", "cpu_seconds", "date"}  # measured or stamped per run
 
 
 def cli(*args, check=True):
@@ -71,6 +71,16 @@ def test_lists():
     assert "two-link-pivot" in names
     assert len(names) == cli("cases").stdout.count("\n    error: ")
 
+
+
+def test_version_is_the_binarys():
+    """__version__ and __revision__ are those `jointbench --version` prints (build_info.h)."""
+    p = cli("--version")
+    assert p.returncode == 0, p.stderr
+    words = p.stdout.split()
+    assert words[0] == "jointbench" and words[1] == jointbench.__version__
+    assert f"(revision {jointbench.__revision__}," in p.stdout
+    assert len(jointbench.__version__.split(".")) == 3
 
 @pytest.mark.parametrize("solver", ["newton-rtr", "ceres-energy"])
 def test_solve_equals_command_line_json(tmp_path, solver):

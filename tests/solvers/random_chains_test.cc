@@ -6,8 +6,8 @@
 // a plain descent finds). Seeded: 200 chains against gradient-flow-h1 and ceres-equilibrium here;
 // the `long` label runs 2000 against every solver. A failure prints the chain as a scene file.
 // A chain can have several stable states, and another solver may descend into a lower one from
-// the same start: measured, 2 of the 2000 long chains (seeds 100154 and one more, against
-// gradient-flow-h1), both states converged and stable. The long test allows 1 in 500 such
+// the same start: measured, 2 of the 2000 long chains (seed 100154 with gradient-flow-h1, and one
+// more), both states converged and stable. The long test allows 1 in 500 such
 // chains and lists them; newton-rtr ending unconverged or unstable is never allowed.
 #include <gtest/gtest.h>
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bench/harness/build_info.h"
 #include "bench/harness/merge.h"
 #include "bench/harness/run_record.h"
 #include "bench/harness/summary.h"
@@ -62,11 +63,15 @@ TEST(Runner, WritesRowsAndRecordAndIsReproducible) {
   EXPECT_EQ(j["format_version"], kRunRecordFormatVersion);
   EXPECT_EQ(kRunRecordFormatVersion, 1);
   for (const char* k :
-       {"machine", "compiler", "libraries", "git", "start_time", "end_time", "suite"})
+       {"machine", "compiler", "libraries", "git", "provenance", "start_time", "end_time", "suite"})
     EXPECT_TRUE(j.contains(k)) << k;
   for (const char* k : {"ceres", "eigen", "gsl", "yaml-cpp"})
     EXPECT_TRUE(j["libraries"].contains(k)) << k;
   EXPECT_TRUE(j["git"].contains("dirty"));
+  // The revision the binary was built from (bench/harness/build_info.h), also in provenance.
+  EXPECT_EQ(j["git"]["revision"], BuildRevision());
+  EXPECT_EQ(j["provenance"]["revision"], BuildRevision());
+  EXPECT_EQ(j["provenance"]["version"], JB_VERSION);
   EXPECT_FALSE(j["end_time"].is_null());
   o.out_dir = TempDir("b");
   o.jobs = 2;  // parallel runs give the same accuracy columns
