@@ -257,6 +257,15 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
     target_link_libraries(jointbench_python PRIVATE jointbench_lib)
     set_target_properties(jointbench_python PROPERTIES OUTPUT_NAME jointbench
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    # Installed into the prefix's site-packages in Debian's layout, lib/python3.X/dist-packages,
+    # which Debian's python3 searches under /usr/local; the module finds lib/libjointbench.so
+    # relative to itself.
+    set(JB_PYTHON_INSTALL_DIR
+        ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+    file(RELATIVE_PATH JB_PY_TO_LIB ${CMAKE_INSTALL_PREFIX}/${JB_PYTHON_INSTALL_DIR}
+         ${CMAKE_INSTALL_FULL_LIBDIR})
+    set_target_properties(jointbench_python PROPERTIES INSTALL_RPATH "$ORIGIN/${JB_PY_TO_LIB}")
+    install(TARGETS jointbench_python LIBRARY DESTINATION ${JB_PYTHON_INSTALL_DIR})
     if(BUILD_TESTING)
     foreach(entry module:600 figures:1200 vtk:600 atomic_writes:600 plugin:300)
       string(REPLACE ":" ";" entry "${entry}")

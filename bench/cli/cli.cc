@@ -54,13 +54,21 @@ int RunCli(int argc, char** argv) {
   RegisterRunCommand(app, command_line);
   RegisterHarnessCommands(app);
   RegisterRaceCommand(app, command_line);
-  // Every command, and any added later, takes --plugin (loaded above; here for parsing and help).
+  // Every command, and any added later, takes --plugin (loaded above; here for parsing and help)
+  // and states the exit codes in its --help (docs/cli.md#exit-status).
+  const std::string exit_codes =
+      "Exit status: 0 success; 1 no convergence (solve, critical, path: the output still "
+      "says why) or a regression (compare); 2 bad input (scene, suite, flag, plug-in) or an "
+      "output that cannot be written; 130 interrupted (run, race: resume with --resume).";
+  app.footer(exit_codes);
   std::vector<std::string> plugins;
-  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; }))
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
     command
         ->add_option("--plugin", plugins,
                      "load the plug-in PATH.so first (repeatable; docs/plugins.md)")
         ->type_name("PATH.so");
+    command->footer(exit_codes);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,6 +13,7 @@
 
 #include "bench/cli/commands.h"
 #include "bench/harness/merge.h"
+#include "bench/harness/python_process.h"
 #include "bench/harness/race.h"
 #include "bench/harness/runner.h"
 #include "models/scene/scene_error.h"
@@ -53,10 +54,10 @@ int RunRace(const RaceArgs& a) {
     std::filesystem::copy_file(reference_path, o.out_dir + "/reference.json",
                                std::filesystem::copy_options::overwrite_existing);
     if (a.no_figures) return 0;
-    const std::string cmd = std::string("/usr/bin/python3 '") + JB_SOURCE_DIR +
-                            "/paper/figures.py' '" + o.out_dir + "' --reference '" + o.out_dir +
-                            "/reference.json'";
-    return std::system(cmd.c_str()) == 0 ? 0 : 2;
+    return RunPython(std::string(JB_SOURCE_DIR) + "/paper/figures.py",
+                     {o.out_dir, "--reference", o.out_dir + "/reference.json"}) == 0
+               ? 0
+               : 2;
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -11,6 +11,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
+#include "bench/harness/python_process.h"
 #include "bench/harness/runner.h"
 #include "bench/harness/summary.h"
 #include "models/scene/scene_error.h"
@@ -101,17 +102,24 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
       [summary_dir] { CommandStatus() = RunSummary(*summary_dir, std::cout, std::cerr); });
 
   auto dir = std::make_shared<std::string>();
+  auto reference = std::make_shared<std::string>();
   CLI::App* fig = app.add_subcommand("figures", "DIR/figures/*.pdf|png and DIR/tables/*.tex");
   fig->add_option("dir", *dir, "results folder (runs.csv and summary.json)")->required();
-  fig->callback([dir] {
-    // paper/figures.py with Debian's python3 (which sees python3-matplotlib).
+  fig->add_option("--reference", *reference,
+                  "another code's work-precision points (JSON, as data/reference/beamdyn.json) "
+                  "drawn beside the race")
+      ->check(CLI::ExistingFile)
+      ->type_name("FILE");
+  fig->callback([dir, reference] {
+    // paper/figures.py with JB_PYTHON or Debian's python3 (bench/harness/python_process.h).
     // JB_BINARY: this binary, which figures.py runs for the shapes, paths and histories.
     std::error_code ec;
     const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-    const std::string cmd = (self.empty() ? std::string() : "JB_BINARY='" + self + "' ") +
-                            "/usr/bin/python3 '" + JB_SOURCE_DIR + "/paper/figures.py' '" + *dir +
-                            "'";
-    const int rc = std::system(cmd.c_str());
+    std::vector<std::string> args = {*dir};
+    if (!reference->empty()) args.insert(args.end(), {"--reference", *reference});
+    std::vector<std::pair<std::string, std::string>> env;
+    if (!self.empty()) env.emplace_back("JB_BINARY", self);
+    const int rc = RunPython(std::string(JB_SOURCE_DIR) + "/paper/figures.py", args, env);
     CommandStatus() = rc == 0 ? 0 : 2;
   });
 

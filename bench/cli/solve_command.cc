@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "bench/cli/commands.h"
+#include "bench/harness/python_process.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/vtk_output.h"
 #include "models/scene/scene_error.h"
@@ -182,9 +183,9 @@ struct SolveArgs {
 };
 
 // --vtk OUT.vtp and --plot OUT.png|pdf of the solved state. The plot is drawn by
-// paper/plot_shape.py (Debian's /usr/bin/python3 with python3-matplotlib) from the solution's
-// JSON and the reference state's (the scene at load factor 0, drawn dashed). Returns false
-// (with a message) if the plot could not be drawn.
+// paper/plot_shape.py (JB_PYTHON or Debian's /usr/bin/python3, bench/harness/python_process.h) from
+// the solution's JSON and the reference state's (the scene at load factor 0, drawn dashed). Returns
+// false (with a message) if the plot could not be drawn.
 bool WriteShapes(const SolveArgs& a, const Problem& problem, const VecX& x, const Report& report) {
   if (!a.vtk_path.empty()) WriteShapeVtp(a.vtk_path, problem, x);
   if (a.plot_path.empty()) return true;
@@ -196,10 +197,8 @@ bool WriteShapes(const SolveArgs& a, const Problem& problem, const VecX& x, cons
   const Problem reference(problem.scene(), {problem.options().elements_override, 0.0, {}});
   WriteJsonFile(dir + "/solution.json", SolutionToJson(problem, x, report));
   WriteJsonFile(dir + "/reference.json", SolutionToJson(reference, reference.x_ref(), report));
-  const std::string cmd = std::string("/usr/bin/python3 '") + JB_SOURCE_DIR +
-                          "/paper/plot_shape.py' '" + dir + "/solution.json' '" + dir +
-                          "/reference.json' '" + a.plot_path + "'";
-  const int rc = std::system(cmd.c_str());
+  const int rc = RunPython(std::string(JB_SOURCE_DIR) + "/paper/plot_shape.py",
+                           {dir + "/solution.json", dir + "/reference.json", a.plot_path});
   std::error_code ec;
   fs::remove_all(dir, ec);
   if (rc != 0) {

@@ -38,6 +38,24 @@ lib=$(ldd "$jb" | sed -n 's/.*libjointbench\.so[^ ]* => \([^ ]*\) .*/\1/p')
 [[ -n "$lib" && "$(realpath "$lib")" == "$(realpath "$tmp/prefix")"/lib* ]] ||
   fail "bin/jointbench does not run on the installed library: $(ldd "$jb" | grep jointbench)"
 echo "plugin.install: installed in $((SECONDS - t0)) s"
+# The installed Python module (when the build has one): found with PYTHONPATH set to the
+# prefix's site-packages only, on the installed library, with the binary's version.
+if [[ -n "$(ls "$build"/python/jointbench*.so 2>/dev/null)" ]]; then
+  site=$(ls -d "$tmp/prefix"/lib*/python3*/dist-packages 2>/dev/null | head -1)
+  [[ -n "$site" ]] || fail "the install has no lib/python3.X/dist-packages"
+  version=$("$jb" --version | awk '{print $2}')
+  (cd "$tmp" && env -u PYTHONPATH PYTHONPATH="$site" /usr/bin/python3 -c "
+import jointbench, sys
+assert jointbench.__file__.startswith('$site'), jointbench.__file__
+assert jointbench.__version__ == '$version', (jointbench.__version__, '$version')
+r = jointbench.solve(jointbench.load_scene('$src/data/scenes/euler_column.yaml'))
+assert r.converged, r.status
+") || fail "import jointbench from $site"
+  pylib=$(ldd "$site"/jointbench*.so | sed -n 's/.*libjointbench\.so[^ ]* => \([^ ]*\) .*/\1/p')
+  [[ "$(realpath "$pylib")" == "$(realpath "$tmp/prefix")"/lib* ]] ||
+    fail "the installed module does not run on the installed library: $pylib"
+  echo "plugin.install: the Python module imports from $site"
+fi
 
 # The example, as an out-of-tree project against the installed prefix only.
 mkdir -p "$tmp/example"

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -141,3 +142,53 @@ TEST(Cli, MissingFileIsBadInput) {
 }
 
 }  // namespace
+
+namespace jb {
+namespace {
+
+// Standard output (and error) and exit status of a shell command line.
+std::pair<std::string, int> Shell(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return {"", -1};
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = pclose(p);
+  return {out, WEXITSTATUS(rc)};
+}
+
+// Python starts from an argument vector (bench/harness/python_process.h): a results folder whose
+// path holds a space and a quote works (a shell string would have split or cut it), --reference
+// reaches figures.py, and JB_PYTHON chooses the interpreter (one that does not exist: exit 2 and
+// the reason).
+TEST(Cli, FiguresRunPythonFromAnArgumentVector) {
+  namespace fs = std::filesystem;
+  const std::string dir = ::testing::TempDir() + "jb fig's " + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::copy(JB_SOURCE_DIR "/tests/fixtures/results-small", dir);
+  const std::string quoted = "\"" + dir + "\"";
+  const auto [out, status] = Shell(std::string(JB_BINARY) + " figures " + quoted +
+                                   " --reference " JB_SOURCE_DIR "/data/reference/beamdyn.json");
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_TRUE(fs::exists(dir + "/figures/convergence_bending.pdf")) << out;
+  const auto [err, bad] =
+      Shell("JB_PYTHON=/nonexistent/python3 " + std::string(JB_BINARY) + " figures " + quoted);
+  EXPECT_EQ(bad, 2);
+  EXPECT_NE(err.find("cannot start /nonexistent/python3 (JB_PYTHON)"), std::string::npos) << err;
+  fs::remove_all(dir);
+}
+
+// Every command's --help states the exit codes.
+TEST(Cli, EveryHelpStatesTheExitCodes) {
+  for (const char* command : {"", "solve", "solvers", "joints", "cases", "critical", "path", "run",
+                              "compare", "merge", "summary", "figures", "race"}) {
+    const auto [out, status] = Shell(std::string(JB_BINARY) + " " + command + " --help");
+    EXPECT_EQ(status, 0) << command;
+    EXPECT_NE(out.find("Exit status: 0 success; 1 no convergence"), std::string::npos)
+        << command << ":\n"
+        << out;
+  }
+}
+
+}  // namespace
+}  // namespace jb
