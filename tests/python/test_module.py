@@ -82,6 +82,52 @@ def test_version_is_the_binarys():
     assert f"(revision {jointbench.__revision__}," in p.stdout
     assert len(jointbench.__version__.split(".")) == 3
 
+
+def _stub():
+    import ast
+    path = os.path.join(ROOT, "bench", "python", "jointbench.pyi")
+    return ast.parse(open(path).read())
+
+
+def _params(doc_first_line):
+    """Parameter names of a pybind11 signature line 'f(a: T, b: U = d, **kwargs) -> R'."""
+    inside = doc_first_line[doc_first_line.index("(") + 1:doc_first_line.rindex(") ->")]
+    names, depth, cur = [], 0, ""
+    for ch in inside + ",":
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        if ch == "," and depth == 0:
+            if cur.strip():
+                names.append(cur.strip().split(":")[0].split("=")[0].strip())
+            cur = ""
+        else:
+            cur += ch
+    return [n.replace("**kwargs", "**") for n in names if n != "self"]
+
+
+def test_stub_declares_what_the_module_has():
+    """bench/python/jointbench.pyi (installed beside the module) names every public function,
+    class and member of the module with the same parameters, and nothing else."""
+    import ast
+    tree = _stub()
+    funcs = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
+    public = {n for n in dir(jointbench) if not n.startswith("_")}
+    assert public == set(funcs) | set(classes)
+    for name, node in funcs.items():
+        stub = [a.arg for a in node.args.args] + (["**"] if node.args.kwarg else [])
+        assert stub == _params(getattr(jointbench, name).__doc__.split("\n")[0]), name
+        assert ast.get_docstring(node), f"{name} has no docstring in the stub"
+    for cls in ("Scene", "Result"):
+        members = {n.name for n in classes[cls].body if isinstance(n, ast.FunctionDef)}
+        actual = {n for n in vars(getattr(jointbench, cls)) if not n.startswith("_")}
+        assert members == actual, cls
+    for name in ("__version__", "__revision__"):
+        assert any(isinstance(n, ast.AnnAssign) and n.target.id == name for n in tree.body)
+    assert os.path.exists(os.path.join(os.path.dirname(jointbench.__file__), "jointbench.pyi"))
+
 @pytest.mark.parametrize("solver", ["newton-rtr", "ceres-energy"])
 def test_solve_equals_command_line_json(tmp_path, solver):
     scene = jointbench.load_scene(TWO_LINK)
