@@ -68,7 +68,7 @@ endif()
 file(GLOB_RECURSE JB_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/models/*.cc ${CMAKE_SOURCE_DIR}/solvers/*.cc
      ${CMAKE_SOURCE_DIR}/bench/cases/*.cc ${CMAKE_SOURCE_DIR}/bench/harness/*.cc
-     ${CMAKE_SOURCE_DIR}/bench/cli/*.cc)
+     ${CMAKE_SOURCE_DIR}/bench/cli/*.cc ${CMAKE_SOURCE_DIR}/bench/verify/*.cc)
 list(FILTER JB_LIB_SOURCES EXCLUDE REGEX ".*/bench/cli/main\\.cc$")
 # The git revision and dirtiness of the tree as it is built (bench/harness/build_info.h): the
 # script runs at every build and rewrites its output only when the text changes.

@@ -49,6 +49,7 @@ int RunCli(int argc, char** argv) {
   RegisterSolversCommand(app);
   RegisterJointsCommand(app);
   RegisterAnalysisCommands(app);
+  RegisterVerifyCommand(app);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   RegisterRunCommand(app, command_line);

@@ -116,6 +116,15 @@ def path(scene: Scene, to: float, steps: int, elements: Optional[int] = None,
     the columns of `jointbench path --csv` (tip in L, angles in rad)."""
 
 
+def verify(scene: Scene, elements: List[int] = ..., kinematics: Optional[str] = None,
+           extrapolate: bool = False, amplitude: float = 0.3, solver: Optional[str] = None,
+           **options: Any) -> Dict[str, Any]:
+    """Verify the scene by a manufactured solution on the meshes `elements` (per beam; default
+    8, 16, 32, 64): errors of the nodal positions (/ L), rotations (rad) and joint coordinates,
+    their orders, and `passed` (every order within 10 % of 2, or 4 with `extrapolate`); the
+    JSON of `jointbench verify --json`. `amplitude`: the manufactured bending, rad."""
+
+
 def run_suite(suite: Optional[str] = None, out: str = "results/run", quick: bool = False,
               jobs: int = 1, resume: bool = False, plugins: List[str] = ...) -> Dict[str, Any]:
     """Run a suite file (None: the built-in default suite) into `out` (runs.csv, run.json,

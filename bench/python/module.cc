@@ -17,6 +17,8 @@
 //   solvers(), solver_options(), cases(),
 //   critical(scene, elements=None, solver=None, **options) -> dict (options: also tolerance),
 //   path(scene, to, steps, elements=None, imperfection=0.0, solver=None, **options) -> list,
+//   verify(scene, elements=[8, 16, 32, 64], kinematics=None, extrapolate=False, amplitude=0.3,
+//          solver=None, **options) -> dict (the JSON of `verify --json`),
 //   run_suite(suite=None, out="results/run", quick=False, jobs=1, resume=False, plugins=[])
 //     -> dict
 //
@@ -44,6 +46,7 @@
 #include "bench/harness/runner.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/suite.h"
+#include "bench/verify/manufactured.h"
 #include "models/plugin.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
@@ -299,6 +302,33 @@ py::object Critical(const PyScene& s, const py::object& elements, const py::obje
   return ToPython(j);
 }
 
+// verify(scene, elements=[8, 16, 32, 64], kinematics=None, extrapolate=False, amplitude=0.3,
+// solver=None, **options): the JSON of `jointbench verify --json`.
+py::object VerifyPy(const PyScene& s, const std::vector<int>& elements,
+                    const py::object& kinematics, bool extrapolate, double amplitude,
+                    const py::object& solver, const py::kwargs& kw) {
+  Scene scene = *s.scene;
+  if (!kinematics.is_none()) {
+    const std::string k = kinematics.cast<std::string>();
+    if (k != "midpoint" && k != "helicoidal")
+      throw py::value_error("kinematics must be 'midpoint' or 'helicoidal', got '" + k + "'");
+    scene.kinematics = k == "midpoint" ? Kinematics::kMidpoint : Kinematics::kHelicoidal;
+  }
+  const SolverChoice c = Choose(scene, FlagsFrom(solver, nullptr, kw, nullptr));
+  VerifyOptions o;
+  o.elements = elements;
+  o.extrapolate = extrapolate;
+  o.amplitude = amplitude;
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    SigintCancel cancel;
+    j = VerifyToJson(scene, c.name, Verify(scene, *MakeSolver(c.name), c.options, o));
+  }
+  if (CancelRequested()) RaiseKeyboardInterrupt();
+  return ToPython(j);
+}
+
 py::list Path(const PyScene& s, double to, int steps, const py::object& elements,
               double imperfection, const py::object& solver, const py::kwargs& kw) {
   const SolverChoice c = Choose(*s.scene, FlagsFrom(solver, nullptr, kw, nullptr));
@@ -475,6 +505,10 @@ PYBIND11_MODULE(jointbench, m) {
       "cases", [] { return CaseNames(); }, "the analytic case names");
   m.def("critical", &Critical, py::arg("scene"), py::arg("elements") = py::none(),
         py::arg("solver") = py::none(), "critical load factor (the JSON of `critical --json`)");
+  m.def("verify", &VerifyPy, py::arg("scene"),
+        py::arg("elements") = std::vector<int>{8, 16, 32, 64}, py::arg("kinematics") = py::none(),
+        py::arg("extrapolate") = false, py::arg("amplitude") = 0.3, py::arg("solver") = py::none(),
+        "verify a scene by a manufactured solution (the JSON of `jointbench verify --json`)");
   m.def("path", &Path, py::arg("scene"), py::arg("to"), py::arg("steps"),
         py::arg("elements") = py::none(), py::arg("imperfection") = 0.0,
         py::arg("solver") = py::none(),

@@ -452,3 +452,15 @@ def test_scene_options_round_trip_like_the_command_line(tmp_path):
     expected = json.loads(out.read_text())
     expected.pop("file")
     assert_same(flags, expected)  # the keywords give the scene block's solve
+
+
+def test_verify_equals_command_line(tmp_path):
+    """verify() returns the JSON of `jointbench verify --json` (errors to 1e-12) and passes."""
+    out = tmp_path / "verify.json"
+    p = cli("verify", TWO_LINK, "--elements", "8,16", "--json", str(out))
+    assert p.returncode == 0, p.stdout + p.stderr
+    d = jointbench.verify(jointbench.load_scene(TWO_LINK), elements=[8, 16])
+    assert_same(d, json.loads(out.read_text()))
+    assert d["passed"] and abs(d["orders"]["position"] - 2) < 0.2
+    with pytest.raises(ValueError):
+        jointbench.verify(jointbench.load_scene(TWO_LINK), kinematics="spline")

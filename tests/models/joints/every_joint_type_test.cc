@@ -29,6 +29,7 @@
 #include "bench/cases/case_scenes.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/vtk_output.h"
+#include "bench/verify/manufactured.h"
 #include "models/energy_model.h"
 #include "models/joints/joint_model.h"
 #include "models/joints/joint_type.h"
@@ -47,15 +48,21 @@ namespace {
 using namespace jb::testing;
 
 // A value for each key from its kind and range: numbers 1.5 above their minimum (so a spring
-// is stiff enough and a bound leaves room), director 1, a unit vector off every axis, the
-// first choice, pairs (1, 2). Optional keys keep their default except numbers.
+// is stiff enough and a bound leaves room; an optional one without a minimum: its default),
+// director 1, a unit vector off every axis, the first choice, pairs (1, 2). Optional keys keep
+// their default except numbers.
 std::vector<std::pair<std::string, JointValue>> ExampleValues(const JointType& type) {
   std::vector<std::pair<std::string, JointValue>> v;
   for (const JointKey& k : type.keys) {
     const double number = std::isfinite(k.min) ? k.min + 1.5 : 1.5;
     switch (k.kind) {
       case KeyKind::kNumber:
-        v.emplace_back(k.name, number);
+        // An optional number without a lower bound keeps its default (the screw's pitch: 1.5 L
+        // per radian would make its chain buckle under the manufactured tension).
+        if (!std::isfinite(k.min) && !k.required)
+          v.emplace_back(k.name, k.default_value);
+        else
+          v.emplace_back(k.name, number);
         break;
       case KeyKind::kDirector:
         v.emplace_back(k.name, 1);
@@ -287,6 +294,22 @@ TEST_P(EveryJointType, EverySolverConvergesAtOrderTwoToTheShootingReference) {
     std::printf("[%s %s] errors %.3e %.3e, order %.3f\n", GetParam().c_str(), solver.c_str(), e[0],
                 e[1], order);
     EXPECT_NEAR(order, 2.0, 0.2) << solver << ": errors " << e[0] << ", " << e[1];
+  }
+}
+
+// `verify` (bench/verify/manufactured.h) on three beams and two joints of the type, with every
+// solver: the manufactured state's errors fall at order 2 from 8 to 16 elements per beam (a
+// joint set by the transmitted force alone is exact to rounding: no order).
+TEST_P(EveryJointType, VerifyPassesOnAThreeBeamChainWithEverySolver) {
+  Scene s = Chain(3, 8, IsoSection(1e3, 5e2, 2.0, 1.5));
+  s.joints[0] = s.joints[1] = MakeJointSpec(type().name, ExampleValues(type()));
+  VerifyOptions o;
+  o.elements = {8, 16};
+  for (const std::string& solver : SolverNames()) {
+    const VerifyResult r = Verify(s, *MakeSolver(solver), SolverOptions{}, o);
+    EXPECT_TRUE(r.passed) << solver << ": orders " << r.order_position << ", " << r.order_rotation
+                          << ", " << r.order_joints << "; " << r.message << "; amplitude "
+                          << r.amplitude;
   }
 }
 

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// `jointbench verify SCENE [--elements N1,N2,...] [--kinematics midpoint|helicoidal]
+//  [--extrapolate] [--amplitude A] [--json OUT] [solver flags]`: the scene verified by a
+//  manufactured solution
+// (bench/verify/manufactured.h, docs/cli.md#verify). Prints one line per mesh and the observed
+// orders; exit 0 when every order is within 10 % of 2 (4 with --extrapolate), 1 otherwise, 2 for
+// what cannot be manufactured or bad input.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "bench/cli/commands.h"
+#include "bench/harness/solution_json.h"
+#include "bench/verify/manufactured.h"
+#include "models/scene/scene_error.h"
+#include "models/scene/scene_reader.h"
+
+namespace jb {
+namespace {
+
+struct VerifyArgs {
+  std::string scene_path, json_path, kinematics;
+  std::vector<int> elements = {8, 16, 32, 64};
+  double amplitude = 0.3;
+  bool extrapolate = false;
+  SolverFlags flags;
+};
+
+int RunVerify(const VerifyArgs& a) {
+  try {
+    Scene scene = ReadSceneFile(a.scene_path);
+    if (a.kinematics == "helicoidal") scene.kinematics = Kinematics::kHelicoidal;
+    if (a.kinematics == "midpoint") scene.kinematics = Kinematics::kMidpoint;
+    const SolverChoice c = ChooseSolver(scene, a.flags);
+    VerifyOptions o;
+    o.elements = a.elements;
+    o.amplitude = a.amplitude;
+    o.extrapolate = a.extrapolate;
+    const VerifyResult r = Verify(scene, *MakeSolver(c.name), c.options, o);
+    std::printf("%-8s %-14s %-14s %-14s %s\n", "N", "position/L", "rotation", "joints",
+                "solver (the finer mesh's, with --extrapolate)");
+    for (const VerifyLevel& lv : r.levels) {
+      char joints[32] = "-";
+      if (r.has_joints) std::snprintf(joints, sizeof joints, "%.4e", lv.joint_error);
+      std::printf("%-8d %-14.4e %-14.4e %-14s %s\n", lv.elements, lv.position_error,
+                  lv.rotation_error, joints, lv.report.BriefReport().c_str());
+    }
+    std::printf("orders (last two meshes): position %.3f, rotation %.3f", r.order_position,
+                r.order_rotation);
+    if (r.has_joints && r.joints_exact) std::printf(", joints exact (rounding)");
+    if (r.has_joints && !r.joints_exact) std::printf(", joints %.3f", r.order_joints);
+    std::printf(" (expected %g; amplitude %g): %s%s\n", r.expected_order, r.amplitude,
+                r.passed ? "passed" : "FAILED",
+                r.message.empty() ? "" : ("; " + r.message).c_str());
+    if (!a.json_path.empty()) WriteJsonFile(a.json_path, VerifyToJson(scene, c.name, r));
+    return r.passed ? 0 : 1;
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+void RegisterVerifyCommand(CLI::App& app) {
+  auto va = std::make_shared<VerifyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify", "verify a scene by a manufactured solution: errors and orders on a mesh sequence");
+  cmd->add_option("scene", va->scene_path, "scene file")->required();
+  cmd->add_option("--elements", va->elements, "meshes, elements per beam (default 8,16,32,64)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--kinematics", va->kinematics, "override the scene's kinematics")
+      ->check(CLI::IsMember({"midpoint", "helicoidal"}));
+  cmd->add_option("--amplitude", va->amplitude,
+                  "size of the manufactured bending, rad (strains scale with it; default 0.3)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--extrapolate", va->extrapolate,
+                "Richardson-extrapolate N and 2N at every level (expected order 4)");
+  cmd->add_option("--json", va->json_path,
+                  "write {scene, solver, kinematics, levels, orders, passed, ...}");
+  va->flags.Add(cmd);
+  cmd->callback([va] { CommandStatus() = RunVerify(*va); });
+}
+
+}  // namespace jb

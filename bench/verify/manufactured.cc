@@ -1,0 +1,549 @@
+// SPDX-License-Identifier: MIT
+#include "bench/verify/manufactured.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "bench/harness/build_info.h"
+#include "models/joints/joint_model.h"
+#include "models/rotation.h"
+#include "models/scene/scene_error.h"
+
+namespace jb {
+namespace {
+
+// A polynomial in t = s / l, coefficients of t^0, t^1, ...
+struct Poly {
+  std::vector<double> c;
+  double operator()(double t) const {
+    double v = 0;
+    for (size_t i = c.size(); i-- > 0;) v = v * t + c[i];
+    return v;
+  }
+  Poly Derivative() const {  // d/dt
+    Poly d;
+    for (size_t i = 1; i < c.size(); ++i) d.c.push_back(i * c[i]);
+    return d;
+  }
+};
+Poly operator+(const Poly& a, const Poly& b) {
+  Poly r;
+  r.c.assign(std::max(a.c.size(), b.c.size()), 0.0);
+  for (size_t i = 0; i < a.c.size(); ++i) r.c[i] += a.c[i];
+  for (size_t i = 0; i < b.c.size(); ++i) r.c[i] += b.c[i];
+  return r;
+}
+Poly operator*(const Poly& a, const Poly& b) {
+  Poly r;
+  if (a.c.empty() || b.c.empty()) return r;
+  r.c.assign(a.c.size() + b.c.size() - 1, 0.0);
+  for (size_t i = 0; i < a.c.size(); ++i)
+    for (size_t j = 0; j < b.c.size(); ++j) r.c[i + j] += a.c[i] * b.c[j];
+  return r;
+}
+Poly operator*(double k, const Poly& a) {
+  Poly r = a;
+  for (double& v : r.c) v *= k;
+  return r;
+}
+Poly Constant(double v) { return Poly{{v}}; }
+// int_t^1 p(tau) dtau, as a polynomial in t.
+Poly IntegralToOne(const Poly& p) {
+  Poly P;  // antiderivative, P(0) = 0
+  P.c.push_back(0);
+  for (size_t i = 0; i < p.c.size(); ++i) P.c.push_back(p.c[i] / (i + 1));
+  return Constant(P(1.0)) + (-1.0) * P;
+}
+
+// One beam's manufactured statics (header), in t = s / l.
+struct BeamField {
+  double l = 1;
+  Vec3 C, D, u0;
+  double a = 0;               // 1/GA - 1/EA
+  Poly K[3], dK[3], N3, dN3;  // dK, dN3: d/ds
+  Poly b1, b2, db1, db2;      // b = -(M' + K x M), components 1 and 2, and d/ds
+
+  void Finish() {
+    for (int i = 0; i < 3; ++i) dK[i] = (1.0 / l) * K[i].Derivative();
+    dN3 = (1.0 / l) * N3.Derivative();
+    Poly M[3], dM[3];
+    for (int i = 0; i < 3; ++i) {
+      M[i] = D[i] * (K[i] + Constant(-u0[i]));
+      dM[i] = D[i] * dK[i];
+    }
+    // (K x M)_1 = K2 M3 - K3 M2, (K x M)_2 = K3 M1 - K1 M3.
+    b1 = (-1.0) * (dM[0] + K[1] * M[2] + (-1.0) * (K[2] * M[1]));
+    b2 = (-1.0) * (dM[1] + K[2] * M[0] + (-1.0) * (K[0] * M[2]));
+    db1 = (1.0 / l) * b1.Derivative();
+    db2 = (1.0 / l) * b2.Derivative();
+  }
+  Vec3 Curvature(double s) const { return {K[0](s / l), K[1](s / l), K[2](s / l)}; }
+  Vec3 Moment(double s) const { return D.cwiseProduct(Curvature(s) - u0); }
+  // N and dN/ds at s.
+  void Force(double s, Vec3* N, Vec3* dN) const {
+    const double t = s / l, n3 = N3(t), dn3 = dN3(t);
+    const double d1 = 1 - n3 * a, d2 = n3 * a - 1;
+    (*N) << b2(t) / d1, b1(t) / d2, n3;
+    (*dN) << (db2(t) * d1 + b2(t) * a * dn3) / (d1 * d1),
+        (db1(t) * d2 - b1(t) * a * dn3) / (d2 * d2), dn3;
+  }
+  // The density f = -(N' + K x N) in the directors.
+  Vec3 Density(double s) const {
+    Vec3 N, dN;
+    Force(s, &N, &dN);
+    return -(dN + Curvature(s).cross(N));
+  }
+};
+
+// The end conditions at s = l fix K(l) and, through N(l), the slopes K1'(l), K2'(l); the shape
+// terms A_i (t - 1)^2 (1 + c_i t) and N3's A_3 (t - 1)(1 + c_3 t) make the field non-trivial.
+BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end, double amp,
+                     int index) {
+  BeamField f;
+  const Section& sec = spec.section;
+  f.l = spec.length;
+  f.C = sec.C();
+  f.D = sec.D();
+  f.u0 = sec.curvature0;
+  f.a = 1 / sec.GA1 - 1 / sec.EA;
+  const Vec3 M_end = f.D.cwiseProduct(K_end - f.u0);
+  const Vec3 KxM = K_end.cross(M_end);
+  // b(l) from N(l): b1 = N2 (N3 a - 1), b2 = N1 (1 - N3 a); M'(l) = -b(l) - (K x M)(l).
+  const double b1 = N_end[1] * (N_end[2] * f.a - 1), b2 = N_end[0] * (1 - N_end[2] * f.a);
+  const double slope[2] = {(-b1 - KxM[0]) / f.D[0], (-b2 - KxM[1]) / f.D[1]};
+  const double c1 = 0.7 - 0.3 * index, c2 = -0.4 + 0.2 * index;
+  const Poly u{{-1, 1}};  // t - 1
+  const double A[2] = {0.8 * amp / f.l, -0.6 * amp / f.l};
+  const double c[2] = {c1, c2};
+  for (int i = 0; i < 2; ++i)
+    f.K[i] = Constant(K_end[i]) + (slope[i] * f.l) * u + A[i] * (u * u * Poly{{1, c[i]}});
+  // Tension growing towards the base (a compressed manufactured state could buckle, and the
+  // solvers would find another equilibrium): N3 = N3(l) + 0.5 amp EI/l^2 (1 - t)(1 + c t).
+  const double EI = std::max(f.D[0], f.D[1]);
+  f.N3 = Constant(N_end[2]) + (-0.5 * amp * EI / (f.l * f.l)) * (u * Poly{{1, 0.5 - 0.2 * index}});
+  // GJ K3' = -(K x M)_3 = -(K1 M2 - K2 M1), M_i = D_i (K_i - u0_i): K3(t) = K3(1) - l int_t^1.
+  const Poly M1 = f.D[0] * (f.K[0] + Constant(-f.u0[0])),
+             M2 = f.D[1] * (f.K[1] + Constant(-f.u0[1]));
+  const Poly dK3 = (-1.0 / f.D[2]) * (f.K[0] * M2 + (-1.0) * (f.K[1] * M1));  // d/ds
+  f.K[2] = Constant(K_end[2]) + (-f.l) * IntegralToOne(dK3);
+  f.Finish();
+  return f;
+}
+
+// The kinematics of one beam: r' = R (e3 + C^-1 N), q' = q (0, K) / 2.
+struct OdeData {
+  const BeamField* field;
+};
+int Rhs(double s, const double y[], double dydt[], void* params) {
+  const BeamField& f = *static_cast<OdeData*>(params)->field;
+  Vec3 N, dN;
+  f.Force(s, &N, &dN);
+  const Vec3 K = f.Curvature(s);
+  const double v[3] = {N[0] / f.C[0], N[1] / f.C[1], 1 + N[2] / f.C[2]};
+  double q[4] = {y[3], y[4], y[5], y[6]};
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& qi : q) qi /= norm;
+  QuatRotate(q, v, dydt);
+  const double w[4] = {0, 0.5 * K[0], 0.5 * K[1], 0.5 * K[2]};
+  QuatMul(q, w, dydt + 3);
+  return GSL_SUCCESS;
+}
+
+// Frames at the sorted positions `s` of one beam from the start frame (r0, q0).
+std::vector<NodeFrame> Integrate(const BeamField& f, const NodeFrame& start,
+                                 const std::vector<double>& s) {
+  OdeData data{&f};
+  gsl_odeiv2_system sys{Rhs, nullptr, 7, &data};
+  gsl_odeiv2_driver* d =
+      gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3 * f.l, 1e-13, 1e-13);
+  double y[7] = {start.r_W[0], start.r_W[1], start.r_W[2], start.q.w(),
+                 start.q.x(),  start.q.y(),  start.q.z()};
+  double at = 0;
+  std::vector<NodeFrame> out;
+  for (double target : s) {
+    if (target > at) gsl_odeiv2_driver_apply(d, &at, target, y);
+    NodeFrame fr;
+    fr.r_W = Vec3(y[0], y[1], y[2]);
+    fr.q = Quat(y[3], y[4], y[5], y[6]).normalized();
+    out.push_back(fr);
+  }
+  gsl_odeiv2_driver_free(d);
+  return out;
+}
+
+void ToArray(const Quat& q, double* a) {
+  a[0] = q.w();
+  a[1] = q.x();
+  a[2] = q.y();
+  a[3] = q.z();
+}
+
+// Ambient coordinates of a joint from tangent parameters (scalars as they are, a rotation block
+// as exp(theta)).
+std::vector<double> Ambient(const JointModel& joint, const std::vector<double>& xi) {
+  std::vector<double> c;
+  for (int i = 0, t = 0; i < joint.NumCoordinates(); ++i) {
+    if (joint.Kind(i) == CoordinateKind::kRotation) {
+      const Vec3 th(xi[t], xi[t + 1], xi[t + 2]);
+      const double n = th.norm();
+      const Quat q = n > 0 ? Quat(Eigen::AngleAxisd(n, th / n)) : Quat::Identity();
+      c.insert(c.end(), {q.w(), q.x(), q.y(), q.z()});
+      t += 3;
+    } else {
+      c.push_back(xi[t++]);
+    }
+  }
+  return c;
+}
+
+// Joint equilibrium for the child's start force and moment (N_C, M_C, child directors):
+// PullBack(f, mu).coords - dQ/dcoords = 0, f = R_C(0) N_C, mu = R_C(0) M_C, R_C(0) from
+// ChildFrame. Returns the residual and, in n_P and m_P, the parent's end force and moment.
+VecX JointResidual(const JointModel& joint, const NodeFrame& parent, const std::vector<double>& xi,
+                   const Vec3& N_C, const Vec3& M_C, Vec3* n_P, Vec3* m_P) {
+  const std::vector<double> c = Ambient(joint, xi);
+  double r_P[3] = {parent.r_W[0], parent.r_W[1], parent.r_W[2]}, q_P[4], r_C[3], q_C[4];
+  ToArray(parent.q, q_P);
+  joint.ChildFrame(r_P, q_P, c.data(), r_C, q_C);
+  const Quat qc(q_C[0], q_C[1], q_C[2], q_C[3]);
+  const Vec3 f = qc * N_C, mu = qc * M_C;
+  const int n = joint.TangentSize();
+  double g_w[3], g_c[kMaxJointTangent], q_w[3], q_c[kMaxJointTangent];
+  joint.PullBack(q_P, c.data(), f.data(), mu.data(), g_w, g_c);
+  joint.PotentialGradient(q_P, c.data(), TransmittedLoad{}, q_w, q_c);
+  VecX res(n);
+  for (int i = 0; i < n; ++i) res[i] = g_c[i] - q_c[i];
+  *n_P = f;
+  *m_P = Vec3(g_w[0] - q_w[0], g_w[1] - q_w[1], g_w[2] - q_w[2]);
+  return res;
+}
+
+// Newton with a central-difference Jacobian on the joint's tangent parameters, from `xi`.
+bool SolveJoint(const JointModel& joint, const NodeFrame& parent, const Vec3& N_C, const Vec3& M_C,
+                double scale, std::vector<double>* xi, Vec3* n_P, Vec3* m_P) {
+  const int n = joint.TangentSize();
+  if (n == 0) {
+    JointResidual(joint, parent, *xi, N_C, M_C, n_P, m_P);
+    return true;
+  }
+  for (int it = 0; it < 60; ++it) {
+    const VecX r = JointResidual(joint, parent, *xi, N_C, M_C, n_P, m_P);
+    if (r.lpNorm<Eigen::Infinity>() <= 1e-13 * scale) return true;
+    Eigen::MatrixXd J(n, n);
+    Vec3 tn, tm;
+    for (int j = 0; j < n; ++j) {
+      std::vector<double> p = *xi, m = *xi;
+      const double h = 1e-6;
+      p[j] += h;
+      m[j] -= h;
+      J.col(j) = (JointResidual(joint, parent, p, N_C, M_C, &tn, &tm) -
+                  JointResidual(joint, parent, m, N_C, M_C, &tn, &tm)) /
+                 (2 * h);
+    }
+    const VecX step = J.fullPivLu().solve(-r);
+    if (!step.allFinite()) return false;
+    const double size = step.lpNorm<Eigen::Infinity>(), cap = 0.3;
+    for (int j = 0; j < n; ++j) (*xi)[j] += size > cap ? step[j] * cap / size : step[j];
+  }
+  return false;
+}
+
+// The manufactured chain (header): fields, joint coordinates, tip force, and the frames at the
+// positions each mesh needs.
+struct Manufactured {
+  std::vector<BeamField> beams;
+  std::vector<std::vector<double>> xi;  // joints' tangent parameters
+  Vec3 tip_force_W = Vec3::Zero();
+  std::vector<NodeFrame> starts, ends;  // each beam's frames at s = 0 and s = l
+};
+
+Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
+  const int nb = static_cast<int>(scene.beams.size());
+  Manufactured m;
+  m.xi.resize(scene.joints.size());
+  for (int k = 0; k < p0.num_joints(); ++k) m.xi[k].assign(p0.joint(k).TangentSize(), 0.0);
+  const auto ref = NodeFrames(p0, p0.x_ref());
+  for (int b = 0; b < nb; ++b) {
+    m.starts.push_back(ref[b].front());
+    m.ends.push_back(ref[b].back());
+  }
+  m.beams.resize(nb);
+  for (int pass = 0; pass < 40; ++pass) {
+    // Statics from the tip backwards, with the parents' end frames of the last pass.
+    const BeamSpec& last = scene.beams[nb - 1];
+    Vec3 K_end = last.section.curvature0;
+    Vec3 N_end(0.3 * amp * last.section.EI1 / (last.length * last.length),
+               -0.2 * amp * last.section.EI2 / (last.length * last.length),
+               amp * std::max(last.section.EI1, last.section.EI2) / (last.length * last.length));
+    const Vec3 tip_N = N_end;
+    double change = 0;
+    for (int b = nb - 1; b >= 0; --b) {
+      m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b);
+      if (b == 0) break;
+      const BeamField& f = m.beams[b];
+      Vec3 N0, dN0;
+      f.Force(0, &N0, &dN0);
+      const Vec3 M0 = f.Moment(0);
+      const double scale = std::max({f.D.maxCoeff() / f.l, N0.norm() * f.l, 1e-300});
+      const std::vector<double> before = m.xi[b - 1];
+      Vec3 n_P, m_P;
+      if (!SolveJoint(p0.joint(b - 1), m.ends[b - 1], N0, M0, scale, &m.xi[b - 1], &n_P, &m_P))
+        throw InputError(scene.file, scene.beams[b].line, "joints[" + std::to_string(b - 1) + "]",
+                         "verify: the joint's law has no equilibrium for the manufactured force "
+                         "and moment (a free or very soft joint; try a smaller --amplitude)");
+      for (size_t i = 0; i < before.size(); ++i)
+        change = std::max(change, std::abs(before[i] - m.xi[b - 1][i]));
+      const Quat& qP = m.ends[b - 1].q;
+      N_end = qP.conjugate() * n_P;
+      const Vec3 M_end = qP.conjugate() * m_P;
+      const Section& ps = scene.beams[b - 1].section;
+      K_end = M_end.cwiseQuotient(ps.D()) + ps.curvature0;
+    }
+    // Kinematics forwards from the support.
+    double frame_change = 0;
+    for (int b = 0; b < nb; ++b) {
+      if (b > 0) {
+        const std::vector<double> c = Ambient(p0.joint(b - 1), m.xi[b - 1]);
+        double r_P[3], q_P[4], r_C[3], q_C[4];
+        for (int i = 0; i < 3; ++i) r_P[i] = m.ends[b - 1].r_W[i];
+        ToArray(m.ends[b - 1].q, q_P);
+        p0.joint(b - 1).ChildFrame(r_P, q_P, c.data(), r_C, q_C);
+        m.starts[b].r_W = Vec3(r_C[0], r_C[1], r_C[2]);
+        m.starts[b].q = Quat(q_C[0], q_C[1], q_C[2], q_C[3]);
+      }
+      const NodeFrame end = Integrate(m.beams[b], m.starts[b], {m.beams[b].l}).back();
+      frame_change = std::max(frame_change, end.q.angularDistance(m.ends[b].q));
+      m.ends[b] = end;
+    }
+    m.tip_force_W = m.ends[nb - 1].q * tip_N;
+    if (pass > 0 && change <= 1e-14 && frame_change <= 1e-14) break;
+  }
+  return m;
+}
+
+// Joint errors at or below this (rad, or / L) on the last two meshes are rounding: exact.
+constexpr double kExactFloor = 1e-11;
+
+// Gauss-Legendre, 4 points on [0, 1].
+constexpr double kGaussT[4] = {0.0694318442029737, 0.330009478207572, 0.669990521792428,
+                               0.930568155797026};
+constexpr double kGaussW[4] = {0.173927422568727, 0.326072577431273, 0.326072577431273,
+                               0.173927422568727};
+
+}  // namespace
+
+VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOptions& so,
+                    const VerifyOptions& o) {
+  if (scene_in.support.type != SupportType::kClamp)
+    throw InputError(scene_in.file, scene_in.support.line, "support",
+                     "verify: only a clamped support is manufactured so far (the pivot and joint "
+                     "supports are not yet), expected type: clamp");
+  for (const BeamSpec& b : scene_in.beams)
+    if (b.section.GA1 != b.section.GA2)
+      throw InputError(scene_in.file, b.line, "section",
+                       "verify: the manufactured torsion is a polynomial only for GA1 = GA2; "
+                       "this beam has GA1 = " +
+                           std::to_string(b.section.GA1) +
+                           ", GA2 = " + std::to_string(b.section.GA2));
+  Scene scene = scene_in;
+  scene.loads.clear();
+  const Problem p0(scene);
+  VerifyResult res;
+  res.has_joints = p0.num_joints() > 0;
+  // The amplitude is reduced until every joint coordinate is moderate: turns up to 0.5 rad,
+  // slides up to half their stop (0.1 L without one); a larger one could make the solvers find
+  // another equilibrium of the chain, or the joint's law have no solution (a cosine pivot).
+  Manufactured m;
+  double amp = o.amplitude;
+  for (int attempt = 0;; ++attempt) {
+    try {
+      m = Build(scene, p0, amp);
+    } catch (const InputError&) {
+      if (attempt >= 12) throw;
+      amp *= 0.5;
+      continue;
+    }
+    double worst = 0;  // the largest coordinate relative to its allowance
+    for (int k = 0; k < p0.num_joints(); ++k) {
+      const JointModel& j = p0.joint(k);
+      const std::vector<double> c = Ambient(j, m.xi[k]);
+      for (int i = 0, a = 0; i < j.NumCoordinates(); a += AmbientSize(j.Kind(i)), ++i) {
+        if (j.Kind(i) == CoordinateKind::kRotation)
+          worst = std::max(
+              worst,
+              Quat(c[a], c[a + 1], c[a + 2], c[a + 3]).angularDistance(Quat::Identity()) / 0.5);
+        else if (j.Kind(i) == CoordinateKind::kAngle)
+          worst = std::max(worst, std::abs(c[a]) / 0.5);
+        else
+          worst = std::max(
+              worst, std::abs(c[a]) / (std::isfinite(j.UpperBound(i)) ? 0.5 * j.UpperBound(i)
+                                                                      : 0.1 * scene.TotalLength()));
+      }
+    }
+    if (worst <= 1) break;
+    if (attempt >= 12)
+      throw InputError(scene.file, 0, "joints",
+                       "verify: no amplitude down to " + std::to_string(amp) +
+                           " keeps the manufactured joint coordinates moderate");
+    amp *= 0.8 / worst;
+  }
+  res.amplitude = amp;
+  for (int k = 0; k < p0.num_joints(); ++k)
+    res.joint_coordinates.push_back(Ambient(p0.joint(k), m.xi[k]));
+  const double L = scene.TotalLength();
+  const int nb = static_cast<int>(scene.beams.size());
+  // Solves the manufactured problem on N elements per beam: the report, the nodal frames and
+  // the joints' ambient coordinates; `exact` gets the manufactured frames at the nodes.
+  struct Solved {
+    Report report;
+    std::vector<std::vector<NodeFrame>> frames, exact;
+    std::vector<std::vector<double>> coords;
+  };
+  auto solve_on = [&](int N) {
+    Solved out;
+    AssemblyOptions ao;
+    ao.elements_override = N;
+    out.exact.resize(nb);
+    for (int b = 0; b < nb; ++b) {
+      const BeamField& f = m.beams[b];
+      const double h = f.l / N;
+      std::vector<double> s;  // nodes and Gauss points, in order
+      for (int e = 0; e < N; ++e) {
+        s.push_back(e * h);
+        for (double t : kGaussT) s.push_back((e + t) * h);
+      }
+      s.push_back(f.l);
+      const std::vector<NodeFrame> frames = Integrate(f, m.starts[b], s);
+      std::vector<Vec3> F(N + 1, Vec3::Zero());
+      for (int e = 0; e < N; ++e) {
+        out.exact[b].push_back(frames[5 * e]);
+        for (int g = 0; g < 4; ++g) {
+          const Vec3 fW = frames[5 * e + 1 + g].q * f.Density((e + kGaussT[g]) * h);
+          const double w = kGaussW[g] * h, t = o.wrong_lumping ? 0.0 : kGaussT[g];
+          F[e] += w * (1 - t) * fW;
+          F[e + 1] += w * t * fW;
+        }
+      }
+      out.exact[b].push_back(frames.back());
+      if (b == nb - 1) F[N] += m.tip_force_W;
+      for (int n = 0; n <= N; ++n) ao.extra_forces.push_back({b, n, F[n]});
+    }
+    const Problem p(scene, ao);
+    VecX x = p.x_ref();
+    out.report = solver.Solve(p, so, &x);
+    out.frames = NodeFrames(p, x);
+    for (int k = 0; k < p.num_joints(); ++k) {
+      std::vector<double> c(p.joint(k).AmbientSize());
+      JointCoordinates(p, k, x, c.data());
+      out.coords.push_back(c);
+    }
+    return out;
+  };
+  // x + (x_fine - x) / 3 on the coarse nodes (the fine mesh's every other node).
+  auto extrapolated = [&](const Solved& coarse, const Solved& fine) {
+    Solved e = coarse;
+    e.report = fine.report;
+    for (int b = 0; b < nb; ++b)
+      for (size_t n = 0; n < coarse.frames[b].size(); ++n) {
+        const NodeFrame &c = coarse.frames[b][n], &f = fine.frames[b][2 * n];
+        e.frames[b][n].r_W = f.r_W + (f.r_W - c.r_W) / 3;
+        const Eigen::AngleAxisd d(f.q * c.q.conjugate());
+        e.frames[b][n].q = (Quat(Eigen::AngleAxisd(d.angle() / 3, d.axis())) * f.q).normalized();
+      }
+    for (int k = 0; k < p0.num_joints(); ++k) {
+      const JointModel& j = p0.joint(k);
+      for (int i = 0, a = 0; i < j.NumCoordinates(); a += AmbientSize(j.Kind(i)), ++i) {
+        const std::vector<double>&c = coarse.coords[k], &f = fine.coords[k];
+        if (j.Kind(i) == CoordinateKind::kRotation) {
+          const Quat qc(c[a], c[a + 1], c[a + 2], c[a + 3]), qf(f[a], f[a + 1], f[a + 2], f[a + 3]);
+          const Eigen::AngleAxisd d(qf * qc.conjugate());
+          const Quat q = (Quat(Eigen::AngleAxisd(d.angle() / 3, d.axis())) * qf).normalized();
+          e.coords[k][a] = q.w(), e.coords[k][a + 1] = q.x(), e.coords[k][a + 2] = q.y(),
+          e.coords[k][a + 3] = q.z();
+        } else {
+          e.coords[k][a] = f[a] + (f[a] - c[a]) / 3;
+        }
+      }
+    }
+    return e;
+  };
+  res.expected_order = o.extrapolate ? 4 : 2;
+  for (int N : o.elements) {
+    const Solved sv = o.extrapolate ? extrapolated(solve_on(N), solve_on(2 * N)) : solve_on(N);
+    VerifyLevel lv;
+    lv.elements = N;
+    lv.report = sv.report;
+    for (int b = 0; b < nb; ++b)
+      for (size_t n = 0; n < sv.frames[b].size(); ++n) {
+        lv.position_error =
+            std::max(lv.position_error, (sv.frames[b][n].r_W - sv.exact[b][n].r_W).norm() / L);
+        lv.rotation_error =
+            std::max(lv.rotation_error, sv.frames[b][n].q.angularDistance(sv.exact[b][n].q));
+      }
+    for (int k = 0; k < p0.num_joints(); ++k) {
+      const std::vector<double>&c = sv.coords[k], &e = res.joint_coordinates[k];
+      const JointModel& j = p0.joint(k);
+      for (int i = 0, a = 0; i < j.NumCoordinates(); a += AmbientSize(j.Kind(i)), ++i) {
+        double d = 0;
+        if (j.Kind(i) == CoordinateKind::kRotation)
+          d = Quat(c[a], c[a + 1], c[a + 2], c[a + 3])
+                  .angularDistance(Quat(e[a], e[a + 1], e[a + 2], e[a + 3]));
+        else
+          d = std::abs(c[a] - e[a]) / (j.Kind(i) == CoordinateKind::kSlide ? L : 1.0);
+        lv.joint_error = std::max(lv.joint_error, d);
+      }
+    }
+    res.levels.push_back(lv);
+  }
+  const size_t n = res.levels.size();
+  bool converged = true;
+  for (const VerifyLevel& lv : res.levels) converged = converged && lv.report.converged();
+  if (n >= 2) {
+    const VerifyLevel &a = res.levels[n - 2], &b = res.levels[n - 1];
+    const double ratio = std::log(double(b.elements) / a.elements);
+    res.order_position = std::log(a.position_error / b.position_error) / ratio;
+    res.order_rotation = std::log(a.rotation_error / b.rotation_error) / ratio;
+    res.order_joints = res.has_joints ? std::log(a.joint_error / b.joint_error) / ratio : 0;
+    res.joints_exact = res.has_joints && std::max(a.joint_error, b.joint_error) <= kExactFloor;
+  }
+  const double expected = res.expected_order;
+  auto near = [expected](double order) { return std::abs(order - expected) <= 0.1 * expected; };
+  res.passed = converged && n >= 2 && near(res.order_position) && near(res.order_rotation) &&
+               (!res.has_joints || res.joints_exact || near(res.order_joints));
+  if (!converged) res.message = "a solve did not converge";
+  return res;
+}
+
+nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const VerifyResult& r) {
+  nlohmann::json levels = nlohmann::json::array();
+  for (const VerifyLevel& lv : r.levels) {
+    nlohmann::json l = {{"elements", lv.elements},
+                        {"position_error", lv.position_error},
+                        {"rotation_error", lv.rotation_error},
+                        {"status", ToString(lv.report.status)},
+                        {"iterations", lv.report.iterations}};
+    if (r.has_joints) l["joint_error"] = lv.joint_error;
+    levels.push_back(l);
+  }
+  nlohmann::json orders = {{"position", r.order_position}, {"rotation", r.order_rotation}};
+  if (r.has_joints)
+    orders["joints"] = r.joints_exact ? nlohmann::json("exact") : nlohmann::json(r.order_joints);
+  return {{"scene", scene.name},
+          {"file", scene.file},
+          {"solver", solver},
+          {"kinematics", scene.kinematics == Kinematics::kMidpoint ? "midpoint" : "helicoidal"},
+          {"extrapolate", r.expected_order == 4},
+          {"levels", levels},
+          {"orders", orders},
+          {"expected_order", r.expected_order},
+          {"amplitude", r.amplitude},
+          {"joint_coordinates", r.joint_coordinates},
+          {"passed", r.passed},
+          {"message", r.message},
+          {"provenance", Provenance()}};
+}
+
+}  // namespace jb

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// Verification of a scene by a manufactured solution (`jointbench verify`, docs/verify.md): the
+// scene's beams, sections, joints and support are kept, its loads replaced by those that make a
+// chosen smooth state exact, and the discrete problem is solved on a sequence of meshes; the
+// errors against the manufactured state must fall at the discretisation's order (2).
+//
+// The manufactured state (material-frame statics of each beam, K the curvature, N and M the
+// internal force and moment in the beam's directors, C = (GA1, GA2, EA), D = (EI1, EI2, GJ), u0
+// the reference curvature; Gamma = C^-1 N, M = D (K - u0) as the element's energy):
+//   M' + K x M + (e3 + Gamma) x N = 0,   N' + K x N + f = 0   (f the distributed force density
+//   in the directors; no distributed moment, so that every solver's potential holds it).
+// K1, K2 and the axial force N3 are chosen polynomials in s; the moment balance's first two
+// components give the shear forces, N2 = b1 / (N3 a - 1), N1 = b2 / (1 - N3 a) with
+// b = -(M' + K x M) and a = 1/GA - 1/EA, and its third gives the torsion, GJ K3' = -(K x M)_3,
+// a polynomial when GA1 = GA2 (a section with GA1 != GA2 is refused). So the state has bending in
+// both directions, torsion (varying where EI1 != EI2), stretch and shear, all varying along s,
+// and its only loads are the dead density f(s) = -R (N' + K x N) and a tip force. The chain is
+// built from its free tip backwards: the tip has m = 0 (K = u0) and the chosen force; at each
+// joint the coordinates are solved from the child's start force and moment through the joint's
+// own law, J^T [n; m] = grad Q (PullBack and PotentialGradient of its JointModel: no code per
+// joint type, plug-ins included), which then give the parent's end force and moment, and so
+// the parent's end curvature and its slope. The kinematics r' = R (e3 + Gamma), R' = R K^ are
+// integrated forwards from the support (GSL rk8pd, 1e-13); joints whose axes are fixed in space
+// make the statics depend on the frames, so statics and kinematics are iterated to a fixed point.
+// Loads on a mesh: the consistent nodal forces int f phi_n ds (4-point Gauss per element) and the
+// tip force at the last node.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "models/problem.h"
+#include "models/scene/scene.h"
+#include "solvers/solver.h"
+
+namespace jb {
+
+struct VerifyOptions {
+  std::vector<int> elements = {8, 16, 32, 64};  // per beam, increasing
+  // Rotations of the manufactured bending, rad (strains scale with it); reduced until every
+  // joint coordinate is moderate (turns up to 0.5 rad, slides up to half their stop).
+  double amplitude = 0.3;
+  // Each level solves N and 2N and compares the Richardson extrapolation of the nodal values
+  // at the N + 1 common nodes, x + (x_2N - x_N) / 3 (rotations and rotation blocks through the
+  // rotation vector of their difference): expected order 4.
+  bool extrapolate = false;
+  // Tests only: put each element's load on its first node (a first-order lumping), which
+  // verify must report as a wrong order.
+  bool wrong_lumping = false;
+};
+
+struct VerifyLevel {
+  int elements = 0;
+  Report report;
+  double position_error = 0;  // max |r_n - r(s_n)| / L
+  double rotation_error = 0;  // max angle(R_n R(s_n)^T), rad
+  double joint_error = 0;     // max over coordinates (angles rad, slides / L, rotations rad)
+};
+
+struct VerifyResult {
+  std::vector<VerifyLevel> levels;
+  double order_position = 0, order_rotation = 0, order_joints = 0;
+  double expected_order = 2;
+  double amplitude = 0;  // the one used (reduced from the option's until the joints are moderate)
+  bool has_joints = false;
+  // The joint coordinates are exact at the rounding floor on the last two meshes (a slide is
+  // set by the transmitted force alone, which the discrete chain carries exactly): no order.
+  bool joints_exact = false;
+  bool passed = false;
+  // The manufactured joint coordinates (ambient, per joint) and the tip force, for reports.
+  std::vector<std::vector<double>> joint_coordinates;
+  std::string message;  // why the state could not be manufactured (then levels is empty)
+};
+
+// Throws InputError (naming the scene file) for what verify cannot manufacture: a support other
+// than a clamp, a section with GA1 != GA2, a joint whose law has no solution for the
+// manufactured stress (a free or very soft joint: the amplitude is reduced first), a slide
+// beyond its stop.
+VerifyResult Verify(const Scene& scene, const Solver& solver, const SolverOptions& solver_options,
+                    const VerifyOptions& options);
+
+nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver,
+                            const VerifyResult& result);
+
+}  // namespace jb

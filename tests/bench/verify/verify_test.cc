@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+// `jointbench verify` (bench/verify/manufactured.h): every example scene of data/scenes, both
+// kinematics, at order 2 and at order 4 extrapolated, with the default solver; a first-order
+// lumping (the test switch VerifyOptions::wrong_lumping) is reported as order 1, not passed;
+// what cannot be manufactured is refused naming file, line and key; the command line's exit
+// codes and the JSON keys of the contract. The three-beam chains with every joint type and every
+// solver are in tests/models/joints/every_joint_type_test.cc.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "bench/verify/manufactured.h"
+#include "models/scene/scene_error.h"
+#include "models/scene/scene_reader.h"
+
+namespace jb {
+namespace {
+
+TEST(Verify, EveryExampleSceneAtOrderTwoAndFourExtrapolated) {
+  for (const auto& entry : std::filesystem::directory_iterator(JB_SOURCE_DIR "/data/scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    for (Kinematics k : {Kinematics::kMidpoint, Kinematics::kHelicoidal})
+      for (bool extrapolate : {false, true}) {
+        Scene scene = ReadSceneFile(entry.path().string());
+        scene.kinematics = k;
+        VerifyOptions o;
+        o.elements = {8, 16, 32};
+        o.extrapolate = extrapolate;
+        const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
+        const double expected = extrapolate ? 4 : 2;
+        SCOPED_TRACE(entry.path().filename().string() +
+                     (k == Kinematics::kMidpoint ? " midpoint" : " helicoidal") +
+                     (extrapolate ? " extrapolated" : ""));
+        EXPECT_TRUE(r.passed) << r.message;
+        EXPECT_NEAR(r.order_position, expected, 0.1 * expected);
+        EXPECT_NEAR(r.order_rotation, expected, 0.1 * expected);
+        if (r.has_joints && !r.joints_exact) EXPECT_NEAR(r.order_joints, expected, 0.1 * expected);
+        EXPECT_LT(r.levels.back().position_error, extrapolate ? 1e-8 : 1e-4);
+      }
+  }
+}
+
+TEST(Verify, AWrongLumpingIsReportedAsOrderOne) {
+  const Scene scene = ReadSceneFile(JB_SOURCE_DIR "/data/scenes/cantilever_moment.yaml");
+  VerifyOptions o;
+  o.wrong_lumping = true;
+  const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
+  EXPECT_FALSE(r.passed);
+  EXPECT_NEAR(r.order_position, 1.0, 0.2);
+  std::printf("wrong lumping: orders position %.3f, rotation %.3f\n", r.order_position,
+              r.order_rotation);
+}
+
+TEST(Verify, RefusesWhatItCannotManufacture) {
+  const std::string beam =
+      "beams:\n  - {id: a, length: 1, elements: 4, section: {EA: 100, GA1: 50, GA2: 60, EI: 1, "
+      "GJ: 1}}\n";
+  try {
+    Verify(ReadSceneString("name: t\n" + beam, "t.yaml"), *MakeSolver("newton-rtr"), {}, {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3) << e.what();
+    EXPECT_NE(std::string(e.what()).find("GA1 = GA2"), std::string::npos) << e.what();
+  }
+  try {
+    Verify(ReadSceneString("name: t\nbeams:\n  - {id: a, length: 1, elements: 4, section: {EA: "
+                           "100, GA: 50, EI: 1, GJ: 1}}\nsupport: {type: pivot, axis: [0, 0, 1]}\n",
+                           "t.yaml"),
+           *MakeSolver("newton-rtr"), {}, {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "support") << e.what();
+    EXPECT_EQ(e.line(), 4) << e.what();
+  }
+}
+
+// Standard output and exit status.
+std::pair<std::string, int> Shell(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  char buf[512];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  return {out, p ? WEXITSTATUS(pclose(p)) : -1};
+}
+
+TEST(Verify, CommandLineExitCodesAndJson) {
+  const std::string json = ::testing::TempDir() + "jb_verify_" + std::to_string(::getpid());
+  const auto [out, status] = Shell(
+      std::string(JB_BINARY) +
+      " verify " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements 8,16 --json " + json);
+  EXPECT_EQ(status, 0) << out;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k :
+       {"scene", "solver", "kinematics", "extrapolate", "levels", "orders", "passed", "provenance"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  ASSERT_EQ(j["levels"].size(), 2u);
+  for (const char* k : {"elements", "position_error", "rotation_error", "joint_error"})
+    EXPECT_TRUE(j["levels"][0].contains(k)) << k;
+  for (const char* k : {"position", "rotation", "joints"}) EXPECT_TRUE(j["orders"].contains(k));
+  EXPECT_EQ(j["solver"], "ceres-energy");  // the scene's solver: block
+  EXPECT_TRUE(j["passed"].get<bool>());
+  std::remove(json.c_str());
+  // A mesh sequence too coarse for the asymptotic order still runs; one mesh has no order: 1.
+  EXPECT_EQ(Shell(std::string(JB_BINARY) + " verify " JB_SOURCE_DIR
+                                           "/data/scenes/two_link_pivot.yaml --elements 8")
+                .second,
+            1);
+  // What cannot be manufactured, and a missing file: 2.
+  EXPECT_EQ(Shell(std::string(JB_BINARY) + " verify /nonexistent.yaml").second, 2);
+}
+
+}  // namespace
+}  // namespace jb
