@@ -45,7 +45,8 @@ int RunVerify(const VerifyArgs& a) {
       std::printf("%-8d %-14.4e %-14.4e %-14s %s\n", lv.elements, lv.position_error,
                   lv.rotation_error, joints, lv.report.BriefReport().c_str());
     }
-    std::printf("orders (last two meshes): position %.3f, rotation %.3f", r.order_position,
+    std::printf("orders (last two meshes%s): position %.3f, rotation %.3f",
+                r.order_meshes > 0 ? " above 10 x tolerance" : "", r.order_position,
                 r.order_rotation);
     if (r.has_joints && r.joints_exact) std::printf(", joints exact (rounding)");
     if (r.has_joints && !r.joints_exact) std::printf(", joints %.3f", r.order_joints);

@@ -501,13 +501,23 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   const size_t n = res.levels.size();
   bool converged = true;
   for (const VerifyLevel& lv : res.levels) converged = converged && lv.report.converged();
+  // The order of one error from the last two meshes whose errors are above what the solves
+  // resolve, 10 times the solver's tolerance (the extrapolated errors of the finest meshes
+  // reach it: 1e-11 at N = 64); from the last two meshes if fewer are above it.
+  const double floor = 10 * so.tolerance;
+  auto order = [&](double VerifyLevel::*error) {
+    size_t last = n - 1;
+    while (last >= 2 && res.levels[last].*error <= floor) --last;
+    const VerifyLevel &a = res.levels[last - 1], &b = res.levels[last];
+    res.order_meshes = std::max(res.order_meshes, static_cast<int>(n - 1 - last));
+    return std::log(a.*error / b.*error) / std::log(double(b.elements) / a.elements);
+  };
   if (n >= 2) {
-    const VerifyLevel &a = res.levels[n - 2], &b = res.levels[n - 1];
-    const double ratio = std::log(double(b.elements) / a.elements);
-    res.order_position = std::log(a.position_error / b.position_error) / ratio;
-    res.order_rotation = std::log(a.rotation_error / b.rotation_error) / ratio;
-    res.order_joints = res.has_joints ? std::log(a.joint_error / b.joint_error) / ratio : 0;
-    res.joints_exact = res.has_joints && std::max(a.joint_error, b.joint_error) <= kExactFloor;
+    res.order_position = order(&VerifyLevel::position_error);
+    res.order_rotation = order(&VerifyLevel::rotation_error);
+    res.order_joints = res.has_joints ? order(&VerifyLevel::joint_error) : 0;
+    res.joints_exact = res.has_joints && std::max(res.levels[n - 2].joint_error,
+                                                  res.levels[n - 1].joint_error) <= kExactFloor;
   }
   const double expected = res.expected_order;
   auto near = [expected](double order) { return std::abs(order - expected) <= 0.1 * expected; };
@@ -540,6 +550,7 @@ nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const
           {"orders", orders},
           {"expected_order", r.expected_order},
           {"amplitude", r.amplitude},
+          {"meshes_left_out", r.order_meshes},
           {"joint_coordinates", r.joint_coordinates},
           {"passed", r.passed},
           {"message", r.message},

@@ -62,6 +62,9 @@ struct VerifyResult {
   std::vector<VerifyLevel> levels;
   double order_position = 0, order_rotation = 0, order_joints = 0;
   double expected_order = 2;
+  // How many of the finest meshes an order left out because their error was at the floor
+  // 10 * tolerance (the orders are then from the last two meshes above it).
+  int order_meshes = 0;
   double amplitude = 0;  // the one used (reduced from the option's until the joints are moderate)
   bool has_joints = false;
   // The joint coordinates are exact at the rounding floor on the last two meshes (a slide is

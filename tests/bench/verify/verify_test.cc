@@ -28,9 +28,8 @@ TEST(Verify, EveryExampleSceneAtOrderTwoAndFourExtrapolated) {
       for (bool extrapolate : {false, true}) {
         Scene scene = ReadSceneFile(entry.path().string());
         scene.kinematics = k;
-        VerifyOptions o;
-        o.elements = {8, 16, 32};
-        o.extrapolate = extrapolate;
+        VerifyOptions o;  // the default meshes, 8 to 64 (the extrapolated errors of the finest
+        o.extrapolate = extrapolate;  // reach the solves' floor: orders from the meshes above)
         const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
         const double expected = extrapolate ? 4 : 2;
         SCOPED_TRACE(entry.path().filename().string() +
