@@ -169,14 +169,14 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
     report.energy_evaluations += again.energy_evaluations;
     report.gradient_evaluations += again.gradient_evaluations;
     report.jacobian_evaluations += again.jacobian_evaluations;
+    if (!(std::isfinite(c_y.residual) && c_y.residual <= resolved.tolerance && e_y < report.energy))
+      break;
+    *x = y;
     report.residual_trajectory.insert(report.residual_trajectory.end(),
                                       again.residual_trajectory.begin(),
                                       again.residual_trajectory.end());
     report.energy_trajectory.insert(report.energy_trajectory.end(), again.energy_trajectory.begin(),
                                     again.energy_trajectory.end());
-    if (!(std::isfinite(c_y.residual) && c_y.residual <= resolved.tolerance && e_y < report.energy))
-      break;
-    *x = y;
     report.status = again.status;
     report.message = again.message;
     report.energy = e_y;

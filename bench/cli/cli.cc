@@ -59,8 +59,9 @@ int RunCli(int argc, char** argv) {
   // and states the exit codes in its --help (docs/cli.md#exit-status).
   const std::string exit_codes =
       "Exit status: 0 success; 1 no convergence (solve, critical, path: the output still "
-      "says why) or a regression (compare); 2 bad input (scene, suite, flag, plug-in) or an "
-      "output that cannot be written; 130 interrupted (run, race: resume with --resume).";
+      "says why), a regression (compare) or an order off by more than 10 % (verify); 2 bad "
+      "input (scene, suite, flag, plug-in), a scene verify cannot manufacture, or an output "
+      "that cannot be written; 130 interrupted (run, race: resume with --resume).";
   app.footer(exit_codes);
   std::vector<std::string> plugins;
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {

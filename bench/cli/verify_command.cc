@@ -6,6 +6,7 @@
 // orders; exit 0 when every order is within 10 % of 2 (4 with --extrapolate), 1 otherwise, 2 for
 // what cannot be manufactured or bad input.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -32,6 +33,10 @@ int RunVerify(const VerifyArgs& a) {
     if (a.kinematics == "helicoidal") scene.kinematics = Kinematics::kHelicoidal;
     if (a.kinematics == "midpoint") scene.kinematics = Kinematics::kMidpoint;
     const SolverChoice c = ChooseSolver(scene, a.flags);
+    if (a.elements.size() < 2 ||
+        !std::is_sorted(a.elements.begin(), a.elements.end(), [](int x, int y) { return x <= y; }))
+      throw InputError(a.scene_path, 0, "--elements",
+                       "at least two meshes, in increasing order, expected e.g. 8,16,32,64");
     VerifyOptions o;
     o.elements = a.elements;
     o.amplitude = a.amplitude;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "bench/harness/build_info.h"
 #include "models/joints/joint_model.h"
@@ -130,6 +131,12 @@ BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end,
   const Poly dK3 = (-1.0 / f.D[2]) * (f.K[0] * M2 + (-1.0) * (f.K[1] * M1));  // d/ds
   f.K[2] = Constant(K_end[2]) + (-f.l) * IntegralToOne(dK3);
   f.Finish();
+  // The shear forces divide by 1 - N3 a: keep the tension well below GA (else the amplitude is
+  // reduced, Verify).
+  for (int k = 0; k <= 16; ++k)
+    if (std::abs(f.N3(k / 16.0) * f.a) > 0.5)
+      throw InputError(spec.id, spec.line, "section",
+                       "verify: the manufactured tension reaches half the shear stiffness");
   return f;
 }
 
@@ -163,13 +170,19 @@ std::vector<NodeFrame> Integrate(const BeamField& f, const NodeFrame& start,
                  start.q.x(),  start.q.y(),  start.q.z()};
   double at = 0;
   std::vector<NodeFrame> out;
+  gsl_error_handler_t* previous = gsl_set_error_handler_off();
   for (double target : s) {
-    if (target > at) gsl_odeiv2_driver_apply(d, &at, target, y);
+    if (target > at && gsl_odeiv2_driver_apply(d, &at, target, y) != GSL_SUCCESS) {
+      gsl_set_error_handler(previous);
+      gsl_odeiv2_driver_free(d);
+      throw std::runtime_error("verify: the manufactured kinematics could not be integrated");
+    }
     NodeFrame fr;
     fr.r_W = Vec3(y[0], y[1], y[2]);
     fr.q = Quat(y[3], y[4], y[5], y[6]).normalized();
     out.push_back(fr);
   }
+  gsl_set_error_handler(previous);
   gsl_odeiv2_driver_free(d);
   return out;
 }
@@ -319,9 +332,11 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
       m.ends[b] = end;
     }
     m.tip_force_W = m.ends[nb - 1].q * tip_N;
-    if (pass > 0 && change <= 1e-14 && frame_change <= 1e-14) break;
+    if (pass > 0 && change <= 1e-14 && frame_change <= 1e-14) return m;
   }
-  return m;
+  throw InputError(scene.file, 0, "joints",
+                   "verify: the manufactured statics and kinematics did not reach a fixed point "
+                   "in 40 passes (joints with axes fixed in space)");
 }
 
 // Joint errors at or below this (rad, or / L) on the last two meshes are rounding: exact.
@@ -378,9 +393,10 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
         else if (j.Kind(i) == CoordinateKind::kAngle)
           worst = std::max(worst, std::abs(c[a]) / 0.5);
         else
-          worst = std::max(
-              worst, std::abs(c[a]) / (std::isfinite(j.UpperBound(i)) ? 0.5 * j.UpperBound(i)
-                                                                      : 0.1 * scene.TotalLength()));
+          worst = std::max(worst, std::abs(c[a]) / std::max(std::isfinite(j.UpperBound(i))
+                                                                ? 0.5 * j.UpperBound(i)
+                                                                : 0.1 * scene.TotalLength(),
+                                                            1e-300));
       }
     }
     if (worst <= 1) break;
@@ -442,10 +458,10 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     }
     return out;
   };
-  // x + (x_fine - x) / 3 on the coarse nodes (the fine mesh's every other node).
+  // x_2N + (x_2N - x_N) / 3 on the coarse nodes (the fine mesh's every other node).
   auto extrapolated = [&](const Solved& coarse, const Solved& fine) {
     Solved e = coarse;
-    e.report = fine.report;
+    e.report = coarse.report.converged() ? fine.report : coarse.report;  // both must converge
     for (int b = 0; b < nb; ++b)
       for (size_t n = 0; n < coarse.frames[b].size(); ++n) {
         const NodeFrame &c = coarse.frames[b][n], &f = fine.frames[b][2 * n];
@@ -515,9 +531,9 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   if (n >= 2) {
     res.order_position = order(&VerifyLevel::position_error);
     res.order_rotation = order(&VerifyLevel::rotation_error);
-    res.order_joints = res.has_joints ? order(&VerifyLevel::joint_error) : 0;
     res.joints_exact = res.has_joints && std::max(res.levels[n - 2].joint_error,
                                                   res.levels[n - 1].joint_error) <= kExactFloor;
+    res.order_joints = res.has_joints && !res.joints_exact ? order(&VerifyLevel::joint_error) : 0;
   }
   const double expected = res.expected_order;
   auto near = [expected](double order) { return std::abs(order - expected) <= 0.1 * expected; };

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Verification of a scene by a manufactured solution (`jointbench verify`, docs/verify.md): the
+// Verification of a scene by a manufactured solution (`jointbench verify`, docs/cli.md#verify): the
 // scene's beams, sections, joints and support are kept, its loads replaced by those that make a
 // chosen smooth state exact, and the discrete problem is solved on a sequence of meshes; the
 // errors against the manufactured state must fall at the discretisation's order (2).
@@ -42,8 +42,8 @@ struct VerifyOptions {
   // joint coordinate is moderate (turns up to 0.5 rad, slides up to half their stop).
   double amplitude = 0.3;
   // Each level solves N and 2N and compares the Richardson extrapolation of the nodal values
-  // at the N + 1 common nodes, x + (x_2N - x_N) / 3 (rotations and rotation blocks through the
-  // rotation vector of their difference): expected order 4.
+  // at the N + 1 common nodes, x_2N + (x_2N - x_N) / 3 (rotations and rotation blocks through
+  // the rotation vector of their difference): expected order 4.
   bool extrapolate = false;
   // Tests only: put each element's load on its first node (a first-order lumping), which
   // verify must report as a wrong order.
@@ -71,9 +71,9 @@ struct VerifyResult {
   // set by the transmitted force alone, which the discrete chain carries exactly): no order.
   bool joints_exact = false;
   bool passed = false;
-  // The manufactured joint coordinates (ambient, per joint) and the tip force, for reports.
+  // The manufactured joint coordinates (ambient, per joint), for reports.
   std::vector<std::vector<double>> joint_coordinates;
-  std::string message;  // why the state could not be manufactured (then levels is empty)
+  std::string message;  // what went wrong in the solves ("a solve did not converge"), or empty
 };
 
 // Throws InputError (naming the scene file) for what verify cannot manufacture: a support other

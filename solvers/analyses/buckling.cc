@@ -96,7 +96,7 @@ class Evaluator {
  public:
   Evaluator(const Scene& scene, const Solver& solver, const SolverOptions& so,
             const BucklingOptions& bo, BucklingResult* result)
-      : scene_(scene), solver_(solver), so_(so), bo_(bo), result_(result) {}
+      : scene_(scene), solver_(solver), so_(WithoutEscape(so)), bo_(bo), result_(result) {}
 
   // `fallback`: when Newton from the warm start fails, run the solver (off in the refinement of
   // a bracket, where a failure means that the tangent is singular to rounding, and a descent
@@ -162,7 +162,13 @@ class Evaluator {
  private:
   const Scene& scene_;
   const Solver& solver_;
-  const SolverOptions& so_;
+  // The fundamental path, stable or not: no escape from a saddle (solvers/saddle_escape.h),
+  // which past lambda_cr would measure mu on the buckled branch.
+  static SolverOptions WithoutEscape(SolverOptions o) {
+    o.escape_saddles = false;
+    return o;
+  }
+  const SolverOptions so_;
   const BucklingOptions& bo_;
   BucklingResult* result_;
   VecX previous_mode_;

@@ -52,8 +52,11 @@ double ZeroTolerance(const SparseMatrix& H, const VecX& scale);
 // correction delta the mode's curvature is of the size of the gradient, not of the rounding
 // (measured on a buckled isotropic column converged to 3e-11: mu = -3e-12 to -1.7e-11 with
 // |S g| = 5e-11 and ZeroTolerance 2.3e-12), and a tolerance of rounding alone would call such a
-// converged state unstable. Only rigid turns pass KeepRigidTurns, so a physical mode is never
-// taken for a zero by this larger magnitude.
+// converged state unstable. Only rigid turns pass KeepRigidTurns, so a mode that bends the
+// chain is never taken for a zero by this larger magnitude (a chain on a joint support can
+// turn rigidly about it: its pendulum mode, which is physical, then needs a curvature above
+// this tolerance to be counted).
+// g: the gradient with the held slides' components zeroed (those are the stops' reactions).
 double FamilyTolerance(const SparseMatrix& H, const VecX& scale, const VecX& g);
 
 // The search with its workspace: no heap allocation per call once sized, unless modes are found

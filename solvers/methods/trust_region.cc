@@ -121,7 +121,8 @@ bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f,
     f.SolveScaled(l.g, &s->p);
   } else {
     if (!f.ok() || f.zero_pivots() > 0 || f.negative_pivots() > kMaxZeroModes) return false;
-    l.zero_modes.Find(f, FamilyTolerance(l.H, scale, l.g));
+    // FamilyTolerance with the held slides' components zeroed: |g_hat| = |S g| off the stops.
+    l.zero_modes.Find(f, ZeroTolerance(l.H, scale) + l.g_hat.norm());
     const ZeroModes& z = l.zero_modes.KeepRigidTurns(problem, x, f);
     if (NegativeEigenvalues(f, z) != 0) return false;
     l.zero_modes.ProjectedSolve(f, l.g, &s->p);

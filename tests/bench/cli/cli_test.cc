@@ -181,7 +181,7 @@ TEST(Cli, FiguresRunPythonFromAnArgumentVector) {
 // Every command's --help states the exit codes.
 TEST(Cli, EveryHelpStatesTheExitCodes) {
   for (const char* command : {"", "solve", "solvers", "joints", "cases", "critical", "path", "run",
-                              "compare", "merge", "summary", "figures", "race"}) {
+                              "compare", "merge", "summary", "figures", "race", "verify"}) {
     const auto [out, status] = Shell(std::string(JB_BINARY) + " " + command + " --help");
     EXPECT_EQ(status, 0) << command;
     EXPECT_NE(out.find("Exit status: 0 success; 1 no convergence"), std::string::npos)

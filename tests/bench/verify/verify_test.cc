@@ -105,12 +105,17 @@ TEST(Verify, CommandLineExitCodesAndJson) {
   EXPECT_EQ(j["solver"], "ceres-energy");  // the scene's solver: block
   EXPECT_TRUE(j["passed"].get<bool>());
   std::remove(json.c_str());
-  // A mesh sequence too coarse for the asymptotic order still runs; one mesh has no order: 1.
-  EXPECT_EQ(Shell(std::string(JB_BINARY) + " verify " JB_SOURCE_DIR
-                                           "/data/scenes/two_link_pivot.yaml --elements 8")
-                .second,
-            1);
-  // What cannot be manufactured, and a missing file: 2.
+  // One mesh, or meshes out of order, give no order: bad input, 2.
+  for (const char* meshes : {"8", "16,8", "8,8"}) {
+    const auto [err, rc] =
+        Shell(std::string(JB_BINARY) +
+              " verify " JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml --elements " + meshes);
+    EXPECT_EQ(rc, 2) << meshes;
+    EXPECT_NE(err.find("key '--elements': at least two meshes, in increasing order"),
+              std::string::npos)
+        << err;
+  }
+  // A missing file: 2.
   EXPECT_EQ(Shell(std::string(JB_BINARY) + " verify /nonexistent.yaml").second, 2);
 }
 
