@@ -94,13 +94,6 @@ void StrainFromChord(Kinematics kin, const double* q0, const double* q1, const d
   }
 }
 
-void PutQuat(const Quat& q, double* out) {
-  out[0] = q.w();
-  out[1] = q.x();
-  out[2] = q.y();
-  out[3] = q.z();
-}
-
 // d/dt exp(t omega) q at t = 0: [0, omega / 2] q.
 void QuatRate(const double* omega, const double* q, double* dq) {
   const double w[4] = {0, 0.5 * omega[0], 0.5 * omega[1], 0.5 * omega[2]};
@@ -123,7 +116,7 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
     // Start of the beam: the exact new frame, the first-order increments dr_0, dq_0.
     Vec3 start_shift = Vec3::Zero();
     double q0_new[4], dq0[4] = {0, 0, 0, 0};
-    PutQuat(old_frames[b][0].q, q0_new);
+    QuatToArray(old_frames[b][0].q, q0_new);
     if (b == 0 && p.support().joint) {  // a ground joint: its child frame at new coordinates
       const SupportModel& s = p.support();
       const JointModel& joint = *s.joint;
@@ -189,7 +182,7 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
     // the same strain v at the new rotations, dc_j its first-order part.
     Vec3 acc = start_shift;
     double qa_old[4], qa_new[4], dqa[4];
-    PutQuat(old_frames[b][0].q, qa_old);
+    QuatToArray(old_frames[b][0].q, qa_old);
     for (int i = 0; i < 4; ++i) {
       qa_new[i] = q0_new[i];
       dqa[i] = dq0[i];

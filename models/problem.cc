@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "models/joints/joint_type.h"
+#include "models/rotation.h"
 
 namespace jb {
 namespace {
@@ -40,13 +41,6 @@ Block MakeBlock(BlockKind kind, int& offset, int& tangent_offset) {
   offset += b.size;
   tangent_offset += b.tangent_size;
   return b;
-}
-
-void PutQuat(const Quat& q, double* out) {
-  out[0] = q.w();
-  out[1] = q.x();
-  out[2] = q.y();
-  out[3] = q.z();
 }
 
 Quat GetQuat(const double* q) { return Quat(q[0], q[1], q[2], q[3]).normalized(); }
@@ -118,7 +112,7 @@ void Problem::BuildReference() {
             std::to_string(kMaxJointTangent) + " are supported");
       double zero[kMaxJointAmbient], qPa[4], qC[4];
       ReferenceCoordinates(joint, zero);
-      PutQuat(qP, qPa);
+      QuatToArray(qP, qPa);
       joint.ChildFrame(rP.data(), qPa, zero, r.data(), qC);
       q = GetQuat(qC);
     }
@@ -203,7 +197,7 @@ void Problem::AddBlocks() {
   for (const BeamLayout& bl : beams_) {
     for (int n = 1; n <= bl.elements; ++n) {
       x_ref_.segment<3>(blocks_[bl.PositionBlock(n)].offset) = bl.r_ref[n];
-      PutQuat(bl.q_ref[n], x_ref_.data() + blocks_[bl.QuaternionBlock(n)].offset);
+      QuatToArray(bl.q_ref[n], x_ref_.data() + blocks_[bl.QuaternionBlock(n)].offset);
     }
   }
 }
@@ -350,7 +344,7 @@ void NodeFrames(const Problem& problem, const VecX& x,
     } else {
       const NodeFrame& p = frames[b - 1].back();
       double qP[4];
-      PutQuat(p.q, qP);
+      QuatToArray(p.q, qP);
       double coords[kMaxJointAmbient];
       JointCoordinates(problem, static_cast<int>(b) - 1, x, coords);
       problem.joint(static_cast<int>(b) - 1).ChildFrame(p.r_W.data(), qP, coords, r, q);

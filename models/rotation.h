@@ -9,11 +9,22 @@
 
 #include <cmath>
 
+#include "models/types.h"
+
 namespace jb {
 
 // Below this |v| (log) or angle (exp) the series replace the closed forms. The truncated terms
 // are O(t^4) relative, i.e. below 1e-24 at the threshold.
 inline constexpr double kSmallAngleThreshold = 1e-6;
+
+// The components (w, x, y, z) of an Eigen quaternion, the layout of the nodes' and rotation
+// blocks' ambient coordinates.
+inline void QuatToArray(const Quat& q, double* out) {
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
 
 template <typename T>
 inline void QuatMul(const T* a, const T* b, T* out) {

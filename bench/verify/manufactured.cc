@@ -187,13 +187,6 @@ std::vector<NodeFrame> Integrate(const BeamField& f, const NodeFrame& start,
   return out;
 }
 
-void ToArray(const Quat& q, double* a) {
-  a[0] = q.w();
-  a[1] = q.x();
-  a[2] = q.y();
-  a[3] = q.z();
-}
-
 // Ambient coordinates of a joint from tangent parameters (scalars as they are, a rotation block
 // as exp(theta)).
 std::vector<double> Ambient(const JointModel& joint, const std::vector<double>& xi) {
@@ -219,7 +212,7 @@ VecX JointResidual(const JointModel& joint, const NodeFrame& parent, const std::
                    const Vec3& N_C, const Vec3& M_C, Vec3* n_P, Vec3* m_P) {
   const std::vector<double> c = Ambient(joint, xi);
   double r_P[3] = {parent.r_W[0], parent.r_W[1], parent.r_W[2]}, q_P[4], r_C[3], q_C[4];
-  ToArray(parent.q, q_P);
+  QuatToArray(parent.q, q_P);
   joint.ChildFrame(r_P, q_P, c.data(), r_C, q_C);
   const Quat qc(q_C[0], q_C[1], q_C[2], q_C[3]);
   const Vec3 f = qc * N_C, mu = qc * M_C;
@@ -322,7 +315,7 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
         const std::vector<double> c = Ambient(p0.joint(b - 1), m.xi[b - 1]);
         double r_P[3], q_P[4], r_C[3], q_C[4];
         for (int i = 0; i < 3; ++i) r_P[i] = m.ends[b - 1].r_W[i];
-        ToArray(m.ends[b - 1].q, q_P);
+        QuatToArray(m.ends[b - 1].q, q_P);
         p0.joint(b - 1).ChildFrame(r_P, q_P, c.data(), r_C, q_C);
         m.starts[b].r_W = Vec3(r_C[0], r_C[1], r_C[2]);
         m.starts[b].q = Quat(q_C[0], q_C[1], q_C[2], q_C[3]);

@@ -18,8 +18,11 @@ double ZeroTolerance(const SparseMatrix& H, const VecX& scale) {
   return 64 * std::numeric_limits<double>::epsilon() * dmax / std::sqrt(n);
 }
 
-double FamilyTolerance(const SparseMatrix& H, const VecX& scale, const VecX& g) {
-  return ZeroTolerance(H, scale) + g.cwiseProduct(scale).norm();
+double FamilyTolerance(const SparseMatrix& H, const VecX& scale, const VecX& g,
+                       const std::vector<int>& held) {
+  double sum = g.cwiseProduct(scale).squaredNorm();
+  for (int i : held) sum -= (g[i] * scale[i]) * (g[i] * scale[i]);
+  return ZeroTolerance(H, scale) + std::sqrt(std::max(sum, 0.0));
 }
 
 namespace {

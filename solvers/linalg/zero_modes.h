@@ -56,8 +56,10 @@ double ZeroTolerance(const SparseMatrix& H, const VecX& scale);
 // chain is never taken for a zero by this larger magnitude (a chain on a joint support can
 // turn rigidly about it: its pendulum mode, which is physical, then needs a curvature above
 // this tolerance to be counted).
-// g: the gradient with the held slides' components zeroed (those are the stops' reactions).
-double FamilyTolerance(const SparseMatrix& H, const VecX& scale, const VecX& g);
+// `held`: the slides on their stops, whose components of g are the stops' reactions and are left
+// out. No allocation (the measure calls it at every iteration).
+double FamilyTolerance(const SparseMatrix& H, const VecX& scale, const VecX& g,
+                       const std::vector<int>& held);
 
 // The search with its workspace: no heap allocation per call once sized, unless modes are found
 // (the convergence measure runs it at every call; bench/micro/allocation_benchmark.cc).

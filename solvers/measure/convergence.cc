@@ -36,9 +36,7 @@ ConvergenceReport ConvergenceMeasure::Measure(const VecX& x, const VecX& g,
   }
   const std::vector<int> held = ActiveStops(problem_, x, g);
   if (factor_.Factorize(H, held)) {
-    VecX g_free = g;  // a held slide's component is its stop's reaction, not an imbalance
-    for (int i : held) g_free[i] = 0;
-    zero_modes_.Find(factor_, FamilyTolerance(H, factor_.scale(), g_free));
+    zero_modes_.Find(factor_, FamilyTolerance(H, factor_.scale(), g, held));
     const ZeroModes& zero = zero_modes_.KeepRigidTurns(problem_, x, factor_);
     r.negative_eigenvalues = NegativeEigenvalues(factor_, zero);
     r.zero_eigenvalues = zero.count;

@@ -303,13 +303,6 @@ std::vector<double> ZeroCoordinates(const JointModel& model) {
   return zero;
 }
 
-void ToArray(const Quat& q, double* a) {
-  a[0] = q.w();
-  a[1] = q.x();
-  a[2] = q.y();
-  a[3] = q.z();
-}
-
 // Joints, each its model built from the parent's reference end frame (curved beams:
 // R_start exp(l u0)) and the child's reference rotation R_PC.
 // A crossing's model and block layout; false with "WHAT: reason" in *error if the model fails.
@@ -339,7 +332,7 @@ bool PrepareJoints(const Scene& scene, Chain* chain, std::string* error) {
       return false;
     // The child's reference start frame: ChildFrame at the reference coordinates.
     double q_P[4], q_C[4], r0[3] = {0, 0, 0}, r_C[3];
-    ToArray(Quat(R_end), q_P);
+    QuatToArray(Quat(R_end), q_P);
     joint.model->ChildFrame(r0, q_P, joint.zero.data(), r_C, q_C);
     R_start = Quat(q_C[0], q_C[1], q_C[2], q_C[3]).normalized().toRotationMatrix();
     chain->joints.push_back(std::move(joint));
@@ -410,7 +403,7 @@ bool CrossJoint(const Chain& chain, size_t k, const Coordinates& x, const BeamSt
   const JointModel& model = *joint.model;
   const double* xi = x.joint[j].data();
   double q_P[4];
-  ToArray(Quat(end.R), q_P);
+  QuatToArray(Quat(end.R), q_P);
   const int nt = joint.tangent;
   double g_w[3], g_xi[kMaxJointTangent], gQ_w[3], gQ_xi[kMaxJointTangent];
   model.PotentialGradient(q_P, xi, TransmittedLoad{}, gQ_w, gQ_xi);
@@ -456,7 +449,7 @@ bool ShootChain(const Chain& chain, const Coordinates& x, OdeWorkspace* ws, Shot
     const double* xi = x.joint[0].data();
     double q_P[4], q_C[4], r_C[3], g_w[3], g_xi[kMaxJointTangent], gQ_w[3], gQ_xi[kMaxJointTangent];
     const double r0[3] = {0, 0, 0};
-    ToArray(Quat(chain.R_ref0), q_P);
+    QuatToArray(Quat(chain.R_ref0), q_P);
     model.ChildFrame(r0, q_P, xi, r_C, q_C);
     state.r = Vec3(r_C[0], r_C[1], r_C[2]);
     state.R = Quat(q_C[0], q_C[1], q_C[2], q_C[3]).normalized().toRotationMatrix();
@@ -714,7 +707,7 @@ Vec3 DeterminateBaseMoment(const Chain& chain) {
     if (k + 1 < chain.beams.size()) {  // the child's reference frame (ChildFrame at rest)
       const JointData& joint = chain.joints[k + chain.Offset()];
       double q_P[4], q_C[4], r_C[3];
-      ToArray(Quat(R), q_P);
+      QuatToArray(Quat(R), q_P);
       joint.model->ChildFrame(r.data(), q_P, joint.zero.data(), r_C, q_C);
       r = Vec3(r_C[0], r_C[1], r_C[2]);
       R = Quat(q_C[0], q_C[1], q_C[2], q_C[3]).normalized().toRotationMatrix();

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/support/shell.h"
+
 namespace {
 
 struct CliRun {
@@ -146,16 +148,7 @@ TEST(Cli, MissingFileIsBadInput) {
 namespace jb {
 namespace {
 
-// Standard output (and error) and exit status of a shell command line.
-std::pair<std::string, int> Shell(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return {"", -1};
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int rc = pclose(p);
-  return {out, WEXITSTATUS(rc)};
-}
+using jb::testing::Shell;
 
 // Python starts from an argument vector (bench/harness/python_process.h): a results folder whose
 // path holds a space and a quote works (a shell string would have split or cut it), --reference

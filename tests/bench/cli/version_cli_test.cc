@@ -14,20 +14,12 @@
 #include <string>
 
 #include "bench/harness/build_info.h"
+#include "tests/support/shell.h"
 
 namespace jb {
 namespace {
 
-// Standard output and exit status of a shell command.
-std::pair<std::string, int> Shell(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {"", -1};
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int rc = pclose(p);
-  return {out, WEXITSTATUS(rc)};
-}
+using jb::testing::Shell;
 
 void ExpectProvenance(const nlohmann::json& p) {
   for (const char* k :

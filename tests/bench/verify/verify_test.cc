@@ -17,6 +17,7 @@
 #include "bench/verify/manufactured.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
+#include "tests/support/shell.h"
 
 namespace jb {
 namespace {
@@ -78,14 +79,7 @@ TEST(Verify, RefusesWhatItCannotManufacture) {
   }
 }
 
-// Standard output and exit status.
-std::pair<std::string, int> Shell(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[512];
-  while (p && fgets(buf, sizeof buf, p)) out += buf;
-  return {out, p ? WEXITSTATUS(pclose(p)) : -1};
-}
+using jb::testing::Shell;
 
 TEST(Verify, CommandLineExitCodesAndJson) {
   const std::string json = ::testing::TempDir() + "jb_verify_" + std::to_string(::getpid());
