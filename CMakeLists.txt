@@ -15,6 +15,7 @@ find_package(GSL REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
+find_package(SQLite3 REQUIRED)
 # Tests (BUILD_TESTING, from CTest) and the microbenchmarks (JB_BENCHMARKS) are on by default
 # and optional: an install for plug-in authors needs neither GTest nor Google Benchmark.
 include(CTest)
@@ -68,7 +69,8 @@ endif()
 file(GLOB_RECURSE JB_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/models/*.cc ${CMAKE_SOURCE_DIR}/solvers/*.cc
      ${CMAKE_SOURCE_DIR}/bench/cases/*.cc ${CMAKE_SOURCE_DIR}/bench/harness/*.cc
-     ${CMAKE_SOURCE_DIR}/bench/cli/*.cc ${CMAKE_SOURCE_DIR}/bench/verify/*.cc)
+     ${CMAKE_SOURCE_DIR}/bench/cli/*.cc ${CMAKE_SOURCE_DIR}/bench/verify/*.cc
+     ${CMAKE_SOURCE_DIR}/bench/history/*.cc)
 list(FILTER JB_LIB_SOURCES EXCLUDE REGEX ".*/bench/cli/main\\.cc$")
 # The git revision and dirtiness of the tree as it is built (bench/harness/build_info.h): the
 # script runs at every build and rewrites its output only when the text changes.
@@ -93,6 +95,8 @@ target_include_directories(jointbench_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURC
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/jointbench>)
 target_link_libraries(jointbench_lib PUBLIC Eigen3::Eigen Ceres::ceres GSL::gsl yaml-cpp
                       CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# The performance history (bench/history/) stores runs in SQLite; only the library sees it.
+target_link_libraries(jointbench_lib PRIVATE SQLite::SQLite3)
 # What a plug-in must share with the library travels with the target (the installed one too):
 # the C++ standard, the -march level (the Eigen alignment follows from it), and the version and
 # -march that models/plugin.h embeds in the ABI string checked when a plug-in is loaded.
@@ -125,6 +129,16 @@ install(TARGETS jointbench_lib EXPORT jointbenchTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS jointbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The figure scripts and the reference data, in share/jointbench/{paper,data}: the installed
+# library finds them relative to itself (bench/harness/data_files.h), not in the source tree.
+set(JB_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/jointbench)
+file(RELATIVE_PATH JB_LIB_TO_DATA ${CMAKE_INSTALL_FULL_LIBDIR}
+     ${CMAKE_INSTALL_PREFIX}/${JB_DATA_INSTALL_DIR})
+target_compile_definitions(jointbench_lib PRIVATE JB_LIB_TO_DATA="${JB_LIB_TO_DATA}")
+install(DIRECTORY paper/ DESTINATION ${JB_DATA_INSTALL_DIR}/paper
+        FILES_MATCHING PATTERN "*.py" PATTERN "*.tex" PATTERN "README.md"
+        PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY data/ DESTINATION ${JB_DATA_INSTALL_DIR}/data)
 foreach(dir models solvers bench/cases bench/harness bench/cli)
   install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jointbench/${dir}
           FILES_MATCHING PATTERN "*.h")
@@ -169,7 +183,8 @@ set(JB_LONG_TEST_TIMEOUT 1800)
 set(JB_HEAVY_TESTS "Race.QuickRace*:Interrupt.SignalLeaves*:ConvergenceMeasure.CertifiesStiff*:GradientFlow.H1IterationCount*")
 file(GLOB_RECURSE JB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
 add_executable(jointbench_tests ${JB_TEST_SOURCES} tests/support/screw_joint.cc)
-target_link_libraries(jointbench_tests PRIVATE jointbench_lib GTest::gtest GTest::gtest_main)
+target_link_libraries(jointbench_tests PRIVATE jointbench_lib GTest::gtest GTest::gtest_main
+                      SQLite::SQLite3)  # the history migration test writes a version-1 file
 # libjb_write_stall.so (tests/support/write_stall.cc): preloaded into a writer so that a test
 # can kill or signal it in the middle of a write. Built without the sanitizer and fuzzer flags:
 # it is loaded into processes of either kind.
@@ -270,7 +285,7 @@ if(JB_PYTHON AND NOT JB_SANITIZE AND NOT JB_FUZZ)
     configure_file(bench/python/jointbench.pyi ${CMAKE_BINARY_DIR}/python/jointbench.pyi COPYONLY)
     install(FILES bench/python/jointbench.pyi DESTINATION ${JB_PYTHON_INSTALL_DIR})
     if(BUILD_TESTING)
-    foreach(entry module:600 figures:1200 vtk:600 atomic_writes:600 plugin:300)
+    foreach(entry module:600 figures:1200 vtk:600 atomic_writes:600 plugin:300 history_report:300)
       string(REPLACE ":" ";" entry "${entry}")
       list(GET entry 0 name)
       list(GET entry 1 timeout)

@@ -12,21 +12,25 @@
 #                 (tests/python/test_figures.py): texlive-latex-base (pdflatex, the T1 EC fonts,
 #                 geometry, graphicx, inputenc) and texlive-latex-recommended (booktabs); about
 #                 90 s and 250 MB
+#   --report      also chromium, in which tests/python/test_history_report.py opens the page of
+#                 `jointbench history report` headless (about 100 s and 350 MB)
 #   --ci          everything .ci/run needs, so that no test skips there: --sanitizers --slurm
-#                 --paper
+#                 --paper --report
 set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libceres-dev libgsl-dev libgtest-dev
           libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev python3-matplotlib
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-vtk9 clang-format)
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-vtk9 clang-format
+          libsqlite3-dev)
 slurm=0
 for arg in "$@"; do
   case "$arg" in
     --sanitizers) packages+=(clang libclang-rt-dev) ;;
     --slurm) packages+=(slurm-wlm slurmctld slurmd slurm-client munge); slurm=1 ;;
     --paper) packages+=(latexmk texlive-latex-base texlive-latex-recommended) ;;
+    --report) packages+=(chromium) ;;
     --ci) packages+=(clang libclang-rt-dev slurm-wlm slurmctld slurmd slurm-client munge latexmk
-                     texlive-latex-base texlive-latex-recommended); slurm=1 ;;
-    *) echo "install-deps: unknown flag '$arg' (expected --sanitizers, --slurm, --paper, --ci)" >&2
+                     texlive-latex-base texlive-latex-recommended chromium); slurm=1 ;;
+    *) echo "install-deps: unknown flag '$arg' (expected --sanitizers, --slurm, --paper, --report, --ci)" >&2
        exit 2 ;;
   esac
 done

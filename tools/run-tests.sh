@@ -21,7 +21,8 @@ if [[ -n "$skipped" ]]; then
   echo "$skipped"
 fi
 if [[ "${JB_NO_SKIP:-0}" == 1 ]]; then
-  for t in python.module python.figures python.vtk python.atomic_writes python.plugin; do
+  for t in python.module python.figures python.vtk python.atomic_writes python.plugin \
+           python.history_report; do
     if ! ctest --test-dir build -N -R "^${t//./\\.}\$" | grep -q '^Total Tests: 1$'; then
       echo "run-tests: FAILED: ctest has no test $t (the Python module was not built?)" >&2
       [[ $rc -ne 0 ]] || rc=1

@@ -9,6 +9,7 @@
 
 #include "bench/cli/commands.h"
 #include "bench/harness/build_info.h"
+#include "bench/harness/data_files.h"
 #include "models/plugin.h"
 
 namespace jb {
@@ -43,7 +44,7 @@ int RunCli(int argc, char** argv) {
   }
   CLI::App app{"jointbench: joint models in chains of geometrically exact beams"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", VersionLine(),
+  app.set_version_flag("--version", VersionLine() + "\ndata: " + DataDir(),
                        "print the version, the git revision and build of this binary, and exit");
   RegisterSolveCommand(app);
   RegisterSolversCommand(app);
@@ -55,11 +56,13 @@ int RunCli(int argc, char** argv) {
   RegisterRunCommand(app, command_line);
   RegisterHarnessCommands(app);
   RegisterRaceCommand(app, command_line);
+  RegisterHistoryCommand(app);
   // Every command, and any added later, takes --plugin (loaded above; here for parsing and help)
   // and states the exit codes in its --help (docs/cli.md#exit-status).
   const std::string exit_codes =
       "Exit status: 0 success; 1 no convergence (solve, critical, path: the output still "
-      "says why), a regression (compare) or an order off by more than 10 % (verify); 2 bad "
+      "says why), a regression (compare, history report --fail-on-regression) or an order off by "
+      "more than 10 % (verify); 2 bad "
       "input (scene, suite, flag, plug-in), a scene verify cannot manufacture, or an output "
       "that cannot be written; 130 interrupted (run, race: resume with --resume).";
   app.footer(exit_codes);

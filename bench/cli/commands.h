@@ -21,7 +21,8 @@ void RegisterAnalysisCommands(CLI::App& app);  // critical, path
 void RegisterRunCommand(CLI::App& app, const std::string& command_line);  // run, cases
 void RegisterHarnessCommands(CLI::App& app);                              // compare, merge
 void RegisterRaceCommand(CLI::App& app, const std::string& command_line);
-void RegisterVerifyCommand(CLI::App& app);  // bench/cli/verify_command.cc
+void RegisterVerifyCommand(CLI::App& app);   // bench/cli/verify_command.cc
+void RegisterHistoryCommand(CLI::App& app);  // bench/cli/history_command.cc
 
 // The solver of a scene without a `solver:` block and without --solver.
 inline constexpr const char* kDefaultSolver = "newton-rtr";

@@ -11,6 +11,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
+#include "bench/harness/data_files.h"
 #include "bench/harness/python_process.h"
 #include "bench/harness/runner.h"
 #include "bench/harness/summary.h"
@@ -77,7 +78,8 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
   cmd->add_option("suite", a->suite_path, "suite file (YAML); none: the default suite");
   cmd->add_option("--out", a->out_dir,
                   "results folder (runs.csv, run.json, summary.txt, summary.json)");
-  cmd->add_option("--resume", a->resume_dir, "skip the runs already in DIR/runs.csv")
+  cmd->add_option("--resume", a->resume_dir,
+                  "skip the runs already in DIR/runs.csv (DIR: the value, else --out)")
       ->expected(0, 1)
       ->each([a](const std::string&) { a->resume = true; });
   cmd->add_option("--jobs", a->jobs, "runs at a time");
@@ -119,7 +121,7 @@ void RegisterRunCommand(CLI::App& app, const std::string& command_line) {
     if (!reference->empty()) args.insert(args.end(), {"--reference", *reference});
     std::vector<std::pair<std::string, std::string>> env;
     if (!self.empty()) env.emplace_back("JB_BINARY", self);
-    const int rc = RunPython(std::string(JB_SOURCE_DIR) + "/paper/figures.py", args, env);
+    const int rc = RunPython(DataFile("paper/figures.py"), args, env);
     CommandStatus() = rc == 0 ? 0 : 2;
   });
 

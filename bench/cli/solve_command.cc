@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "bench/cli/commands.h"
+#include "bench/harness/data_files.h"
 #include "bench/harness/python_process.h"
 #include "bench/harness/solution_json.h"
 #include "bench/harness/vtk_output.h"
@@ -197,7 +198,7 @@ bool WriteShapes(const SolveArgs& a, const Problem& problem, const VecX& x, cons
   const Problem reference(problem.scene(), {problem.options().elements_override, 0.0, {}});
   WriteJsonFile(dir + "/solution.json", SolutionToJson(problem, x, report));
   WriteJsonFile(dir + "/reference.json", SolutionToJson(reference, reference.x_ref(), report));
-  const int rc = RunPython(std::string(JB_SOURCE_DIR) + "/paper/plot_shape.py",
+  const int rc = RunPython(DataFile("paper/plot_shape.py"),
                            {dir + "/solution.json", dir + "/reference.json", a.plot_path});
   std::error_code ec;
   fs::remove_all(dir, ec);

@@ -10,7 +10,8 @@
 #      next to the plug-in's build folder, as the README lays it out), with newton-rtr and with
 #      ceres-energy (the joint's sum-of-squares form); each joint angle must be the rigid-link
 #      root of k1 phi + k3 phi^3 = -F L cos(phi) within 1e-5 (the beams are stiff, EI = 1e7);
-#   4. the same plug-in given twice (--plugin and `plugins:`, two spellings of one path) loads
+#   4. the installed binary takes the figure scripts and data from PREFIX/share/jointbench;
+#   5. the same plug-in given twice (--plugin and `plugins:`, two spellings of one path) loads
 #      once.
 # Usage: install_test.sh BUILD_DIR SOURCE_DIR CXX_COMPILER [COMPILER_LAUNCHER]
 set -euo pipefail
@@ -38,12 +39,23 @@ lib=$(ldd "$jb" | sed -n 's/.*libjointbench\.so[^ ]* => \([^ ]*\) .*/\1/p')
 [[ -n "$lib" && "$(realpath "$lib")" == "$(realpath "$tmp/prefix")"/lib* ]] ||
   fail "bin/jointbench does not run on the installed library: $(ldd "$jb" | grep jointbench)"
 echo "plugin.install: installed in $((SECONDS - t0)) s"
+# The scripts and data are found in the prefix's share/jointbench, not in the source tree: the
+# binary says where, and `solve --plot` runs the installed paper/plot_shape.py.
+data=$("$jb" --version | sed -n 's/^data: //p')
+[[ "$(realpath "$data")" == "$(realpath "$tmp/prefix")/share/jointbench" ]] ||
+  fail "bin/jointbench takes its data from '$data', not $tmp/prefix/share/jointbench"
+for f in paper/figures.py paper/plot_shape.py data/reference/beamdyn.json data/scenes/euler_column.yaml; do
+  [[ -f "$data/$f" ]] || fail "the install has no share/jointbench/$f"
+done
+(cd "$tmp" && "$jb" solve "$data/data/scenes/euler_column.yaml" --plot "$tmp/column.png" \
+  2>"$tmp/err" >/dev/null) || fail "installed solve --plot: $(cat "$tmp/err")"
+[[ -s "$tmp/column.png" ]] || fail "installed solve --plot wrote no picture"
 # The installed Python module (when the build has one): found with PYTHONPATH set to the
 # prefix's site-packages only, on the installed library, with the binary's version.
 if [[ -n "$(ls "$build"/python/jointbench*.so 2>/dev/null)" ]]; then
   site=$(ls -d "$tmp/prefix"/lib*/python3*/dist-packages 2>/dev/null | head -1)
   [[ -n "$site" ]] || fail "the install has no lib/python3.X/dist-packages"
-  version=$("$jb" --version | awk '{print $2}')
+  version=$("$jb" --version | awk 'NR == 1 {print $2}')
   (cd "$tmp" && env -u PYTHONPATH PYTHONPATH="$site" /usr/bin/python3 -c "
 import jointbench, sys
 assert jointbench.__file__.startswith('$site'), jointbench.__file__

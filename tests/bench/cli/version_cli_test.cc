@@ -35,7 +35,9 @@ void ExpectProvenance(const nlohmann::json& p) {
 TEST(Version, PrintsTheVersionAndTheCommitItWasBuiltFrom) {
   const auto [out, status] = Shell(std::string(JB_BINARY) + " --version");
   ASSERT_EQ(status, 0);
-  EXPECT_EQ(out, VersionLine() + "\n");
+  // In the build tree the scripts and data are the source tree's (bench/harness/data_files.h;
+  // tests/plugin/install_test.sh checks the installed share/jointbench).
+  EXPECT_EQ(out, VersionLine() + "\ndata: " + JB_SOURCE_DIR + "\n");
   EXPECT_EQ(out.rfind(std::string("jointbench ") + JB_VERSION + " (revision ", 0), 0u) << out;
   const std::string rev = BuildRevision();
   const bool git =

@@ -1,0 +1,301 @@
+// SPDX-License-Identifier: MIT
+#include "bench/history/history_db.h"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include "bench/harness/merge.h"
+#include "bench/harness/run_record.h"
+
+namespace jb {
+namespace {
+
+constexpr const char* kSchemaV1 = R"sql(
+CREATE TABLE runs(id INTEGER PRIMARY KEY, added TEXT NOT NULL, source TEXT NOT NULL,
+                  suite TEXT, rows INTEGER, version TEXT, revision TEXT, dirty INTEGER,
+                  build_type TEXT, compiler TEXT, flags TEXT, machine TEXT, date TEXT,
+                  provenance TEXT);
+CREATE TABLE results(run_id INTEGER NOT NULL REFERENCES runs(id), case_name TEXT NOT NULL,
+                     method TEXT NOT NULL, elements INTEGER, tolerance REAL, status TEXT,
+                     iterations INTEGER, error REAL, wall_seconds REAL, extrapolate INTEGER,
+                     run_index INTEGER);
+CREATE INDEX results_by_run ON results(run_id);
+PRAGMA user_version = 1;
+)sql";
+
+// Version 1 -> 2: the spread of the repetitions and the jobs that shared the machine.
+constexpr const char* kMigrateV1ToV2 = R"sql(
+ALTER TABLE results ADD COLUMN wall_seconds_min REAL;
+ALTER TABLE results ADD COLUMN wall_seconds_max REAL;
+ALTER TABLE results ADD COLUMN repetitions INTEGER;
+ALTER TABLE results ADD COLUMN jobs INTEGER;
+PRAGMA user_version = 2;
+)sql";
+
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& path, const char* sql) : path_(path) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK)
+      throw std::runtime_error(path + ": " + sqlite3_errmsg(db));
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  void Bind(int i, const std::string& v) {
+    sqlite3_bind_text(stmt_, i, v.c_str(), -1, SQLITE_TRANSIENT);
+  }
+  void Bind(int i, double v) {
+    if (std::isnan(v))
+      sqlite3_bind_null(stmt_, i);
+    else
+      sqlite3_bind_double(stmt_, i, v);
+  }
+  void Bind(int i, long v) { sqlite3_bind_int64(stmt_, i, v); }
+  void Bind(int i, int v) { sqlite3_bind_int64(stmt_, i, v); }
+  void Bind(int i, bool v) { sqlite3_bind_int64(stmt_, i, v ? 1 : 0); }
+  // True while there is a row; throws on an error.
+  bool Step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw std::runtime_error(path_ + ": " + sqlite3_errmsg(sqlite3_db_handle(stmt_)));
+  }
+  void Reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+  bool IsNull(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
+  std::string Text(int c) const {
+    const unsigned char* t = sqlite3_column_text(stmt_, c);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+  double Real(int c) const {
+    return IsNull(c) ? std::numeric_limits<double>::quiet_NaN() : sqlite3_column_double(stmt_, c);
+  }
+  long Int(int c, long if_null = 0) const {
+    return IsNull(c) ? if_null : static_cast<long>(sqlite3_column_int64(stmt_, c));
+  }
+
+ private:
+  std::string path_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+void Exec(sqlite3* db, const std::string& path, const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string text = message ? message : sqlite3_errmsg(db);
+    sqlite3_free(message);
+    throw std::runtime_error(path + ": " + text);
+  }
+}
+
+int UserVersion(sqlite3* db, const std::string& path) {
+  Statement s(db, path, "PRAGMA user_version");
+  return s.Step() ? static_cast<int>(s.Int(0)) : 0;
+}
+
+bool HasTables(sqlite3* db, const std::string& path) {
+  Statement s(db, path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'");
+  return s.Step() && s.Int(0) > 0;
+}
+
+std::string StringOr(const nlohmann::json& j, const char* key, const std::string& fallback) {
+  if (j.is_object() && j.contains(key) && j[key].is_string()) return j[key].get<std::string>();
+  return fallback;
+}
+
+// run.json of `jointbench run` or `race` has "provenance" and "start_time"; a merged one has
+// them in each of its "shards"; one written before provenance existed has only "git".
+struct RunIdentity {
+  nlohmann::json provenance;
+  std::string date, suite;
+};
+RunIdentity IdentityOf(const nlohmann::json& record) {
+  const nlohmann::json* r = &record;
+  if (!record.contains("provenance") && record.contains("shards") && record["shards"].is_array() &&
+      !record["shards"].empty())
+    r = &record["shards"][0];
+  RunIdentity id;
+  if (r->contains("provenance") && (*r)["provenance"].is_object()) {
+    id.provenance = (*r)["provenance"];
+  } else {
+    // Before provenance existed run.json had the same facts in "git", "compiler", "machine".
+    const nlohmann::json git = r->value("git", nlohmann::json::object());
+    const nlohmann::json compiler = r->value("compiler", nlohmann::json::object());
+    const nlohmann::json machine = r->value("machine", nlohmann::json::object());
+    const std::string host = StringOr(machine, "hostname", "");
+    const std::string cpu = StringOr(machine, "cpu", "");
+    id.provenance = {{"version", "unknown"},
+                     {"revision", StringOr(git, "revision", "unknown")},
+                     {"dirty", git.is_object() && git.value("dirty", false)},
+                     {"build_type", StringOr(compiler, "build_type", "unknown")},
+                     {"compiler", StringOr(compiler, "id", "unknown")},
+                     {"flags", StringOr(compiler, "flags", "unknown")},
+                     {"machine", host.empty() && cpu.empty() ? "unknown" : host + ", " + cpu},
+                     {"date", StringOr(*r, "start_time", "unknown")}};
+  }
+  id.date = StringOr(*r, "start_time", StringOr(id.provenance, "date", "unknown"));
+  id.suite = r->contains("suite") ? StringOr((*r)["suite"], "name", "") : "";
+  return id;
+}
+
+}  // namespace
+
+const char* HistorySchemaV1Sql() { return kSchemaV1; }
+
+HistoryDb::HistoryDb(const std::string& path) : path_(path) {
+  namespace fs = std::filesystem;
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string message = db_ ? sqlite3_errmsg(db_) : "cannot open";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw std::runtime_error(path + ": " + message);
+  }
+  try {
+    sqlite3_busy_timeout(db_, 10000);  // two CI jobs adding at once wait for each other
+    Exec(db_, path_, "PRAGMA foreign_keys = ON");
+    Exec(db_, path_, "BEGIN IMMEDIATE");
+    int version = UserVersion(db_, path_);
+    if (version == 0 && HasTables(db_, path_))
+      throw std::runtime_error(path + ": not a jointbench history (tables without a version)");
+    if (version > kHistorySchemaVersion)
+      throw std::runtime_error(path + ": history schema version " + std::to_string(version) +
+                               ", newer than this binary's " +
+                               std::to_string(kHistorySchemaVersion));
+    if (version == 0) {
+      Exec(db_, path_, kSchemaV1);
+      version = 1;
+    }
+    if (version == 1) Exec(db_, path_, kMigrateV1ToV2);
+    Exec(db_, path_, "COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+HistoryDb::~HistoryDb() { sqlite3_close(db_); }
+
+int HistoryDb::SchemaVersion() const { return UserVersion(db_, path_); }
+
+long HistoryDb::AddResults(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const std::string csv = (fs::path(dir) / "runs.csv").string();
+  const std::string record_path = (fs::path(dir) / "run.json").string();
+  if (!fs::exists(csv)) throw std::runtime_error(csv + ": missing (not a results folder)");
+  const std::vector<RunRow> rows = ReadRunsCsv(csv);  // names the file and line of a bad row
+  const RunIdentity id = IdentityOf(ReadRunJson(record_path));
+
+  Exec(db_, path_, "BEGIN IMMEDIATE");
+  try {
+    Statement run(db_, path_,
+                  "INSERT INTO runs(added, source, suite, rows, version, revision, dirty, "
+                  "build_type, compiler, flags, machine, date, provenance) "
+                  "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    const nlohmann::json& p = id.provenance;
+    run.Bind(1, NowIso8601());
+    run.Bind(2, fs::absolute(dir).lexically_normal().string());
+    run.Bind(3, id.suite);
+    run.Bind(4, static_cast<long>(rows.size()));
+    run.Bind(5, StringOr(p, "version", "unknown"));
+    run.Bind(6, StringOr(p, "revision", "unknown"));
+    run.Bind(7, p.value("dirty", false));
+    run.Bind(8, StringOr(p, "build_type", "unknown"));
+    run.Bind(9, StringOr(p, "compiler", "unknown"));
+    run.Bind(10, StringOr(p, "flags", "unknown"));
+    run.Bind(11, StringOr(p, "machine", "unknown"));
+    run.Bind(12, id.date);
+    run.Bind(13, p.dump());
+    run.Step();
+    const long run_id = static_cast<long>(sqlite3_last_insert_rowid(db_));
+    Statement row(db_, path_,
+                  "INSERT INTO results(run_id, case_name, method, elements, tolerance, status, "
+                  "iterations, error, wall_seconds, extrapolate, run_index, wall_seconds_min, "
+                  "wall_seconds_max, repetitions, jobs) "
+                  "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const RunRow& r : rows) {
+      row.Bind(1, run_id);
+      row.Bind(2, r.case_name);
+      row.Bind(3, r.solver);
+      row.Bind(4, r.elements);
+      row.Bind(5, r.tolerance);
+      row.Bind(6, r.status);
+      row.Bind(7, r.iterations);
+      row.Bind(8, r.error);
+      row.Bind(9, r.wall_seconds);
+      row.Bind(10, r.extrapolate);
+      row.Bind(11, r.index);
+      row.Bind(12, r.wall_seconds_min);
+      row.Bind(13, r.wall_seconds_max);
+      row.Bind(14, r.repetitions);
+      row.Bind(15, r.jobs);
+      row.Step();
+      row.Reset();
+    }
+    Exec(db_, path_, "COMMIT");
+    return run_id;
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<StoredRun> HistoryDb::Runs() const {
+  std::vector<StoredRun> runs;
+  Statement r(db_, path_,
+              "SELECT id, added, source, suite, version, revision, dirty, date, provenance "
+              "FROM runs ORDER BY id");
+  while (r.Step()) {
+    StoredRun s;
+    s.id = r.Int(0);
+    s.added = r.Text(1);
+    s.source = r.Text(2);
+    s.suite = r.Text(3);
+    s.version = r.Text(4);
+    s.revision = r.Text(5);
+    s.dirty = r.Int(6) != 0;
+    s.date = r.Text(7);
+    s.provenance = nlohmann::json::parse(r.Text(8), nullptr, /*allow_exceptions=*/false);
+    runs.push_back(std::move(s));
+  }
+  Statement q(db_, path_,
+              "SELECT case_name, method, elements, tolerance, status, iterations, error, "
+              "wall_seconds, extrapolate, run_index, wall_seconds_min, wall_seconds_max, "
+              "repetitions, jobs FROM results WHERE run_id = ? ORDER BY rowid");
+  for (StoredRun& s : runs) {
+    q.Bind(1, s.id);
+    while (q.Step()) {
+      RunRow row;
+      row.case_name = q.Text(0);
+      row.solver = q.Text(1);
+      row.elements = static_cast<int>(q.Int(2));
+      row.tolerance = q.Real(3);
+      row.status = q.Text(4);
+      row.iterations = static_cast<int>(q.Int(5));
+      row.error = q.Real(6);
+      row.wall_seconds = q.Real(7);
+      row.extrapolate = q.Int(8) != 0;
+      row.index = static_cast<int>(q.Int(9));
+      // A version-1 row has no spread: its band is the median alone.
+      row.wall_seconds_min = q.IsNull(10) ? row.wall_seconds : q.Real(10);
+      row.wall_seconds_max = q.IsNull(11) ? row.wall_seconds : q.Real(11);
+      row.repetitions = static_cast<int>(q.Int(12, 1));
+      row.jobs = static_cast<int>(q.Int(13, 1));
+      s.rows.push_back(std::move(row));
+    }
+    q.Reset();
+  }
+  return runs;
+}
+
+}  // namespace jb
