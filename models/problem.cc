@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "models/joints/joint_type.h"
+#include "models/load_lumping.h"
 #include "models/rotation.h"
 
 namespace jb {
@@ -213,15 +214,23 @@ void Problem::CollectLoads() {
         nodal_forces_.push_back({l.beam, bl.elements, v});
         magnitude += v.norm();
         break;
-      case LoadType::kDistributedForce:  // lumped, trapezoidal: second order like the element
+      case LoadType::kDistributedForce:
+      case LoadType::kDistributedMoment: {  // consistent lumping, models/load_lumping.h
+        const std::vector<Vec3> D = LumpedDensity(l, scene_.beams[l.beam].length, bl.elements);
+        double total = 0;
         for (int n = 0; n <= bl.elements; ++n) {
-          const double w = (n == 0 || n == bl.elements) ? 0.5 : 1.0;
-          nodal_forces_.push_back({l.beam, n, w * bl.h * v});
+          if (l.type == LoadType::kDistributedForce)
+            nodal_forces_.push_back({l.beam, n, lambda * D[n]});
+          else
+            nodal_moments_.push_back({l.beam, n, lambda * D[n]});
+          total += lambda * D[n].norm();
         }
-        magnitude += v.norm() * scene_.beams[l.beam].length;
+        magnitude += l.type == LoadType::kDistributedForce ? total : total / scene_.TotalLength();
         break;
+      }
       case LoadType::kTipMoment:
         end_moments_.push_back({l.beam, v});
+        nodal_moments_.push_back({l.beam, bl.elements, v});
         magnitude += v.norm() / scene_.TotalLength();
         break;
     }
@@ -240,15 +249,21 @@ void Problem::AddTerms() {
   std::vector<std::vector<Vec3>> F(nb);
   for (int b = 0; b < nb; ++b) F[b].assign(beams_[b].elements + 1, Vec3::Zero());
   for (const NodalForce& f : nodal_forces_) F[f.beam][f.node] += f.F_W;
-  std::vector<Vec3> after(nb + 1, Vec3::Zero()), moment_from(nb + 1, Vec3::Zero());
+  // Conservative moments at each node (tip moments at the last one), and the sum of those on
+  // the beams after b: an element carries the moments at the nodes after it and downstream, a
+  // joint (or the support) every moment of its child beam and downstream (potential -M . Theta,
+  // Theta the rotation accumulated up to the node).
+  std::vector<std::vector<Vec3>> Mn(nb);
+  for (int b = 0; b < nb; ++b) Mn[b].assign(beams_[b].elements + 1, Vec3::Zero());
+  for (const NodalMoment& m : nodal_moments_) Mn[m.beam][m.node] += m.M_W;
+  std::vector<Vec3> after(nb + 1, Vec3::Zero()), moment_after(nb + 1, Vec3::Zero());
   for (int b = nb - 1; b >= 0; --b) {
     after[b] = after[b + 1];
-    if (b + 1 < nb)
+    moment_after[b] = moment_after[b + 1];
+    if (b + 1 < nb) {
       for (const Vec3& f : F[b + 1]) after[b] += f;
-    moment_from[b] = moment_from[b + 1];
-  }
-  for (const EndMoment& m : end_moments_) {
-    for (int b = 0; b <= m.beam; ++b) moment_from[b] += m.M_W;
+      for (const Vec3& m : Mn[b + 1]) moment_after[b] += m;
+    }
   }
   // Support term: the pivot support turns everything by phi_0 about u_0; a joint support is a
   // joint that transmits every load.
@@ -258,7 +273,8 @@ void Problem::AddTerms() {
     t.kind = TermKind::kSupport;
     t.blocks = support_.type == SupportType::kPivot ? std::vector<int>{support_.block}
                                                     : support_.coord_blocks;
-    t.load.M_W = moment_from[0];
+    t.load.M_W = moment_after[0];
+    for (const Vec3& m : Mn[0]) t.load.M_W += m;
     for (const Vec3& f : F[0]) t.load.n_W += f;
     t.load.n_W += after[0];
     terms_.push_back(t);
@@ -269,7 +285,7 @@ void Problem::AddTerms() {
     if (b > 0) {
       JointLayout& jl = joint_layout_[b - 1];
       jl.load.n_W = after[b - 1];
-      jl.load.M_W = moment_from[b];
+      jl.load.M_W = moment_after[b - 1];
       if (!jl.coord_blocks.empty()) {
         Term t;
         t.kind = TermKind::kJoint;
@@ -280,8 +296,11 @@ void Problem::AddTerms() {
         terms_.push_back(t);
       }
     }
-    Vec3 n = after[b];
-    for (int e = bl.elements - 1; e >= 0; --e) n += F[b][e + 1];
+    Vec3 n = after[b], M = moment_after[b];
+    for (int e = bl.elements - 1; e >= 0; --e) {
+      n += F[b][e + 1];
+      M += Mn[b][e + 1];
+    }
     // n is now the force carried by element 0; walk forward, removing node loads.
     for (int e = 0; e < bl.elements; ++e) {
       Term t;
@@ -293,7 +312,7 @@ void Problem::AddTerms() {
       t.data.D = bs.section.D();
       t.data.u0 = bs.section.curvature0;
       t.data.n_W = n;
-      t.data.M_W = moment_from[b];
+      t.data.M_W = M;
       t.data.kinematics = scene_.kinematics;
       if (e > 0) {
         t.blocks = {bl.PositionBlock(e), bl.QuaternionBlock(e)};
@@ -311,6 +330,7 @@ void Problem::AddTerms() {
       if (e == 0 && b > 0) t.joint = b - 1;
       terms_.push_back(t);
       n -= F[b][e + 1];
+      M -= Mn[b][e + 1];
     }
   }
 }

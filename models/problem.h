@@ -107,6 +107,12 @@ struct EndMoment {
   int beam;  // acts at the beam's last node
   Vec3 M_W;
 };
+// A conservative moment at a node (a tip moment at the last node, or a distributed moment's
+// lumped share): potential -M_W . Theta_node.
+struct NodalMoment {
+  int beam, node;
+  Vec3 M_W;
+};
 
 struct AssemblyOptions {
   int elements_override = 0;  // > 0: every beam gets this many elements
@@ -133,6 +139,8 @@ class Problem {
   const std::vector<Term>& terms() const { return terms_; }
   const std::vector<NodalForce>& nodal_forces() const { return nodal_forces_; }
   const std::vector<EndMoment>& end_moments() const { return end_moments_; }
+  // Every conservative moment, tip moments included, by node.
+  const std::vector<NodalMoment>& nodal_moments() const { return nodal_moments_; }
   const VecX& x_ref() const { return x_ref_; }
   int num_parameters() const { return static_cast<int>(x_ref_.size()); }
   int tangent_size() const { return tangent_size_; }
@@ -158,6 +166,7 @@ class Problem {
   std::vector<Term> terms_;
   std::vector<NodalForce> nodal_forces_;
   std::vector<EndMoment> end_moments_;
+  std::vector<NodalMoment> nodal_moments_;
   VecX x_ref_;
   int tangent_size_ = 0;
   double force_scale_ = 1, length_scale_ = 1;

@@ -55,13 +55,23 @@ struct SupportSpec {
   int line = 0;
 };
 
-enum class LoadType { kTipForce, kDistributedForce, kTipMoment };
+// Tip loads act at the beam's last node; distributed ones along the beam, lumped to its nodes
+// (models/load_lumping.h). Forces are dead. Moments are conservative about their fixed axis:
+// potential -M . Theta with Theta the accumulated rotation up to the point of application
+// (docs/design.md: a dead moment has no potential in 3D; in a plane both coincide).
+enum class LoadType { kTipForce, kDistributedForce, kTipMoment, kDistributedMoment };
 
 struct LoadSpec {
   LoadType type = LoadType::kTipForce;
   int beam = 0;                 // index into Scene::beams
   Vec3 value_W = Vec3::Zero();  // F (force), F / L (distributed), F L (moment), world frame
+  // A distributed load's density as a polynomial in s / l (s from the beam's start, l its
+  // length): sum_k polynomial_W[k] (s / l)^k, world components; empty: the constant value_W.
+  std::vector<Vec3> polynomial_W;
   int line = 0;
+  bool Distributed() const {
+    return type == LoadType::kDistributedForce || type == LoadType::kDistributedMoment;
+  }
 };
 
 enum class Kinematics { kMidpoint, kHelicoidal };

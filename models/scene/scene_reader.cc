@@ -401,14 +401,16 @@ std::vector<JointSpec> ReadJoints(const MapView& top, const std::vector<BeamSpec
 }
 
 LoadSpec ReadLoad(const Field& f, const Scene& scene) {
-  const MapView m(f, {"type", "beam", "value"},
+  const MapView m(f, {"type", "beam", "value", "polynomial"},
                   "a load mapping such as {type: tip_force, beam: b1, value: [0, -1, 0]}");
   LoadSpec l;
   l.line = f.line;
-  l.type = Choice<LoadType>(m.Required("type", "tip_force, distributed_force or tip_moment"),
-                            {{"tip_force", LoadType::kTipForce},
-                             {"distributed_force", LoadType::kDistributedForce},
-                             {"tip_moment", LoadType::kTipMoment}});
+  l.type = Choice<LoadType>(
+      m.Required("type", "tip_force, tip_moment, distributed_force or distributed_moment"),
+      {{"tip_force", LoadType::kTipForce},
+       {"distributed_force", LoadType::kDistributedForce},
+       {"tip_moment", LoadType::kTipMoment},
+       {"distributed_moment", LoadType::kDistributedMoment}});
   const Field beam = m.Required("beam", "a beam id");
   l.beam = scene.BeamIndex(NonEmptyString(beam, "a beam id"));
   if (l.beam < 0) {
@@ -416,7 +418,28 @@ LoadSpec ReadLoad(const Field& f, const Scene& scene) {
     for (const auto& b : scene.beams) ids.push_back(b.id);
     Fail(beam, "got '" + beam.node.Scalar() + "', not a beam id, expected one of " + Join(ids));
   }
-  const Field value = m.Required("value", kVectorExpected);
+  const std::optional<Field> polynomial = m.Optional("polynomial");
+  if (polynomial) {
+    if (!l.Distributed())
+      Fail(*polynomial,
+           "only a distributed_force or distributed_moment varies along its beam; "
+           "expected `value` for a tip load");
+    if (m.Has("value"))
+      Fail(*polynomial,
+           "given with `value`, expected one of them: `value: [x, y, z]` for a "
+           "constant density or `polynomial: [[c0x, c0y, c0z], ...]` in s / l");
+    constexpr char kPolynomial[] =
+        "a non-empty sequence of 3-vectors (coefficients of (s/l)^0, (s/l)^1, ...), such as "
+        "[[0, -1, 0], [0, 0.5, 0]]";
+    for (const Field& c : Items(*polynomial, kPolynomial)) l.polynomial_W.push_back(Vector3(c));
+    if (l.polynomial_W.empty()) Fail(*polynomial, std::string("is empty, expected ") + kPolynomial);
+    l.value_W = l.polynomial_W[0];
+    return l;
+  }
+  const Field value = m.Required(
+      "value", l.Distributed()
+                   ? std::string(kVectorExpected) + " (or `polynomial: [[c0x, c0y, c0z], ...]`)"
+                   : std::string(kVectorExpected));
   l.value_W = Vector3(value);
   if (l.type == LoadType::kTipMoment && l.value_W.norm() == 0) {
     Fail(value, "is zero, expected a non-zero moment (its direction M/|M| is the fixed axis)");

@@ -115,9 +115,16 @@ Mat3 RotAbout(int axis, double angle) {
 // One beam's data for the right-hand side of (6)-(7); loads already scaled by lambda.
 struct BeamOde {
   double length = 0;
-  Vec3 C_inv, D_inv;  // 1 / diag(GA1, GA2, EA), 1 / diag(EI1, EI2, GJ)
-  Vec3 u0_mat;        // reference curvature, material
-  Vec3 f_W;           // distributed dead force per unit length
+  Vec3 C_inv, D_inv;           // 1 / diag(GA1, GA2, EA), 1 / diag(EI1, EI2, GJ)
+  Vec3 u0_mat;                 // reference curvature, material
+  Vec3 f_W;                    // distributed dead force per unit length: its mean over the beam
+  std::vector<Vec3> f_poly_W;  // the density's coefficients of (s / length)^k; empty: f_W
+  Vec3 ForceAt(double s) const {
+    if (f_poly_W.empty()) return f_W;
+    Vec3 f = Vec3::Zero();
+    for (auto c = f_poly_W.rbegin(); c != f_poly_W.rend(); ++c) f = f * (s / length) + *c;
+    return f;
+  }
 };
 
 // A joint of any registered type, through its model (models/joints/joint_model.h).
@@ -169,8 +176,9 @@ struct Shot {
 
 // ---------------------------------------------------------------- the ODE (6)-(7)
 
-int BeamRhs(double /*s*/, const double y[], double dyds[], void* params) {
+int BeamRhs(double s, const double y[], double dyds[], void* params) {
   const BeamOde& beam = *static_cast<const BeamOde*>(params);
+  const Vec3 f_W = beam.ForceAt(s);
   const Quat q(y[3], y[4], y[5], y[6]);
   const Mat3 R = q.normalized().toRotationMatrix();
   const Vec3 n(y[7], y[8], y[9]), m(y[10], y[11], y[12]);
@@ -184,7 +192,7 @@ int BeamRhs(double /*s*/, const double y[], double dyds[], void* params) {
   for (int i = 0; i < 3; ++i) {
     dyds[i] = r_s[i];
     dyds[4 + i] = dqv[i];
-    dyds[7 + i] = -beam.f_W[i];  // (7)
+    dyds[7 + i] = -f_W[i];  // (7)
     dyds[10 + i] = m_s[i];
   }
   dyds[3] = -0.5 * qv.dot(u_mat);
@@ -282,10 +290,26 @@ bool PrepareBeams(const Scene& scene, double lambda, Chain* chain, std::string* 
       *error = "load on a beam index out of range";
       return false;
     }
+    if (load.type == LoadType::kDistributedMoment) {
+      // Conservative moments along a beam differ from dead ones by terms in the curvature
+      // (docs/design.md); this reference integrates dead loads only.
+      *error = "a distributed_moment: the shooting reference takes dead loads only";
+      return false;
+    }
     const Vec3 value = lambda * load.value_W;
     if (load.type == LoadType::kTipForce) chain->tip_force_W[load.beam] += value;
     if (load.type == LoadType::kTipMoment) chain->tip_moment_W[load.beam] += value;
-    if (load.type == LoadType::kDistributedForce) chain->beams[load.beam].f_W += value;
+    if (load.type == LoadType::kDistributedForce) {
+      BeamOde& beam = chain->beams[load.beam];
+      // The coefficients of all distributed forces on the beam add; a constant one is degree 0.
+      const std::vector<Vec3> c =
+          load.polynomial_W.empty() ? std::vector<Vec3>{load.value_W} : load.polynomial_W;
+      if (beam.f_poly_W.size() < c.size()) beam.f_poly_W.resize(c.size(), Vec3::Zero());
+      for (size_t k = 0; k < c.size(); ++k) {
+        beam.f_poly_W[k] += lambda * c[k];
+        beam.f_W += lambda * c[k] / static_cast<double>(k + 1);  // the mean of (s/l)^k is 1/(k+1)
+      }
+    }
   }
   return true;
 }

@@ -15,8 +15,8 @@
 // Its accuracy is that of the ODE tolerance (about 1e-11 relative), far below any mesh error,
 // so the harness uses it as the "exact" solution of cases that have no closed form.
 //
-// Loads are dead: tip forces, distributed forces (per unit length, constant along a beam) and
-// tip moments (a dead moment here; the harness uses tip moments only in planar cases, where the
+// Loads are dead: tip forces, distributed forces (per unit length, constant or polynomial in s/l)
+// and tip moments (a dead moment here; the harness uses tip moments only in planar cases, where the
 // scene's conservative moment about a fixed axis and a dead moment coincide).
 //
 // Units: those of the scene (forces F, lengths L); angles in radians.
