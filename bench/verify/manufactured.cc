@@ -10,6 +10,7 @@
 
 #include "bench/harness/build_info.h"
 #include "models/joints/joint_model.h"
+#include "models/quadrature.h"
 #include "models/rotation.h"
 #include "models/scene/scene_error.h"
 
@@ -335,12 +336,6 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
 // Joint errors at or below this (rad, or / L) on the last two meshes are rounding: exact.
 constexpr double kExactFloor = 1e-11;
 
-// Gauss-Legendre, 4 points on [0, 1].
-constexpr double kGaussT[4] = {0.0694318442029737, 0.330009478207572, 0.669990521792428,
-                               0.930568155797026};
-constexpr double kGaussW[4] = {0.173927422568727, 0.326072577431273, 0.326072577431273,
-                               0.173927422568727};
-
 }  // namespace
 
 VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOptions& so,
@@ -419,10 +414,12 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     for (int b = 0; b < nb; ++b) {
       const BeamField& f = m.beams[b];
       const double h = f.l / N;
+      // The density's consistent lumping (as models/load_lumping.h), 4 Gauss points per element.
+      const QuadratureRule gauss = GaussLegendre01(4);
       std::vector<double> s;  // nodes and Gauss points, in order
       for (int e = 0; e < N; ++e) {
         s.push_back(e * h);
-        for (double t : kGaussT) s.push_back((e + t) * h);
+        for (double t : gauss.t) s.push_back((e + t) * h);
       }
       s.push_back(f.l);
       const std::vector<NodeFrame> frames = Integrate(f, m.starts[b], s);
@@ -430,8 +427,8 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
       for (int e = 0; e < N; ++e) {
         out.exact[b].push_back(frames[5 * e]);
         for (int g = 0; g < 4; ++g) {
-          const Vec3 fW = frames[5 * e + 1 + g].q * f.Density((e + kGaussT[g]) * h);
-          const double w = kGaussW[g] * h, t = o.wrong_lumping ? 0.0 : kGaussT[g];
+          const Vec3 fW = frames[5 * e + 1 + g].q * f.Density((e + gauss.t[g]) * h);
+          const double w = gauss.w[g] * h, t = o.wrong_lumping ? 0.0 : gauss.t[g];
           F[e] += w * (1 - t) * fW;
           F[e + 1] += w * t * fW;
         }
