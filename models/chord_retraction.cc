@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "models/model_breaks.h"
 #include "models/rotation.h"
 
 namespace jb {
@@ -221,6 +222,7 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
 }
 
 void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H) const {
+  if (g_model_breaks.retraction_curvature) return;  // a test's break (models/model_breaks.h)
   NodeFrames(problem_, x, &frames_);
   const std::vector<std::vector<NodeFrame>>& frames = frames_;
   double* values = H->valuePtr();

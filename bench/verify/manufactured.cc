@@ -206,6 +206,36 @@ std::vector<double> Ambient(const JointModel& joint, const std::vector<double>& 
   return c;
 }
 
+// The joint law's gradient with respect to omega_P and to the tangent of the coordinates (a
+// rotation block turns as q <- exp(w) q, models/problem.h's Retract), by forward
+// differentiation of its energy Potential(q_P, coords, no load): independent of the joint's
+// hand-written PotentialGradient, which the solvers use, so that verify checks that too.
+void LawGradient(const JointModel& joint, const double* q_P, const double* c, double* g_w,
+                 double* g_c) {
+  static_assert(3 + kMaxJointTangent <= kJetStride);
+  JetD dq[4] = {JetD(1.0), JetD(0.0, 0) * 0.5, JetD(0.0, 1) * 0.5, JetD(0.0, 2) * 0.5};
+  JetD qP0[4] = {JetD(q_P[0]), JetD(q_P[1]), JetD(q_P[2]), JetD(q_P[3])}, qP[4];
+  QuatMul(dq, qP0, qP);  // exp(w) q_P to first order
+  JetD cj[kMaxJointAmbient];
+  for (int i = 0, a = 0, t = 3; i < joint.NumCoordinates(); ++i) {
+    if (joint.Kind(i) == CoordinateKind::kRotation) {
+      const JetD d[4] = {JetD(1.0), JetD(0.0, t) * 0.5, JetD(0.0, t + 1) * 0.5,
+                         JetD(0.0, t + 2) * 0.5};
+      const JetD q0[4] = {JetD(c[a]), JetD(c[a + 1]), JetD(c[a + 2]), JetD(c[a + 3])};
+      QuatMul(d, q0, cj + a);
+      a += 4;
+      t += 3;
+    } else {
+      cj[a] = JetD(c[a], t);
+      ++a;
+      ++t;
+    }
+  }
+  const JetD e = joint.Potential(qP, cj, TransmittedLoad{});
+  for (int i = 0; i < 3; ++i) g_w[i] = e.v[i];
+  for (int i = 0; i < joint.TangentSize(); ++i) g_c[i] = e.v[3 + i];
+}
+
 // Joint equilibrium for the child's start force and moment (N_C, M_C, child directors):
 // PullBack(f, mu).coords - dQ/dcoords = 0, f = R_C(0) N_C, mu = R_C(0) M_C, R_C(0) from
 // ChildFrame. Returns the residual and, in n_P and m_P, the parent's end force and moment.
@@ -220,7 +250,7 @@ VecX JointResidual(const JointModel& joint, const NodeFrame& parent, const std::
   const int n = joint.TangentSize();
   double g_w[3], g_c[kMaxJointTangent], q_w[3], q_c[kMaxJointTangent];
   joint.PullBack(q_P, c.data(), f.data(), mu.data(), g_w, g_c);
-  joint.PotentialGradient(q_P, c.data(), TransmittedLoad{}, q_w, q_c);
+  LawGradient(joint, q_P, c.data(), q_w, q_c);
   VecX res(n);
   for (int i = 0; i < n; ++i) res[i] = g_c[i] - q_c[i];
   *n_P = f;

@@ -9,6 +9,7 @@
 
 #include "models/joints/joint_model.h"
 #include "models/joints/joint_spec.h"
+#include "models/model_breaks.h"
 #include "models/rotation.h"
 
 namespace jb {
@@ -36,7 +37,8 @@ struct PivotPart {
   template <typename T>
   T SpringDerivative(const T& phi) const {
     using std::sin;
-    return law == PivotLaw::kCosine ? T(kappa) * sin(phi) : T(kappa) * phi;
+    const T d = law == PivotLaw::kCosine ? T(kappa) * sin(phi) : T(kappa) * phi;
+    return g_model_breaks.pivot_torque_sign ? -d : d;  // a test's break (model_breaks.h)
   }
   // Spatial direction of the shared director, R_P e_axis.
   template <typename T>
