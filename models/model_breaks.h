@@ -16,6 +16,9 @@ struct ModelBreaks {
   // AddCurvature, models/chord_retraction.h) left out: it changes the solvers' steps, not the
   // discrete equations, so the solution (and what verify measures) stays the same.
   bool retraction_curvature = false;
+  // The shear terms (GA1, GA2) left out of every element's energy (Problem's element data,
+  // models/problem.cc): the chain keeps no transverse stiffness between its nodes.
+  bool shear_energy = false;
 };
 
 // The one instance, in the library (so that the test binary and the library read the same).

@@ -6,6 +6,7 @@
 
 #include "models/joints/joint_type.h"
 #include "models/load_lumping.h"
+#include "models/model_breaks.h"
 #include "models/rotation.h"
 
 namespace jb {
@@ -309,6 +310,7 @@ void Problem::AddTerms() {
       t.element = e;
       t.data.h = bl.h;
       t.data.C = bs.section.C();
+      if (g_model_breaks.shear_energy) t.data.C.head<2>().setZero();  // a test's break
       t.data.D = bs.section.D();
       t.data.u0 = bs.section.curvature0;
       t.data.n_W = n;

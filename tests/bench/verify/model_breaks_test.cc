@@ -6,6 +6,8 @@
 //     approach the manufactured one; verify's loads come from the law's energy, differentiated
 //     automatically (LawGradient in manufactured.cc), not from that gradient. Reported: the
 //     errors do not fall with N (orders far from 2), not passed.
+//   - the shear terms left out of the element energy: the manufactured loads then have no
+//     equilibrium; the solves diverge, the orders are far from 2, not passed.
 //   - the chord retraction's curvature term left out: a term of the solvers' steps, not of the
 //     discrete equations (it vanishes at a solution), so no manufactured solution can see it:
 //     verify passes at order 2 with the same errors, and the break shows only in the steps.
@@ -71,6 +73,24 @@ TEST(ModelBreaks, APivotTorqueOfTheWrongSignIsReportedAsAWrongOrder) {
       EXPECT_GT(std::abs(order - 2), 0.5);
     EXPECT_GT(broken.levels.back().joint_error, 1e3 * sound.levels.back().joint_error);
   }
+}
+
+// No shear energy: nothing holds a node transversely to its neighbours' chord, so the
+// manufactured loads (a distributed force with transverse components) have no equilibrium.
+TEST(ModelBreaks, ShearLeftOutOfTheEnergyIsReported) {
+  VerifyResult broken;
+  {
+    Broken b(&ModelBreaks::shear_energy);
+    broken = VerifyScene("cantilever_moment.yaml");
+  }
+  std::printf(
+      "shear energy: orders position %.3f, rotation %.3f, position error %.2e at N = 32 "
+      "(%s)\n",
+      broken.order_position, broken.order_rotation, broken.levels.back().position_error,
+      broken.message.empty() ? "converged" : broken.message.c_str());
+  EXPECT_FALSE(broken.passed);
+  EXPECT_GT(std::abs(broken.order_position - 2), 0.5);
+  EXPECT_GT(std::abs(broken.order_rotation - 2), 0.5);
 }
 
 TEST(ModelBreaks, TheRetractionCurvatureIsInvisibleToAManufacturedSolution) {
