@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `jointbench verify SCENE [--elements N1,N2,...] [--kinematics midpoint|helicoidal]
-//  [--extrapolate] [--amplitude A] [--json OUT] [solver flags]`: the scene verified by a
-//  manufactured solution
+//  [--extrapolate] [--amplitude A] [--json OUT] [--write-scene OUT.yaml] [solver flags]`: the
+//  scene verified by a manufactured solution
 // (bench/verify/manufactured.h, docs/cli.md#verify). Prints one line per mesh and the observed
 // orders; exit 0 when every order is within 10 % of 2 (4 with --extrapolate), 1 otherwise, 2 for
 // what cannot be manufactured or bad input.
@@ -13,6 +13,7 @@
 #include "bench/cli/commands.h"
 #include "bench/harness/solution_json.h"
 #include "bench/verify/manufactured.h"
+#include "bench/verify/manufactured_scene.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
 
@@ -20,7 +21,7 @@ namespace jb {
 namespace {
 
 struct VerifyArgs {
-  std::string scene_path, json_path, kinematics;
+  std::string scene_path, json_path, kinematics, write_scene;
   std::vector<int> elements = {8, 16, 32, 64};
   double amplitude = 0.3;
   bool extrapolate = false;
@@ -59,9 +60,19 @@ int RunVerify(const VerifyArgs& a) {
                 r.passed ? "passed" : "FAILED",
                 r.message.empty() ? "" : ("; " + r.message).c_str());
     if (!a.json_path.empty()) WriteJsonFile(a.json_path, VerifyToJson(scene, c.name, r));
+    if (!a.write_scene.empty()) {
+      WriteManufacturedScene(scene, r, a.elements.back(), a.write_scene);
+      std::printf(
+          "manufactured problem on %d elements per beam: %s (density fit residual "
+          "%.1e)\n",
+          a.elements.back(), a.write_scene.c_str(), r.density_fit_error);
+    }
     return r.passed ? 0 : 1;
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {  // an output that cannot be written
+    std::cerr << "jointbench verify: " << e.what() << "\n";
     return 2;
   }
 }
@@ -76,6 +87,10 @@ void RegisterVerifyCommand(CLI::App& app) {
   cmd->add_option("--elements", va->elements, "meshes, elements per beam (default 8,16,32,64)")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--write-scene", va->write_scene,
+                  "write the manufactured problem on the finest mesh as a scene file that "
+                  "`solve` reproduces")
+      ->type_name("OUT.yaml");
   cmd->add_option("--kinematics", va->kinematics, "override the scene's kinematics")
       ->check(CLI::IsMember({"midpoint", "helicoidal"}));
   cmd->add_option("--amplitude", va->amplitude,

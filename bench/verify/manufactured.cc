@@ -363,6 +363,42 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
                    "in 40 passes (joints with axes fixed in space)");
 }
 
+// f_W(s) = R(s) f(s) of one beam as a polynomial in s / l (see VerifyResult::
+// density_polynomials); *error gets the largest residual at 201 equispaced points.
+std::vector<Vec3> FitDensity(const BeamField& f, const NodeFrame& start, double* error) {
+  std::vector<double> check;
+  for (int i = 0; i <= 200; ++i) check.push_back(f.l * i / 200);
+  const std::vector<NodeFrame> at_check = Integrate(f, start, check);
+  std::vector<Vec3> best;
+  *error = INFINITY;
+  for (int degree = 6; degree <= 14; ++degree) {
+    const int m = 4 * (degree + 1);
+    std::vector<double> s(m);
+    for (int j = 0; j < m; ++j) s[j] = f.l * (1 - std::cos(M_PI * (j + 0.5) / m)) / 2;  // rising
+    const std::vector<NodeFrame> frames = Integrate(f, start, s);
+    Eigen::MatrixXd V(m, degree + 1), F(m, 3);
+    for (int j = 0; j < m; ++j) {
+      double p = 1;
+      for (int k = 0; k <= degree; ++k, p *= s[j] / f.l) V(j, k) = p;
+      F.row(j) = (frames[j].q * f.Density(s[j])).transpose();
+    }
+    const Eigen::MatrixXd c = V.colPivHouseholderQr().solve(F);
+    std::vector<Vec3> poly(degree + 1);
+    for (int k = 0; k <= degree; ++k) poly[k] = c.row(k).transpose();
+    double worst = 0;
+    for (size_t i = 0; i < check.size(); ++i) {
+      Vec3 v = Vec3::Zero();
+      for (int k = degree; k >= 0; --k) v = v * (check[i] / f.l) + poly[k];
+      worst = std::max(worst, (v - at_check[i].q * f.Density(check[i])).norm());
+    }
+    if (worst < *error) {
+      *error = worst;
+      best = poly;
+    }
+  }
+  return best;
+}
+
 // Joint errors at or below this (rad, or / L) on the last two meshes are rounding: exact.
 constexpr double kExactFloor = 1e-11;
 
@@ -429,6 +465,18 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     res.joint_coordinates.push_back(Ambient(p0.joint(k), m.xi[k]));
   const double L = scene.TotalLength();
   const int nb = static_cast<int>(scene.beams.size());
+  {
+    double worst = 0, largest = 0;
+    for (int b = 0; b < nb; ++b) {
+      double e = 0;
+      res.density_polynomials.push_back(FitDensity(m.beams[b], m.starts[b], &e));
+      worst = std::max(worst, e);
+      for (int i = 0; i <= 20; ++i)
+        largest = std::max(largest, m.beams[b].Density(m.beams[b].l * i / 20).norm());
+    }
+    res.density_fit_error = largest > 0 ? worst / largest : worst;
+    res.tip_force_W = m.tip_force_W;
+  }
   // Solves the manufactured problem on N elements per beam: the report, the nodal frames and
   // the joints' ambient coordinates; `exact` gets the manufactured frames at the nodes.
   struct Solved {
@@ -533,6 +581,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
       }
     }
     res.levels.push_back(lv);
+    res.exact_nodes = sv.exact;
   }
   const size_t n = res.levels.size();
   bool converged = true;

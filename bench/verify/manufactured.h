@@ -74,6 +74,16 @@ struct VerifyResult {
   // The manufactured joint coordinates (ambient, per joint), for reports.
   std::vector<std::vector<double>> joint_coordinates;
   std::string message;  // what went wrong in the solves ("a solve did not converge"), or empty
+  // The manufactured frames at the nodes of the finest mesh (per beam, nodes 0..N).
+  std::vector<std::vector<NodeFrame>> exact_nodes;
+  // The manufactured loads as scene loads (what `--write-scene` writes, manufactured_scene.h):
+  // per beam the world-frame density f_W(s) = R(s) f(s) fitted by a polynomial in s / l
+  // (coefficients of (s/l)^0, (s/l)^1, ...; least squares at Chebyshev points, the degree from
+  // 6 to 14 whose largest residual is least), that residual relative to max |f_W| over the
+  // chain, and the tip force on the last beam.
+  std::vector<std::vector<Vec3>> density_polynomials;
+  double density_fit_error = 0;
+  Vec3 tip_force_W = Vec3::Zero();
 };
 
 // Throws InputError (naming the scene file) for what verify cannot manufacture: a support other

@@ -3,7 +3,8 @@
 // kinematics, at order 2 and at order 4 extrapolated, with the default solver; a first-order
 // lumping (the test switch VerifyOptions::wrong_lumping) is reported as order 1, not passed;
 // what cannot be manufactured is refused naming file, line and key; the command line's exit
-// codes and the JSON keys of the contract. The three-beam chains with every joint type and every
+// codes and the JSON keys of the contract; --write-scene's file reproduces the manufactured
+// problem. The three-beam chains with every joint type and every
 // solver are in tests/models/joints/every_joint_type_test.cc.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/verify/manufactured.h"
+#include "bench/verify/manufactured_scene.h"
 #include "models/scene/scene_error.h"
 #include "models/scene/scene_reader.h"
 #include "tests/support/shell.h"
@@ -54,6 +56,61 @@ TEST(Verify, AWrongLumpingIsReportedAsOrderOne) {
   EXPECT_NEAR(r.order_position, 1.0, 0.2);
   std::printf("wrong lumping: orders position %.3f, rotation %.3f\n", r.order_position,
               r.order_rotation);
+}
+
+// --write-scene: the manufactured problem on the finest mesh, as a scene file; solving that file
+// (through the scene reader, the polynomial loads and their lumping) gives the state verify
+// solved: the same largest position and rotation errors against the manufactured state.
+TEST(Verify, TheWrittenSceneReproducesTheManufacturedProblem) {
+  for (const char* name : {"two_link_pivot.yaml", "ball_chain.yaml", "cylindrical.yaml"}) {
+    SCOPED_TRACE(name);
+    const Scene scene = ReadSceneFile(std::string(JB_SOURCE_DIR "/data/scenes/") + name);
+    VerifyOptions o;
+    o.elements = {8, 16};
+    const std::unique_ptr<Solver> solver = MakeSolver("newton-rtr");
+    SolverOptions so;
+    so.tolerance = 1e-12;
+    const VerifyResult r = Verify(scene, *solver, so, o);
+    ASSERT_TRUE(r.passed) << r.message;
+    EXPECT_LT(r.density_fit_error, 1e-11);
+    const std::string out = ::testing::TempDir() + "jb_manufactured_" + name;
+    WriteManufacturedScene(scene, r, 16, out);
+    const Scene written = ReadSceneFile(out);
+    EXPECT_EQ(written.name, scene.name + "-manufactured");
+    const Problem p(written);
+    VecX x = p.x_ref();
+    ASSERT_TRUE(solver->Solve(p, so, &x).converged());
+    const auto frames = NodeFrames(p, x);
+    double position = 0, rotation = 0;
+    for (size_t b = 0; b < frames.size(); ++b) {
+      ASSERT_EQ(frames[b].size(), 17u);
+      for (size_t n = 0; n < frames[b].size(); ++n) {
+        position = std::max(
+            position, (frames[b][n].r_W - r.exact_nodes[b][n].r_W).norm() / scene.TotalLength());
+        rotation = std::max(rotation, frames[b][n].q.angularDistance(r.exact_nodes[b][n].q));
+      }
+    }
+    const VerifyLevel& finest = r.levels.back();
+    EXPECT_NEAR(position, finest.position_error, 1e-8 * finest.position_error);
+    EXPECT_NEAR(rotation, finest.rotation_error, 1e-8 * finest.rotation_error);
+  }
+  // The command line: verify writes it, solve reads it.
+  const std::string out = ::testing::TempDir() + "jb_manufactured_cli.yaml";
+  const std::string bin = JB_BINARY;
+  const auto [v, v_status] = testing::Shell(bin +
+                                            " verify " JB_SOURCE_DIR
+                                            "/data/scenes/cylindrical.yaml --elements 4,8 "
+                                            "--write-scene " +
+                                            out);
+  EXPECT_EQ(v_status, 0) << v;
+  EXPECT_NE(v.find("manufactured problem on 8 elements per beam"), std::string::npos) << v;
+  const auto [s, s_status] = testing::Shell(bin + " solve " + out + " --solver newton-rtr");
+  EXPECT_EQ(s_status, 0) << s;
+  const auto [bad, bad_status] =
+      testing::Shell(bin + " verify " JB_SOURCE_DIR
+                           "/data/scenes/cylindrical.yaml --elements 4,8 "
+                           "--write-scene /nonexistent-dir/x.yaml");
+  EXPECT_EQ(bad_status, 2) << bad;
 }
 
 TEST(Verify, RefusesWhatItCannotManufacture) {
