@@ -23,6 +23,7 @@
 #include "bench/harness/solution_json.h"
 #include "bench/harness/summary.h"
 #include "bench/harness/vtk_output.h"
+#include "bench/verify/manufactured.h"
 #include "models/scene/scene_reader.h"
 #include "solvers/analyses/extrapolation.h"
 
@@ -82,6 +83,19 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
     if (!ss.kinematics.empty()) c->set_kinematics(kin);
     return ss.extrapolate ? c->RunExtrapolated(*solver, o, spec.elements)
                           : c->Run(*solver, o, spec.elements);
+  }
+  if (spec.verify) {  // one mesh of `verify`: the manufactured problem of the scene at N
+    Scene scene = ReadSceneFile(spec.case_name.substr(std::string(kVerifyPrefix).size()));
+    if (!ss.kinematics.empty()) scene.kinematics = kin;
+    VerifyOptions vo;
+    vo.elements = {spec.elements};
+    vo.extrapolate = ss.extrapolate;
+    const VerifyResult r = Verify(scene, *solver, o, vo);
+    CaseOutcome out;
+    out.report = r.levels.at(0).report;  // with extrapolate: the finer solve's
+    out.applicable = out.report.status != SolverStatus::kInvalidInput;
+    out.error = r.levels[0].position_error;
+    return out;
   }
   Scene scene = ReadSceneFile(spec.case_name);
   if (!ss.kinematics.empty()) scene.kinematics = kin;

@@ -13,9 +13,9 @@ namespace {
 
 using namespace yaml;
 
-const Keys kSuiteKeys = {"name",        "cases",           "scenes",      "solvers",
-                         "meshes",      "tolerances",      "repetitions", "warmup",
-                         "max_seconds", "scene_reference", "plugins"};
+const Keys kSuiteKeys = {"name",   "cases",       "scenes",          "solvers",
+                         "verify", "meshes",      "tolerances",      "repetitions",
+                         "warmup", "max_seconds", "scene_reference", "plugins"};
 // A solver entry's own keys; the rest are the options of the registered solvers in a suite's
 // scope (DeclaredOptions(kSuiteScope): max_iterations, max_seconds and the solvers' own).
 const Keys kSolverEntryKeys = {"name", "label", "max_elements", "extrapolate", "kinematics"};
@@ -86,16 +86,19 @@ Suite ReadSuite(const YAML::Node& root, const std::string& file) {
   s.plugins = LoadPlugins(top);  // first: the solver entries may name theirs
   s.name = NonEmptyString(top.Required("name", "a suite name"), "a suite name");
   if (auto f = top.Optional("cases")) s.cases = ReadCases(*f);
-  if (auto f = top.Optional("scenes"))
-    for (const Field& item : Items(*f, "a list of scene files")) {
-      std::filesystem::path path = NonEmptyString(item, "a scene file path");
-      if (path.is_relative() && std::filesystem::exists(std::filesystem::path(file).parent_path()))
-        path = std::filesystem::path(file).parent_path() / path;  // relative to the suite file
-      s.scenes.push_back(path.lexically_normal().string());
-      // The scene's own plug-ins, now: the runs read it on worker threads, which must not
-      // register anything.
-      LoadScenePlugins(s.scenes.back());
-    }
+  for (const char* key : {"scenes", "verify"})
+    if (auto f = top.Optional(key))
+      for (const Field& item : Items(*f, "a list of scene files")) {
+        std::filesystem::path path = NonEmptyString(item, "a scene file path");
+        if (path.is_relative() &&
+            std::filesystem::exists(std::filesystem::path(file).parent_path()))
+          path = std::filesystem::path(file).parent_path() / path;  // relative to the suite file
+        std::vector<std::string>& list = std::string(key) == "scenes" ? s.scenes : s.verify;
+        list.push_back(path.lexically_normal().string());
+        // The scene's own plug-ins, now: the runs read it on worker threads, which must not
+        // register anything.
+        LoadScenePlugins(list.back());
+      }
   if (auto f = top.Optional("scene_reference")) {
     s.scene_reference = OneOf(*f, {"none", "shooting"});
     if (s.scene_reference == "none") s.scene_reference.clear();
@@ -120,8 +123,9 @@ Suite ReadSuite(const YAML::Node& root, const std::string& file) {
     s.tolerances.push_back(Positive(item, "a tolerance"));
   if (auto f = top.Optional("repetitions")) s.repetitions = PositiveInteger(*f, "a count");
   if (auto f = top.Optional("warmup")) s.warmup = Bool(*f);
-  if (s.cases.empty() && s.scenes.empty())
-    throw InputError(file, rf.line, "cases", "the suite has no case and no scene, expected one");
+  if (s.cases.empty() && s.scenes.empty() && s.verify.empty())
+    throw InputError(file, rf.line, "cases",
+                     "the suite has no case, no scene and no verify entry, expected one");
   return s;
 }
 
@@ -182,18 +186,20 @@ Suite QuickSuite() {
 
 std::vector<RunSpec> ExpandSuite(const Suite& suite) {
   std::vector<RunSpec> runs;
-  auto add = [&](const std::string& name, bool scene, int max_case_elements) {
+  auto add = [&](const std::string& name, bool scene, int max_case_elements, bool verify) {
     for (size_t si = 0; si < suite.solvers.size(); ++si)
       for (int n : suite.meshes) {
         if (n > suite.solvers[si].max_elements || n > max_case_elements) continue;
         for (double tol : suite.tolerances) {
-          RunSpec r{static_cast<int>(runs.size()), name, scene, static_cast<int>(si), n, tol};
+          RunSpec r{
+              static_cast<int>(runs.size()), name, scene, static_cast<int>(si), n, tol, verify};
           runs.push_back(r);
         }
       }
   };
-  for (const auto& c : suite.cases) add(c, false, MakeCase(c)->MaxElements());
-  for (const auto& sc : suite.scenes) add(sc, true, 1 << 30);
+  for (const auto& c : suite.cases) add(c, false, MakeCase(c)->MaxElements(), false);
+  for (const auto& sc : suite.scenes) add(sc, true, 1 << 30, false);
+  for (const auto& sc : suite.verify) add(kVerifyPrefix + sc, true, 1 << 30, true);
   return runs;
 }
 
@@ -227,6 +233,7 @@ nlohmann::json Suite::ToJson() const {
           {"file", file},
           {"cases", cases},
           {"scenes", scenes},
+          {"verify", verify},
           {"solvers", solvers_json},
           {"meshes", meshes},
           {"tolerances", tolerances},

@@ -8,6 +8,10 @@
 //   cases: all | [case names]          (see `jointbench cases`)
 //   scenes: [scene files]              (optional; paths relative to the suite file's folder)
 //   scene_reference: none | shooting   (scenes' error: nan, or the tip against shooting)
+//   verify: [scene files]              (optional; each verified by its manufactured solution,
+//                                       bench/verify/manufactured.h: rows with case
+//                                       "verify:PATH", error the largest nodal position error
+//                                       / L at N, so that the summary fits their order)
 //   solvers: [NAME | {name, label, max_elements, extrapolate, kinematics, OPTION: VALUE...}]
 //                                       (all when omitted)
 //   An entry's options are those its solver declares (`jointbench solvers`: trust_region,
@@ -47,6 +51,7 @@ struct Suite {
   std::vector<std::string> plugins;  // `plugins:`, resolved, loaded when the suite was read
   std::vector<std::string> cases;
   std::vector<std::string> scenes;
+  std::vector<std::string> verify;  // scene files, verified (rows "verify:PATH")
   std::vector<SuiteSolver> solvers;
   std::vector<int> meshes;
   std::vector<double> tolerances;
@@ -76,7 +81,9 @@ struct RunSpec {
   int solver = 0;  // into Suite::solvers
   int elements = 0;
   double tolerance = 0;
+  bool verify = false;  // case_name is "verify:" + a scene path (kVerifyPrefix)
 };
+inline constexpr const char* kVerifyPrefix = "verify:";
 std::vector<RunSpec> ExpandSuite(const Suite& suite);
 
 }  // namespace jb

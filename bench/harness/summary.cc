@@ -11,6 +11,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/harness/merge.h"
+#include "bench/harness/suite.h"
 
 namespace jb {
 namespace {
@@ -117,6 +118,9 @@ Summary Summarize(std::vector<RunRow> rows) {
     CaseSummary cs;
     cs.case_name = c;
     if (const auto the_case = MakeCase(c)) cs.expected_order = the_case->ExpectedOrder();
+    // A verify entry's rows (bench/harness/suite.h): the discretisation's order. The method's
+    // extrapolation is in its label; the expected order is the plain rows' (2).
+    if (c.rfind(kVerifyPrefix, 0) == 0) cs.expected_order = 2;
     for (const std::string& m : s.methods) {
       const auto it = std::find_if(rows.begin(), rows.end(), [&](const RunRow& r) {
         return r.case_name == c && r.solver == m;

@@ -13,8 +13,11 @@
 #include "bench/harness/build_info.h"
 #include "bench/harness/merge.h"
 #include "bench/harness/run_record.h"
+#include "bench/harness/suite.h"
 #include "bench/harness/summary.h"
+#include "bench/verify/manufactured.h"
 #include "models/scene/scene_error.h"
+#include "models/scene/scene_reader.h"
 
 namespace jb {
 namespace {
@@ -228,6 +231,42 @@ TEST(Suite, ExpansionIsDeterministicAndHonoursMeshCaps) {
   for (size_t i = 0; i < runs.size(); ++i) {
     EXPECT_EQ(runs[i].index, int(i));
     EXPECT_EQ(runs[i].elements, 8);
+  }
+}
+
+// A suite's `verify` entry: one row per (scene, solver, N, tolerance), the error that of the
+// manufactured solution at N (bench/verify/manufactured.h, the same number `jointbench verify`
+// prints for that mesh), and the summary fits its order: 2 for the plain rows, 4 extrapolated.
+TEST(Runner, VerifyEntriesGiveRowsAndOrdersInTheSummary) {
+  const std::string scene = JB_SOURCE_DIR "/data/scenes/two_link_pivot.yaml";
+  const Suite suite = ReadSuiteString("name: v\nverify: [" + scene +
+                                          "]\nsolvers: [newton-rtr, {name: newton-rtr, "
+                                          "extrapolate: true}]\nmeshes: [8, 16, 32]\n"
+                                          "tolerances: [1.0e-12]\n",
+                                      "v.yaml");
+  RunnerOptions o;
+  o.out_dir = TempDir("verify");
+  const RunnerResult r = RunSuite(suite, o);
+  ASSERT_EQ(r.rows.size(), 6u);
+  VerifyOptions vo;
+  vo.elements = {16};
+  SolverOptions so;
+  so.tolerance = 1e-12;
+  const VerifyResult direct = Verify(ReadSceneFile(scene), *MakeSolver("newton-rtr"), so, vo);
+  for (const RunRow& row : r.rows) {
+    EXPECT_EQ(row.case_name, std::string(kVerifyPrefix) + scene);
+    EXPECT_EQ(row.status, "converged") << row.Key();
+    if (row.elements == 16 && !row.extrapolate)
+      EXPECT_EQ(row.error, direct.levels[0].position_error);
+  }
+  const Summary sm = Summarize(r.rows);
+  ASSERT_EQ(sm.cases.size(), 1u);
+  EXPECT_EQ(sm.cases[0].expected_order, 2.0);
+  ASSERT_EQ(sm.cases[0].methods.size(), 2u);
+  for (const MethodSummary& m : sm.cases[0].methods) {
+    SCOPED_TRACE(m.method);
+    ASSERT_EQ(m.order.status, OrderEstimate::Status::kFitted);
+    EXPECT_NEAR(m.order.order, m.extrapolate ? 4.0 : 2.0, m.extrapolate ? 0.3 : 0.05);
   }
 }
 
