@@ -132,8 +132,7 @@ install(TARGETS jointbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The figure scripts and the reference data, in share/jointbench/{paper,data}: the installed
 # library finds them relative to itself (bench/harness/data_files.h), not in the source tree.
 set(JB_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/jointbench)
-file(RELATIVE_PATH JB_LIB_TO_DATA ${CMAKE_INSTALL_FULL_LIBDIR}
-     ${CMAKE_INSTALL_PREFIX}/${JB_DATA_INSTALL_DIR})
+file(RELATIVE_PATH JB_LIB_TO_DATA ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/jointbench)
 target_compile_definitions(jointbench_lib PRIVATE JB_LIB_TO_DATA="${JB_LIB_TO_DATA}")
 install(DIRECTORY paper/ DESTINATION ${JB_DATA_INSTALL_DIR}/paper
         FILES_MATCHING PATTERN "*.py" PATTERN "*.tex" PATTERN "README.md"

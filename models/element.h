@@ -17,7 +17,9 @@ namespace jb {
 
 // Data of one element, fixed at assembly. `n_W` is the internal force of the element, known a
 // priori for an open chain under dead loads: the sum of the dead forces applied downstream
-// (n' + f = 0 of (7) with (10)). `M_W` is the sum of the conservative end moments downstream.
+// (n' + f = 0 of (7) with (10)). `M_W` is the sum of the conservative moments downstream: at the
+// nodes after the element on its beam (tip moments, distributed moments' lumped shares) and on
+// every later beam.
 struct ElementData {
   double h = 0;             // element length, L
   Vec3 C = Vec3::Zero();    // diag(GA1, GA2, EA), F

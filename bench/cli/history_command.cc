@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // `jointbench history add RESULTS_DIR... [--db FILE]` stores results folders in the history
 // database (bench/history/history_db.h); `jointbench history report OUT.html [--db FILE]
-// [--fail-on-regression]` writes its static page (history_report.h). Both exit 0, or 2 on bad
-// input (a folder without runs.csv or run.json, a malformed row, a file that is not a history,
-// an output that cannot be written): nothing is stored then. report exits 1 with
+// [--fail-on-regression]` writes its static page (history_report.h), reading the database only.
+// Both exit 0, or 2 on bad input (a folder without runs.csv or run.json, a malformed row, a
+// folder already stored, a file that is not a history, an output that cannot be written):
+// `add` stores all of its folders or none. report exits 1 with
 // --fail-on-regression when a regression is flagged.
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -28,10 +29,10 @@ struct HistoryArgs {
 int RunAdd(const HistoryArgs& a) {
   try {
     HistoryDb db(a.db);
-    for (const std::string& dir : a.dirs) {
-      const long id = db.AddResults(dir);
-      std::cout << "history: " << dir << " stored as run " << id << " in " << a.db << "\n";
-    }
+    const std::vector<long> ids = db.AddResults(a.dirs);  // all or nothing
+    for (size_t i = 0; i < ids.size(); ++i)
+      std::cout << "history: " << a.dirs[i] << " stored as run " << ids[i] << " in " << a.db
+                << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "jointbench history add: " << e.what() << "\n";
@@ -41,9 +42,7 @@ int RunAdd(const HistoryArgs& a) {
 
 int RunReport(const HistoryArgs& a) {
   try {
-    if (!std::filesystem::exists(a.db))
-      throw std::runtime_error(a.db + ": no such history (store runs with `history add` first)");
-    const History h = BuildHistory(HistoryDb(a.db).Runs());
+    const History h = BuildHistory(HistoryDb(a.db, HistoryDb::Mode::kReadOnly).Runs());
     const std::filesystem::path parent = std::filesystem::path(a.out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
     WriteFileAtomically(a.out, HistoryHtml(h, a.db));

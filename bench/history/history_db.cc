@@ -148,12 +148,15 @@ RunIdentity IdentityOf(const nlohmann::json& record) {
 
 const char* HistorySchemaV1Sql() { return kSchemaV1; }
 
-HistoryDb::HistoryDb(const std::string& path) : path_(path) {
+HistoryDb::HistoryDb(const std::string& path, Mode mode) : path_(path) {
   namespace fs = std::filesystem;
+  const bool read_only = mode == Mode::kReadOnly;
+  if (read_only && !fs::exists(path))
+    throw std::runtime_error(path + ": no such history (store runs with `history add` first)");
   const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
-      SQLITE_OK) {
+  if (!read_only && !parent.empty()) fs::create_directories(parent);
+  const int flags = read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "cannot open";
     sqlite3_close(db_);
     db_ = nullptr;
@@ -162,7 +165,7 @@ HistoryDb::HistoryDb(const std::string& path) : path_(path) {
   try {
     sqlite3_busy_timeout(db_, 10000);  // two CI jobs adding at once wait for each other
     Exec(db_, path_, "PRAGMA foreign_keys = ON");
-    Exec(db_, path_, "BEGIN IMMEDIATE");
+    if (!read_only) Exec(db_, path_, "BEGIN IMMEDIATE");
     int version = UserVersion(db_, path_);
     if (version == 0 && HasTables(db_, path_))
       throw std::runtime_error(path + ": not a jointbench history (tables without a version)");
@@ -170,14 +173,22 @@ HistoryDb::HistoryDb(const std::string& path) : path_(path) {
       throw std::runtime_error(path + ": history schema version " + std::to_string(version) +
                                ", newer than this binary's " +
                                std::to_string(kHistorySchemaVersion));
-    if (version == 0) {
-      Exec(db_, path_, kSchemaV1);
-      version = 1;
+    if (read_only && version == 0)
+      throw std::runtime_error(path + ": an empty file, not a jointbench history");
+    if (!read_only) {
+      if (version == 0) {
+        Exec(db_, path_, kSchemaV1);
+        version = 1;
+      }
+      if (version == 1) {
+        Exec(db_, path_, kMigrateV1ToV2);
+        version = 2;
+      }
+      Exec(db_, path_, "COMMIT");
     }
-    if (version == 1) Exec(db_, path_, kMigrateV1ToV2);
-    Exec(db_, path_, "COMMIT");
+    version_ = version;
   } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    if (!read_only) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     sqlite3_close(db_);
     db_ = nullptr;
     throw;
@@ -188,62 +199,90 @@ HistoryDb::~HistoryDb() { sqlite3_close(db_); }
 
 int HistoryDb::SchemaVersion() const { return UserVersion(db_, path_); }
 
-long HistoryDb::AddResults(const std::string& dir) {
+std::vector<long> HistoryDb::AddResults(const std::vector<std::string>& dirs) {
   namespace fs = std::filesystem;
-  const std::string csv = (fs::path(dir) / "runs.csv").string();
-  const std::string record_path = (fs::path(dir) / "run.json").string();
-  if (!fs::exists(csv)) throw std::runtime_error(csv + ": missing (not a results folder)");
-  const std::vector<RunRow> rows = ReadRunsCsv(csv);  // names the file and line of a bad row
-  const RunIdentity id = IdentityOf(ReadRunJson(record_path));
-
+  struct Folder {
+    std::string source;
+    std::vector<RunRow> rows;
+    RunIdentity id;
+  };
+  std::vector<Folder> folders;
+  for (const std::string& dir : dirs) {  // every folder read first: a bad one stores nothing
+    const std::string csv = (fs::path(dir) / "runs.csv").string();
+    if (!fs::exists(csv)) throw std::runtime_error(csv + ": missing (not a results folder)");
+    Folder f;
+    f.source = fs::absolute(dir).lexically_normal().string();
+    f.rows = ReadRunsCsv(csv);  // names the file and line of a bad row
+    f.id = IdentityOf(ReadRunJson((fs::path(dir) / "run.json").string()));
+    for (const Folder& other : folders)
+      if (other.source == f.source)
+        throw std::runtime_error(dir + ": given twice (stored once per `history add`)");
+    folders.push_back(std::move(f));
+  }
   Exec(db_, path_, "BEGIN IMMEDIATE");
   try {
+    Statement seen(db_, path_, "SELECT id FROM runs WHERE source = ? AND date = ?");
+    for (const Folder& f : folders) {
+      seen.Bind(1, f.source);
+      seen.Bind(2, f.id.date);
+      if (seen.Step())
+        throw std::runtime_error(f.source + ": already stored as run " +
+                                 std::to_string(seen.Int(0)) + " (the same run date, " + f.id.date +
+                                 ")");
+      seen.Reset();
+    }
     Statement run(db_, path_,
                   "INSERT INTO runs(added, source, suite, rows, version, revision, dirty, "
                   "build_type, compiler, flags, machine, date, provenance) "
                   "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    const nlohmann::json& p = id.provenance;
-    run.Bind(1, NowIso8601());
-    run.Bind(2, fs::absolute(dir).lexically_normal().string());
-    run.Bind(3, id.suite);
-    run.Bind(4, static_cast<long>(rows.size()));
-    run.Bind(5, StringOr(p, "version", "unknown"));
-    run.Bind(6, StringOr(p, "revision", "unknown"));
-    run.Bind(7, p.value("dirty", false));
-    run.Bind(8, StringOr(p, "build_type", "unknown"));
-    run.Bind(9, StringOr(p, "compiler", "unknown"));
-    run.Bind(10, StringOr(p, "flags", "unknown"));
-    run.Bind(11, StringOr(p, "machine", "unknown"));
-    run.Bind(12, id.date);
-    run.Bind(13, p.dump());
-    run.Step();
-    const long run_id = static_cast<long>(sqlite3_last_insert_rowid(db_));
     Statement row(db_, path_,
                   "INSERT INTO results(run_id, case_name, method, elements, tolerance, status, "
                   "iterations, error, wall_seconds, extrapolate, run_index, wall_seconds_min, "
                   "wall_seconds_max, repetitions, jobs) "
                   "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const RunRow& r : rows) {
-      row.Bind(1, run_id);
-      row.Bind(2, r.case_name);
-      row.Bind(3, r.solver);
-      row.Bind(4, r.elements);
-      row.Bind(5, r.tolerance);
-      row.Bind(6, r.status);
-      row.Bind(7, r.iterations);
-      row.Bind(8, r.error);
-      row.Bind(9, r.wall_seconds);
-      row.Bind(10, r.extrapolate);
-      row.Bind(11, r.index);
-      row.Bind(12, r.wall_seconds_min);
-      row.Bind(13, r.wall_seconds_max);
-      row.Bind(14, r.repetitions);
-      row.Bind(15, r.jobs);
-      row.Step();
-      row.Reset();
+    std::vector<long> ids;
+    const std::string added = NowIso8601();
+    for (const Folder& f : folders) {
+      const nlohmann::json& p = f.id.provenance;
+      run.Bind(1, added);
+      run.Bind(2, f.source);
+      run.Bind(3, f.id.suite);
+      run.Bind(4, static_cast<long>(f.rows.size()));
+      run.Bind(5, StringOr(p, "version", "unknown"));
+      run.Bind(6, StringOr(p, "revision", "unknown"));
+      run.Bind(7, p.value("dirty", false));
+      run.Bind(8, StringOr(p, "build_type", "unknown"));
+      run.Bind(9, StringOr(p, "compiler", "unknown"));
+      run.Bind(10, StringOr(p, "flags", "unknown"));
+      run.Bind(11, StringOr(p, "machine", "unknown"));
+      run.Bind(12, f.id.date);
+      run.Bind(13, p.dump());
+      run.Step();
+      run.Reset();
+      const long run_id = static_cast<long>(sqlite3_last_insert_rowid(db_));
+      for (const RunRow& r : f.rows) {
+        row.Bind(1, run_id);
+        row.Bind(2, r.case_name);
+        row.Bind(3, r.solver);
+        row.Bind(4, r.elements);
+        row.Bind(5, r.tolerance);
+        row.Bind(6, r.status);
+        row.Bind(7, r.iterations);
+        row.Bind(8, r.error);
+        row.Bind(9, r.wall_seconds);
+        row.Bind(10, r.extrapolate);
+        row.Bind(11, r.index);
+        row.Bind(12, r.wall_seconds_min);
+        row.Bind(13, r.wall_seconds_max);
+        row.Bind(14, r.repetitions);
+        row.Bind(15, r.jobs);
+        row.Step();
+        row.Reset();
+      }
+      ids.push_back(run_id);
     }
     Exec(db_, path_, "COMMIT");
-    return run_id;
+    return ids;
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
@@ -268,10 +307,15 @@ std::vector<StoredRun> HistoryDb::Runs() const {
     s.provenance = nlohmann::json::parse(r.Text(8), nullptr, /*allow_exceptions=*/false);
     runs.push_back(std::move(s));
   }
+  // A version-1 file (read-only, unmigrated) has no spread columns: NULL in their place.
   Statement q(db_, path_,
-              "SELECT case_name, method, elements, tolerance, status, iterations, error, "
-              "wall_seconds, extrapolate, run_index, wall_seconds_min, wall_seconds_max, "
-              "repetitions, jobs FROM results WHERE run_id = ? ORDER BY rowid");
+              version_ >= 2
+                  ? "SELECT case_name, method, elements, tolerance, status, iterations, error, "
+                    "wall_seconds, extrapolate, run_index, wall_seconds_min, wall_seconds_max, "
+                    "repetitions, jobs FROM results WHERE run_id = ? ORDER BY rowid"
+                  : "SELECT case_name, method, elements, tolerance, status, iterations, error, "
+                    "wall_seconds, extrapolate, run_index, NULL, NULL, NULL, NULL FROM results "
+                    "WHERE run_id = ? ORDER BY rowid");
   for (StoredRun& s : runs) {
     q.Bind(1, s.id);
     while (q.Step()) {

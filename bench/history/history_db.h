@@ -20,10 +20,10 @@
 //     their spread, the noise band of the history report. An error that is not a number is
 //     stored as NULL and read back as NaN.
 // Versions: 1, the first layout, stored the median alone (no wall_seconds_min,
-// wall_seconds_max, repetitions, jobs); 2 adds them. Opening a version-1 file migrates it in one
-// transaction: the columns are added, NULL in the old rows (read back as min = max = median,
-// repetitions = 1, jobs = 1: no noise band is known for them). A file of a newer version than this
-// binary's is refused.
+// wall_seconds_max, repetitions, jobs); 2 adds them. Opening a version-1 file for writing migrates
+// it in one transaction: the columns are added, NULL in the old rows (read back as min = max =
+// median, repetitions = 1, jobs = 1: no noise band is known for them); read-only, it is read as it
+// is, with the same values. A file of a newer version than this binary's is refused.
 #pragma once
 
 #include <memory>
@@ -55,10 +55,13 @@ struct StoredRun {
 
 class HistoryDb {
  public:
-  // Opens (creating it and its folder when absent) the database at `path`, migrating an older
-  // schema. Throws std::runtime_error naming the file on an SQLite error, a newer schema or a
-  // file that is not a jointbench history.
-  explicit HistoryDb(const std::string& path);
+  enum class Mode { kReadWrite, kReadOnly };
+  // Opens the database at `path`. kReadWrite creates it (and its folder) when absent and
+  // migrates an older schema; kReadOnly (`history report`) writes nothing, takes no write lock
+  // and reads an older schema as it is. Throws std::runtime_error naming the file on an SQLite
+  // error, a missing file (kReadOnly), a newer schema or a file that is not a jointbench
+  // history.
+  explicit HistoryDb(const std::string& path, Mode mode = Mode::kReadWrite);
   ~HistoryDb();
   HistoryDb(const HistoryDb&) = delete;
   HistoryDb& operator=(const HistoryDb&) = delete;
@@ -66,11 +69,13 @@ class HistoryDb {
   // The version of the file's schema after opening (kHistorySchemaVersion).
   int SchemaVersion() const;
 
-  // Stores the results folder `dir` (DIR/runs.csv and DIR/run.json) as one run, in one
-  // transaction; returns its id. Throws (std::runtime_error, or InputError for run.json) naming
-  // the file, and the line, of a missing or malformed runs.csv or run.json; nothing is stored
-  // then.
-  long AddResults(const std::string& dir);
+  // Stores each results folder (DIR/runs.csv and DIR/run.json) as one run, all of them in one
+  // transaction; returns their ids. Every folder is read before anything is stored. Throws
+  // (std::runtime_error, or InputError for run.json) naming the file, and the line, of a
+  // missing or malformed runs.csv or run.json, and for a folder already stored (the same
+  // folder with the same run date: an accidental second `add`); nothing is stored then.
+  std::vector<long> AddResults(const std::vector<std::string>& dirs);
+  long AddResults(const std::string& dir) { return AddResults(std::vector<std::string>{dir})[0]; }
 
   // Every stored run with its rows, in the order they were added.
   std::vector<StoredRun> Runs() const;
@@ -78,6 +83,7 @@ class HistoryDb {
  private:
   std::string path_;
   sqlite3* db_ = nullptr;
+  int version_ = 0;  // the file's schema version
 };
 
 // The version-1 tables and user_version, as SQL (the migration test writes a version-1 file).

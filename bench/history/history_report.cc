@@ -92,13 +92,22 @@ struct Frame {
   }
 };
 
+// A point is drawn when its times can be: finite and positive (a runs.csv edited by hand or
+// cut short could hold a 0 or a NaN, which a logarithmic axis cannot place).
+bool Drawable(const HistoryPoint& p) {
+  const RunRow& r = p.cheapest;
+  return p.reached && std::isfinite(r.wall_seconds) && r.wall_seconds > 0 &&
+         std::isfinite(r.wall_seconds_min) && r.wall_seconds_min > 0 &&
+         std::isfinite(r.wall_seconds_max) && r.wall_seconds_max > 0;
+}
+
 void Chart(const History& h, const CaseHistory& c, std::ostringstream& o) {
   Frame f;
   f.columns = static_cast<int>(c.runs.size());
   double lo = INFINITY, hi = 0;
   for (const LevelSeries& s : c.levels)
     for (const HistoryPoint& p : s.points)
-      if (p.reached && p.cheapest.wall_seconds > 0) {
+      if (Drawable(p)) {
         lo = std::min(lo, std::min(p.cheapest.wall_seconds_min, p.cheapest.wall_seconds));
         hi = std::max(hi, std::max(p.cheapest.wall_seconds_max, p.cheapest.wall_seconds));
       }
@@ -137,14 +146,14 @@ void Chart(const History& h, const CaseHistory& c, std::ostringstream& o) {
     const LevelSeries& s = c.levels[l];
     const char* colour = kLevelColours[l];
     int drawn = 0;
-    for (const HistoryPoint& p : s.points) drawn += p.reached;
+    for (const HistoryPoint& p : s.points) drawn += Drawable(p);
     o << "<g class=\"series\" data-level=\"" << LevelText(s.level) << "\" data-points=\"" << drawn
       << "\">\n";
     // Lines join consecutive runs that both reached the level.
     for (size_t k = 1; k < s.points.size(); ++k) {
       const HistoryPoint& a = s.points[k - 1];
       const HistoryPoint& b = s.points[k];
-      if (!a.reached || !b.reached) continue;
+      if (!Drawable(a) || !Drawable(b)) continue;
       o << "<line x1=\"" << f.X(static_cast<int>(k - 1)) << "\" y1=\""
         << f.Y(a.cheapest.wall_seconds) << "\" x2=\"" << f.X(static_cast<int>(k)) << "\" y2=\""
         << f.Y(b.cheapest.wall_seconds) << "\" stroke=\"" << colour
@@ -160,7 +169,7 @@ void Chart(const History& h, const CaseHistory& c, std::ostringstream& o) {
           << ", reached by the previous run</title>&#x2715;</text>\n";
         continue;
       }
-      if (!p.reached) continue;
+      if (!Drawable(p)) continue;
       const RunRow& r = p.cheapest;
       o << "<line class=\"band\" x1=\"" << x << "\" x2=\"" << x << "\" y1=\""
         << f.Y(r.wall_seconds_min) << "\" y2=\"" << f.Y(r.wall_seconds_max) << "\" stroke=\""
@@ -183,13 +192,27 @@ void Chart(const History& h, const CaseHistory& c, std::ostringstream& o) {
   }
   bool any = false;
   for (const LevelSeries& s : c.levels)
-    for (const HistoryPoint& p : s.points) any = any || p.reached;
+    for (const HistoryPoint& p : s.points) any = any || Drawable(p);
   if (!any)
     o << "<text class=\"unreached\" x=\"" << (f.left + f.width - f.right) / 2 << "\" y=\""
       << (f.top + f.height - f.bottom) / 2 << "\" text-anchor=\"middle\" font-size=\"13\" "
       << "fill=\"#555\">no stored run reached error &#8804; " << LevelText(kAccuracyLevels[0])
       << " on this case</text>\n";
   o << "</svg>\n";
+}
+
+// "SOLVER, N = 16, tolerance 1e-10, run 3 (REV): error 5e-05 against 5e-07".
+std::string RowText(const History& h, const RowRegression& r) {
+  const StoredRun& run = h.runs[r.run];
+  std::ostringstream o;
+  o << Escape(r.now.solver) << ", N = " << r.now.elements << ", tolerance "
+    << Format("%g", r.now.tolerance) << ", run " << run.id << " (" << Escape(ShortRevision(run))
+    << "): ";
+  if (r.lost_convergence)
+    o << "no longer converges (" << Escape(r.now.status) << ")";
+  else
+    o << "error " << Format("%.3e", r.now.error) << " against " << Format("%.3e", r.base.error);
+  return o.str();
 }
 
 void RegressionList(const History& h, std::ostringstream& o) {
@@ -221,17 +244,8 @@ void RegressionList(const History& h, std::ostringstream& o) {
             << ", N = " << prev.cheapest.elements << ")";
         o << "</li>\n";
       }
-    for (const RowRegression& r : c.rows) {
-      const StoredRun& run = h.runs[r.run];
-      o << "<li class=\"accuracy\">" << Escape(c.case_name) << ", " << Escape(r.now.solver)
-        << ", N = " << r.now.elements << ", tolerance " << Format("%g", r.now.tolerance) << ", run "
-        << run.id << " (" << Escape(ShortRevision(run)) << "): ";
-      if (r.lost_convergence)
-        o << "no longer converges (" << Escape(r.now.status) << ")";
-      else
-        o << "error " << Format("%.3e", r.now.error) << " against " << Format("%.3e", r.base.error);
-      o << "</li>\n";
-    }
+    for (const RowRegression& r : c.rows)
+      o << "<li class=\"accuracy\">" << Escape(c.case_name) << ", " << RowText(h, r) << "</li>\n";
   }
   o << "</ul>\n";
 }
@@ -245,7 +259,7 @@ std::string HistoryHtml(const History& h, const std::string& db_path) {
     << "body{font-family:sans-serif;margin:24px;color:#222}"
        "table{border-collapse:collapse;font-size:13px}"
        "td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}"
-       "li.slower,li.lost,li.accuracy{color:#b00}section.case{margin-top:28px}\n"
+       "li.slower,li.lost,li.accuracy,li.row-regression{color:#b00}section.case{margin-top:28px}\n"
     << "</style></head>\n";
   o << "<body data-runs=\"" << h.runs.size() << "\" data-cases=\"" << h.cases.size()
     << "\" data-regressions=\"" << h.Regressions() << "\">\n";
@@ -275,6 +289,12 @@ std::string HistoryHtml(const History& h, const std::string& db_path) {
     o << "<section class=\"case\" id=\"case-" << Escape(c.case_name) << "\"><h2>"
       << Escape(c.case_name) << "</h2>\n";
     Chart(h, c, o);
+    if (!c.rows.empty()) {
+      o << "<ul class=\"case-accuracy\">\n";
+      for (const RowRegression& r : c.rows)
+        o << "<li class=\"row-regression\">" << RowText(h, r) << "</li>\n";
+      o << "</ul>\n";
+    }
     o << "</section>\n";
   }
   o << "</body></html>\n";

@@ -12,8 +12,9 @@
 // The DOM, for tests and scripts: each chart is <svg class="history-chart" data-case=CASE>,
 // each level a <g class="series" data-level="1e-04" data-points=K> (K: points drawn), each
 // point a <circle class="point[ slower| faster]" data-revision=REV data-seconds=T>, each lost
-// level a <text class="lost">; the page's <body> has data-runs, data-cases and
-// data-regressions.
+// level a <text class="lost">, each accuracy regression of a case's rows an <li
+// class="row-regression"> under its chart (and an <li class="accuracy"> in the list at the top);
+// the page's <body> has data-runs, data-cases and data-regressions.
 #pragma once
 
 #include <string>

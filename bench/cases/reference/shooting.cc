@@ -119,6 +119,7 @@ struct BeamOde {
   Vec3 u0_mat;                 // reference curvature, material
   Vec3 f_W;                    // distributed dead force per unit length: its mean over the beam
   std::vector<Vec3> f_poly_W;  // the density's coefficients of (s / length)^k; empty: f_W
+  double f_bound = 0;  // sum_k |c_k| / (k + 1) >= mean |f|: the density's scale (a mean can be 0)
   Vec3 ForceAt(double s) const {
     if (f_poly_W.empty()) return f_W;
     Vec3 f = Vec3::Zero();
@@ -308,6 +309,7 @@ bool PrepareBeams(const Scene& scene, double lambda, Chain* chain, std::string* 
       for (size_t k = 0; k < c.size(); ++k) {
         beam.f_poly_W[k] += lambda * c[k];
         beam.f_W += lambda * c[k] / static_cast<double>(k + 1);  // the mean of (s/l)^k is 1/(k+1)
+        beam.f_bound += std::abs(lambda) * c[k].norm() / static_cast<double>(k + 1);
       }
     }
   }
@@ -393,7 +395,7 @@ void SetScales(const Scene& scene, Chain* chain) {
   double S = 0;
   for (size_t k = 0; k < chain->beams.size(); ++k) {
     S += chain->tip_force_W[k].norm() + chain->tip_moment_W[k].norm() / chain->L +
-         chain->beams[k].f_W.norm() * chain->beams[k].length;
+         chain->beams[k].f_bound * chain->beams[k].length;
   }
   chain->S = S > 0 ? S : 1.0;
 }
@@ -723,7 +725,7 @@ Vec3 DeterminateBaseMoment(const Chain& chain) {
     const double h = beam.length / kGuessSubsteps;
     for (int i = 0; i < kGuessSubsteps; ++i) {
       const Vec3 dr = h * (R * ExpSO3((i + 0.5) * h * beam.u0_mat)).col(2);
-      m0 += (r + 0.5 * dr).cross(beam.f_W) * h;
+      m0 += (r + 0.5 * dr).cross(beam.ForceAt((i + 0.5) * h)) * h;
       r += dr;
     }
     R = R * ExpSO3(beam.length * beam.u0_mat);

@@ -153,6 +153,69 @@ TEST(HistoryDb, RefusesANewerSchemaAndForeignFiles) {
   EXPECT_THROW(HistoryDb db(foreign), std::runtime_error);
 }
 
+// An insert that fails inside the transaction (a trigger refuses one row of the second folder)
+// leaves nothing of either folder; a folder stored again, or given twice, is refused.
+TEST(HistoryDb, AFailedAddRollsBackEveryFolder) {
+  const std::string db_path = DbPath();
+  HistoryDb db(db_path);
+  const std::string a = ResultsFolder("a", {Timed("c", 8, 0, 1e-3, 1, 1, 1)}, "r1", "d1");
+  const std::string b = ResultsFolder(
+      "b", {Timed("c", 8, 0, 1e-3, 1, 1, 1), Timed("poison", 8, 1, 1e-3, 1, 1, 1)}, "r2", "d2");
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(db_path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw,
+                           "CREATE TRIGGER refuse BEFORE INSERT ON results WHEN "
+                           "NEW.case_name = 'poison' BEGIN SELECT RAISE(ABORT, 'refused'); END;",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  EXPECT_THROW(db.AddResults(std::vector<std::string>{a, b}), std::runtime_error);
+  EXPECT_TRUE(db.Runs().empty());  // folder a's run and rows were rolled back too
+  EXPECT_EQ(db.AddResults(a), 1);
+  try {
+    db.AddResults(a);
+    FAIL() << "the same folder was stored twice";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("already stored as run 1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(db.AddResults(std::vector<std::string>{b, b}), std::runtime_error);
+  EXPECT_EQ(db.Runs().size(), 1u);
+}
+
+// `history report` reads without writing: a read-only file of the current version, and a
+// version-1 file left as it is (its rows read with no spread).
+TEST(HistoryDb, ReadOnlyOpensNeitherWriteNorMigrate) {
+  const std::string db_path = DbPath();
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(db_path.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, HistorySchemaV1Sql(), nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw,
+                         "INSERT INTO runs(id, added, source, rows, date, provenance) VALUES(1, "
+                         "'t', '/old', 1, 'd', '{}'); INSERT INTO results(run_id, case_name, "
+                         "method, elements, tolerance, status, error, wall_seconds) VALUES(1, "
+                         "'c', 'm', 8, 1e-10, 'converged', 1e-5, 0.5);",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  std::filesystem::permissions(db_path, std::filesystem::perms::owner_read,
+                               std::filesystem::perm_options::replace);
+  {
+    HistoryDb db(db_path, HistoryDb::Mode::kReadOnly);
+    EXPECT_EQ(db.SchemaVersion(), 1);
+    const std::vector<StoredRun> runs = db.Runs();
+    ASSERT_EQ(runs.size(), 1u);
+    ASSERT_EQ(runs[0].rows.size(), 1u);
+    EXPECT_EQ(runs[0].rows[0].wall_seconds_max, 0.5);
+    EXPECT_EQ(runs[0].rows[0].repetitions, 1);
+  }
+  std::filesystem::permissions(db_path, std::filesystem::perms::owner_all,
+                               std::filesystem::perm_options::replace);
+  EXPECT_EQ(HistoryDb(db_path, HistoryDb::Mode::kReadOnly).SchemaVersion(), 1);  // unmigrated
+  EXPECT_THROW(HistoryDb(DbPath() + ".absent", HistoryDb::Mode::kReadOnly), std::runtime_error);
+}
+
 TEST(HistoryDb, ABadFolderStoresNothing) {
   const std::string db_path = DbPath();
   HistoryDb db(db_path);
@@ -233,8 +296,9 @@ TEST(HistorySeries, FlagsTimesOutsideTheNoiseBandLostLevelsAndGrownErrors) {
   EXPECT_EQ(count("class=\"point slower\""), 1);
   EXPECT_EQ(count("class=\"point faster\""), 1);
   EXPECT_EQ(count("<text class=\"lost\""), 1);
-  EXPECT_EQ(count("<li class=\"accuracy\""), 1);
-  EXPECT_EQ(count("(src|href)=|<link"), 0);  // nothing fetched: no CDN, no network
+  EXPECT_EQ(count("<li class=\"accuracy\""), 1);        // listed at the top
+  EXPECT_EQ(count("<li class=\"row-regression\""), 1);  // and under the case's chart
+  EXPECT_EQ(count("(src|href)=|<link"), 0);             // nothing fetched: no CDN, no network
   EXPECT_EQ(html.find("<script"), std::string::npos);
 }
 
