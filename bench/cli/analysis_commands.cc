@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `jointbench critical SCENE [--elements N] [--json OUT]` and
-// `jointbench path SCENE --to LAMBDA --steps K [--csv OUT] [--imperfection EPS]`.
+// `jointbench path SCENE --to LAMBDA --steps K [--csv OUT] [--imperfection EPS]` (with --csv OUT,
+// the metadata OUT.json beside it).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -94,12 +95,27 @@ int RunPath(const PathArgs& a) {
           std::cerr << "step " << p.step << "/" << a.path.steps << "  lambda " << p.lambda << "  "
                     << ToString(p.report.status) << "\n";
         });
+    const bool complete =
+        !path.empty() && path.back().report.converged() && int(path.size()) == a.path.steps;
     if (file) {
       file->close();
       std::filesystem::rename(partial, a.csv_path);
+      // OUT.json: what the rows of OUT are and which binary computed them.
+      WriteJsonFile(a.csv_path + ".json",
+                    {{"format_version", 1},
+                     {"scene", scene.name},
+                     {"file", scene.file},
+                     {"solver", c.name},
+                     {"to", a.path.lambda_end},
+                     {"steps", a.path.steps},
+                     {"elements", a.path.elements_override},
+                     {"imperfection", a.path.imperfection},
+                     {"points", path.size()},
+                     {"complete", complete},
+                     {"csv", std::filesystem::path(a.csv_path).filename().string()},
+                     {"provenance", Provenance()}});
     }
-    return !path.empty() && path.back().report.converged() && int(path.size()) == a.path.steps ? 0
-                                                                                               : 1;
+    return complete ? 0 : 1;
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;
@@ -122,7 +138,9 @@ void RegisterAnalysisCommands(CLI::App& app) {
   path->add_option("scene", pa->scene_path, "scene file")->required();
   path->add_option("--to", pa->path.lambda_end, "final load factor")->required();
   path->add_option("--steps", pa->path.steps, "number of equal load steps")->required();
-  path->add_option("--csv", pa->csv_path, "CSV output (default: standard output)");
+  path->add_option("--csv", pa->csv_path,
+                   "CSV output (default: standard output); with OUT, also OUT.json: the scene, "
+                   "solver, steps and provenance");
   path->add_option("--vtk", pa->vtk_dir,
                    "write DIR/step-KKKK.vtp per step and DIR/path.pvd (ParaView collection, "
                    "time = load factor)");

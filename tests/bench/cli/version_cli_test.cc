@@ -66,7 +66,12 @@ TEST(Version, EveryJsonOutputCarriesTheProvenance) {
                   "_critical.json 2>&1")
                 .second,
             0);
-  for (const char* what : {"_solve.json", "_critical.json"}) {
+  ASSERT_EQ(Shell(std::string(JB_BINARY) + " path " + scene + " --to 0.5 --steps 2 --csv " + dir +
+                  "_path.csv 2>&1")
+                .second,
+            0);
+  std::remove((dir + "_path.csv").c_str());
+  for (const char* what : {"_solve.json", "_critical.json", "_path.csv.json"}) {
     std::ifstream in(dir + what);
     const nlohmann::json j = nlohmann::json::parse(in);
     SCOPED_TRACE(what);
