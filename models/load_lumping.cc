@@ -5,11 +5,14 @@
 
 namespace jb {
 
-Vec3 DensityAt(const LoadSpec& load, double xi) {
-  if (load.polynomial_W.empty()) return load.value_W;
-  Vec3 d = Vec3::Zero();  // Horner
-  for (auto c = load.polynomial_W.rbegin(); c != load.polynomial_W.rend(); ++c) d = d * xi + *c;
+Vec3 PolynomialAt(const std::vector<Vec3>& c, double xi) {
+  Vec3 d = Vec3::Zero();
+  for (auto k = c.rbegin(); k != c.rend(); ++k) d = d * xi + *k;
   return d;
+}
+
+Vec3 DensityAt(const LoadSpec& load, double xi) {
+  return load.polynomial_W.empty() ? load.value_W : PolynomialAt(load.polynomial_W, xi);
 }
 
 std::vector<Vec3> LumpedDensity(const LoadSpec& load, double length, int elements) {

@@ -20,6 +20,9 @@
 
 namespace jb {
 
+// sum_k c[k] xi^k (Horner); 0 for no coefficients.
+Vec3 PolynomialAt(const std::vector<Vec3>& c, double xi);
+
 // The density of a distributed load at xi = s / l: its polynomial (LoadSpec::polynomial_W) or,
 // when that is empty, the constant value_W.
 Vec3 DensityAt(const LoadSpec& load, double xi);

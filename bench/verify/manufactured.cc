@@ -10,6 +10,7 @@
 
 #include "bench/harness/build_info.h"
 #include "models/joints/joint_model.h"
+#include "models/load_lumping.h"
 #include "models/quadrature.h"
 #include "models/rotation.h"
 #include "models/scene/scene_error.h"
@@ -387,8 +388,7 @@ std::vector<Vec3> FitDensity(const BeamField& f, const NodeFrame& start, double*
     for (int k = 0; k <= degree; ++k) poly[k] = c.row(k).transpose();
     double worst = 0;
     for (size_t i = 0; i < check.size(); ++i) {
-      Vec3 v = Vec3::Zero();
-      for (int k = degree; k >= 0; --k) v = v * (check[i] / f.l) + poly[k];
+      const Vec3 v = PolynomialAt(poly, check[i] / f.l);
       worst = std::max(worst, (v - at_check[i].q * f.Density(check[i])).norm());
     }
     if (worst < *error) {
@@ -484,6 +484,8 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     std::vector<std::vector<NodeFrame>> frames, exact;
     std::vector<std::vector<double>> coords;
   };
+  // The density's consistent lumping (as models/load_lumping.h), 4 Gauss points per element.
+  const QuadratureRule gauss = GaussLegendre01(4);
   auto solve_on = [&](int N) {
     Solved out;
     AssemblyOptions ao;
@@ -492,8 +494,6 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     for (int b = 0; b < nb; ++b) {
       const BeamField& f = m.beams[b];
       const double h = f.l / N;
-      // The density's consistent lumping (as models/load_lumping.h), 4 Gauss points per element.
-      const QuadratureRule gauss = GaussLegendre01(4);
       std::vector<double> s;  // nodes and Gauss points, in order
       for (int e = 0; e < N; ++e) {
         s.push_back(e * h);

@@ -84,6 +84,7 @@
 
 #include "models/joints/joint_model.h"
 #include "models/joints/joint_type.h"
+#include "models/load_lumping.h"
 #include "models/rotation.h"
 
 namespace jb {
@@ -121,10 +122,7 @@ struct BeamOde {
   std::vector<Vec3> f_poly_W;  // the density's coefficients of (s / length)^k; empty: f_W
   double f_bound = 0;  // sum_k |c_k| / (k + 1) >= mean |f|: the density's scale (a mean can be 0)
   Vec3 ForceAt(double s) const {
-    if (f_poly_W.empty()) return f_W;
-    Vec3 f = Vec3::Zero();
-    for (auto c = f_poly_W.rbegin(); c != f_poly_W.rend(); ++c) f = f * (s / length) + *c;
-    return f;
+    return f_poly_W.empty() ? f_W : PolynomialAt(f_poly_W, s / length);
   }
 };
 
