@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "bench/cases/analytic_case.h"
 
+#include <memory>
+
 #include "solvers/analyses/extrapolation.h"
 
 namespace jb {
@@ -36,20 +38,30 @@ CaseOutcome AnalyticCase::Run(const Solver& solver, const SolverOptions& options
 }
 
 CaseOutcome AnalyticCase::RunExtrapolated(const Solver& solver, const SolverOptions& options,
-                                          int elements) const {
-  const Scene scene = SceneFor(elements);
-  VecX x_coarse;
-  CaseOutcome out = SolveInSteps(solver, options, scene, &x_coarse);
+                                          int elements, int levels) const {
+  RichardsonWeights(levels);  // throws on a level count it has no weights for
+  std::vector<std::unique_ptr<Problem>> meshes;
+  std::vector<VecX> states(1);
+  Scene scene = SceneFor(elements);
+  CaseOutcome out = SolveInSteps(solver, options, scene, &states[0]);
   if (!out.applicable) return out;
-  const Problem coarse(scene), fine(RefinedScene(scene, 0));
-  VecX x_fine = ProlongToRefinedMesh(coarse, x_coarse, fine);
-  const Report coarse_report = out.report;
-  out.report = solver.Solve(fine, options, &x_fine);
-  out.report.AddCounts(coarse_report);
-  if (!coarse_report.converged()) out.report.status = coarse_report.status;
-  out.error = Error(fine, ExtrapolateState(coarse, x_coarse, fine, x_fine));
-  out.scene = fine.scene();
-  out.x = std::move(x_fine);
+  meshes.push_back(std::make_unique<Problem>(scene));
+  Report first_failure = out.report;
+  for (int i = 1; i < levels; ++i) {
+    scene = RefinedScene(scene, 0);
+    meshes.push_back(std::make_unique<Problem>(scene));
+    states.push_back(ProlongToRefinedMesh(*meshes[i - 1], states[i - 1], *meshes[i]));
+    const Report earlier = out.report;
+    out.report = solver.Solve(*meshes[i], options, &states[i]);
+    if (first_failure.converged()) first_failure = out.report;
+    out.report.AddCounts(earlier);
+  }
+  if (!first_failure.converged()) out.report.status = first_failure.status;
+  std::vector<const Problem*> views;
+  for (const auto& m : meshes) views.push_back(m.get());
+  out.error = Error(*meshes.back(), ExtrapolateState(views, states));
+  out.scene = scene;
+  out.x = std::move(states.back());
   return out;
 }
 

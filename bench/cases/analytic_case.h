@@ -50,12 +50,12 @@ class AnalyticCase {
   virtual int LoadSteps() const { return 1; }
   // Solve and measure; cases that are not equilibria (buckling) override this.
   virtual CaseOutcome Run(const Solver& solver, const SolverOptions& options, int elements) const;
-  // Richardson extrapolation (solvers/analyses/extrapolation.h): solve at N (as Run) and at 2N
-  // (every element halved, from the prolonged N solution, the full load at once), and measure Error
-  // on the extrapolated state (ExtrapolateState). The report sums both solves (iterations,
-  // evaluations, times); its status is the worse of the two.
+  // Richardson extrapolation (solvers/analyses/extrapolation.h): solve at N (as Run), 2N (and
+  // 4N for levels = 3; every element halved, from the prolonged coarser solution, the full load
+  // at once), and measure Error on the extrapolated state (ExtrapolateState). The report sums
+  // every solve (iterations, evaluations, times); its status is the first that did not converge.
   virtual CaseOutcome RunExtrapolated(const Solver& solver, const SolverOptions& options,
-                                      int elements) const;
+                                      int elements, int levels = 2) const;
 
   // The kinematics of every scene this case solves (a suite's `kinematics:` key): the case's own
   // (BuildScene's) unless set. SceneFor is BuildScene with it applied; Run uses SceneFor.

@@ -21,6 +21,7 @@
 #include "bench/cases/analytic_case.h"
 #include "bench/cases/case_factories.h"
 #include "solvers/analyses/buckling.h"
+#include "solvers/analyses/extrapolation.h"
 
 namespace jb {
 namespace {
@@ -107,15 +108,24 @@ class ColumnBucklingCase : public AnalyticCase {
 
   double Error(const Problem&, const VecX&) const override { return 0; }  // see Run
 
-  // lambda_cr itself is extrapolated: (4 lambda_2N - lambda_N) / 3.
-  CaseOutcome RunExtrapolated(const Solver& solver, const SolverOptions& options,
-                              int elements) const override {
-    CaseOutcome coarse = Run(solver, options, elements), fine = Run(solver, options, 2 * elements);
-    CaseOutcome out = fine;
-    out.report.AddCounts(coarse.report);
-    if (!coarse.report.converged()) out.report.status = coarse.report.status;
-    const double l_c = Exact() * (1 + coarse.signed_error), l_f = Exact() * (1 + fine.signed_error);
-    out.error = std::abs((4 * l_f - l_c) / 3 - Exact()) / Exact();
+  // lambda_cr itself is extrapolated: (4 lambda_2N - lambda_N) / 3 for two levels,
+  // (64 lambda_4N - 20 lambda_2N + lambda_N) / 45 for three (RichardsonCombine).
+  CaseOutcome RunExtrapolated(const Solver& solver, const SolverOptions& options, int elements,
+                              int levels) const override {
+    RichardsonWeights(levels);  // throws on a level count it has no weights for
+    CaseOutcome out;
+    std::vector<double> lambdas;
+    SolverStatus first_failure = SolverStatus::kConverged;
+    for (int i = 0; i < levels; ++i) {
+      const CaseOutcome level = Run(solver, options, elements << i);
+      if (first_failure == SolverStatus::kConverged) first_failure = level.report.status;
+      const Report earlier = out.report;
+      out = level;
+      if (i > 0) out.report.AddCounts(earlier);
+      lambdas.push_back(Exact() * (1 + level.signed_error));
+    }
+    out.report.status = first_failure;
+    out.error = std::abs(RichardsonCombine(lambdas) - Exact()) / Exact();
     return out;
   }
 

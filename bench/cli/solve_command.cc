@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `jointbench solve SCENE.yaml [--solver NAME] [--tolerance T] [--elements N] [--json OUT]
-// [--extrapolate] [--vtk OUT.vtp] [--plot OUT.png|pdf]`, the solver flags of solve, critical
-// and path (made from the solvers' option declarations, solvers/solver_options.h), and
-// `jointbench solvers [--markdown]`.
+// [--extrapolate] [--extrapolate-levels 2|3] [--vtk OUT.vtp] [--plot OUT.png|pdf]`, the solver
+// flags of solve, critical and path (made from the solvers' option declarations,
+// solvers/solver_options.h), and `jointbench solvers [--markdown]`.
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -180,6 +180,7 @@ struct SolveArgs {
   int elements = 0;
   double load_factor = 1.0;
   bool extrapolate = false;
+  int extrapolate_levels = 0;  // --extrapolate-levels (0: two when --extrapolate is given)
   SolverFlags flags;
 };
 
@@ -211,29 +212,31 @@ bool WriteShapes(const SolveArgs& a, const Problem& problem, const VecX& x, cons
   return true;
 }
 
-// --extrapolate: the solves at N and 2N; the JSON is the 2N solution plus "extrapolated", with
-// solver.wall_seconds the total.
+// --extrapolate (--extrapolate-levels L): the solves at N, 2N (, 4N); the JSON is the finest
+// solution plus "extrapolated", with solver's counts and wall_seconds the totals of every solve.
 int RunExtrapolated(const SolveArgs& a, const Scene& scene, const SolverChoice& choice) {
   const auto solver = MakeSolver(choice.name);
-  const ExtrapolationResult r =
-      SolveExtrapolated(scene, {a.elements, a.load_factor}, *solver, choice.options);
-  if (r.coarse.status == SolverStatus::kInvalidInput) {
+  const int levels = a.extrapolate_levels ? a.extrapolate_levels : 2;
+  const ExtrapolationResult r = SolveExtrapolated(scene, {a.elements, a.load_factor}, *solver,
+                                                  choice.options, nullptr, levels);
+  if (r.coarse().status == SolverStatus::kInvalidInput) {
     std::cerr << a.scene_path << ":" << (scene.solver ? scene.solver->line : 0)
-              << ": key 'solver.name': " << r.coarse.message << "\n";
+              << ": key 'solver.name': " << r.coarse().message << "\n";
     return 2;
   }
-  std::cerr << "N:  " << r.coarse.BriefReport() << "\n2N: " << r.fine.BriefReport()
-            << "\nextrapolated, error estimate " << r.error_estimate << "\n";
-  const Problem fine(RefinedScene(scene, a.elements), {0, a.load_factor});
-  Report report = r.fine;
-  report.wall_seconds = r.wall_seconds;
-  report.cpu_seconds += r.coarse.cpu_seconds;
+  for (int i = 0; i < levels; ++i)
+    std::cerr << (i ? std::to_string(1 << i) + "N: " : "N:  ") << r.reports[i].BriefReport()
+              << "\n";
+  std::cerr << "extrapolated (" << levels << " levels), error estimate " << r.error_estimate
+            << "\n";
+  const Problem fine(r.finest_scene, {0, a.load_factor});
+  const Report report = r.Total();
   if (!a.json_path.empty()) {
-    nlohmann::json j = SolutionToJson(fine, r.x_fine, report);
+    nlohmann::json j = SolutionToJson(fine, r.x_fine(), report);
     j["extrapolated"] = ExtrapolationToJson(r);
     WriteJsonFile(a.json_path, j);
   }
-  if (!WriteShapes(a, fine, r.x_fine, report)) return 2;
+  if (!WriteShapes(a, fine, r.x_fine(), report)) return 2;
   return r.converged() ? 0 : 1;
 }
 
@@ -243,7 +246,7 @@ int RunSolve(const SolveArgs& a) {
     const SolverChoice choice = ChooseSolver(scene, a.flags);
     if (a.elements < 0)
       throw InputError(a.scene_path, 0, "--elements", "must be a positive integer");
-    if (a.extrapolate) return RunExtrapolated(a, scene, choice);
+    if (a.extrapolate || a.extrapolate_levels) return RunExtrapolated(a, scene, choice);
     Problem problem(scene, {a.elements, a.load_factor});
     VecX x = problem.x_ref();
     const Report report = MakeSolver(choice.name)->Solve(problem, choice.options, &x);
@@ -283,6 +286,10 @@ void RegisterSolveCommand(CLI::App& app) {
   cmd->add_flag("--extrapolate", args->extrapolate,
                 "solve at N and 2N and add Richardson-extrapolated tips, directors, joint "
                 "coordinates and an error estimate to the JSON (solvers/analyses/extrapolation.h)");
+  cmd->add_option("--extrapolate-levels", args->extrapolate_levels,
+                  "Richardson levels: 2 (N, 2N: order 4, as --extrapolate) or 3 (N, 2N, 4N: "
+                  "order 6)")
+      ->check(CLI::IsMember({2, 3}));
   args->flags.Add(cmd);
   cmd->callback([args] { CommandStatus() = RunSolve(*args); });
 }

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // `jointbench verify SCENE [--elements N1,N2,...] [--kinematics midpoint|helicoidal]
-//  [--extrapolate] [--amplitude A] [--json OUT] [--write-scene OUT.yaml] [solver flags]`: the
-//  scene verified by a manufactured solution
+//  [--extrapolate] [--extrapolate-levels 2|3] [--amplitude A] [--json OUT] [--write-scene OUT.yaml]
+//  [solver flags]`: the scene verified by a manufactured solution
 // (bench/verify/manufactured.h, docs/cli.md#verify). Prints one line per mesh and the observed
-// orders; exit 0 when every order is within 10 % of 2 (4 with --extrapolate), 1 otherwise, 2 for
+// orders; exit 0 when every order is within 10 % of 2 (4 with --extrapolate, 6 with
+// --extrapolate-levels 3), 1 otherwise, 2 for
 // what cannot be manufactured or bad input.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -25,6 +26,7 @@ struct VerifyArgs {
   std::vector<int> elements = {8, 16, 32, 64};
   double amplitude = 0.3;
   bool extrapolate = false;
+  int extrapolate_levels = 0;  // 0: two when --extrapolate is given
   SolverFlags flags;
 };
 
@@ -41,7 +43,7 @@ int RunVerify(const VerifyArgs& a) {
     VerifyOptions o;
     o.elements = a.elements;
     o.amplitude = a.amplitude;
-    o.extrapolate = a.extrapolate;
+    o.extrapolate_levels = a.extrapolate_levels ? a.extrapolate_levels : a.extrapolate ? 2 : 0;
     const VerifyResult r = Verify(scene, *MakeSolver(c.name), c.options, o);
     std::printf("%-8s %-14s %-14s %-14s %s\n", "N", "position/L", "rotation", "joints",
                 "solver (the finer mesh's, with --extrapolate)");
@@ -98,6 +100,10 @@ void RegisterVerifyCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--extrapolate", va->extrapolate,
                 "Richardson-extrapolate N and 2N at every level (expected order 4)");
+  cmd->add_option("--extrapolate-levels", va->extrapolate_levels,
+                  "Richardson levels at every mesh: 2 (as --extrapolate) or 3 (N, 2N, 4N: "
+                  "expected order 6)")
+      ->check(CLI::IsMember({2, 3}));
   cmd->add_option("--json", va->json_path,
                   "write {scene, solver, kinematics, levels, orders, passed, ...}");
   va->flags.Add(cmd);

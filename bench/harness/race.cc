@@ -27,12 +27,13 @@ Suite RaceSuite(bool quick) {
                                                        {"ceres-energy", 64}};
   for (const auto& [name, max_n] : solvers)
     for (const char* kin : {"", "helicoidal"})
-      for (bool extrapolate : {false, true}) {
+      for (int extrapolate : {0, 2, 3}) {
         SuiteSolver ss;
         ss.name = name;
-        ss.max_elements = max_n;
+        // Three levels solve up to 4N: capped at half the mesh of the others (the same finest).
+        ss.max_elements = extrapolate == 3 ? std::max(1, max_n / 2) : max_n;
         ss.kinematics = kin;
-        ss.extrapolate = extrapolate;
+        ss.extrapolate_levels = extrapolate;
         ss.options.max_seconds = 20;
         ss.label = DefaultSolverLabel(ss);
         s.solvers.push_back(ss);

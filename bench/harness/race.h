@@ -5,8 +5,9 @@
 //   RaceSuite(quick): the cases curved-cantilever-45-600-ks (the exact 45-degree arc with
 //   BeamDyn's section), pure-bending-72 (a 72-degree roll-up), elastica-60 and two-link-pivot
 //   (data/scenes/two_link_pivot.yaml); every solver x kinematics (midpoint, helicoidal) x
-//   Richardson extrapolation (no, yes); meshes 1 ... 256 (per solver capped where its time
-//   would only add to the slow end); tolerances 1e-6, 1e-9, 1e-12; the median of 11 timed
+//   Richardson extrapolation (no, two levels, three levels); meshes 1 ... 256 (per solver capped
+//   where its time would only add to the slow end; three levels at half the cap, the same finest
+//   mesh); tolerances 1e-6, 1e-9, 1e-12; the median of 11 timed
 //   repetitions after a warm-up, as the reference's timings. quick: newton-rtr and ceres-energy,
 //   meshes 1 ... 16, 3 repetitions (the CI and the tests).
 //   RaceTable: for each case and accuracy level of the summary (kAccuracyLevels, summary.h:

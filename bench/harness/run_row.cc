@@ -9,9 +9,10 @@
 namespace jb {
 namespace {
 
-// Earlier files with 19 (no `extrapolate`), 20 (no `negative_eigenvalues`) or 21 (no
-// `zero_eigenvalues`) columns are read too.
-constexpr int kColumns = 22, kMinColumns = 19;
+// Earlier files with 19 (no `extrapolate`), 20 (no `negative_eigenvalues`), 21 (no
+// `zero_eigenvalues`) or 22 (no `extrapolate_levels`: two when `extrapolate` is 1) columns are
+// read too.
+constexpr int kColumns = 23, kMinColumns = 19;
 
 std::string Num(double v) {
   char buf[40];
@@ -38,7 +39,7 @@ std::string RunCsvHeader() {
   return "case,solver,elements,tolerance,status,iterations,wall_seconds,error,residual,energy,"
          "cpu_seconds,wall_seconds_min,wall_seconds_max,repetitions,energy_evaluations,"
          "gradient_evaluations,jacobian_evaluations,jobs,index,extrapolate,negative_eigenvalues,"
-         "zero_eigenvalues";
+         "zero_eigenvalues,extrapolate_levels";
 }
 
 std::string ToCsvLine(const RunRow& r) {
@@ -48,8 +49,8 @@ std::string ToCsvLine(const RunRow& r) {
      << Num(r.residual) << "," << Num(r.energy) << "," << Num(r.cpu_seconds) << ","
      << Num(r.wall_seconds_min) << "," << Num(r.wall_seconds_max) << "," << r.repetitions << ","
      << r.energy_evaluations << "," << r.gradient_evaluations << "," << r.jacobian_evaluations
-     << "," << r.jobs << "," << r.index << "," << (r.extrapolate ? 1 : 0) << ","
-     << r.negative_eigenvalues << "," << r.zero_eigenvalues;
+     << "," << r.jobs << "," << r.index << "," << (r.extrapolate_levels > 0 ? 1 : 0) << ","
+     << r.negative_eigenvalues << "," << r.zero_eigenvalues << "," << r.extrapolate_levels;
   return os.str();
 }
 
@@ -97,7 +98,8 @@ std::vector<RunRow> ReadRunsCsv(const std::string& path) {
       r.jacobian_evaluations = std::stol(f[16]);
       r.jobs = std::stoi(f[17]);
       r.index = std::stoi(f[18]);
-      r.extrapolate = f.size() > 19 && f[19] == "1";
+      r.extrapolate_levels = f.size() > 19 && f[19] == "1" ? 2 : 0;  // files before the levels: two
+      if (f.size() > 22) r.extrapolate_levels = std::stoi(f[22]);
       r.negative_eigenvalues = f.size() > 20 ? std::stoi(f[20]) : -1;
       r.zero_eigenvalues = f.size() > 21 ? std::stoi(f[21]) : -1;
       rows.push_back(r);

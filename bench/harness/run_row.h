@@ -4,7 +4,7 @@
 //   case, solver, elements, tolerance, status, iterations, wall_seconds, error, residual,
 //   energy, cpu_seconds, wall_seconds_min, wall_seconds_max, repetitions, energy_evaluations,
 //   gradient_evaluations, jacobian_evaluations, jobs, index, extrapolate, negative_eigenvalues,
-//   zero_eigenvalues
+//   zero_eigenvalues, extrapolate_levels
 // `wall_seconds` is the median over the timed repetitions (after a warm-up when there are
 // several), min/max their spread; `jobs` is how many runs shared the machine (--jobs), so the
 // time columns say when they were measured in parallel; `index` is the run's position in the
@@ -31,7 +31,9 @@ struct RunRow {
   long energy_evaluations = 0, gradient_evaluations = 0, jacobian_evaluations = 0;
   int jobs = 1;
   int index = 0;
-  bool extrapolate = false;  // a Richardson row (N and 2N; `elements` is N)
+  // A Richardson row's levels: 0 none, 2 (N and 2N), 3 (N, 2N, 4N); `elements` is N. The
+  // `extrapolate` column is 1 for any of them, `extrapolate_levels` the count.
+  int extrapolate_levels = 0;
   // The inertia of the reduced tangent at the final state (Report::negative_eigenvalues): 0 on
   // a stable equilibrium; -1 when not known (files written before the column).
   int negative_eigenvalues = -1;

@@ -81,15 +81,16 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
   if (!spec.scene) {
     const auto c = MakeCase(spec.case_name);
     if (!ss.kinematics.empty()) c->set_kinematics(kin);
-    return ss.extrapolate ? c->RunExtrapolated(*solver, o, spec.elements)
-                          : c->Run(*solver, o, spec.elements);
+    return ss.extrapolate_levels
+               ? c->RunExtrapolated(*solver, o, spec.elements, ss.extrapolate_levels)
+               : c->Run(*solver, o, spec.elements);
   }
   if (spec.verify) {  // one mesh of `verify`: the manufactured problem of the scene at N
     Scene scene = ReadSceneFile(spec.case_name.substr(std::string(kVerifyPrefix).size()));
     if (!ss.kinematics.empty()) scene.kinematics = kin;
     VerifyOptions vo;
     vo.elements = {spec.elements};
-    vo.extrapolate = ss.extrapolate;
+    vo.extrapolate_levels = ss.extrapolate_levels;
     const VerifyResult r = Verify(scene, *solver, o, vo);
     CaseOutcome out;
     out.report = r.levels.at(0).report;  // with extrapolate: the finer solve's
@@ -100,12 +101,10 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
   Scene scene = ReadSceneFile(spec.case_name);
   if (!ss.kinematics.empty()) scene.kinematics = kin;
   CaseOutcome out;
-  if (ss.extrapolate) {  // both solves, total time
-    const ExtrapolationResult r = SolveExtrapolated(scene, {spec.elements, 1.0, {}}, *solver, o);
-    out.report = r.fine;
-    out.report.AddCounts(r.coarse);
-    out.report.wall_seconds = r.wall_seconds;  // both solves and the prolongation
-    if (!r.coarse.converged()) out.report.status = r.coarse.status;
+  if (ss.extrapolate_levels) {  // every level's solve, total time
+    const ExtrapolationResult r = SolveExtrapolated(scene, {spec.elements, 1.0, {}}, *solver, o,
+                                                    nullptr, ss.extrapolate_levels);
+    out.report = r.Total();
     out.applicable = out.report.status != SolverStatus::kInvalidInput;
     out.error = std::numeric_limits<double>::quiet_NaN();  // no exact solution, unless:
     if (suite.scene_reference == "shooting" && out.applicable && !r.beams.empty()) {
@@ -115,8 +114,8 @@ CaseOutcome SolveOnce(const Suite& suite, const RunSpec& spec) {
         out.error = (r.beams.back().tip_position - ref.beams.back().tip_position_W).norm() /
                     scene.TotalLength();
     }
-    out.scene = RefinedScene(scene, spec.elements);
-    out.x = r.x_fine;
+    out.scene = r.finest_scene;
+    out.x = r.x_fine();
     return out;
   }
   Problem problem(scene, {spec.elements, 1.0, {}});
@@ -166,7 +165,7 @@ RunRow ExecuteRun(const Suite& suite, const RunSpec& spec, int jobs, const std::
   row.tolerance = spec.tolerance;
   row.index = spec.index;
   row.jobs = jobs;
-  row.extrapolate = suite.solvers[spec.solver].extrapolate;
+  row.extrapolate_levels = suite.solvers[spec.solver].extrapolate_levels;
   const int reps = suite.repetitions;
   if (reps > 1 && suite.warmup) SolveOnce(suite, spec);
   std::vector<double> walls;

@@ -47,7 +47,10 @@ nlohmann::json ExtrapolationToJson(const ExtrapolationResult& r) {
     for (const NamedValue& v : j.values) o[v.name] = v.value;
     joints.push_back(o);
   }
-  return {{"beams", beams}, {"joints", joints}, {"error_estimate", r.error_estimate}};
+  return {{"beams", beams},
+          {"joints", joints},
+          {"error_estimate", r.error_estimate},
+          {"levels", r.levels}};
 }
 
 nlohmann::json SolutionToJson(const Problem& problem, const VecX& x, const Report& report) {

@@ -14,7 +14,7 @@ namespace jb {
 nlohmann::json SolutionToJson(const Problem& problem, const VecX& x, const Report& report);
 
 // The "extrapolated" block:: {"beams": [{"id", "tip": {"position", "directors"}}],
-// "joints": [{"angle", "slide"}], "error_estimate": e}.
+// "joints": [{"angle", "slide"}], "error_estimate": e, "levels": 2 | 3}.
 nlohmann::json ExtrapolationToJson(const ExtrapolationResult& r);
 
 // Writes `j` to `path` atomically (a temporary file renamed into place). Throws on failure.

@@ -32,7 +32,8 @@ std::string DefaultSolverLabel(const SuiteSolver& s) {
           "-" + (spec.type == OptionType::kChoice ? ToString(*v) : spec.name + "=" + ToString(*v));
     }
   if (!s.kinematics.empty()) label += "+" + s.kinematics;
-  if (s.extrapolate) label += "+extrapolate";
+  if (s.extrapolate_levels == 2) label += "+extrapolate";
+  if (s.extrapolate_levels > 2) label += "+extrapolate" + std::to_string(s.extrapolate_levels);
   return label;
 }
 
@@ -62,7 +63,8 @@ SuiteSolver ReadSolver(const Field& f, double max_seconds) {
       }
     if (auto v = m.Optional("max_elements"))
       s.max_elements = PositiveInteger(*v, "an element count");
-    if (auto v = m.Optional("extrapolate")) s.extrapolate = Bool(*v);
+    if (auto v = m.Optional("extrapolate"))
+      s.extrapolate_levels = Choice<int>(*v, {{"false", 0}, {"true", 2}, {"2", 2}, {"3", 3}});
     if (auto v = m.Optional("kinematics")) s.kinematics = OneOf(*v, {"midpoint", "helicoidal"});
   }
   if (s.label.empty()) s.label = DefaultSolverLabel(s);
@@ -160,7 +162,7 @@ Suite DefaultSuite() {
   s.cases = CaseNames();
   for (const auto& n : SolverNames()) s.solvers.push_back(Builtin(n, 1024, 20));
   SuiteSolver richardson = Builtin("newton-rtr", 512, 20);  // 2N <= 1024
-  richardson.extrapolate = true;
+  richardson.extrapolate_levels = 2;
   richardson.label = "newton-rtr+extrapolate";
   s.solvers.push_back(richardson);
   s.meshes = {8, 16, 32, 64, 128, 256, 512, 1024};
@@ -220,7 +222,8 @@ nlohmann::json Suite::ToJson() const {
     nlohmann::json e = {{"name", s.name},
                         {"label", s.label},
                         {"max_elements", s.max_elements},
-                        {"extrapolate", s.extrapolate},
+                        {"extrapolate", s.extrapolate_levels > 0},
+                        {"extrapolate_levels", s.extrapolate_levels},
                         {"kinematics", s.kinematics}};
     const auto solver = MakeSolver(s.name);
     const SolverOptions resolved = solver ? solver->WithDefaults(s.options) : s.options;

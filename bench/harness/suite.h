@@ -17,11 +17,12 @@
 //   An entry's options are those its solver declares (`jointbench solvers`: trust_region,
 //   linear_solver, integrator, metric, ...) and max_iterations, max_seconds; an option of
 //   another solver is an error naming the entry's solver and its options.
-//   extrapolate: true gives Richardson rows (AnalyticCase::RunExtrapolated: N and 2N, the
-//   error of the extrapolated state, the time of both), labelled NAME+extrapolate, with
-//   extrapolate = 1 in runs.csv. kinematics: midpoint | helicoidal solves every case and scene
-//   with those kinematics (docs/design.md) instead of its own, labelled NAME+helicoidal.
-//   meshes: [8, 16, ...]               elements per beam (scenes: --elements)
+//   extrapolate: true (or 2) gives Richardson rows (AnalyticCase::RunExtrapolated: N and 2N,
+//   the error of the extrapolated state, the time of both), labelled NAME+extrapolate;
+//   extrapolate: 3 solves N, 2N and 4N (order 6), labelled NAME+extrapolate3; runs.csv has
+//   extrapolate = 1 and extrapolate_levels = 2 or 3. kinematics: midpoint | helicoidal solves every
+//   case and scene with those kinematics (docs/design.md) instead of its own, labelled
+//   NAME+helicoidal. meshes: [8, 16, ...]               elements per beam (scenes: --elements)
 //   tolerances: [1.0e-4, ...]
 //   repetitions: 1                     timed repetitions; the median is reported
 //   warmup: true                       an untimed run first (when repetitions > 1)
@@ -41,8 +42,9 @@ struct SuiteSolver {
   std::string label;  // the `solver` column (default: name, plus "-dogleg" for dogleg)
   SolverOptions options;
   int max_elements = 1 << 30;  // meshes above this are not run with this solver
-  bool extrapolate = false;    // Richardson rows: N and 2N, the error of the extrapolated state
-  std::string kinematics;      // "" (each case's or scene's own), "midpoint" or "helicoidal"
+  // Richardson levels: 0 none, 2 (N, 2N) or 3 (N, 2N, 4N); rows have the extrapolated error.
+  int extrapolate_levels = 0;
+  std::string kinematics;  // "" (each case's or scene's own), "midpoint" or "helicoidal"
 };
 
 struct Suite {
@@ -65,7 +67,8 @@ struct Suite {
 };
 
 // NAME, then -VALUE for each option of the solver marked `label` that is not at its default
-// (-dogleg, -explicit, -stiffness), +KINEMATICS, +extrapolate as the entry sets them.
+// (-dogleg, -explicit, -stiffness), +KINEMATICS, +extrapolate (+extrapolate3) as the entry sets
+// them.
 std::string DefaultSolverLabel(const SuiteSolver& s);
 
 Suite ReadSuiteFile(const std::string& path);  // throws InputError

@@ -126,7 +126,7 @@ Summary Summarize(std::vector<RunRow> rows) {
         return r.case_name == c && r.solver == m;
       });
       if (it == rows.end()) continue;
-      cs.methods.push_back({m, it->extrapolate, ObservedOrder(rows, c, m)});
+      cs.methods.push_back({m, it->extrapolate_levels > 0, ObservedOrder(rows, c, m)});
     }
     for (double level : kAccuracyLevels) {
       CheapestAtLevel at{level, std::nullopt};

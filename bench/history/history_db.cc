@@ -270,7 +270,7 @@ std::vector<long> HistoryDb::AddResults(const std::vector<std::string>& dirs) {
         row.Bind(7, r.iterations);
         row.Bind(8, r.error);
         row.Bind(9, r.wall_seconds);
-        row.Bind(10, r.extrapolate);
+        row.Bind(10, r.extrapolate_levels);
         row.Bind(11, r.index);
         row.Bind(12, r.wall_seconds_min);
         row.Bind(13, r.wall_seconds_max);
@@ -328,7 +328,8 @@ std::vector<StoredRun> HistoryDb::Runs() const {
       row.iterations = static_cast<int>(q.Int(5));
       row.error = q.Real(6);
       row.wall_seconds = q.Real(7);
-      row.extrapolate = q.Int(8) != 0;
+      const int levels = q.Int(8);  // 1: a two-level row stored before the levels were
+      row.extrapolate_levels = levels == 1 ? 2 : levels;
       row.index = static_cast<int>(q.Int(9));
       // A version-1 row has no spread: its band is the median alone.
       row.wall_seconds_min = q.IsNull(10) ? row.wall_seconds : q.Real(10);

@@ -16,6 +16,8 @@
 //           wall_seconds_min REAL, wall_seconds_max REAL, repetitions INTEGER, jobs INTEGER,
 //           extrapolate INTEGER, run_index INTEGER)
 //     the summary rows of runs.csv (bench/harness/run_row.h): `method` is the solver column,
+//     `extrapolate` the Richardson levels (0, 2 or 3; 1 in rows stored before there were three,
+//     read as 2),
 //     `wall_seconds` the median of the repetitions and [wall_seconds_min, wall_seconds_max]
 //     their spread, the noise band of the history report. An error that is not a number is
 //     stored as NULL and read back as NaN.

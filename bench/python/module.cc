@@ -11,6 +11,7 @@
 //   load_scene(path, plugins=[]), scene_from_yaml(text, name="<string>", plugins=[]) -> Scene
 //     (immutable); `plugins` are loaded first, as `--plugin` (a scene's own `plugins:` too)
 //   solve(scene, solver=None, tolerance=None, elements=None, extrapolate=False, **options)
+//     extrapolate: False, True (two Richardson levels, order 4) or 2, or 3 (N, 2N, 4N: order 6)
 //     options: every solver option of the command line (solver_options(): max_iterations,
 //     max_seconds, trajectory, verbose, trust_region, linear_solver, integrator, metric, ...),
 //     load_factor  -> Result
@@ -18,7 +19,7 @@
 //   critical(scene, elements=None, solver=None, **options) -> dict (options: also tolerance),
 //   path(scene, to, steps, elements=None, imperfection=0.0, solver=None, **options) -> list,
 //   verify(scene, elements=[8, 16, 32, 64], kinematics=None, extrapolate=False, amplitude=0.3,
-//          solver=None, **options) -> dict (the JSON of `verify --json`),
+//          solver=None, **options) -> dict (the JSON of `verify --json`; extrapolate as solve's),
 //   run_suite(suite=None, out="results/run", quick=False, jobs=1, resume=False, plugins=[])
 //     -> dict
 //
@@ -178,8 +179,21 @@ int Elements(const py::object& elements) {
   return n;
 }
 
+// extrapolate=False|True|2|3: the Richardson levels (0: none; True: 2).
+int ExtrapolationLevels(const py::object& e) {
+  if (e.is_none()) return 0;
+  if (py::isinstance<py::bool_>(e)) return e.cast<bool>() ? 2 : 0;
+  if (py::isinstance<py::int_>(e)) {
+    const int levels = e.cast<int>();
+    if (levels == 0 || levels == 2 || levels == 3) return levels;
+  }
+  throw py::value_error("extrapolate must be False, True, 2 or 3, got " +
+                        py::repr(e).cast<std::string>());
+}
+
 PyResult Solve(const PyScene& s, const py::object& solver, const py::object& tolerance,
-               const py::object& elements, bool extrapolate, const py::kwargs& kw) {
+               const py::object& elements, const py::object& extrapolate, const py::kwargs& kw) {
+  const int levels = ExtrapolationLevels(extrapolate);
   double load_factor = 1.0;
   const SolverFlags flags = FlagsFrom(solver, &tolerance, kw, &load_factor);
   const SolverChoice choice = Choose(*s.scene, flags);
@@ -190,15 +204,13 @@ PyResult Solve(const PyScene& s, const py::object& solver, const py::object& tol
     py::gil_scoped_release release;
     SigintCancel cancel;
     const auto solver_impl = MakeSolver(choice.name);
-    if (extrapolate) {
-      const ExtrapolationResult e =
-          SolveExtrapolated(*s.scene, {n, load_factor, {}}, *solver_impl, choice.options);
-      r.problem = std::make_shared<const Problem>(RefinedScene(*s.scene, n),
-                                                  AssemblyOptions{0, load_factor, {}});
-      r.x = e.x_fine;
-      r.report = e.fine;
-      r.report.wall_seconds = e.wall_seconds;
-      r.report.cpu_seconds += e.coarse.cpu_seconds;
+    if (levels) {
+      const ExtrapolationResult e = SolveExtrapolated(*s.scene, {n, load_factor, {}}, *solver_impl,
+                                                      choice.options, nullptr, levels);
+      r.problem =
+          std::make_shared<const Problem>(e.finest_scene, AssemblyOptions{0, load_factor, {}});
+      r.x = e.x_fine();
+      r.report = e.Total();
       r.json = SolutionToJson(*r.problem, r.x, r.report);
       r.json["extrapolated"] = ExtrapolationToJson(e);
     } else {
@@ -305,7 +317,7 @@ py::object Critical(const PyScene& s, const py::object& elements, const py::obje
 // verify(scene, elements=[8, 16, 32, 64], kinematics=None, extrapolate=False, amplitude=0.3,
 // solver=None, **options): the JSON of `jointbench verify --json`.
 py::object VerifyPy(const PyScene& s, const std::vector<int>& elements,
-                    const py::object& kinematics, bool extrapolate, double amplitude,
+                    const py::object& kinematics, const py::object& extrapolate, double amplitude,
                     const py::object& solver, const py::kwargs& kw) {
   Scene scene = *s.scene;
   if (!kinematics.is_none()) {
@@ -317,7 +329,7 @@ py::object VerifyPy(const PyScene& s, const std::vector<int>& elements,
   const SolverChoice c = Choose(scene, FlagsFrom(solver, nullptr, kw, nullptr));
   VerifyOptions o;
   o.elements = elements;
-  o.extrapolate = extrapolate;
+  o.extrapolate_levels = ExtrapolationLevels(extrapolate);
   o.amplitude = amplitude;
   nlohmann::json j;
   {

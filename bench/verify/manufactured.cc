@@ -14,6 +14,7 @@
 #include "models/quadrature.h"
 #include "models/rotation.h"
 #include "models/scene/scene_error.h"
+#include "solvers/analyses/extrapolation.h"
 
 namespace jb {
 namespace {
@@ -526,37 +527,63 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     }
     return out;
   };
-  // x_2N + (x_2N - x_N) / 3 on the coarse nodes (the fine mesh's every other node).
-  auto extrapolated = [&](const Solved& coarse, const Solved& fine) {
-    Solved e = coarse;
-    e.report = coarse.report.converged() ? fine.report : coarse.report;  // both must converge
+  // The Richardson combination sum_i w_i x_i of the solves at N, 2N (, 4N) on the coarsest
+  // nodes (node n of mesh i is its node n 2^i): positions and slides entrywise, a rotation q as
+  // f exp(sum_i w_i log(f^-1 q_i)) about the finest one f (for two levels exp(log(f c^-1) / 3) f).
+  auto extrapolated = [&](const std::vector<Solved>& s) {
+    const std::vector<double> w = RichardsonWeights(static_cast<int>(s.size()));
+    auto combine = [&](const Quat& f, auto q_of) {
+      Vec3 v = Vec3::Zero();
+      for (size_t i = 0; i < s.size(); ++i) {
+        const Eigen::AngleAxisd d(f.conjugate() * q_of(s[i], i));
+        v += w[i] * d.angle() * d.axis();
+      }
+      return v.norm() > 0 ? (f * Quat(Eigen::AngleAxisd(v.norm(), v.normalized()))).normalized()
+                          : f;
+    };
+    Solved e = s.front();
+    e.report = s.back().report;
+    for (const Solved& level : s)  // every level must converge
+      if (!level.report.converged()) {
+        e.report = level.report;
+        break;
+      }
     for (int b = 0; b < nb; ++b)
-      for (size_t n = 0; n < coarse.frames[b].size(); ++n) {
-        const NodeFrame &c = coarse.frames[b][n], &f = fine.frames[b][2 * n];
-        e.frames[b][n].r_W = f.r_W + (f.r_W - c.r_W) / 3;
-        const Eigen::AngleAxisd d(f.q * c.q.conjugate());
-        e.frames[b][n].q = (Quat(Eigen::AngleAxisd(d.angle() / 3, d.axis())) * f.q).normalized();
+      for (size_t n = 0; n < e.frames[b].size(); ++n) {
+        Vec3 r = Vec3::Zero();
+        for (size_t i = 0; i < s.size(); ++i) r += w[i] * s[i].frames[b][n << i].r_W;
+        e.frames[b][n].r_W = r;
+        e.frames[b][n].q =
+            combine(s.back().frames[b][n << (s.size() - 1)].q,
+                    [&](const Solved& l, size_t i) { return l.frames[b][n << i].q; });
       }
     for (int k = 0; k < p0.num_joints(); ++k) {
       const JointModel& j = p0.joint(k);
       for (int i = 0, a = 0; i < j.NumCoordinates(); a += AmbientSize(j.Kind(i)), ++i) {
-        const std::vector<double>&c = coarse.coords[k], &f = fine.coords[k];
+        auto quat = [&](const Solved& l, size_t) {
+          const std::vector<double>& c = l.coords[k];
+          return Quat(c[a], c[a + 1], c[a + 2], c[a + 3]);
+        };
         if (j.Kind(i) == CoordinateKind::kRotation) {
-          const Quat qc(c[a], c[a + 1], c[a + 2], c[a + 3]), qf(f[a], f[a + 1], f[a + 2], f[a + 3]);
-          const Eigen::AngleAxisd d(qf * qc.conjugate());
-          const Quat q = (Quat(Eigen::AngleAxisd(d.angle() / 3, d.axis())) * qf).normalized();
+          const Quat q = combine(quat(s.back(), 0), quat);
           e.coords[k][a] = q.w(), e.coords[k][a + 1] = q.x(), e.coords[k][a + 2] = q.y(),
           e.coords[k][a + 3] = q.z();
         } else {
-          e.coords[k][a] = f[a] + (f[a] - c[a]) / 3;
+          double v = 0;
+          for (size_t l = 0; l < s.size(); ++l) v += w[l] * s[l].coords[k][a];
+          e.coords[k][a] = v;
         }
       }
     }
     return e;
   };
-  res.expected_order = o.extrapolate ? 4 : 2;
+  const int levels = o.extrapolate_levels;
+  if (levels) RichardsonWeights(levels);  // throws on a level count it has no weights for
+  res.expected_order = levels ? 2 * levels : 2;
   for (int N : o.elements) {
-    const Solved sv = o.extrapolate ? extrapolated(solve_on(N), solve_on(2 * N)) : solve_on(N);
+    std::vector<Solved> solves;
+    for (int i = 0; i < std::max(levels, 1); ++i) solves.push_back(solve_on(N << i));
+    const Solved sv = levels ? extrapolated(solves) : solves[0];
     VerifyLevel lv;
     lv.elements = N;
     lv.report = sv.report;
@@ -630,7 +657,8 @@ nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const
           {"file", scene.file},
           {"solver", solver},
           {"kinematics", scene.kinematics == Kinematics::kMidpoint ? "midpoint" : "helicoidal"},
-          {"extrapolate", r.expected_order == 4},
+          {"extrapolate", r.expected_order > 2},
+          {"extrapolate_levels", r.expected_order > 2 ? int(r.expected_order / 2) : 0},
           {"levels", levels},
           {"orders", orders},
           {"expected_order", r.expected_order},

@@ -41,10 +41,11 @@ struct VerifyOptions {
   // Rotations of the manufactured bending, rad (strains scale with it); reduced until every
   // joint coordinate is moderate (turns up to 0.5 rad, slides up to half their stop).
   double amplitude = 0.3;
-  // Each level solves N and 2N and compares the Richardson extrapolation of the nodal values
-  // at the N + 1 common nodes, x_2N + (x_2N - x_N) / 3 (rotations and rotation blocks through
-  // the rotation vector of their difference): expected order 4.
-  bool extrapolate = false;
+  // Richardson levels (0: none): each mesh N solves N and 2N (2), or N, 2N and 4N (3), and
+  // compares the extrapolation of the nodal values at the N + 1 common nodes, x_2N + (x_2N -
+  // x_N) / 3 for two (RichardsonWeights; rotations and rotation blocks through rotation vectors
+  // about the finest): expected order 4, or 6.
+  int extrapolate_levels = 0;
   // Tests only: put each element's load on its first node (a first-order lumping), which
   // verify must report as a wrong order.
   bool wrong_lumping = false;

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "models/rotation.h"
 
@@ -105,99 +108,208 @@ VecX ProlongToRefinedMesh(const Problem& coarse, const VecX& x_coarse, const Pro
   return x;
 }
 
-VecX ExtrapolateState(const Problem& coarse, const VecX& x_coarse, const Problem& fine,
-                      const VecX& x_fine) {
+std::vector<double> RichardsonWeights(int levels) {
+  if (levels < 2 || levels > 4)
+    throw std::invalid_argument("extrapolation levels must be 2, 3 or 4, not " +
+                                std::to_string(levels));
+  // Rows k = 0 ... L-1: sum_i w_i 4^(-i k) = [k == 0] (h_i = h / 2^i, the error in h^(2k)).
+  Eigen::MatrixXd A(levels, levels);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(levels);
+  b[0] = 1;
+  for (int k = 0; k < levels; ++k)
+    for (int i = 0; i < levels; ++i) A(k, i) = std::pow(4.0, -double(i * k));
+  const Eigen::VectorXd w = A.fullPivLu().solve(b);
+  return std::vector<double>(w.data(), w.data() + levels);
+}
+
+double RichardsonCombine(const std::vector<double>& values) {
+  const std::vector<double> w = RichardsonWeights(int(values.size()));
+  double x = 0;
+  for (size_t i = 0; i < values.size(); ++i) x += w[i] * values[i];
+  return x;
+}
+
+namespace {
+
+// Weights of the Lagrange interpolant at t through the integer nodes j0 ... j0 + p - 1.
+std::vector<double> LagrangeWeights(double t, int j0, int p) {
+  std::vector<double> l(p, 1.0);
+  for (int a = 0; a < p; ++a)
+    for (int c = 0; c < p; ++c)
+      if (c != a) l[a] *= (t - (j0 + c)) / double(a - c);
+  return l;
+}
+
+}  // namespace
+
+VecX ExtrapolateState(const std::vector<const Problem*>& meshes, const std::vector<VecX>& states) {
+  const int L = int(meshes.size());
+  const std::vector<double> w = RichardsonWeights(L);
+  const Problem& fine = *meshes.back();
+  const VecX& x_fine = states.back();
   VecX x = x_fine;
-  const auto fc = NodeFrames(coarse, x_coarse), ff = NodeFrames(fine, x_fine);
+  std::vector<std::vector<std::vector<NodeFrame>>> frames;
+  for (int i = 0; i < L; ++i) frames.push_back(NodeFrames(*meshes[i], states[i]));
+  const auto& ff = frames.back();
   const auto& blocks = fine.blocks();
+  const int stride = 1 << (L - 1);  // finest nodes per coarsest element
   for (size_t b = 0; b < ff.size(); ++b) {
     const BeamLayout& bl = fine.beams()[b];
-    const int n = bl.elements;
-    // Corrections at the shared nodes 0, 2, ..., n (node 0 of a later beam is the joint's frame).
-    std::vector<Vec3> dr(n / 2 + 1);
-    std::vector<Mat3> dR(n / 2 + 1);
-    for (int k = 0; k <= n / 2; ++k) {
-      dr[k] = (ff[b][2 * k].r_W - fc[b][k].r_W) / 3;
-      dR[k] = (ff[b][2 * k].q.toRotationMatrix() - fc[b][k].q.toRotationMatrix()) / 3;
+    const int n = bl.elements, nc = n / stride;
+    // Corrections at the shared nodes 0 ... nc (node 0 of a later beam is the joint's frame).
+    std::vector<Vec3> dr(nc + 1, Vec3::Zero());
+    std::vector<Mat3> dR(nc + 1, Mat3::Zero());
+    for (int k = 0; k <= nc; ++k) {
+      for (int i = 0; i < L; ++i) {
+        const NodeFrame& f = frames[i][b][k << i];
+        dr[k] += w[i] * f.r_W;
+        dR[k] += w[i] * f.q.toRotationMatrix();
+      }
+      dr[k] -= ff[b][k * stride].r_W;
+      dR[k] -= ff[b][k * stride].q.toRotationMatrix();
     }
+    const int p = std::min(2 * (L - 1), nc + 1);  // interpolation points
     for (int m = 1; m <= n; ++m) {
-      const Vec3 r_corr = m % 2 == 0 ? dr[m / 2] : 0.5 * (dr[m / 2] + dr[m / 2 + 1]);
-      const Mat3 R_corr = m % 2 == 0 ? dR[m / 2] : Mat3(0.5 * (dR[m / 2] + dR[m / 2 + 1]));
+      Vec3 r_corr = Vec3::Zero();
+      Mat3 R_corr = Mat3::Zero();
+      if (m % stride == 0) {
+        r_corr = dr[m / stride];
+        R_corr = dR[m / stride];
+      } else {
+        const double t = double(m) / stride;
+        const int j0 = std::clamp(m / stride - (p / 2 - 1), 0, nc + 1 - p);
+        const std::vector<double> l = LagrangeWeights(t, j0, p);
+        for (int a = 0; a < p; ++a) {
+          r_corr += l[a] * dr[j0 + a];
+          R_corr += l[a] * dR[j0 + a];
+        }
+      }
       x.segment<3>(blocks[bl.PositionBlock(m)].offset) = ff[b][m].r_W + r_corr;
       const Quat q(NearestRotation(ff[b][m].q.toRotationMatrix() + R_corr));
       StoreQuat(q, x.data() + blocks[bl.QuaternionBlock(m)].offset);
     }
   }
-  // Scalars (4 a - c) / 3; a rotation block through its rotation vector, exp((4 theta_f -
-  // theta_c) / 3) (accumulated vectors, QuatLogUnwrapped: a joint's quaternion is continuous).
-  auto extrapolate = [&](int fine_block, int coarse_block) {
-    const Block& bf = blocks[fine_block];
-    const double* a = x_fine.data() + bf.offset;
-    const double* c = x_coarse.data() + coarse.blocks()[coarse_block].offset;
+  // Scalars sum w_i a_i; a rotation block through its rotation vector, exp(sum w_i theta_i)
+  // (accumulated vectors, QuatLogUnwrapped: a joint's quaternion is continuous).
+  auto extrapolate = [&](auto block_of) {
+    const Block& bf = blocks[block_of(fine)];
     if (bf.kind != BlockKind::kQuaternion) {
-      x[bf.offset] = (4 * a[0] - c[0]) / 3;
+      double v = 0;
+      for (int i = 0; i < L; ++i)
+        v += w[i] * states[i][meshes[i]->blocks()[block_of(*meshes[i])].offset];
+      x[bf.offset] = v;
       return;
     }
-    double ta[3], tc[3], t[3], qa[4], qc[4];
-    QuatNormalize(a, qa);
-    QuatNormalize(c, qc);
-    QuatLogUnwrapped(qa, ta);
-    QuatLogUnwrapped(qc, tc);
-    for (int i = 0; i < 3; ++i) t[i] = (4 * ta[i] - tc[i]) / 3;
+    double t[3] = {0, 0, 0};
+    for (int i = 0; i < L; ++i) {
+      double qi[4], ti[3];
+      QuatNormalize(states[i].data() + meshes[i]->blocks()[block_of(*meshes[i])].offset, qi);
+      QuatLogUnwrapped(qi, ti);
+      for (int c = 0; c < 3; ++c) t[c] += w[i] * ti[c];
+    }
     QuatExp(t, x.data() + bf.offset);
   };
   for (int k = 0; k < fine.num_joints(); ++k)
     for (size_t i = 0; i < fine.joint_layout(k).coord_blocks.size(); ++i)
-      extrapolate(fine.joint_layout(k).coord_blocks[i], coarse.joint_layout(k).coord_blocks[i]);
-  if (fine.support().block >= 0) extrapolate(fine.support().block, coarse.support().block);
+      extrapolate([&](const Problem& p) { return p.joint_layout(k).coord_blocks[i]; });
+  if (fine.support().block >= 0) extrapolate([](const Problem& p) { return p.support().block; });
   for (size_t i = 0; i < fine.support().coord_blocks.size(); ++i)
-    extrapolate(fine.support().coord_blocks[i], coarse.support().coord_blocks[i]);
+    extrapolate([&](const Problem& p) { return p.support().coord_blocks[i]; });
   for (const Block& blk : blocks)  // an extrapolated slide stays within its stops
     if (blk.kind == BlockKind::kSlide)
       x[blk.offset] = std::clamp(x[blk.offset], blk.lower, blk.upper);
   return x;
 }
 
+VecX ExtrapolateState(const Problem& coarse, const VecX& x_coarse, const Problem& fine,
+                      const VecX& x_fine) {
+  return ExtrapolateState({&coarse, &fine}, {x_coarse, x_fine});
+}
+
+bool ExtrapolationResult::converged() const {
+  for (const Report& r : reports)
+    if (!r.converged()) return false;
+  return !reports.empty();
+}
+
+Report ExtrapolationResult::Total() const {
+  Report total = reports.back();
+  for (size_t i = 0; i + 1 < reports.size(); ++i) total.AddCounts(reports[i]);
+  for (const Report& r : reports)
+    if (!r.converged()) {
+      total.status = r.status;
+      break;
+    }
+  total.wall_seconds = wall_seconds;
+  return total;
+}
+
 ExtrapolationResult SolveExtrapolated(const Scene& scene, const AssemblyOptions& options,
                                       const Solver& solver, const SolverOptions& solver_options,
-                                      const std::function<VecX(const Problem&)>& start) {
+                                      const std::function<VecX(const Problem&)>& start,
+                                      int levels) {
   const auto t0 = std::chrono::steady_clock::now();
   ExtrapolationResult r;
-  const Problem coarse(scene, options);
-  r.x_coarse = start ? start(coarse) : coarse.x_ref();
-  r.coarse = solver.Solve(coarse, solver_options, &r.x_coarse);
+  r.levels = levels;
+  const std::vector<double> w = RichardsonWeights(levels);
+  // The estimate's weights: w minus those of one level fewer on the finest meshes ({-1/3, 1/3};
+  // {1/45, -5/45, 4/45}), applied to the solutions directly (no difference of rounded sums).
+  std::vector<double> d = w;
+  const std::vector<double> w_less =
+      levels > 2 ? RichardsonWeights(levels - 1) : std::vector<double>{1.0};
+  for (size_t i = 0; i < w_less.size(); ++i) d[i + 1] -= w_less[i];
+  std::vector<std::unique_ptr<Problem>> meshes;
+  meshes.push_back(std::make_unique<Problem>(scene, options));
+  r.states.push_back(start ? start(*meshes[0]) : meshes[0]->x_ref());
+  r.reports.push_back(solver.Solve(*meshes[0], solver_options, &r.states[0]));
   AssemblyOptions fine_options = options;
   fine_options.elements_override = 0;
-  const Problem fine(RefinedScene(scene, options.elements_override), fine_options);
-  r.x_fine = ProlongToRefinedMesh(coarse, r.x_coarse, fine);
-  r.fine = solver.Solve(fine, solver_options, &r.x_fine);
+  Scene refined = scene;
+  for (int i = 1; i < levels; ++i) {
+    refined = RefinedScene(refined, i == 1 ? options.elements_override : 0);
+    meshes.push_back(std::make_unique<Problem>(refined, fine_options));
+    r.states.push_back(ProlongToRefinedMesh(*meshes[i - 1], r.states[i - 1], *meshes[i]));
+    r.reports.push_back(solver.Solve(*meshes[i], solver_options, &r.states[i]));
+  }
+  r.finest_scene = refined;
 
-  const Quantities c = Read(coarse, r.x_coarse), f = Read(fine, r.x_fine);
-  const double L = fine.length_scale();
+  std::vector<Quantities> q;
+  for (int i = 0; i < levels; ++i) q.push_back(Read(*meshes[i], r.states[i]));
+  const double L = meshes.back()->length_scale();
+  // sum_i weights_i v(q[first + i]): the combination of the finest weights.size() levels.
+  auto combine = [&](const std::vector<double>& weights, auto v) {
+    const size_t first = q.size() - weights.size();
+    decltype(v(q[0])) x = weights[0] * v(q[first]);
+    for (size_t i = 1; i < weights.size(); ++i) x += weights[i] * v(q[first + i]);
+    return x;
+  };
   double e = 0;
-  for (size_t b = 0; b < f.tips.size(); ++b) {
+  for (size_t b = 0; b < q[0].tips.size(); ++b) {
     ExtrapolatedBeam eb;
     eb.id = scene.beams[b].id;
-    eb.tip_position = (4 * f.tips[b] - c.tips[b]) / 3;
-    eb.tip_directors = NearestRotation((4 * f.directors[b] - c.directors[b]) / 3);
-    e = std::max(e, (f.tips[b] - c.tips[b]).lpNorm<Eigen::Infinity>() / L);
-    e = std::max(e, (f.directors[b] - c.directors[b]).lpNorm<Eigen::Infinity>());
+    auto tip = [b](const Quantities& x) -> Vec3 { return x.tips[b]; };
+    auto dir = [b](const Quantities& x) -> Mat3 { return x.directors[b]; };
+    eb.tip_position = combine(w, tip);
+    const Mat3 D = combine(w, dir);
+    eb.tip_directors = NearestRotation(D);
+    e = std::max(e, combine(d, tip).lpNorm<Eigen::Infinity>() / L);
+    e = std::max(e, combine(d, dir).lpNorm<Eigen::Infinity>());
     r.beams.push_back(eb);
   }
-  for (size_t k = 0; k < f.joints.size(); ++k) {
+  for (size_t k = 0; k < q[0].joints.size(); ++k) {
     ExtrapolatedJoint j;
-    for (size_t i = 0; i < f.joints[k].size(); ++i) {
-      NamedValue v = f.joints[k][i];
-      const double cv = c.joints[k][i].value;
-      e = std::max(e, std::abs(v.value - cv) / (v.length ? L : 1.0));
-      v.value = (4 * v.value - cv) / 3;
+    for (size_t i = 0; i < q.back().joints[k].size(); ++i) {
+      NamedValue v = q.back().joints[k][i];
+      auto value = [k, i](const Quantities& x) { return x.joints[k][i].value; };
+      v.value = combine(w, value);
+      e = std::max(e, std::abs(combine(d, value)) / (v.length ? L : 1.0));
       if (v.name == "angle") j.angle = v.value;
       if (v.name == "slide") j.slide = v.value;
       j.values.push_back(v);
     }
     r.joints.push_back(j);
   }
-  r.error_estimate = e / 3;
+  r.error_estimate = e;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

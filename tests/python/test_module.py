@@ -163,6 +163,24 @@ def test_extrapolate_equals_command_line(tmp_path):
     assert r.nodes(0).shape == (17, 3)  # the 2N mesh
 
 
+def test_three_levels_equal_command_line_and_refuse_other_counts(tmp_path):
+    scene = jointbench.load_scene(TWO_LINK)
+    r = jointbench.solve(scene, solver="newton-rtr", elements=8, extrapolate=3)
+    out = tmp_path / "x3.json"
+    assert cli("solve", TWO_LINK, "--solver", "newton-rtr", "--elements", "8",
+               "--extrapolate-levels", "3", "--json", str(out)).returncode == 0
+    assert_same(r.to_dict(), json.loads(out.read_text()))
+    assert r.nodes(0).shape == (33, 3)  # the 4N mesh
+    assert r.to_dict()["extrapolated"]["levels"] == 3
+    two = jointbench.solve(scene, solver="newton-rtr", elements=8, extrapolate=2).to_dict()
+    assert two["extrapolated"]["levels"] == 2
+    # The three-level estimate (of the two-level value's error) is far below the two-level one.
+    assert r.to_dict()["extrapolated"]["error_estimate"] < 0.1 * two["extrapolated"]["error_estimate"]
+    for bad in (1, 4, "3"):
+        with pytest.raises(ValueError):
+            jointbench.solve(scene, elements=8, extrapolate=bad)
+
+
 def test_bad_scene_raises_scene_error_with_the_command_line_message(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(open(TWO_LINK).read().replace("length: 1.0", "lenght: 1.0", 1))

@@ -81,8 +81,9 @@ TEST(Race, SuiteHasEveryMethodOnce) {
     std::set<std::string> labels;
     for (const SuiteSolver& ss : s.solvers) labels.insert(ss.label);
     EXPECT_EQ(labels.size(), s.solvers.size());
-    EXPECT_EQ(s.solvers.size(), quick ? 8u : 20u);
+    EXPECT_EQ(s.solvers.size(), quick ? 12u : 30u);  // x 2 kinematics x {none, 2, 3 levels}
     EXPECT_TRUE(labels.count("newton-rtr+helicoidal+extrapolate"));
+    EXPECT_TRUE(labels.count("newton-rtr+helicoidal+extrapolate3"));
     EXPECT_EQ(s.cases.size(), 4u);
   }
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "bench/harness/build_info.h"
@@ -85,40 +86,59 @@ TEST(Runner, WritesRowsAndRecordAndIsReproducible) {
 }
 
 // A suite solver entry with `extrapolate: true` gives its own rows (label "+extrapolate",
-// column extrapolate = 1), with the error of the extrapolated state, far below the plain row's
-// at the same N, and the time of both solves; runs.csv reads back with the column, and a file
-// of the 19 earlier columns still reads (extrapolate = 0).
+// columns extrapolate = 1, extrapolate_levels = 2), with the error of the extrapolated state,
+// far below the plain row's at the same N, and the time of both solves; `extrapolate: 3` rows
+// (label "+extrapolate3", levels 3) are more accurate again. runs.csv reads back with the
+// columns; a file of the 19 earlier columns still reads (no extrapolation), one of 22 (before
+// extrapolate_levels) reads its extrapolate = 1 as two levels.
 TEST(Runner, ExtrapolatedRowsAreTheirOwnAndReadBack) {
   const Suite s = ReadSuiteString(
       "name: x\ncases: [pure-bending-quarter]\nsolvers: [newton-rtr, {name: newton-rtr, "
-      "extrapolate: true}]\nmeshes: [16]\ntolerances: [1.0e-12]\n",
+      "extrapolate: true}, {name: newton-rtr, extrapolate: 3}]\nmeshes: [16]\n"
+      "tolerances: [1.0e-12]\n",
       "x.yaml");
-  ASSERT_EQ(s.solvers.size(), 2u);
+  ASSERT_EQ(s.solvers.size(), 3u);
   EXPECT_EQ(s.solvers[1].label, "newton-rtr+extrapolate");
+  EXPECT_EQ(s.solvers[2].label, "newton-rtr+extrapolate3");
   RunnerOptions o;
   o.out_dir = TempDir("extrapolate");
   const RunnerResult r = RunSuite(s, o);
-  ASSERT_EQ(r.rows.size(), 2u);
-  const RunRow& plain = r.rows[0].extrapolate ? r.rows[1] : r.rows[0];
-  const RunRow& extra = r.rows[0].extrapolate ? r.rows[0] : r.rows[1];
-  EXPECT_TRUE(extra.extrapolate);
+  ASSERT_EQ(r.rows.size(), 3u);
+  std::map<int, RunRow> by_levels;
+  for (const RunRow& row : r.rows) by_levels[row.extrapolate_levels] = row;
+  ASSERT_EQ(by_levels.size(), 3u);
+  const RunRow &plain = by_levels[0], &extra = by_levels[2], &extra3 = by_levels[3];
   EXPECT_EQ(extra.solver, "newton-rtr+extrapolate");
   EXPECT_EQ(extra.status, "converged");
+  EXPECT_EQ(extra3.status, "converged");
   EXPECT_LT(extra.error, 1e-3 * plain.error);
-  EXPECT_GT(extra.iterations, plain.iterations);  // both solves
+  EXPECT_LT(extra3.error, 1e-2 * extra.error);
+  EXPECT_GT(extra.iterations, plain.iterations);   // both solves
+  EXPECT_GT(extra3.iterations, extra.iterations);  // three
   const std::vector<RunRow> back = ReadRunsCsv(o.out_dir + "/runs.csv");
-  ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back[0].extrapolate + back[1].extrapolate, 1);
+  ASSERT_EQ(back.size(), 3u);
+  int levels = 0;
+  for (const RunRow& row : back) levels += row.extrapolate_levels;
+  EXPECT_EQ(levels, 5);
+  auto cut = [](const std::string& line, int columns) {
+    size_t at = 0;
+    for (int i = 0; i < columns; ++i) at = line.find(',', at) + 1;
+    return line.substr(0, at - 1);
+  };
   const std::string old = o.out_dir + "/old.csv";
-  {
-    std::ofstream f(old);
-    std::string header = RunCsvHeader(), line = ToCsvLine(plain);
-    f << header.substr(0, header.rfind(',')) << "\n" << line.substr(0, line.rfind(',')) << "\n";
+  for (int columns : {19, 22}) {
+    {
+      std::ofstream f(old);
+      f << cut(RunCsvHeader(), columns) << "\n"
+        << cut(ToCsvLine(plain), columns) << "\n"
+        << cut(ToCsvLine(extra), columns) << "\n";
+    }
+    const std::vector<RunRow> old_rows = ReadRunsCsv(old);
+    ASSERT_EQ(old_rows.size(), 2u);
+    EXPECT_EQ(old_rows[0].extrapolate_levels, 0);
+    EXPECT_EQ(old_rows[1].extrapolate_levels, columns > 19 ? 2 : 0) << columns;
+    EXPECT_EQ(old_rows[0].error, plain.error);
   }
-  const std::vector<RunRow> old_rows = ReadRunsCsv(old);
-  ASSERT_EQ(old_rows.size(), 1u);
-  EXPECT_FALSE(old_rows[0].extrapolate);
-  EXPECT_EQ(old_rows[0].error, plain.error);
 }
 
 // A scene row's error is its tip against the scene's shooting reference (scene_reference:
@@ -139,7 +159,7 @@ TEST(Runner, SceneRowsAgainstTheShootingReferenceIncludingExtrapolatedOnes) {
   for (const RunRow& row : r.rows) {
     ASSERT_EQ(row.status, "converged") << row.Key();
     ASSERT_TRUE(std::isfinite(row.error)) << row.Key();
-    (row.extrapolate ? extra : plain)[row.elements == 8 ? 0 : 1] = row.error;
+    (row.extrapolate_levels ? extra : plain)[row.elements == 8 ? 0 : 1] = row.error;
   }
   const double order = std::log2(plain[0] / plain[1]);
   EXPECT_NEAR(order, 2.0, 0.2) << plain[0] << " " << plain[1];
@@ -256,7 +276,7 @@ TEST(Runner, VerifyEntriesGiveRowsAndOrdersInTheSummary) {
   for (const RunRow& row : r.rows) {
     EXPECT_EQ(row.case_name, std::string(kVerifyPrefix) + scene);
     EXPECT_EQ(row.status, "converged") << row.Key();
-    if (row.elements == 16 && !row.extrapolate)
+    if (row.elements == 16 && !row.extrapolate_levels)
       EXPECT_EQ(row.error, direct.levels[0].position_error);
   }
   const Summary sm = Summarize(r.rows);

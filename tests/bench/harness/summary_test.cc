@@ -139,10 +139,10 @@ TEST(Summary, JsonHoldsTheSchemaInIndexOrder) {
   b8.wall_seconds = 0.5;
   RunRow a8 = At("pure-bending-quarter", "a", 8, 4e-3);
   a8.index = 0;
-  a8.extrapolate = true;
+  a8.extrapolate_levels = 2;
   RunRow a16 = At("pure-bending-quarter", "a", 16, 1e-3);
   a16.index = 1;
-  a16.extrapolate = true;
+  a16.extrapolate_levels = 2;
   RunRow s = At("scene.yaml", "b", 8, 1e-13);
   s.index = 2;
   const nlohmann::json j = SummaryJson(Summarize({b8, s, a16, a8}));

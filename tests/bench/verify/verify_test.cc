@@ -32,7 +32,8 @@ TEST(Verify, EveryExampleSceneAtOrderTwoAndFourExtrapolated) {
         Scene scene = ReadSceneFile(entry.path().string());
         scene.kinematics = k;
         VerifyOptions o;  // the default meshes, 8 to 64 (the extrapolated errors of the finest
-        o.extrapolate = extrapolate;  // reach the solves' floor: orders from the meshes above)
+        o.extrapolate_levels =
+            extrapolate ? 2 : 0;  // reach the solves' floor: orders from the meshes above)
         const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
         const double expected = extrapolate ? 4 : 2;
         SCOPED_TRACE(entry.path().filename().string() +

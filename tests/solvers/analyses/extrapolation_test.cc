@@ -5,6 +5,10 @@
 //     45-degree bend (their closed forms or shooting references, bench/cases);
 //   * the error estimate |x_2N - x_N| / 3 is the error of the 2N solution within a factor 2;
 //   * the prolonged coarse solution is a good start: the 2N solve takes a few Newton steps;
+//   * three levels (N, 2N, 4N) reach order 6 on pure bending's max nodal error (the whole
+//     extrapolated state, cubic interpolation of the correction between shared nodes), the
+//     elastica and the 45-degree bend, and their estimate bounds the extrapolated tip's error;
+//   * the Richardson weights are the closed forms and cancel h^2 ... h^(2(L-1)) exactly;
 //   * the CLI writes the contract keys.
 #include "solvers/analyses/extrapolation.h"
 
@@ -24,7 +28,7 @@ namespace {
 // tip node of its (single) beam moved there. Valid for the cases whose error is the tip's.
 double ExtrapolatedError(const AnalyticCase& c, const Scene& scene, const ExtrapolationResult& r) {
   const Problem fine(RefinedScene(scene, 0));
-  VecX x = r.x_fine;
+  VecX x = r.x_fine();
   const BeamLayout& b = fine.beams().back();
   x.segment<3>(fine.blocks()[b.PositionBlock(b.elements)].offset) = r.beams.back().tip_position;
   return c.Error(fine, x);
@@ -42,20 +46,20 @@ Level Solve(const AnalyticCase& c, int n) {
   const ExtrapolationResult r = SolveExtrapolated(
       scene, {}, *solver, o, [&c](const Problem& p) { return c.InitialGuess(p); });
   EXPECT_TRUE(r.converged()) << c.Name() << " N = " << n << "\n"
-                             << r.coarse.FullReport() << r.fine.FullReport();
+                             << r.coarse().FullReport() << r.fine().FullReport();
   // The prolonged coarse solution is a better start than the coarse problem's own.
-  EXPECT_LT(r.fine.iterations, r.coarse.iterations) << c.Name() << " N = " << n;
-  std::printf("  N = %d: %d iterations, 2N: %d from the prolongation\n", n, r.coarse.iterations,
-              r.fine.iterations);
+  EXPECT_LT(r.fine().iterations, r.coarse().iterations) << c.Name() << " N = " << n;
+  std::printf("  N = %d: %d iterations, 2N: %d from the prolongation\n", n, r.coarse().iterations,
+              r.fine().iterations);
   // The estimate restricted to the case's measure (the tip position, |dr| / total length):
   // |r_2N - r_N| / 3; error_estimate is the max of it and of the directors' part.
   const Problem coarse(scene), fine(RefinedScene(scene, 0));
-  const Vec3 tip_c = NodeFrames(coarse, r.x_coarse).back().back().r_W;
-  const Vec3 tip_f = NodeFrames(fine, r.x_fine).back().back().r_W;
+  const Vec3 tip_c = NodeFrames(coarse, r.states[0]).back().back().r_W;
+  const Vec3 tip_f = NodeFrames(fine, r.x_fine()).back().back().r_W;
   const double estimate = (tip_f - tip_c).norm() / 3 / scene.TotalLength();
   EXPECT_GE(r.error_estimate * fine.length_scale() / scene.TotalLength(),
             (tip_f - tip_c).lpNorm<Eigen::Infinity>() / 3 / scene.TotalLength() * (1 - 1e-12));
-  return {ExtrapolatedError(c, scene, r), estimate, c.Error(fine, r.x_fine)};
+  return {ExtrapolatedError(c, scene, r), estimate, c.Error(fine, r.x_fine())};
 }
 
 class ExtrapolationOrder : public ::testing::TestWithParam<const char*> {};
@@ -164,6 +168,82 @@ TEST(Extrapolation, CaseRunsMeasureTheExtrapolatedStateAtOrderFour) {
     EXPECT_LT(e[1], 0.05 * plain[1]) << name;
   }
 }
+
+}  // namespace
+}  // namespace jb
+
+namespace jb {
+namespace {
+
+TEST(Extrapolation, RichardsonWeightsAreTheClosedFormsAndCancelTheEvenPowers) {
+  const std::vector<double> w2 = RichardsonWeights(2), w3 = RichardsonWeights(3);
+  ASSERT_EQ(w2.size(), 2u);
+  ASSERT_EQ(w3.size(), 3u);
+  EXPECT_NEAR(w2[0], -1.0 / 3, 1e-15);
+  EXPECT_NEAR(w2[1], 4.0 / 3, 1e-15);
+  EXPECT_NEAR(w3[0], 1.0 / 45, 1e-15);
+  EXPECT_NEAR(w3[1], -20.0 / 45, 1e-15);
+  EXPECT_NEAR(w3[2], 64.0 / 45, 1e-15);
+  // x(h) = 1 + h^2 + h^4 + h^6 at h = 0.1, 0.05, 0.025: three levels leave only the h^6 term,
+  // sum_i w_i h_i^6 = h^6 (1 - 20 / 64 + 64 / 4096) / 45 = h^6 / 64.
+  auto x = [](double h) { return 1 + h * h + std::pow(h, 4) + std::pow(h, 6); };
+  const double h = 0.1;
+  const double three = RichardsonCombine({x(h), x(h / 2), x(h / 4)});
+  double h6 = 0;
+  for (int i = 0; i < 3; ++i) h6 += w3[i] * std::pow(h / (1 << i), 6);
+  EXPECT_NEAR(three, 1 + h6, 1e-15);
+  EXPECT_NEAR(h6, std::pow(h, 6) / 64, 1e-20);
+  EXPECT_THROW(RichardsonWeights(1), std::invalid_argument);
+  EXPECT_THROW(RichardsonWeights(5), std::invalid_argument);
+}
+
+class ThreeLevels : public ::testing::TestWithParam<const char*> {};
+
+// The case's own error measure on the whole three-level state (AnalyticCase::RunExtrapolated)
+// at N = 8 and 16 (finest 32 and 64): order 6; on the tip (SolveExtrapolated), the estimate
+// |4 x_4N - 5 x_2N + x_N| / 45 is above the error and below the two-level one's.
+TEST_P(ThreeLevels, ReachOrderSixAndTheEstimateBoundsTheError) {
+  const auto c = MakeCase(GetParam());
+  ASSERT_NE(c, nullptr);
+  const auto solver = MakeSolver("newton-rtr");
+  SolverOptions o;
+  o.tolerance = 1e-13;
+  double e[2];
+  for (int i = 0; i < 2; ++i) {
+    const int n = 8 << i;
+    const CaseOutcome x = c->RunExtrapolated(*solver, o, n, 3);
+    ASSERT_TRUE(x.report.converged()) << GetParam() << "\n" << x.report.FullReport();
+    e[i] = x.error;
+    const double two = c->RunExtrapolated(*solver, o, 2 * n, 2).error;  // the same finest mesh
+    EXPECT_LT(e[i], 0.05 * two) << GetParam() << " N = " << n;
+    if (std::string(GetParam()).rfind("pure-bending", 0) == 0) continue;  // max nodal error
+    const Scene scene = c->BuildScene(n);
+    const ExtrapolationResult r = SolveExtrapolated(
+        scene, {}, *solver, o, [&c](const Problem& p) { return c->InitialGuess(p); }, 3);
+    ASSERT_TRUE(r.converged());
+    ASSERT_EQ(r.reports.size(), 3u);
+    EXPECT_EQ(r.finest_scene.beams[0].elements, 4 * n);
+    const Problem finest(r.finest_scene);  // the three-level tip in the 4N state
+    VecX xs = r.x_fine();
+    const BeamLayout& b = finest.beams().back();
+    xs.segment<3>(finest.blocks()[b.PositionBlock(b.elements)].offset) =
+        r.beams.back().tip_position;
+    const double err = c->Error(finest, xs);
+    std::printf("%s N = %d: three-level tip error %.3g, estimate %.3g, two-level %.3g\n",
+                GetParam(), n, err, r.error_estimate, two);
+    EXPECT_GT(r.error_estimate, err) << GetParam();
+    EXPECT_LT(r.error_estimate, 3 * two) << GetParam();
+  }
+  const double order = std::log2(e[0] / e[1]);
+  std::printf("%s: three-level error %.3g (8), %.3g (16), order %.2f\n", GetParam(), e[0], e[1],
+              order);
+  EXPECT_GT(order, 5.5) << GetParam();
+  EXPECT_LT(order, 6.6) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ThreeLevels,
+                         ::testing::Values("pure-bending-72", "elastica-60",
+                                           "curved-cantilever-45-600-ks"));
 
 }  // namespace
 }  // namespace jb
