@@ -40,21 +40,41 @@ struct ElementStrains {
   T kappa[3], v[3], rot_W[3], q_e[4];
 };
 
-// Inverse of T(phi) = int_0^1 exp(t hat(phi)) dt applied to a:  a - phi x a / 2 + beta phi x
-// (phi x a), beta = (1 - t sin t / (2 (1 - cos t))) / t^2 -> 1/12 + t^2/720 for small t.
+// beta(t) of T(phi)^-1 = I - phi^ / 2 + beta phi^2: (1 - t sin t / (2 (1 - cos t))) / t^2 ->
+// 1/12 + t^2/720 for small t; t2 = t^2.
 template <typename T>
-inline void ApplyInverseT(const T* phi, const T* a, T* out) {
+inline T InverseTCoefficient(const T& t2) {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  const T t2 = Dot3(phi, phi);
-  T beta;
-  if (t2 < T(1e-4)) {  // series error O(t^6) < 1e-14 relative to 1/12 here
-    beta = T(1.0 / 12.0) + t2 / T(720.0) + t2 * t2 / T(30240.0);
+  if (t2 < T(1e-4))  // series error O(t^6) < 1e-14 relative to 1/12 here
+    return T(1.0 / 12.0) + t2 / T(720.0) + t2 * t2 / T(30240.0);
+  const T t = sqrt(t2);
+  return (T(1) - t * sin(t) / (T(2) * (T(1) - cos(t)))) / t2;
+}
+
+// alpha(t) = (1 - cos t)/t^2 and gamma(t) = (t - sin t)/t^3 of T(phi) = I + alpha phi^ +
+// gamma phi^2 (series below t^2 = 1e-4); t2 = t^2.
+template <typename T>
+inline void TCoefficients(const T& t2, T* alpha, T* gamma) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  if (t2 < T(1e-4)) {
+    *alpha = T(0.5) - t2 / T(24.0) + t2 * t2 / T(720.0);
+    *gamma = T(1.0 / 6.0) - t2 / T(120.0) + t2 * t2 / T(5040.0);
   } else {
     const T t = sqrt(t2);
-    beta = (T(1) - t * sin(t) / (T(2) * (T(1) - cos(t)))) / t2;
+    *alpha = (T(1) - cos(t)) / t2;
+    *gamma = (t - sin(t)) / (t2 * t);
   }
+}
+
+// Inverse of T(phi) = int_0^1 exp(t hat(phi)) dt applied to a:  a - phi x a / 2 + beta phi x
+// (phi x a), beta = InverseTCoefficient.
+template <typename T>
+inline void ApplyInverseT(const T* phi, const T* a, T* out) {
+  const T beta = InverseTCoefficient(Dot3(phi, phi));
   T pa[3], ppa[3];
   Cross(phi, a, pa);
   Cross(phi, pa, ppa);
@@ -65,19 +85,8 @@ inline void ApplyInverseT(const T* phi, const T* a, T* out) {
 // gamma = (t - sin t)/t^3.
 template <typename T>
 inline void ApplyTransposeT(const T* phi, const T* a, T* out) {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  const T t2 = Dot3(phi, phi);
   T alpha, gamma;
-  if (t2 < T(1e-4)) {
-    alpha = T(0.5) - t2 / T(24.0) + t2 * t2 / T(720.0);
-    gamma = T(1.0 / 6.0) - t2 / T(120.0) + t2 * t2 / T(5040.0);
-  } else {
-    const T t = sqrt(t2);
-    alpha = (T(1) - cos(t)) / t2;
-    gamma = (t - sin(t)) / (t2 * t);
-  }
+  TCoefficients(Dot3(phi, phi), &alpha, &gamma);
   T pa[3], ppa[3];
   Cross(phi, a, pa);
   Cross(phi, pa, ppa);

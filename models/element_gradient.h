@@ -42,28 +42,33 @@ namespace jb {
 // closed forms, whose cancellation would cost ~eps / t^2 relative.
 inline constexpr double kZSeriesT2 = 4e-2;
 
+// alpha, gamma, alpha'/t and gamma'/t of Z (above), from t2 = t^2.
 template <typename T>
-inline void ApplyTransposeZ(const T* phi, const T* v, const T* s, T* out) {
+inline void ZCoefficients(const T& t2, T* alpha, T* gamma, T* dalpha, T* dgamma) {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  const T t2 = Dot3(phi, phi);
-  T alpha, gamma, dalpha, dgamma;
   if (t2 < T(kZSeriesT2)) {
     const T t4 = t2 * t2, t6 = t4 * t2, t8 = t4 * t4;
-    alpha = T(0.5) - t2 / T(24.0) + t4 / T(720.0) - t6 / T(40320.0) + t8 / T(3628800.0);
-    gamma = T(1.0 / 6.0) - t2 / T(120.0) + t4 / T(5040.0) - t6 / T(362880.0) + t8 / T(39916800.0);
-    dalpha =
+    *alpha = T(0.5) - t2 / T(24.0) + t4 / T(720.0) - t6 / T(40320.0) + t8 / T(3628800.0);
+    *gamma = T(1.0 / 6.0) - t2 / T(120.0) + t4 / T(5040.0) - t6 / T(362880.0) + t8 / T(39916800.0);
+    *dalpha =
         T(-1.0 / 12.0) + t2 / T(180.0) - t4 / T(6720.0) + t6 / T(453600.0) - t8 / T(47900160.0);
-    dgamma =
+    *dgamma =
         T(-1.0 / 60.0) + t2 / T(1260.0) - t4 / T(60480.0) + t6 / T(4989600.0) - t8 / T(622702080.0);
   } else {
     const T t = sqrt(t2), c = cos(t), sn = sin(t);
-    alpha = (T(1) - c) / t2;
-    gamma = (t - sn) / (t2 * t);
-    dalpha = (t * sn - T(2) * (T(1) - c)) / (t2 * t2);
-    dgamma = (t * (T(1) - c) - T(3) * (t - sn)) / (t2 * t2 * t);
+    *alpha = (T(1) - c) / t2;
+    *gamma = (t - sn) / (t2 * t);
+    *dalpha = (t * sn - T(2) * (T(1) - c)) / (t2 * t2);
+    *dgamma = (t * (T(1) - c) - T(3) * (t - sn)) / (t2 * t2 * t);
   }
+}
+
+template <typename T>
+inline void ApplyTransposeZ(const T* phi, const T* v, const T* s, T* out) {
+  T alpha, gamma, dalpha, dgamma;
+  ZCoefficients(Dot3(phi, phi), &alpha, &gamma, &dalpha, &dgamma);
   T vxs[3], pxv[3], ppv[3];
   Cross(v, s, vxs);
   Cross(phi, v, pxv);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "models/element_gradient.h"
+#include "models/element_hessian.h"
 
 namespace jb {
 namespace {
@@ -128,52 +129,13 @@ void ReadHessian(const Problem& problem, const Term& term, J* g, int K, double* 
     for (int j = 0; j < i; ++j) H[i * K + j] = H[j * K + i] = 0.5 * (H[i * K + j] + H[j * K + i]);
 }
 
-// An interior element (blocks r_0, q_0, r_1, q_1) depends on the positions only through
-// r_1 - r_0 (translation invariance of (5) and of the load term n . (r_1 - r_0)), so one level
-// of forward differentiation needs 9 directions, not 12: d = r_1 - r_0 (seeded on r_1, r_0
-// constant), omega_0, omega_1. Then d/dr_0 = -d/dd and d/dr_1 = d/dd.
-using JetI =
-    ceres::Jet<double, 12>;  // 9 used: 12 keeps the AVX packets full (9 or 10: 2.6x slower)
-
+// An interior element (blocks r_0, q_0, r_1, q_1): models/element_hessian.h.
 double InteriorHessian(const Problem& problem, const Term& term, const VecX& x, double* g_out,
                        double* H) {
   const auto& blocks = problem.blocks();
-  const int o_r0 = blocks[term.blocks[0]].offset, o_q0 = blocks[term.blocks[1]].offset;
-  const int o_r1 = blocks[term.blocks[2]].offset, o_q1 = blocks[term.blocks[3]].offset;
-  JetI r0[3], r1[3], q0[4], q1[4];
-  for (int i = 0; i < 3; ++i) {
-    r0[i] = JetI(x[o_r0 + i]);
-    r1[i] = JetI(x[o_r1 + i], i);
-  }
-  auto seed_rotation = [&](int offset, int direction, JetI* q) {
-    const JetI xi[3] = {JetI(0.0, direction), JetI(0.0, direction + 1), JetI(0.0, direction + 2)};
-    const JetI qx[4] = {JetI(x[offset]), JetI(x[offset + 1]), JetI(x[offset + 2]),
-                        JetI(x[offset + 3])};
-    JetI e[4];
-    QuatExp(xi, e);
-    QuatMul(e, qx, q);
-  };
-  seed_rotation(o_q0, 3, q0);
-  seed_rotation(o_q1, 6, q1);
-  JetI g[kElementTangent];
-  const JetI e = ElementGradient(term.data, r0, q0, r1, q1, g);
-  for (const auto [slot, direction] : {std::pair{3, 3}, std::pair{9, 6}}) {  // J_l(xi)^T G(xi)
-    const JetI xi[3] = {JetI(0.0, direction), JetI(0.0, direction + 1), JetI(0.0, direction + 2)};
-    JetI out[3];
-    ApplyTransposeT(xi, g + slot, out);
-    for (int i = 0; i < 3; ++i) g[slot + i] = out[i];
-  }
-  // Local column c -> (direction, sign): r_0 -> -d, omega_0, r_1 -> d, omega_1.
-  constexpr int kDirection[kElementTangent] = {0, 1, 2, 3, 4, 5, 0, 1, 2, 6, 7, 8};
-  constexpr double kSign[kElementTangent] = {-1, -1, -1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
-  constexpr int K = kElementTangent;
-  for (int i = 0; i < K; ++i) {
-    g_out[i] = g[i].a;
-    for (int c = 0; c < K; ++c) H[i * K + c] = kSign[c] * g[i].v[kDirection[c]];
-  }
-  for (int i = 0; i < K; ++i)
-    for (int j = 0; j < i; ++j) H[i * K + j] = H[j * K + i] = 0.5 * (H[i * K + j] + H[j * K + i]);
-  return e.a;
+  const double* p[4];
+  for (int k = 0; k < 4; ++k) p[k] = x.data() + blocks[term.blocks[k]].offset;
+  return ElementHessian(term.data, p[0], p[1], p[2], p[3], g_out, H);
 }
 
 }  // namespace

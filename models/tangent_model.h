@@ -11,8 +11,9 @@
 // model of the pull-back, which is what a Riemannian trust region wants.
 //
 // How. Each term's gradient is analytic in its tangent coordinates (models/element_gradient.h;
-// JointModel::PullBack and PotentialGradient; the support's fixed axis). Its Hessian is one
-// level of forward differentiation (ceres::Jet) of that gradient along xi: with G(xi) the
+// JointModel::PullBack and PotentialGradient; the support's fixed axis). An interior element's
+// Hessian is models/element_hessian.h (closed form for the midpoint rule). Any other term's is
+// one level of forward differentiation (ceres::Jet) of its gradient along xi: with G(xi) the
 // tangent gradient at Retract(x, xi), grad F(xi) = J_l(xi_q)^T G(xi) block by block for the
 // rotations (exp(xi + t e) = exp(t J_l(xi) e) exp(xi) + O(t^2)), so
 // Hess F(0) = d/dxi [J_l(xi)^T G(xi)] at 0. No nested jets.

@@ -5,9 +5,12 @@
 //   ./build/jointbench_micro --benchmark_filter='Stiffness|TangentGradient|AssembleFactor'
 //
 // ElementStiffness/<kinematics>: every interior element of the two-link pivot chain (64
-//   elements per beam, bench/micro/micro_scenes.h) through TermHessian: its analytic gradient
-//   under one level of ceres::Jet<double, 12>, i.e. the 12 x 12 element stiffness; items =
-//   elements, so 1 / items_per_second is the time of one element stiffness.
+//   elements per beam, bench/micro/micro_scenes.h) through TermHessian, i.e. the 12 x 12 element
+//   stiffness (models/element_hessian.h: the closed form for midpoint, one level of
+//   ceres::Jet<double, 12> over the analytic gradient for helicoidal); items = elements, so
+//   1 / items_per_second is the time of one element stiffness.
+// ElementStiffnessAD/midpoint: the same elements through the forward-differentiation oracle
+//   (ElementHessianAD), the cost the closed form replaces.
 // TangentGradient/<kinematics>: the analytic element gradient alone (TermGradient), per element.
 // AssembleFactor/N: TangentModel::Assemble (all terms, scattered into the fixed sparse pattern)
 //   plus the LDL^T factorisation with its inertia, two_link_pivot with N elements per beam.
@@ -17,6 +20,7 @@
 #include <memory>
 
 #include "bench/micro/micro_scenes.h"
+#include "models/element_hessian.h"
 #include "models/tangent_model.h"
 #include "solvers/linalg/stiffness_factor.h"
 
@@ -53,6 +57,21 @@ void ElementStiffness(benchmark::State& state, Kinematics kinematics) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size()));
 }
 
+void ElementStiffnessAD(benchmark::State& state, Kinematics kinematics) {
+  const Fixture f = Build(64, kinematics);
+  const auto& blocks = f.problem->blocks();
+  double g[12], H[12 * 12];
+  for (auto _ : state) {
+    for (const Term* t : f.interior) {
+      const double* p[4];
+      for (int k = 0; k < 4; ++k) p[k] = f.x.data() + blocks[t->blocks[k]].offset;
+      benchmark::DoNotOptimize(ElementHessianAD(t->data, p[0], p[1], p[2], p[3], g, H));
+      benchmark::ClobberMemory();
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size()));
+}
+
 void TangentGradient(benchmark::State& state, Kinematics kinematics) {
   const Fixture f = Build(64, kinematics);
   double g[14];
@@ -83,6 +102,7 @@ void AssembleFactor(benchmark::State& state) {
 
 BENCHMARK_CAPTURE(ElementStiffness, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(ElementStiffness, helicoidal, Kinematics::kHelicoidal);
+BENCHMARK_CAPTURE(ElementStiffnessAD, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(TangentGradient, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(TangentGradient, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK(AssembleFactor)

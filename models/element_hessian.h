@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+// The stiffness of one element: the Hessian of its potential (models/element.h,
+// ElementPotential) in the tangent coordinates of its two nodes, at the retraction of
+// models/problem.h (dr, and q <- exp(omega) q). Output g[12] (as ElementGradient,
+// models/element_gradient.h) and H[12 x 12] row-major, symmetric, columns dr_0, omega_0, dr_1,
+// omega_1; returns the potential.
+//
+//   ElementHessian:   the closed form below for the midpoint rule; forward differentiation of
+//                     ElementGradient (ElementHessianAD) for the helicoidal kinematics.
+//   ElementHessianAD: one level of ceres::Jet over the analytic gradient, 9 directions (d = r_1 -
+//                     r_0, omega_0, omega_1: the potential depends on the positions only through
+//                     d). The oracle of the closed form (tests/models/element_hessian_test.cc).
+//
+// Closed form (midpoint). With F(xi) the potential at Retract(x, xi) and G the spatial tangent
+// gradient of element_gradient.h, Hess F(0) = DG + 1/2 [G_omega]^ on the two rotation blocks
+// (grad F(xi) = J_l(xi)^T G, J_l(xi)^T = I - xi^/2 + O(xi^2)), DG the first variation of G's
+// formula under dr_k, delta R_k = omega_k^ R_k. Every quantity of that formula varies linearly in
+// (delta d, omega_0, omega_1) through 3 x 9 matrices (S_0 = [0 I 0], S_w = [0 -I I]):
+//   a = R_0^T (omega_1 - omega_0),             delta phi = J^-1 a,       J = J_l(phi) (= T(phi))
+//   omega_e = omega_0 + R_0 B R_0^T S_w x,     B = (I + exp(phi^/2))^-1 = 1/2 J_l(phi/2) J^-1
+//   delta v = R_e^T (delta d + d x omega_e) / h,   delta N_W = omega_e x N_W + R_e C delta v
+//   delta A = delta N_W x d + N_W x delta d
+//   mu = R_0 J^-T y, y = m - R_0^T M_W:   delta y = D delta phi / h + R_0^T (omega_0 x M_W),
+//     delta (J^-T y) = J^-T (delta y + Z(-phi, J^-T y) delta phi)   (d J^-1(psi) y / d psi =
+//     -J^-1(psi) Z(psi, J^-1(psi) y), Z(psi, u) = d(J_l(psi) u)/d psi, element_gradient.h),
+//     delta mu = omega_0 x mu + R_0 delta (J^-T y)
+//   beta = R_0 u, u = B^T c, c = R_0^T A:  delta c = R_0^T (delta A + A x omega_0),
+//     delta u = B^T delta c - 1/2 B^T ((c - u) x J_l(-phi/2) delta phi)   (B^T = (I + E)^-1,
+//     E = exp(-phi^/2), E u = c - u, d(E u)/d phi = 1/2 (E u)^ J_l(-phi/2)),
+//     delta beta = omega_0 x beta + R_0 delta u
+//   delta rot_W = omega_0 x rot_W + R_0 delta phi
+// and G: g_r1 = N_W - n_W = -g_r0, g_w1 = mu + beta, g_w0 = A - mu - rot_W x M_W - beta.
+#pragma once
+
+#include "models/element.h"
+
+namespace jb {
+
+double ElementHessian(const ElementData& d, const double* r0, const double* q0, const double* r1,
+                      const double* q1, double* g, double* H);
+double ElementHessianAD(const ElementData& d, const double* r0, const double* q0, const double* r1,
+                        const double* q1, double* g, double* H);
+
+}  // namespace jb

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+// The closed-form element stiffness (models/element_hessian.h, midpoint rule) against its
+// oracle, forward differentiation of the analytic gradient (ElementHessianAD), to 1e-12 of the
+// largest entry:
+//   * on random states: random frames, element turns up to 1 rad, stretch and shear, anisotropic
+//     sections, curved references, downstream forces and moments;
+//   * at element turns near 0 (1e-9 to 1e-3 rad: the series branches of element.h) and near pi
+//     (pi - 1e-2 to pi - 1e-6);
+// and the gradient and energy it returns are ElementGradient's (to 1e-13 of the largest entry).
+#include "models/element_hessian.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "models/element_gradient.h"
+
+namespace jb {
+namespace {
+
+constexpr int K = 12;
+
+struct State {
+  ElementData d;
+  double r0[3], q0[4], r1[3], q1[4];
+};
+
+Vec3 RandomUnit(std::mt19937& gen) {
+  std::normal_distribution<double> n(0, 1);
+  return Vec3(n(gen), n(gen), n(gen)).normalized();
+}
+
+void Store(const Quat& q, double* out) {
+  out[0] = q.w(), out[1] = q.x(), out[2] = q.y(), out[3] = q.z();
+}
+
+// A state whose element turns by `turn` rad about a random axis, with random loads and section.
+State RandomState(std::mt19937& gen, double turn) {
+  std::uniform_real_distribution<double> u(-1, 1), pos(0.5, 2);
+  State s;
+  s.d.kinematics = Kinematics::kMidpoint;
+  s.d.h = 0.1 * pos(gen);
+  s.d.C = Vec3(pos(gen) * 10, pos(gen) * 10, pos(gen) * 100);
+  s.d.D = Vec3(pos(gen), pos(gen), pos(gen));
+  s.d.u0 = Vec3(u(gen), u(gen), u(gen));
+  s.d.n_W = Vec3(u(gen), u(gen), u(gen));
+  s.d.M_W = Vec3(u(gen), u(gen), u(gen));
+  const Quat q0(Eigen::AngleAxisd(M_PI * u(gen), RandomUnit(gen)));
+  const Quat q1 = q0 * Quat(Eigen::AngleAxisd(turn, RandomUnit(gen)));
+  Store(q0, s.q0);
+  Store(q1, s.q1);
+  const Vec3 r0(u(gen), u(gen), u(gen));
+  // Along the mean director with 10 % stretch and shear.
+  const Vec3 dr = s.d.h * ((q0 * Vec3::UnitZ() + q1 * Vec3::UnitZ()).normalized() +
+                           0.1 * Vec3(u(gen), u(gen), u(gen)));
+  for (int i = 0; i < 3; ++i) s.r0[i] = r0[i], s.r1[i] = r0[i] + dr[i];
+  return s;
+}
+
+// max |H - H_ad| / max |H_ad| and the same for the gradient.
+std::pair<double, double> Difference(const State& s) {
+  double g[K], H[K * K], g_ad[K], H_ad[K * K], g_ref[K];
+  const double e = ElementHessian(s.d, s.r0, s.q0, s.r1, s.q1, g, H);
+  const double e_ad = ElementHessianAD(s.d, s.r0, s.q0, s.r1, s.q1, g_ad, H_ad);
+  const double e_ref = ElementGradient(s.d, s.r0, s.q0, s.r1, s.q1, g_ref);
+  EXPECT_NEAR(e, e_ref, 1e-14 * (1 + std::abs(e)));
+  EXPECT_NEAR(e, e_ad, 1e-14 * (1 + std::abs(e)));
+  double dh = 0, h = 0, dg = 0, gmax = 0;
+  for (int i = 0; i < K * K; ++i) {
+    dh = std::max(dh, std::abs(H[i] - H_ad[i]));
+    h = std::max(h, std::abs(H_ad[i]));
+  }
+  for (int i = 0; i < K; ++i) {
+    dg = std::max(dg, std::abs(g[i] - g_ad[i]));
+    dg = std::max(dg, std::abs(g[i] - g_ref[i]));
+    gmax = std::max(gmax, std::abs(g_ad[i]));
+  }
+  return {dh / h, dg / gmax};
+}
+
+TEST(ElementHessian, ClosedFormEqualsForwardDifferentiationOnRandomStates) {
+  std::mt19937 gen(2026);
+  std::uniform_real_distribution<double> turn(0, 1);
+  double worst = 0;
+  for (int k = 0; k < 200; ++k) {
+    const auto [dh, dg] = Difference(RandomState(gen, turn(gen)));
+    worst = std::max(worst, dh);
+    EXPECT_LT(dg, 1e-13) << k;
+  }
+  std::printf("random states: largest relative difference %.2e\n", worst);
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(ElementHessian, ClosedFormEqualsForwardDifferentiationNearZeroAndPi) {
+  std::mt19937 gen(7);
+  for (double turn :
+       {0.0, 1e-9, 1e-6, 1e-3, 9e-3, 1.1e-2, 0.2, M_PI - 1e-2, M_PI - 1e-4, M_PI - 1e-6}) {
+    double worst = 0;
+    for (int k = 0; k < 20; ++k) worst = std::max(worst, Difference(RandomState(gen, turn)).first);
+    std::printf("turn %.10g rad: largest relative difference %.2e\n", turn, worst);
+    EXPECT_LT(worst, 1e-12) << "turn " << turn;
+  }
+}
+
+}  // namespace
+}  // namespace jb
