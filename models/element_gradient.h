@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Analytic gradient of the element potential of models/element.h in the tangent coordinates of
-// the two nodes, templated on the scalar: one level of forward differentiation (ceres::Jet) of
-// it gives the exact element stiffness (models/tangent_model.h). The strains and the energy
-// density are those of element.h (ComputeStrains, EnergyDensity): only their first variation is
-// written here, and tests/models/element_gradient_test.cc checks it against automatic
+// the two nodes, templated on the scalar. Its first variation is the element stiffness
+// (models/element_hessian.h: in closed form for the midpoint rule, by one level of forward
+// differentiation, ceres::Jet, for the helicoidal kinematics and as the test oracle). The strains
+// and the energy density are those of element.h (ComputeStrains, EnergyDensity): only their first
+// variation is written here, and tests/models/element_gradient_test.cc checks it against automatic
 // differentiation of ElementPotential.
 //
 // Tangent coordinates of a node (models/problem.h): dr (spatial), and the spatial rotation

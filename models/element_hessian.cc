@@ -24,8 +24,8 @@ Mat3 Rotation(const double* q) {  // w, x, y, z (normalised here, as ElementGrad
 
 // The midpoint closed form of the header, block by block: a 3 x 9 variation X is kept as its
 // three 3 x 3 blocks (delta d, omega_0, omega_1), so the selections S_0, S_w cost nothing.
-// flatten: every Eigen product and helper inlined into one body (measured 1.35 -> see
-// bench/micro/stiffness_benchmark.cc; GCC otherwise keeps ~30 small out-of-line loops).
+// flatten: every Eigen product and helper inlined into one body (GCC otherwise keeps about 30
+// small out-of-line loops; ElementStiffness/midpoint, bench/micro/stiffness_benchmark.cc).
 [[gnu::flatten]] double MidpointHessian(const ElementData& d, const double* r0, const double* q0,
                                         const double* r1, const double* q1, double* g, double* H) {
   const ElementStrains<double> s = ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1);

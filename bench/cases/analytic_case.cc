@@ -56,7 +56,10 @@ CaseOutcome AnalyticCase::RunExtrapolated(const Solver& solver, const SolverOpti
     if (first_failure.converged()) first_failure = out.report;
     out.report.AddCounts(earlier);
   }
-  if (!first_failure.converged()) out.report.status = first_failure.status;
+  if (!first_failure.converged()) {
+    out.report.status = first_failure.status;
+    out.report.message = first_failure.message;
+  }
   std::vector<const Problem*> views;
   for (const auto& m : meshes) views.push_back(m.get());
   out.error = Error(*meshes.back(), ExtrapolateState(views, states));

@@ -26,7 +26,7 @@ struct CaseOutcome {
   double signed_error = 0;  // cases with a scalar result (buckling): (value - exact) / exact
   bool applicable = true;   // false when the solver cannot treat this case (report says why)
   // The solved state, for outputs (run --vtk): x on Problem(scene, {elements_override}) (the
-  // 2N mesh of an extrapolated run).
+  // finest mesh of an extrapolated run).
   Scene scene;
   int elements_override = 0;
   VecX x;

@@ -46,7 +46,7 @@ int RunVerify(const VerifyArgs& a) {
     o.extrapolate_levels = a.extrapolate_levels ? a.extrapolate_levels : a.extrapolate ? 2 : 0;
     const VerifyResult r = Verify(scene, *MakeSolver(c.name), c.options, o);
     std::printf("%-8s %-14s %-14s %-14s %s\n", "N", "position/L", "rotation", "joints",
-                "solver (the finer mesh's, with --extrapolate)");
+                "solver (the finest mesh's, extrapolated)");
     for (const VerifyLevel& lv : r.levels) {
       char joints[32] = "-";
       if (r.has_joints) std::snprintf(joints, sizeof joints, "%.4e", lv.joint_error);

@@ -63,8 +63,10 @@ SuiteSolver ReadSolver(const Field& f, double max_seconds) {
       }
     if (auto v = m.Optional("max_elements"))
       s.max_elements = PositiveInteger(*v, "an element count");
-    if (auto v = m.Optional("extrapolate"))
-      s.extrapolate_levels = Choice<int>(*v, {{"false", 0}, {"true", 2}, {"2", 2}, {"3", 3}});
+    if (auto v = m.Optional("extrapolate")) {  // a YAML boolean (true, yes, on, ...), 2 or 3
+      const std::string* t = PlainScalar(*v);
+      s.extrapolate_levels = t && (*t == "2" || *t == "3") ? std::stoi(*t) : Bool(*v) ? 2 : 0;
+    }
     if (auto v = m.Optional("kinematics")) s.kinematics = OneOf(*v, {"midpoint", "helicoidal"});
   }
   if (s.label.empty()) s.label = DefaultSolverLabel(s);

@@ -126,7 +126,8 @@ Summary Summarize(std::vector<RunRow> rows) {
         return r.case_name == c && r.solver == m;
       });
       if (it == rows.end()) continue;
-      cs.methods.push_back({m, it->extrapolate_levels > 0, ObservedOrder(rows, c, m)});
+      cs.methods.push_back(
+          {m, it->extrapolate_levels > 0, ObservedOrder(rows, c, m), it->extrapolate_levels});
     }
     for (double level : kAccuracyLevels) {
       CheapestAtLevel at{level, std::nullopt};
@@ -154,6 +155,7 @@ nlohmann::json SummaryJson(const Summary& s) {
                           {"index", p.index}});
       orders.push_back({{"method", m.method},
                         {"extrapolate", m.extrapolate},
+                        {"extrapolate_levels", m.extrapolate_levels},
                         {"status", ToString(e.status)},
                         {"order", OrNull(e.status == OrderEstimate::Status::kFitted, e.order)},
                         {"fit_points", e.points},

@@ -31,7 +31,7 @@
 //    "cases": [{"case": CASE,                            in order of first index
 //               "expected_order": 2 | 0 | null,          the registered case's own kinematics
 //                                                        (0: exact; null: a scene or unknown)
-//               "orders": [{"method": METHOD, "extrapolate": false,
+//               "orders": [{"method": METHOD, "extrapolate": false, "extrapolate_levels": 0,
 //                           "status": "fitted" | "exact" | "too_few_points" | "no_converged_run",
 //                           "order": 2.0 | null,         null unless fitted
 //                           "fit_points": 3, "n_min": 8 | null, "n_max": 32 | null,
@@ -105,6 +105,7 @@ struct MethodSummary {
   std::string method;
   bool extrapolate = false;  // its rows are Richardson rows (the `extrapolate` column)
   OrderEstimate order;
+  int extrapolate_levels = 0;  // their levels (0, 2 or 3)
 };
 struct CheapestAtLevel {
   double level = 0;

@@ -9,8 +9,10 @@
 // stiffness_benchmark.cc and reports, per element:
 //   gradient_flops   the scalar operations of the analytic gradient (functions counted as 1);
 //   stiffness_flops  the same operations in ceres::Jet<double, 12> (one level of forward
-//                    differentiation, models/tangent_model.cc): an add costs 1 + 12, a multiply
-//                    1 + 3 * 12 (a b.v + b a.v), a divide 1 + 4 * 12, a function 1 + 2 * 12;
+//                    differentiation, models/element_hessian.h ElementHessianAD; the midpoint
+//                    rule's closed form does fewer, not yet counted): an add costs 1 + 12, a
+//                    multiply 1 + 3 * 12 (a b.v + b a.v), a divide 1 + 4 * 12, a function 1 + 2 *
+//                    12;
 //   ldlt_flops_per_unknown  n b^2 / n for the banded LDL^T of the tangent (b the half
 //                    bandwidth of TangentModel::pattern(), two_link_pivot at N = 1024).
 // The wall time of the benchmark itself is meaningless (a counting scalar); the counters are
@@ -21,7 +23,9 @@
 // with the iteration caps 2 and 4 (tolerance 0: both stop at the cap); the time of one
 // iteration is half the difference of the two solve times (medians of 5), so set-up and the
 // final measure cancel. Counters:
-//   ops_per_iteration   N stiffness_flops (assembly) + n b^2 (banded LDL^T) + 4 n b (solve),
+//   ops_per_iteration   N stiffness_flops (assembly, at the forward-mode count: an overcount
+//                       for the midpoint closed form, so `ratio` is a lower bound)
+//                       + n b^2 (banded LDL^T) + 4 n b (solve),
 //                       n unknowns, b the half bandwidth; the energy, retraction and curvature
 //                       terms (a few hundred flops per element) are left out;
 //   us_per_iteration    the measured time of one iteration;

@@ -3,7 +3,7 @@
 # Units are those of the scene: forces F, lengths L, moments F L, angles in radians; energies
 # F L. tests/python/test_module.py checks that this stub and the module declare the same names
 # and parameters.
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple, Union
 
 import numpy
 
@@ -84,11 +84,13 @@ def scene_from_yaml(text: str, name: str = "<string>", plugins: List[str] = ...)
 
 
 def solve(scene: Scene, solver: Optional[str] = None, tolerance: Optional[float] = None,
-          elements: Optional[int] = None, extrapolate: bool = False, **options: Any) -> Result:
+          elements: Optional[int] = None, extrapolate: Union[bool, int] = False,
+          **options: Any) -> Result:
     """Solve a scene. `options`: the solver options of solver_options() (max_iterations,
     max_seconds, escape_saddles, trust_region, metric, ...) and load_factor (dimensionless).
-    `elements` overrides every beam's element count; `extrapolate` solves at N and 2N and
-    Richardson-extrapolates. Raises ValueError for bad options, TypeError for unknown ones."""
+    `elements` overrides every beam's element count; `extrapolate` solves at N and 2N (True or
+    2, order 4) or at N, 2N and 4N (3, order 6) and Richardson-extrapolates. Raises ValueError
+    for bad options, TypeError for unknown ones."""
 
 
 def solvers() -> List[str]:
@@ -117,11 +119,11 @@ def path(scene: Scene, to: float, steps: int, elements: Optional[int] = None,
 
 
 def verify(scene: Scene, elements: List[int] = ..., kinematics: Optional[str] = None,
-           extrapolate: bool = False, amplitude: float = 0.3, solver: Optional[str] = None,
+           extrapolate: Union[bool, int] = False, amplitude: float = 0.3, solver: Optional[str] = None,
            **options: Any) -> Dict[str, Any]:
     """Verify the scene by a manufactured solution on the meshes `elements` (per beam; default
     8, 16, 32, 64): errors of the nodal positions (/ L), rotations (rad) and joint coordinates,
-    their orders, and `passed` (every order within 10 % of 2, or 4 with `extrapolate`); the
+    their orders, and `passed` (every order within 10 % of 2, 4 with `extrapolate=True`, 6 with `extrapolate=3`); the
     JSON of `jointbench verify --json`. `amplitude`: the manufactured bending, rad."""
 
 

@@ -68,7 +68,7 @@ struct PyScene {
 
 struct PyResult {
   std::shared_ptr<const Scene> scene;
-  std::shared_ptr<const Problem> problem;  // the solved mesh (2N when extrapolated)
+  std::shared_ptr<const Problem> problem;  // the solved mesh (the finest when extrapolated)
   VecX x;
   Report report;
   nlohmann::json json;  // SolutionToJson (+ "extrapolated")
@@ -179,15 +179,19 @@ int Elements(const py::object& elements) {
   return n;
 }
 
-// extrapolate=False|True|2|3: the Richardson levels (0: none; True: 2).
+// extrapolate=False|True|2|3: the Richardson levels (False, None, 0: none; True: 2). Booleans
+// (Python's and numpy's) by their truth; integers (any with __index__, numpy's included) must
+// be 0, 2 or 3.
 int ExtrapolationLevels(const py::object& e) {
   if (e.is_none()) return 0;
-  if (py::isinstance<py::bool_>(e)) return e.cast<bool>() ? 2 : 0;
-  if (py::isinstance<py::int_>(e)) {
-    const int levels = e.cast<int>();
-    if (levels == 0 || levels == 2 || levels == 3) return levels;
+  const bool numpy_bool = py::hasattr(e, "dtype") && py::hasattr(e.attr("dtype"), "kind") &&
+                          py::str(e.attr("dtype").attr("kind")).cast<std::string>() == "b";
+  if (PyBool_Check(e.ptr()) || numpy_bool) return PyObject_IsTrue(e.ptr()) ? 2 : 0;
+  if (PyIndex_Check(e.ptr())) {
+    const Py_ssize_t levels = PyNumber_AsSsize_t(e.ptr(), nullptr);  // clipped, never raises
+    if (levels == 0 || levels == 2 || levels == 3) return static_cast<int>(levels);
   }
-  throw py::value_error("extrapolate must be False, True, 2 or 3, got " +
+  throw py::value_error("extrapolate must be False, True, 0, 2 or 3, got " +
                         py::repr(e).cast<std::string>());
 }
 

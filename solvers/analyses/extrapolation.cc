@@ -109,8 +109,8 @@ VecX ProlongToRefinedMesh(const Problem& coarse, const VecX& x_coarse, const Pro
 }
 
 std::vector<double> RichardsonWeights(int levels) {
-  if (levels < 2 || levels > 4)
-    throw std::invalid_argument("extrapolation levels must be 2, 3 or 4, not " +
+  if (levels < 2 || levels > 3)
+    throw std::invalid_argument("extrapolation levels must be 2 or 3, not " +
                                 std::to_string(levels));
   // Rows k = 0 ... L-1: sum_i w_i 4^(-i k) = [k == 0] (h_i = h / 2^i, the error in h^(2k)).
   Eigen::MatrixXd A(levels, levels);
@@ -238,6 +238,7 @@ Report ExtrapolationResult::Total() const {
   for (const Report& r : reports)
     if (!r.converged()) {
       total.status = r.status;
+      total.message = r.message;
       break;
     }
   total.wall_seconds = wall_seconds;

@@ -55,7 +55,8 @@ struct ExtrapolationResult {
 
 // The Richardson weights of `levels` solutions at h, h/2, ..., coarsest first: sum w_i = 1 and
 // sum w_i (h_i / h)^(2k) = 0 for k = 1 ... levels - 1 ({-1/3, 4/3}; {1/45, -20/45, 64/45}).
-// Throws std::invalid_argument outside 2 ... 4.
+// Throws std::invalid_argument outside 2 ... 3 (the interpolation of ExtrapolateState keeps
+// order 2L for L <= 3 only).
 std::vector<double> RichardsonWeights(int levels);
 // sum w_i values_i with the weights of values.size() levels.
 double RichardsonCombine(const std::vector<double>& values);
@@ -75,7 +76,9 @@ VecX ProlongToRefinedMesh(const Problem& coarse, const VecX& x_coarse, const Pro
 // (RichardsonWeights); at the finest nodes between them the finest values plus the correction
 // interpolated from the shared nodes, linearly for two levels and by the cubic through the four
 // nearest shared nodes for three (an O(h^(2L-2)) interpolation of an O(h^2) correction, so the
-// state keeps the order 2L); joint coordinates and the support angle extrapolated. Any case's
+// state keeps the order 2L; with only 1 or 2 coarsest elements per beam the polynomial is linear
+// or quadratic, and the nodes between the shared ones are then of a lower order: the tips and
+// the shared nodes are not); joint coordinates and the support angle extrapolated. Any case's
 // error measure can then be taken on it.
 VecX ExtrapolateState(const std::vector<const Problem*>& meshes, const std::vector<VecX>& states);
 // Two levels, coarse (N) and fine (2N).

@@ -176,9 +176,16 @@ def test_three_levels_equal_command_line_and_refuse_other_counts(tmp_path):
     assert two["extrapolated"]["levels"] == 2
     # The three-level estimate (of the two-level value's error) is far below the two-level one.
     assert r.to_dict()["extrapolated"]["error_estimate"] < 0.1 * two["extrapolated"]["error_estimate"]
-    for bad in (1, 4, "3"):
+    for bad in (1, 4, "3", 2**70):
         with pytest.raises(ValueError):
             jointbench.solve(scene, elements=8, extrapolate=bad)
+    # numpy's booleans and integers are what they say.
+    assert jointbench.solve(scene, elements=8, extrapolate=np.int64(3)).to_dict()[
+        "extrapolated"]["levels"] == 3
+    assert jointbench.solve(scene, elements=8, extrapolate=np.bool_(True)).to_dict()[
+        "extrapolated"]["levels"] == 2
+    assert "extrapolated" not in jointbench.solve(scene, elements=8,
+                                                  extrapolate=np.bool_(False)).to_dict()
 
 
 def test_bad_scene_raises_scene_error_with_the_command_line_message(tmp_path):

@@ -91,6 +91,28 @@ TEST(Runner, WritesRowsAndRecordAndIsReproducible) {
 // (label "+extrapolate3", levels 3) are more accurate again. runs.csv reads back with the
 // columns; a file of the 19 earlier columns still reads (no extrapolation), one of 22 (before
 // extrapolate_levels) reads its extrapolate = 1 as two levels.
+// `extrapolate:` takes any YAML boolean, 2 or 3; anything else is an error at its key.
+TEST(Runner, ExtrapolateKeyTakesABooleanOrALevelCount) {
+  auto levels = [](const std::string& value) {
+    return ReadSuiteString(
+               "name: x\ncases: [pure-bending-quarter]\nsolvers: [{name: newton-rtr, "
+               "extrapolate: " +
+                   value + "}]\nmeshes: [4]\ntolerances: [1.0e-8]\n",
+               "x.yaml")
+        .solvers[0]
+        .extrapolate_levels;
+  };
+  EXPECT_EQ(levels("true"), 2);
+  EXPECT_EQ(levels("yes"), 2);
+  EXPECT_EQ(levels("True"), 2);
+  EXPECT_EQ(levels("2"), 2);
+  EXPECT_EQ(levels("3"), 3);
+  EXPECT_EQ(levels("false"), 0);
+  EXPECT_EQ(levels("off"), 0);
+  EXPECT_THROW(levels("4"), InputError);
+  EXPECT_THROW(levels("1"), InputError);
+}
+
 TEST(Runner, ExtrapolatedRowsAreTheirOwnAndReadBack) {
   const Suite s = ReadSuiteString(
       "name: x\ncases: [pure-bending-quarter]\nsolvers: [newton-rtr, {name: newton-rtr, "

@@ -194,7 +194,7 @@ TEST(Extrapolation, RichardsonWeightsAreTheClosedFormsAndCancelTheEvenPowers) {
   EXPECT_NEAR(three, 1 + h6, 1e-15);
   EXPECT_NEAR(h6, std::pow(h, 6) / 64, 1e-20);
   EXPECT_THROW(RichardsonWeights(1), std::invalid_argument);
-  EXPECT_THROW(RichardsonWeights(5), std::invalid_argument);
+  EXPECT_THROW(RichardsonWeights(4), std::invalid_argument);
 }
 
 class ThreeLevels : public ::testing::TestWithParam<const char*> {};

@@ -206,9 +206,9 @@ TEST(CeresEquilibrium, ActiveStopHoldsTheSlideOnTheBound) {
     VecX g;
     EnergyModel(p).Gradient(s.x, &g);
     // dJ_0/d delta, F. A state certified to a displacement of r (solvers/measure/convergence.h) has
-    // its forces right to r times the largest stiffness, here that of one element's stretch,
-    // 2 EA / h with EA = 1e4 and L / h = 16 per L: 3.2e5.
-    EXPECT_NEAR(g[slide.tangent_offset], 50.0 * 0.01 - 1.0, 3.2e5 * s.report.residual + 1e-12);
+    // its forces right to r times the largest eigenvalue of the stiffness, at most the row sums
+    // of the assembled stretch, 4 EA / h (Gershgorin) with EA = 1e4 and L / h = 16 per L: 6.4e5.
+    EXPECT_NEAR(g[slide.tangent_offset], 50.0 * 0.01 - 1.0, 6.4e5 * s.report.residual + 1e-12);
     EXPECT_NEAR(NodeFrames(p, s.x)[1].back().r_W.x(), 2.0 + 2.0 / 1e4 + 0.01, 1e-9);
   }
 }
