@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <optional>
 #include <sstream>
 
 #include "solvers/cancel.h"
@@ -143,12 +144,25 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
   const auto wall0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
   DoSolve(problem, resolved, x, &report);
-  // The common, honest part of the report: one residual for every solver.
-  const ConvergenceMeasure measure(problem);
-  VecX g;
-  SparseMatrix H;
-  report.energy = measure.tangent().Assemble(*x, &g, &H);
-  ConvergenceReport c = measure.Measure(*x, g, H);
+  // The common, honest part of the report: one residual for every solver, taken here unless
+  // the method took it at this very state (Report::final_measure, compared bit for bit).
+  std::optional<ConvergenceMeasure> measure_storage;
+  auto measure = [&]() -> const ConvergenceMeasure& {
+    if (!measure_storage) measure_storage.emplace(problem);
+    return *measure_storage;
+  };
+  ConvergenceReport c;
+  if (report.final_measure && report.final_measure->x.size() == x->size() &&
+      report.final_measure->x == *x) {
+    report.energy = report.final_measure->energy;
+    c = report.final_measure->report;
+  } else {
+    VecX g;
+    SparseMatrix H;
+    report.energy = measure().tangent().Assemble(*x, &g, &H);
+    c = measure().Measure(*x, g, H);
+  }
+  report.final_measure.reset();
   // A converged saddle: move off it along its most negative mode and solve again
   // (solvers/saddle_escape.h); kept when the new state is converged with a lower energy.
   int escapes = 0;
@@ -163,8 +177,8 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
     DoSolve(problem, resolved, &y, &again);
     VecX g_y;
     SparseMatrix H_y;
-    const double e_y = measure.tangent().Assemble(y, &g_y, &H_y);
-    const ConvergenceReport c_y = measure.Measure(y, g_y, H_y);
+    const double e_y = measure().tangent().Assemble(y, &g_y, &H_y);
+    const ConvergenceReport c_y = measure().Measure(y, g_y, H_y);
     report.iterations += again.iterations;
     report.energy_evaluations += again.energy_evaluations;
     report.gradient_evaluations += again.gradient_evaluations;

@@ -38,6 +38,8 @@ enum class SolverStatus {
 };
 std::string ToString(SolverStatus s);
 
+struct FinalMeasure;  // solvers/measure/convergence.h
+
 struct Report {
   std::string solver;
   SolverStatus status = SolverStatus::kFailed;
@@ -58,6 +60,11 @@ struct Report {
   int zero_eigenvalues = 0;
   double quaternion_drift = 0, bound_violation = 0;
   std::vector<double> residual_trajectory, energy_trajectory;
+  // Set by a method whose last step took the convergence measure at the state it returns (the
+  // same measure on the same state, gradient and tangent): Solver::Solve then reports it instead
+  // of assembling and factoring again. Not part of the report's output; last, so that a plug-in
+  // built against the layout before it still finds every other member where it was.
+  std::shared_ptr<const FinalMeasure> final_measure;
 
   bool converged() const { return status == SolverStatus::kConverged; }
   // Adds other's iterations, evaluation counts and times (a solve made of several solves).

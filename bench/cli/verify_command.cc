@@ -23,7 +23,7 @@ namespace {
 
 struct VerifyArgs {
   std::string scene_path, json_path, kinematics, write_scene;
-  std::vector<int> elements = {8, 16, 32, 64};
+  std::vector<int> elements;  // empty: DefaultVerifyMeshes
   double amplitude = 0.3;
   bool extrapolate = false;
   int extrapolate_levels = 0;  // 0: two when --extrapolate is given
@@ -36,14 +36,16 @@ int RunVerify(const VerifyArgs& a) {
     if (a.kinematics == "helicoidal") scene.kinematics = Kinematics::kHelicoidal;
     if (a.kinematics == "midpoint") scene.kinematics = Kinematics::kMidpoint;
     const SolverChoice c = ChooseSolver(scene, a.flags);
-    if (a.elements.size() < 2 ||
-        !std::is_sorted(a.elements.begin(), a.elements.end(), [](int x, int y) { return x <= y; }))
+    const int levels = a.extrapolate_levels ? a.extrapolate_levels : a.extrapolate ? 2 : 0;
+    const std::vector<int> elements = a.elements.empty() ? DefaultVerifyMeshes(levels) : a.elements;
+    if (elements.size() < 2 ||
+        !std::is_sorted(elements.begin(), elements.end(), [](int x, int y) { return x <= y; }))
       throw InputError(a.scene_path, 0, "--elements",
                        "at least two meshes, in increasing order, expected e.g. 8,16,32,64");
     VerifyOptions o;
-    o.elements = a.elements;
+    o.elements = elements;
     o.amplitude = a.amplitude;
-    o.extrapolate_levels = a.extrapolate_levels ? a.extrapolate_levels : a.extrapolate ? 2 : 0;
+    o.extrapolate_levels = levels;
     const VerifyResult r = Verify(scene, *MakeSolver(c.name), c.options, o);
     std::printf("%-8s %-14s %-14s %-14s %s\n", "N", "position/L", "rotation", "joints",
                 "solver (the finest mesh's, extrapolated)");
@@ -63,11 +65,11 @@ int RunVerify(const VerifyArgs& a) {
                 r.message.empty() ? "" : ("; " + r.message).c_str());
     if (!a.json_path.empty()) WriteJsonFile(a.json_path, VerifyToJson(scene, c.name, r));
     if (!a.write_scene.empty()) {
-      WriteManufacturedScene(scene, r, a.elements.back(), a.write_scene);
+      WriteManufacturedScene(scene, r, elements.back(), a.write_scene);
       std::printf(
           "manufactured problem on %d elements per beam: %s (density fit residual "
           "%.1e)\n",
-          a.elements.back(), a.write_scene.c_str(), r.density_fit_error);
+          elements.back(), a.write_scene.c_str(), r.density_fit_error);
     }
     return r.passed ? 0 : 1;
   } catch (const InputError& e) {
@@ -86,7 +88,9 @@ void RegisterVerifyCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "verify", "verify a scene by a manufactured solution: errors and orders on a mesh sequence");
   cmd->add_option("scene", va->scene_path, "scene file")->required();
-  cmd->add_option("--elements", va->elements, "meshes, elements per beam (default 8,16,32,64)")
+  cmd->add_option(
+         "--elements", va->elements,
+         "meshes, elements per beam (default 8,16,32,64; 2,4,8,16 with --extrapolate-levels 3)")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
   cmd->add_option("--write-scene", va->write_scene,

@@ -18,7 +18,7 @@
 //   solvers(), solver_options(), cases(),
 //   critical(scene, elements=None, solver=None, **options) -> dict (options: also tolerance),
 //   path(scene, to, steps, elements=None, imperfection=0.0, solver=None, **options) -> list,
-//   verify(scene, elements=[8, 16, 32, 64], kinematics=None, extrapolate=False, amplitude=0.3,
+//   verify(scene, elements=None, kinematics=None, extrapolate=False, amplitude=0.3,
 //          solver=None, **options) -> dict (the JSON of `verify --json`; extrapolate as solve's),
 //   run_suite(suite=None, out="results/run", quick=False, jobs=1, resume=False, plugins=[])
 //     -> dict
@@ -318,11 +318,11 @@ py::object Critical(const PyScene& s, const py::object& elements, const py::obje
   return ToPython(j);
 }
 
-// verify(scene, elements=[8, 16, 32, 64], kinematics=None, extrapolate=False, amplitude=0.3,
-// solver=None, **options): the JSON of `jointbench verify --json`.
-py::object VerifyPy(const PyScene& s, const std::vector<int>& elements,
-                    const py::object& kinematics, const py::object& extrapolate, double amplitude,
-                    const py::object& solver, const py::kwargs& kw) {
+// verify(scene, elements=None, kinematics=None, extrapolate=False, amplitude=0.3, solver=None,
+// **options): the JSON of `jointbench verify --json`; elements None: DefaultVerifyMeshes.
+py::object VerifyPy(const PyScene& s, const py::object& elements, const py::object& kinematics,
+                    const py::object& extrapolate, double amplitude, const py::object& solver,
+                    const py::kwargs& kw) {
   Scene scene = *s.scene;
   if (!kinematics.is_none()) {
     const std::string k = kinematics.cast<std::string>();
@@ -332,8 +332,9 @@ py::object VerifyPy(const PyScene& s, const std::vector<int>& elements,
   }
   const SolverChoice c = Choose(scene, FlagsFrom(solver, nullptr, kw, nullptr));
   VerifyOptions o;
-  o.elements = elements;
   o.extrapolate_levels = ExtrapolationLevels(extrapolate);
+  o.elements = elements.is_none() ? DefaultVerifyMeshes(o.extrapolate_levels)
+                                  : elements.cast<std::vector<int>>();
   o.amplitude = amplitude;
   nlohmann::json j;
   {
@@ -521,9 +522,9 @@ PYBIND11_MODULE(jointbench, m) {
       "cases", [] { return CaseNames(); }, "the analytic case names");
   m.def("critical", &Critical, py::arg("scene"), py::arg("elements") = py::none(),
         py::arg("solver") = py::none(), "critical load factor (the JSON of `critical --json`)");
-  m.def("verify", &VerifyPy, py::arg("scene"),
-        py::arg("elements") = std::vector<int>{8, 16, 32, 64}, py::arg("kinematics") = py::none(),
-        py::arg("extrapolate") = false, py::arg("amplitude") = 0.3, py::arg("solver") = py::none(),
+  m.def("verify", &VerifyPy, py::arg("scene"), py::arg("elements") = py::none(),
+        py::arg("kinematics") = py::none(), py::arg("extrapolate") = false,
+        py::arg("amplitude") = 0.3, py::arg("solver") = py::none(),
         "verify a scene by a manufactured solution (the JSON of `jointbench verify --json`)");
   m.def("path", &Path, py::arg("scene"), py::arg("to"), py::arg("steps"),
         py::arg("elements") = py::none(), py::arg("imperfection") = 0.0,

@@ -641,6 +641,10 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   return res;
 }
 
+std::vector<int> DefaultVerifyMeshes(int levels) {
+  return levels >= 3 ? std::vector<int>{2, 4, 8, 16} : std::vector<int>{8, 16, 32, 64};
+}
+
 nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const VerifyResult& r) {
   nlohmann::json levels = nlohmann::json::array();
   for (const VerifyLevel& lv : r.levels) {

@@ -36,8 +36,13 @@
 
 namespace jb {
 
+// The default meshes for `levels` Richardson levels: 8, 16, 32, 64; with three levels 2, 4, 8,
+// 16 (their finest solves, 8 ... 64, are already at the solves' floor of about 1e-10 from
+// N = 8 on: order 6 is seen on the coarse meshes only).
+std::vector<int> DefaultVerifyMeshes(int levels);
+
 struct VerifyOptions {
-  std::vector<int> elements = {8, 16, 32, 64};  // per beam, increasing
+  std::vector<int> elements = DefaultVerifyMeshes(0);  // per beam, increasing
   // Rotations of the manufactured bending, rad (strains scale with it); reduced until every
   // joint coordinate is moderate (turns up to 0.5 rad, slides up to half their stop).
   double amplitude = 0.3;

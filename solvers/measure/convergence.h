@@ -48,6 +48,13 @@ struct ConvergenceReport {
   VecX correction;  // S^-1 K^-1 g (dimensionless)
 };
 
+// The measure a method took at its final state x, with J_0(x) (Report::final_measure).
+struct FinalMeasure {
+  VecX x;
+  double energy = 0;
+  ConvergenceReport report;
+};
+
 inline constexpr double kMechanismShift = 1e-6;
 
 class ConvergenceMeasure {

@@ -183,6 +183,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     if (measure <= std::max(10 * options.tolerance, settings.handoff)) {
       const ConvergenceReport m = conv.Measure(*x, l.g, l.K);
       measure = m.tangent_positive_definite ? m.residual : kNone;
+      report->final_measure = std::make_shared<const FinalMeasure>(FinalMeasure{*x, l.energy, m});
     }
     if (options.record_trajectory) {
       report->residual_trajectory.push_back(measure);

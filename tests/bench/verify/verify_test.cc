@@ -24,6 +24,30 @@
 namespace jb {
 namespace {
 
+// Three Richardson levels on their default meshes (2, 4, 8, 16; finest solves 8 ... 64) with
+// the default solver: order 6 (errors from 3e-7 at N = 2 to the solves' floor at 16).
+TEST(Verify, EveryExampleSceneAtOrderSixWithThreeLevels) {
+  for (const auto& entry : std::filesystem::directory_iterator(JB_SOURCE_DIR "/data/scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    for (Kinematics k : {Kinematics::kMidpoint, Kinematics::kHelicoidal}) {
+      Scene scene = ReadSceneFile(entry.path().string());
+      scene.kinematics = k;
+      VerifyOptions o;
+      o.extrapolate_levels = 3;
+      o.elements = DefaultVerifyMeshes(3);
+      const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
+      SCOPED_TRACE(entry.path().filename().string() +
+                   (k == Kinematics::kMidpoint ? " midpoint" : " helicoidal"));
+      EXPECT_TRUE(r.passed) << r.message << " joints " << r.order_joints << " exact "
+                            << r.joints_exact << " last joint error "
+                            << r.levels.back().joint_error;
+      EXPECT_EQ(r.expected_order, 6);
+      EXPECT_NEAR(r.order_position, 6, 0.6);
+      EXPECT_NEAR(r.order_rotation, 6, 0.6);
+    }
+  }
+}
+
 TEST(Verify, EveryExampleSceneAtOrderTwoAndFourExtrapolated) {
   for (const auto& entry : std::filesystem::directory_iterator(JB_SOURCE_DIR "/data/scenes")) {
     if (entry.path().extension() != ".yaml") continue;
