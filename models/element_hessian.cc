@@ -79,9 +79,11 @@ Mat3 Rotation(const double* q) {  // w, x, y, z (normalised here, as ElementGrad
   const Mat3 mu_0 = -Hat(mu) - mu_1 - Y * R0.transpose() * Hat(d.M_W);
   const Mat3 BT = B.transpose();
   const Mat3 V = 0.5 * Hat(c - u) * Th.transpose() * P;  // T(-phi/2) = T(phi/2)^T
-  const Mat3 beta_d = R0 * BT * R0.transpose() * A_d;
-  const Mat3 beta_0 = -Hat(beta) + R0 * BT * (R0.transpose() * (A_0 + Hat(A)) + V);
-  const Mat3 beta_1 = R0 * BT * (R0.transpose() * A_1 - V);
+  // R_0 B^T R_0^T = W^T, and R_0 B^T V is shared by the omega blocks.
+  const Mat3 WT = W.transpose(), RBV = R0 * BT * V;
+  const Mat3 beta_d = WT * A_d;
+  const Mat3 beta_0 = -Hat(beta) + WT * (A_0 + Hat(A)) + RBV;
+  const Mat3 beta_1 = WT * A_1 - RBV;
   const Mat3 RP = R0 * P, HM = Hat(d.M_W);
   const Mat3 rot_0 = -Hat(rot) - RP, rot_1 = RP;  // delta rot_W (none along d)
 

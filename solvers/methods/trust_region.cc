@@ -164,6 +164,10 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   TrustRegionResult out;
   double radius = settings.initial_radius;
   Linearisation l;
+  // The last convergence measure taken, handed to Solver::Solve (Report::final_measure), which
+  // uses it only if the state returned is the one it was taken at.
+  FinalMeasure last_measure;
+  bool measured = false;
   VecX trial(x->size()), tangent_step(problem.tangent_size()), g_trial;
   Step step;
   Linearise(problem, tangent, retraction, *x, scale, &l);
@@ -181,9 +185,12 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     // small: newton-rtr, an energy descent, does not stop there but follows the negative
     // curvature (the extremes suite: a chain compressed beyond buckling stayed straight).
     if (measure <= std::max(10 * options.tolerance, settings.handoff)) {
-      const ConvergenceReport m = conv.Measure(*x, l.g, l.K);
-      measure = m.tangent_positive_definite ? m.residual : kNone;
-      report->final_measure = std::make_shared<const FinalMeasure>(FinalMeasure{*x, l.energy, m});
+      last_measure.report = conv.Measure(*x, l.g, l.K);
+      last_measure.x = *x;  // same size every time: no allocation after the first
+      last_measure.energy = l.energy;
+      measured = true;
+      measure =
+          last_measure.report.tangent_positive_definite ? last_measure.report.residual : kNone;
     }
     if (options.record_trajectory) {
       report->residual_trajectory.push_back(measure);
@@ -271,6 +278,8 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   report->energy_evaluations += energy.num_energy_evaluations;
   report->gradient_evaluations += tangent.num_hessian_evaluations;
   report->jacobian_evaluations += tangent.num_hessian_evaluations;
+  if (measured)
+    report->final_measure = std::make_shared<const FinalMeasure>(std::move(last_measure));
   return out;
 }
 
