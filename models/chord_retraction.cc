@@ -221,7 +221,8 @@ void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const 
   }
 }
 
-void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H) const {
+void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H,
+                                   double factor) const {
   if (g_model_breaks.retraction_curvature) return;  // a test's break (models/model_breaks.h)
   NodeFrames(problem_, x, &frames_);
   const std::vector<std::vector<NodeFrame>>& frames = frames_;
@@ -234,6 +235,7 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     const Vec3 chord = frames[c.beam][c.node].r_W - frames[c.beam][c.node - 1].r_W;
     Mat3 M = 0.5 * (G * chord.transpose() + chord * G.transpose());
     M.diagonal().array() -= G.dot(chord);
+    M *= factor;
     // w = A (omega_prev, omega): A = [I/2 I/2], or [0 I] for the first chord of a beam.
     const double f[2] = {c.omega_prev >= 0 ? 0.5 : 0.0, c.omega_prev >= 0 ? 0.5 : 1.0};
     for (int a = 0; a < 6; ++a)

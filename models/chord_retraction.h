@@ -55,9 +55,9 @@ class ChordRetraction {
 
   // x_out = R(x, xi). x_out must not alias x.
   void Retract(const VecX& x, const VecX& xi, VecX* x_out) const;
-  // H (lower triangle, the tangent model's pattern) += the curvature term above at x, for the
-  // tangent gradient g.
-  void AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H) const;
+  // H (lower triangle, the tangent model's pattern) += factor times the curvature term above
+  // at x, for the tangent gradient g (factor -1 takes it out again, to within rounding).
+  void AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H, double factor = 1.0) const;
 
  private:
   struct Chord {

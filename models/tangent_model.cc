@@ -173,6 +173,10 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   index_begin_.reserve(terms.size() + 1);
   slot_begin_.reserve(terms.size() + 1);
   index_begin_.push_back(0);
+  size_t local_size = 0;
+  for (const Term& t : terms)
+    for (int b : t.blocks) local_size += problem.blocks()[b].tangent_size;
+  index_.reserve(local_size);
   for (const Term& t : terms) {
     for (int b : t.blocks) {
       const Block& blk = problem.blocks()[b];
@@ -200,6 +204,14 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   for (int j = 0; j < n; ++j)
     std::copy(rows[j].begin(), rows[j].end(), pattern_.innerIndexPtr() + outer[j]);
   std::fill(pattern_.valuePtr(), pattern_.valuePtr() + outer[n], 0.0);
+  // Slots only for the lower pairs (i >= j), in row-major order of (a, b): RawGradient walks
+  // the pairs in the same order. Counted first, so the array is allocated once and exactly.
+  size_t lower_pairs = 0;
+  for (size_t t = 0; t < terms.size(); ++t)
+    for (int a = index_begin_[t]; a < index_begin_[t + 1]; ++a)
+      for (int c = index_begin_[t]; c < index_begin_[t + 1]; ++c)
+        lower_pairs += index_[a] >= index_[c];
+  slot_.reserve(lower_pairs);
   slot_begin_.push_back(0);
   for (size_t t = 0; t < terms.size(); ++t) {
     const int* index = index_.data() + index_begin_[t];
@@ -207,10 +219,7 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
     for (int a = 0; a < K; ++a)
       for (int b = 0; b < K; ++b) {
         const int i = index[a], j = index[b];
-        if (i < j) {
-          slot_.push_back(-1);
-          continue;
-        }
+        if (i < j) continue;
         const int* begin = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j];
         const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j + 1];
         slot_.push_back(
@@ -238,9 +247,10 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
     for (int a = 0; a < K; ++a) (*g)[index[a]] += gt[a];
     if (!H) continue;
     double* values = H->valuePtr();
-    const int* slots = slot_.data() + slot_begin_[t];
-    for (int a = 0; a < K * K; ++a)
-      if (slots[a] >= 0) values[slots[a]] += Ht[a];
+    const int* slot = slot_.data() + slot_begin_[t];
+    for (int a = 0; a < K; ++a)
+      for (int b = 0; b < K; ++b)
+        if (index[a] >= index[b]) values[*slot++] += Ht[a * K + b];
   }
   return e;
 }

@@ -55,10 +55,10 @@ class TangentModel {
   SparseMatrix pattern_;
   // Per term: the global tangent index of each local tangent coordinate, and for each local
   // pair (i, j) with global(i) >= global(j) the index of H(global i, global j) in the values
-  // (-1 for the upper pairs).
+  // (the upper pairs have no slot).
   // Flat, term by term: term t's indices are index_[index_begin_[t] .. index_begin_[t + 1]),
-  // its K x K slots slot_[slot_begin_[t] ..) (two arrays for all terms: the constructor's cost
-  // is a small part of a five-step Newton solve).
+  // the slots of its lower pairs, in row-major order, slot_[slot_begin_[t] ..) (two arrays
+  // for all terms, allocated once: 312 bytes per 12-coordinate element).
   std::vector<int> index_, index_begin_, slot_, slot_begin_;
   double offset_ = 0;
 };

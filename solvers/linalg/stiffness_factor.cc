@@ -11,17 +11,34 @@ namespace jb {
 StiffnessFactor::StiffnessFactor(const Problem& problem, const SparseMatrix& pattern)
     : scale_(TangentScale(problem)),
       weights_(VecX::Ones(pattern.rows())),
-      work_(pattern),
+      outer_(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1),
       held_(pattern.rows(), 0) {
-  for (int j = 0; j < work_.outerSize(); ++j)
-    diagonal_.push_back(work_.outerIndexPtr()[j]);  // lower triangle, sorted: (j, j) first
+  // The symbolic analysis, from the pattern itself: the band factor needs no copy of the
+  // matrix (a copy made here and dropped at the first factorisation was the peak of a solve,
+  // 68 MB at 6e5 unknowns); the sparse one factors a copy of it.
+  use_banded_ = BandedLdlt::HalfBandwidth(pattern) <= kMaxBand;
+  if (use_banded_) {
+    banded_.Analyze(pattern);
+  } else {
+    work_ = pattern;
+    ldlt_.analyzePattern(work_);
+  }
 }
 
 void StiffnessFactor::set_shift_metric(const SparseMatrix& M) {
-  if (M.rows() != work_.rows() || M.nonZeros() != work_.nonZeros() ||
-      !std::equal(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1,
-                  work_.outerIndexPtr()) ||
-      !std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), work_.innerIndexPtr()))
+  // The band factor keeps the column pointers, not the row indices: the rows are checked
+  // against the band (and against the sparse factor's copy of the pattern when it has one).
+  bool same = M.rows() + 1 == static_cast<int>(outer_.size()) &&
+              std::equal(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1, outer_.begin());
+  if (same && work_.nonZeros() > 0)
+    same = std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), work_.innerIndexPtr());
+  for (int j = 0; same && j < M.outerSize(); ++j)
+    for (int k = M.outerIndexPtr()[j]; same && k < M.outerIndexPtr()[j + 1]; ++k) {
+      const int i = M.innerIndexPtr()[k];
+      same = i >= j && (k > M.outerIndexPtr()[j] || i == j) &&
+             (!use_banded_ || i - j <= banded_.bandwidth());
+    }
+  if (!same)
     throw std::invalid_argument("StiffnessFactor: the metric is not on the tangent pattern");
   metric_.resize(M.nonZeros());
   for (int j = 0; j < M.outerSize(); ++j)
@@ -32,15 +49,13 @@ void StiffnessFactor::set_shift_metric(const SparseMatrix& M) {
 bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& held, double shift) {
   std::fill(held_.begin(), held_.end(), 0);
   for (int i : held) held_[i] = 1;
-  if (!analyzed_) {
-    use_banded_ = BandedLdlt::HalfBandwidth(work_) <= kMaxBand;
-    if (use_banded_)
-      banded_.Analyze(work_);
-    else
-      ldlt_.analyzePattern(work_);
-    analyzed_ = true;
-    if (use_banded_ && !keep_matrix_) work_ = SparseMatrix();  // the band holds the values
-  }
+  // The metric's values and the sparse factor's matrix are indexed like the pattern's entries.
+  if ((metric_.size() || !use_banded_) &&
+      (H.rows() + 1 != static_cast<int>(outer_.size()) ||
+       !std::equal(H.outerIndexPtr(), H.outerIndexPtr() + H.outerSize() + 1, outer_.begin())))
+    throw std::invalid_argument("StiffnessFactor::Factorize: H is not on the pattern");
+  // The kept matrix (band factor): H's pattern, taken on first use.
+  if (use_banded_ && keep_matrix_ && work_.nonZeros() != H.nonZeros()) work_ = H;
   negative_ = zero_ = 0;
   if (use_banded_ && !keep_matrix_) {
     // S H S + shift (weights or metric), held rows and columns as identity, into the band.
@@ -52,6 +67,8 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
       for (int k = outer[j]; k < outer[j + 1]; ++k) {
         const int i = inner[k];
         if (i < j) continue;
+        if (i - j > banded_.bandwidth())
+          throw std::invalid_argument("StiffnessFactor::Factorize: an entry outside the band");
         double v = (held_[i] || held_[j]) ? 0.0 : scale_[i] * in[k] * scale_[j];
         if (metric_.size() && !(held_[i] || held_[j])) v += shift * metric_[k];
         if (i == j) v = held_[j] ? 1.0 : (metric_.size() ? v : v + shift * weights_[j]);
@@ -76,10 +93,11 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
       out[k] = (held_[i] || held_[j]) ? 0.0 : scale_[i] * in[k] * scale_[j];
       if (metric_.size() && !(held_[i] || held_[j])) out[k] += shift * metric_[k];
     }
+    const int d = outer[j];  // lower triangle, sorted: (j, j) first
     if (metric_.size())
-      out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]];
+      out[d] = held_[j] ? 1.0 : out[d];
     else
-      out[diagonal_[j]] = held_[j] ? 1.0 : out[diagonal_[j]] + shift * weights_[j];
+      out[d] = held_[j] ? 1.0 : out[d] + shift * weights_[j];
   }
   if (use_banded_) {
     ok_ = banded_.Factorize(work_);

@@ -29,6 +29,9 @@ namespace jb {
 
 class StiffnessFactor {
  public:
+  // The symbolic analysis of `pattern` (lower triangle), done here; the band factor keeps no
+  // copy of it. Every H factored later has this pattern (the band factor accepts any lower
+  // matrix inside the band without a metric; otherwise std::invalid_argument).
   StiffnessFactor(const Problem& problem, const SparseMatrix& pattern);
 
   // False if the factorisation met an exact zero pivot (then nothing else is valid). The shift
@@ -64,14 +67,14 @@ class StiffnessFactor {
 
  private:
   VecX scale_, weights_;
-  VecX metric_;  // the values of M_hat on the pattern (empty: diagonal weights)
-  SparseMatrix work_;
-  std::vector<int> diagonal_;  // index of (j, j) in the values
+  VecX metric_;             // the values of M_hat on the pattern (empty: diagonal weights)
+  SparseMatrix work_;       // the sparse factor's matrix, or the kept one; else empty
+  std::vector<int> outer_;  // the pattern's column pointers (every H is checked against them)
   std::vector<char> held_;
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_;
   BandedLdlt banded_;
   bool use_banded_ = false, keep_matrix_ = false;
-  bool analyzed_ = false, ok_ = false;
+  bool ok_ = false;
   int negative_ = 0, zero_ = 0;
 };
 

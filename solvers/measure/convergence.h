@@ -63,6 +63,11 @@ class ConvergenceMeasure {
   ~ConvergenceMeasure();
 
   const TangentModel& tangent() const { return tangent_; }
+  // The measure's factor on the tangent pattern. A method may use it for its own
+  // factorisations (its shift weights or metric do not change the measure's, which is
+  // unshifted), so that a solve holds one band factor instead of two (53 MB at 6e5 unknowns);
+  // Measure factors it anew, so the method factors again after a measure before it solves.
+  StiffnessFactor& factor() const { return factor_; }
   // Assembles the tangent at x and measures.
   ConvergenceReport Measure(const VecX& x) const;
   // With g and H already assembled at x (H is the TangentModel's lower triangle).

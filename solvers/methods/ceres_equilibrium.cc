@@ -142,7 +142,8 @@ void CeresEquilibriumSolver::DoSolve(const Problem& problem, const SolverOptions
     constexpr double kHandoff = 1e-3;
     TrustRegionSettings trs;
     trs.handoff = kHandoff;
-    const TrustRegionResult tr = RunTrustRegion(problem, options, trs, budget, 0, x, report);
+    const TrustRegionResult tr =
+        RunTrustRegion(problem, options, trs, budget, 0, x, report, &measure);
     iterations = tr.iterations;
     start = "newton-rtr: " + std::to_string(tr.iterations) + " steps (" + ToString(tr.stop) + "); ";
     const NewtonResult n = RunNewton(problem, options, measure, budget, iterations, x, report);

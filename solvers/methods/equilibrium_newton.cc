@@ -6,6 +6,9 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <memory>
+#include <optional>
+#include <stdexcept>
 
 #include "models/chord_retraction.h"
 #include "models/energy_model.h"
@@ -15,35 +18,91 @@
 namespace jb {
 namespace {
 
-// The Newton step xi (tangent coordinates of Retract: omega for quaternions) at the point where
-// `system` was assembled with its Jacobian: J_t xi = -R, J_t = (dR/dx_ambient) dq/domega. A
-// held slide keeps its value (identity row, no column). False if J_t is singular.
-bool NewtonStep(const Problem& problem, const WeakFormRows& system, const VecX& x, VecX* xi) {
-  const auto& blocks = problem.blocks();
-  std::vector<Eigen::Triplet<double>> triplets;
-  VecX rhs = VecX::Zero(problem.tangent_size());
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    const Block& rb = blocks[b];
-    if (system.held(static_cast<int>(b))) {
-      triplets.emplace_back(rb.tangent_offset, rb.tangent_offset, 1.0);
-      continue;
-    }
-    rhs.segment(rb.tangent_offset, rb.tangent_size) = -system.residual(static_cast<int>(b));
-    const std::vector<int>& reads = system.reads(static_cast<int>(b));
-    for (size_t k = 0; k < reads.size(); ++k) {
-      const Block& cb = blocks[reads[k]];
-      if (system.held(reads[k])) continue;
-      Eigen::MatrixXd J = system.jacobian(static_cast<int>(b), static_cast<int>(k));
-      if (cb.kind == BlockKind::kQuaternion) J = J * QuaternionTangentMap(x.data() + cb.offset);
-      for (int i = 0; i < J.rows(); ++i)
-        for (int j = 0; j < J.cols(); ++j)
-          if (J(i, j) != 0)
-            triplets.emplace_back(rb.tangent_offset + i, cb.tangent_offset + j, J(i, j));
-    }
+// J_t = dR/dx_ambient dq/domega in tangent coordinates, compressed columns on a pattern built
+// once: every entry of every Jacobian block (b, c), c read by b (explicit zeros kept, so that the
+// pattern does not change with the active set), written in place at each step. Column j's rows
+// are appended block by block in increasing tangent order, so they come sorted and a step
+// writes them in the same order with one cursor per column: no triplets and no conversion
+// (together 2.6 times the matrix, the peak of a solve at 6e5 unknowns).
+class TangentJacobian {
+ public:
+  TangentJacobian(const Problem& problem, const WeakFormRows& system) : problem_(problem) {
+    const auto& blocks = problem.blocks();
+    const int n = problem.tangent_size();
+    for (size_t b = 1; b < blocks.size(); ++b)
+      if (blocks[b].tangent_offset < blocks[b - 1].tangent_offset)
+        throw std::logic_error("TangentJacobian: blocks not in tangent order");
+    std::vector<int> outer(n + 1, 0);
+    for (size_t b = 0; b < blocks.size(); ++b)
+      for (int c : system.reads(static_cast<int>(b)))
+        for (int j = 0; j < blocks[c].tangent_size; ++j)
+          outer[blocks[c].tangent_offset + j + 1] += blocks[b].tangent_size;
+    for (int j = 0; j < n; ++j) outer[j + 1] += outer[j];
+    J_.resize(n, n);
+    J_.resizeNonZeros(outer[n]);
+    std::copy(outer.begin(), outer.end(), J_.outerIndexPtr());
+    cursor_.assign(outer.begin(), outer.end() - 1);
+    int* inner = J_.innerIndexPtr();
+    for (size_t b = 0; b < blocks.size(); ++b)
+      for (int c : system.reads(static_cast<int>(b)))
+        for (int i = 0; i < blocks[b].tangent_size; ++i)
+          for (int j = 0; j < blocks[c].tangent_size; ++j)
+            inner[cursor_[blocks[c].tangent_offset + j]++] = blocks[b].tangent_offset + i;
   }
-  Eigen::SparseMatrix<double> Jt(problem.tangent_size(), problem.tangent_size());
-  Jt.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+
+  // The values at the point where `system` was assembled with its Jacobian. A held block's
+  // row is the identity (its slide keeps its value) and its column is zero.
+  const SparseMatrix& Assemble(const WeakFormRows& system, const VecX& x) {
+    const auto& blocks = problem_.blocks();
+    std::copy(J_.outerIndexPtr(), J_.outerIndexPtr() + J_.outerSize(), cursor_.begin());
+    double* values = J_.valuePtr();
+    Eigen::MatrixXd Jq;
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      const Block& rb = blocks[b];
+      const bool row_held = system.held(static_cast<int>(b));
+      const std::vector<int>& reads = system.reads(static_cast<int>(b));
+      for (size_t k = 0; k < reads.size(); ++k) {
+        const Block& cb = blocks[reads[k]];
+        const bool zero = row_held || system.held(reads[k]);
+        const bool self = reads[k] == static_cast<int>(b);
+        const Eigen::MatrixXd* J = nullptr;
+        if (!zero) {
+          Jq = system.jacobian(static_cast<int>(b), static_cast<int>(k));
+          if (cb.kind == BlockKind::kQuaternion)
+            Jq = Jq * QuaternionTangentMap(x.data() + cb.offset);
+          J = &Jq;
+        }
+        for (int i = 0; i < rb.tangent_size; ++i)
+          for (int j = 0; j < cb.tangent_size; ++j)
+            values[cursor_[cb.tangent_offset + j]++] =
+                J ? (*J)(i, j) : (row_held && self && i == j ? 1.0 : 0.0);
+      }
+    }
+    return J_;
+  }
+
+ private:
+  const Problem& problem_;
+  SparseMatrix J_;
+  std::vector<int> cursor_;
+};
+
+// The Newton step xi (tangent coordinates of Retract: omega for quaternions) at the point where
+// `system` was assembled with its Jacobian: J_t xi = -R. A held slide keeps its value (identity
+// row, no column). False if J_t is singular.
+bool NewtonStep(const Problem& problem, const WeakFormRows& system, const VecX& x,
+                TangentJacobian* jacobian, VecX* xi) {
+  const auto& blocks = problem.blocks();
+  VecX rhs = VecX::Zero(problem.tangent_size());
+  for (size_t b = 0; b < blocks.size(); ++b)
+    if (!system.held(static_cast<int>(b)))
+      rhs.segment(blocks[b].tangent_offset, blocks[b].tangent_size) =
+          -system.residual(static_cast<int>(b));
+  const SparseMatrix& Jt = jacobian->Assemble(system, x);
+  // In the chain order J_t is banded (the pattern of models/tangent_model.h); the natural
+  // column order keeps the LU inside the band (U to twice its width with row pivoting), where
+  // COLAMD's order spread the fill.
+  Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>> lu;
   lu.compute(Jt);
   if (lu.info() != Eigen::Success) return false;
   *xi = lu.solve(rhs);
@@ -91,16 +150,21 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
                        int iterations_before, VecX* x, Report* report) {
   constexpr int kWatchdogSteps = 10;
   constexpr double kRoundingStep = 1e-11;  // measured at the floor: 1e-15 .. 1e-13
-  WeakFormRows system(problem);
+  // The square system with its LU, built on first need (an indefinite tangent).
+  std::optional<WeakFormRows> system;
+  std::optional<TangentJacobian> jacobian;
   const ChordRetraction retraction(problem, measure.tangent().pattern());
   NewtonResult out;
-  VecX best = *x;
+  FinalMeasure best;  // the iterate of smallest measure, with its measure
+  best.x = *x;
   double best_r = std::numeric_limits<double>::infinity(), largest_since_best = 0;
+  long tangent_steps = 0;
+  VecX g, xi, next;
+  SparseMatrix H;
   for (int since_best = 0;; ++out.steps) {
-    VecX g, xi, next;
-    SparseMatrix H;
     const double e = measure.tangent().Assemble(*x, &g, &H);
-    const double r = measure.Measure(*x, g, H).residual;
+    ConvergenceReport c = measure.Measure(*x, g, H);
+    const double r = c.residual;
     if (options.record_trajectory) {
       report->residual_trajectory.push_back(r);
       report->energy_trajectory.push_back(e);
@@ -109,7 +173,9 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
       std::cerr << "  newton " << out.steps << "  energy " << e << "  residual " << r << "\n";
     if (r < best_r) {
       best_r = r;
-      best = *x;
+      best.x = *x;
+      best.energy = e;
+      best.report = c;
       since_best = 0;
       largest_since_best = 0;
     } else {
@@ -125,21 +191,37 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
     else
       out.stop = budget.Check(iterations_before + out.steps);
     if (out.stop != StopReason::kNone) break;
-    HoldPushedSlides(problem, *x, g, &system);
-    system.Assemble(*x, true);
-    if (!NewtonStep(problem, system, *x, &xi)) {
-      out.stop = StopReason::kSingularTangent;
-      break;
+    if (c.tangent_positive_definite) {
+      // The weak form's Jacobian in tangent coordinates is the tangent stiffness with its rows
+      // divided by s_b (solvers/methods/weak_form_rows.h: 4 s H P^T P = s H), so the Newton
+      // step solves H xi = -g on the free coordinates: the measure's own correction, from its
+      // band factor (with the same held slides: ActiveStops is PushedOutward). No second
+      // assembly, no LU.
+      xi = -measure.factor().ToTangent(c.correction);
+      ++tangent_steps;
+    } else {
+      if (!system) {
+        system.emplace(problem);
+        jacobian.emplace(problem, *system);
+      }
+      HoldPushedSlides(problem, *x, g, &*system);
+      system->Assemble(*x, true);
+      if (!NewtonStep(problem, *system, *x, &*jacobian, &xi)) {
+        out.stop = StopReason::kSingularTangent;
+        break;
+      }
     }
     largest_since_best = std::max(largest_since_best, StepSize(problem, xi));
     retraction.Retract(*x, xi, &next);
     ClampSlides(problem, &next);
     *x = next;
   }
-  *x = best;
+  *x = best.x;
   out.best_residual = best_r;
-  out.residual_assemblies = system.residual_assemblies;
-  out.jacobian_assemblies = system.jacobian_assemblies;
+  out.residual_assemblies = tangent_steps + (system ? system->residual_assemblies : 0);
+  out.jacobian_assemblies = tangent_steps + (system ? system->jacobian_assemblies : 0);
+  if (std::isfinite(best_r))  // Solver::Solve takes it instead of measuring again
+    report->final_measure = std::make_shared<const FinalMeasure>(std::move(best));
   return out;
 }
 

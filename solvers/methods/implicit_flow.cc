@@ -41,7 +41,7 @@ void RunImplicitFlow(const Problem& problem, const SparseMatrix& G, const Solver
   const Budget budget(options);
   const ConvergenceMeasure measure(problem);
   const TangentModel& tangent = measure.tangent();
-  StiffnessFactor factor(problem, tangent.pattern());
+  StiffnessFactor& factor = measure.factor();  // shared with the measure (refactored after it)
   factor.set_shift_metric(G);
   const ChordRetraction retraction(problem, tangent.pattern());
   ClampSlides(problem, x);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "models/chord_retraction.h"
@@ -20,10 +21,14 @@ namespace {
 // The iterate's linearisation in the dimensionless coordinates of solvers/linalg/scaling.h.
 struct Linearisation {
   double energy = 0;
-  VecX g;                 // tangent gradient
-  VecX g_hat;             // S g, held coordinates zeroed
-  SparseMatrix K;         // the tangent stiffness, lower triangle, tangent coordinates
-  SparseMatrix H;         // K + C (the chord retraction's curvature): the step's model
+  VecX g;      // tangent gradient
+  VecX g_hat;  // S g, held coordinates zeroed
+  // K + C, lower triangle, tangent coordinates: the tangent stiffness K plus the chord
+  // retraction's curvature C, the step's model. One matrix: the measure, which wants K, takes
+  // C out and puts it back: one rounding per entry of the rotation blocks, of a C that
+  // vanishes with the force imbalance at the (near-equilibrium) states measured; a copy of K
+  // was 68 MB at 6e5 unknowns.
+  SparseMatrix H;
   std::vector<int> held;  // tangent indices of the held slides
   std::vector<char> is_held;
   // Scratch vectors of the tangent size, sized once (no allocation per iteration; measured by
@@ -135,13 +140,7 @@ bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f,
 void Linearise(const Problem& problem, const TangentModel& tangent,
                const ChordRetraction& retraction, const VecX& x, const VecX& scale,
                Linearisation* l) {
-  l->energy = tangent.Assemble(x, &l->g, &l->K);
-  // H = K + C on K's pattern: the values copied (no allocation once H has the pattern); K is
-  // kept for the stop test, which would otherwise assemble it again.
-  if (l->H.nonZeros() != l->K.nonZeros())
-    l->H = l->K;
-  else
-    std::copy(l->K.valuePtr(), l->K.valuePtr() + l->K.nonZeros(), l->H.valuePtr());
+  l->energy = tangent.Assemble(x, &l->g, &l->H);
   retraction.AddCurvature(x, l->g, &l->H);
   l->held = ActiveStops(problem, x, l->g);
   l->g_hat = scale.cwiseProduct(l->g);
@@ -152,12 +151,15 @@ void Linearise(const Problem& problem, const TangentModel& tangent,
 
 TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& options,
                                  const TrustRegionSettings& settings, const Budget& budget,
-                                 int iterations_before, VecX* x, Report* report) {
-  const ConvergenceMeasure conv(problem);
+                                 int iterations_before, VecX* x, Report* report,
+                                 const ConvergenceMeasure* measure) {
+  std::optional<ConvergenceMeasure> own;
+  const ConvergenceMeasure& conv = measure ? *measure : own.emplace(problem);
   const TangentModel& tangent = conv.tangent();  // one tangent model for the steps and the stop
+  const long hessians_before = tangent.num_hessian_evaluations;  // a shared model's earlier count
   const ChordRetraction retraction(problem, tangent.pattern());
   const EnergyModel energy(problem);
-  StiffnessFactor factor(problem, tangent.pattern());
+  StiffnessFactor& factor = conv.factor();  // shared with the measure (refactored after it)
   const VecX scale = TangentScale(problem), w = MeshWeights(problem);
   factor.set_shift_weights(w);
   ClampSlides(problem, x);
@@ -185,7 +187,9 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     // small: newton-rtr, an energy descent, does not stop there but follows the negative
     // curvature (the extremes suite: a chain compressed beyond buckling stayed straight).
     if (measure <= std::max(10 * options.tolerance, settings.handoff)) {
-      last_measure.report = conv.Measure(*x, l.g, l.K);
+      retraction.AddCurvature(*x, l.g, &l.H, -1.0);  // K
+      last_measure.report = conv.Measure(*x, l.g, l.H);
+      retraction.AddCurvature(*x, l.g, &l.H);  // K + C again
       last_measure.x = *x;  // same size every time: no allocation after the first
       last_measure.energy = l.energy;
       measured = true;
@@ -276,8 +280,8 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     }
   }
   report->energy_evaluations += energy.num_energy_evaluations;
-  report->gradient_evaluations += tangent.num_hessian_evaluations;
-  report->jacobian_evaluations += tangent.num_hessian_evaluations;
+  report->gradient_evaluations += tangent.num_hessian_evaluations - hessians_before;
+  report->jacobian_evaluations += tangent.num_hessian_evaluations - hessians_before;
   if (measured)
     report->final_measure = std::make_shared<const FinalMeasure>(std::move(last_measure));
   return out;

@@ -39,6 +39,8 @@
 
 namespace jb {
 
+class ConvergenceMeasure;
+
 struct TrustRegionSettings {
   double initial_radius = 0.5;  // dimensionless
   double max_radius = 1e3;
@@ -53,9 +55,12 @@ struct TrustRegionResult {
 };
 
 // The iteration from *x, within `budget` (iterations_before: the iterations the solve has
-// already spent); the report's trajectories and counts are appended.
+// already spent); the report's trajectories and counts are appended. `measure`: the caller's
+// convergence measure of `problem`, whose tangent model and factor the iteration then uses
+// (one of each per solve for a method that goes on after it); null: its own.
 TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& options,
                                  const TrustRegionSettings& settings, const Budget& budget,
-                                 int iterations_before, VecX* x, Report* report);
+                                 int iterations_before, VecX* x, Report* report,
+                                 const ConvergenceMeasure* measure = nullptr);
 
 }  // namespace jb

@@ -71,5 +71,41 @@ TEST(BandedLdlt, IsTheFactorOfTheChainTangent) {
   EXPECT_LE((H.selfadjointView<Eigen::Lower>() * step - g).norm(), 1e-9 * g.norm());
 }
 
+// The factor analyses its pattern at construction and keeps no copy of it with the band: a
+// matrix it cannot place (an entry outside the band; off the pattern once a metric indexes the
+// values) is refused, not factored wrongly; the kept matrix is S H S on H's own pattern.
+TEST(StiffnessFactor, RefusesAMatrixItCannotPlaceAndKeepsTheScaledMatrix) {
+  const Problem p(testing::JointScenes(8)[0].scene);
+  const TangentModel tangent(p);
+  VecX g;
+  SparseMatrix H;
+  tangent.Assemble(testing::RandomConfiguration(p, 0.2, 3), &g, &H);
+  const int n = H.rows(), b = BandedLdlt::HalfBandwidth(H);
+  std::vector<Eigen::Triplet<double, int>> t;
+  for (int j = 0; j < n; ++j) t.emplace_back(j, j, 1.0);
+  t.emplace_back(n - 1, n - 2 - b, 1e-3);  // one entry past the band
+  SparseMatrix wide(n, n);
+  wide.setFromTriplets(t.begin(), t.end());
+  StiffnessFactor factor(p, tangent.pattern());
+  EXPECT_THROW(factor.Factorize(wide, {}), std::invalid_argument);
+  EXPECT_THROW(factor.set_shift_metric(wide), std::invalid_argument);
+  factor.set_shift_metric(H);  // on the pattern: accepted
+  SparseMatrix diagonal(n, n);
+  diagonal.setIdentity();
+  EXPECT_THROW(factor.Factorize(diagonal, {}, 1.0), std::invalid_argument);
+
+  StiffnessFactor kept(p, tangent.pattern());
+  kept.set_keep_matrix(true);
+  ASSERT_TRUE(kept.Factorize(H, {}));
+  const VecX& S = kept.scale();
+  const SparseMatrix& M = kept.matrix();
+  ASSERT_EQ(M.nonZeros(), H.nonZeros());
+  double worst = 0;
+  for (int j = 0; j < n; ++j)
+    for (SparseMatrix::InnerIterator it(H, j); it; ++it)
+      worst = std::max(worst, std::abs(M.coeff(it.row(), j) - S[it.row()] * it.value() * S[j]));
+  EXPECT_EQ(worst, 0.0);
+}
+
 }  // namespace
 }  // namespace jb
