@@ -10,6 +10,7 @@
 #include "solvers/cancel.h"
 #include "solvers/measure/convergence.h"
 #include "solvers/saddle_escape.h"
+#include "solvers/warm_up.h"
 
 namespace jb {
 
@@ -47,6 +48,19 @@ void Report::AddCounts(const Report& o) {
   jacobian_evaluations += o.jacobian_evaluations;
   wall_seconds += o.wall_seconds;
   cpu_seconds += o.cpu_seconds;
+  setup_seconds += o.setup_seconds;
+}
+
+Report CombineReports(const std::vector<Report>& reports) {
+  Report total = reports.back();
+  for (size_t i = 0; i + 1 < reports.size(); ++i) total.AddCounts(reports[i]);
+  for (const Report& r : reports)
+    if (!r.converged()) {
+      total.status = r.status;
+      total.message = r.message;
+      break;
+    }
+  return total;
 }
 
 std::string ToString(SolverStatus s) {
@@ -112,6 +126,7 @@ nlohmann::json Report::ToJson() const {
                       {"jacobian_evaluations", jacobian_evaluations},
                       {"wall_seconds", wall_seconds},
                       {"cpu_seconds", cpu_seconds},
+                      {"setup_seconds", setup_seconds},
                       {"energy", energy},
                       {"residual", residual},
                       {"force_residual", force_residual},
@@ -141,6 +156,7 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
   const SolverCaps caps = CapsFor(resolved);
   if (resolved.max_iterations == 0) resolved.max_iterations = caps.max_iterations;
   if (resolved.max_seconds == 0) resolved.max_seconds = caps.max_seconds;
+  const double setup_seconds = WarmUpOnce(*this, problem, resolved);
   const auto wall0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
   DoSolve(problem, resolved, x, &report);
@@ -208,6 +224,7 @@ Report Solver::Solve(const Problem& problem, const SolverOptions& options, VecX*
   report.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   report.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  report.setup_seconds = setup_seconds;
   report.residual = c.residual;
   report.force_residual = c.force_residual;
   report.negative_eigenvalues = c.negative_eigenvalues;

@@ -65,6 +65,10 @@ struct Report {
   // of assembling and factoring again. Not part of the report's output; last, so that a plug-in
   // built against the layout before it still finds every other member where it was.
   std::shared_ptr<const FinalMeasure> final_measure;
+  // The one-off warm-up before the first solve of this solver (per kinematics) in the process
+  // (solvers/warm_up.h), in seconds, not counted in wall_seconds; 0 on later solves. After
+  // final_measure for the same reason.
+  double setup_seconds = 0;
 
   bool converged() const { return status == SolverStatus::kConverged; }
   // Adds other's iterations, evaluation counts and times (a solve made of several solves).
@@ -73,6 +77,11 @@ struct Report {
   std::string FullReport() const;
   nlohmann::json ToJson() const;
 };
+
+// The report of a solve made of several in turn (the levels of an extrapolation): the last
+// one's, with the counts and times of every one added (Report::AddCounts), and the status and
+// message of the first that did not converge. `reports` must not be empty.
+Report CombineReports(const std::vector<Report>& reports);
 
 struct SolverCaps {
   int max_iterations;

@@ -46,20 +46,14 @@ CaseOutcome AnalyticCase::RunExtrapolated(const Solver& solver, const SolverOpti
   CaseOutcome out = SolveInSteps(solver, options, scene, &states[0]);
   if (!out.applicable) return out;
   meshes.push_back(std::make_unique<Problem>(scene));
-  Report first_failure = out.report;
+  std::vector<Report> reports = {out.report};
   for (int i = 1; i < levels; ++i) {
     scene = RefinedScene(scene, 0);
     meshes.push_back(std::make_unique<Problem>(scene));
     states.push_back(ProlongToRefinedMesh(*meshes[i - 1], states[i - 1], *meshes[i]));
-    const Report earlier = out.report;
-    out.report = solver.Solve(*meshes[i], options, &states[i]);
-    if (first_failure.converged()) first_failure = out.report;
-    out.report.AddCounts(earlier);
+    reports.push_back(solver.Solve(*meshes[i], options, &states[i]));
   }
-  if (!first_failure.converged()) {
-    out.report.status = first_failure.status;
-    out.report.message = first_failure.message;
-  }
+  out.report = CombineReports(reports);
   std::vector<const Problem*> views;
   for (const auto& m : meshes) views.push_back(m.get());
   out.error = Error(*meshes.back(), ExtrapolateState(views, states));

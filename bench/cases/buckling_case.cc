@@ -115,16 +115,13 @@ class ColumnBucklingCase : public AnalyticCase {
     RichardsonWeights(levels);  // throws on a level count it has no weights for
     CaseOutcome out;
     std::vector<double> lambdas;
-    SolverStatus first_failure = SolverStatus::kConverged;
+    std::vector<Report> reports;
     for (int i = 0; i < levels; ++i) {
-      const CaseOutcome level = Run(solver, options, elements << i);
-      if (first_failure == SolverStatus::kConverged) first_failure = level.report.status;
-      const Report earlier = out.report;
-      out = level;
-      if (i > 0) out.report.AddCounts(earlier);
-      lambdas.push_back(Exact() * (1 + level.signed_error));
+      out = Run(solver, options, elements << i);
+      reports.push_back(out.report);
+      lambdas.push_back(Exact() * (1 + out.signed_error));
     }
-    out.report.status = first_failure;
+    out.report = CombineReports(reports);
     out.error = std::abs(RichardsonCombine(lambdas) - Exact()) / Exact();
     return out;
   }

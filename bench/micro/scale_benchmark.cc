@@ -9,6 +9,13 @@
 // Counters: iterations, converged, peak_rss_mb (getrusage ru_maxrss of the process: the sizes
 // run in increasing order, so each row's value is that size's peak or an earlier, smaller one),
 // us_per_element_iteration (wall time / (N iterations)).
+//
+// Joints: ScaleJoints/<solver>/B, a chain of B beams of length 1 / B with 2 elements each and
+// B - 1 pivot joints (cosine law, about d_1, kappa = B EI: the joints as compliant in bending as
+// the beams), the same section and tip force: time and memory against the number of joints,
+// counters as above plus joints and us_per_joint_iteration.
+//
+//   ./build/jointbench_micro --benchmark_filter='ScaleJoints/newton-rtr'
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -42,14 +49,41 @@ void Scale(benchmark::State& state, const std::string& name) {
       r.iterations > 0 ? 1e6 * r.wall_seconds / (double(n) * r.iterations) : 0;
 }
 
+void ScaleJoints(benchmark::State& state, const std::string& name) {
+  const int beams = static_cast<int>(state.range(0));
+  Scene s = testing::Chain(beams, 2, testing::IsoSection(1e4, 1e4, 1.0, 1.0));
+  for (BeamSpec& b : s.beams) b.length = 1.0 / beams;
+  for (JointSpec& j : s.joints) j = JointSpec::Pivot(0, beams * 1.0, PivotLaw::kCosine);
+  s.loads = {testing::Load(LoadType::kTipForce, beams - 1, Vec3(0, -1, 0))};
+  const Problem problem(s);
+  Report r;
+  for (auto _ : state) {
+    VecX x = problem.x_ref();
+    r = MakeSolver(name)->Solve(problem, SolverOptions{}, &x);
+  }
+  state.counters["joints"] = beams - 1;
+  state.counters["iterations"] = r.iterations;
+  state.counters["converged"] = r.converged();
+  state.counters["peak_rss_mb"] = PeakRssMb();
+  state.counters["us_per_joint_iteration"] =
+      r.iterations > 0 ? 1e6 * r.wall_seconds / (double(beams - 1) * r.iterations) : 0;
+}
+
 bool Register() {
-  for (const std::string& name : SolverNames())
+  for (const std::string& name : SolverNames()) {
     benchmark::RegisterBenchmark(("Scale/" + name).c_str(), Scale, name)
         ->Arg(1000)
         ->Arg(10000)
         ->Arg(100000)
         ->Iterations(1)
         ->Unit(benchmark::kSecond);
+    benchmark::RegisterBenchmark(("ScaleJoints/" + name).c_str(), ScaleJoints, name)
+        ->Arg(1000)
+        ->Arg(10000)
+        ->Arg(100000)
+        ->Iterations(1)
+        ->Unit(benchmark::kSecond);
+  }
   return true;
 }
 [[maybe_unused]] const bool kRegistered = Register();

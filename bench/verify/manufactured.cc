@@ -542,14 +542,9 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
                           : f;
     };
     Solved e = s.front();
-    e.report = s.back().report;  // the finest solve's, with every level's counts and times
-    for (size_t i = 0; i + 1 < s.size(); ++i) e.report.AddCounts(s[i].report);
-    for (const Solved& level : s)  // every level must converge
-      if (!level.report.converged()) {
-        e.report.status = level.report.status;
-        e.report.message = level.report.message;
-        break;
-      }
+    std::vector<Report> reports;  // every level must converge
+    for (const Solved& level : s) reports.push_back(level.report);
+    e.report = CombineReports(reports);
     for (int b = 0; b < nb; ++b)
       for (size_t n = 0; n < e.frames[b].size(); ++n) {
         Vec3 r = Vec3::Zero();

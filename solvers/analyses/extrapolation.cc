@@ -233,14 +233,7 @@ bool ExtrapolationResult::converged() const {
 }
 
 Report ExtrapolationResult::Total() const {
-  Report total = reports.back();
-  for (size_t i = 0; i + 1 < reports.size(); ++i) total.AddCounts(reports[i]);
-  for (const Report& r : reports)
-    if (!r.converged()) {
-      total.status = r.status;
-      total.message = r.message;
-      break;
-    }
+  Report total = CombineReports(reports);
   total.wall_seconds = wall_seconds;
   return total;
 }

@@ -35,7 +35,7 @@ BINARY = os.environ.get("JB_BINARY", os.path.join(ROOT, "build", "jointbench"))
 TWO_LINK = os.path.join(ROOT, "data", "scenes", "two_link_pivot.yaml")
 COLUMN = os.path.join(ROOT, "data", "scenes", "euler_column.yaml")
 SLENDER = os.path.join(ROOT, "data", "extremes", "slender-1e10.yaml")
-TIMES = {"wall_seconds", "cpu_seconds", "date"}  # measured or stamped per run
+TIMES = {"wall_seconds", "cpu_seconds", "setup_seconds", "date"}  # measured or stamped per run
 
 
 def cli(*args, check=True):
