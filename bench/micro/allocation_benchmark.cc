@@ -13,11 +13,9 @@
 //   per_solve      allocations of the 2-iteration solve (set-up: the tangent pattern, the
 //                  symbolic factorisation, the workspaces, the report's measure);
 //   per_iteration  (allocations of the 4-iteration solve - those of the 2-iteration one) / 2.
-// Measured: newton-rtr 0 per iteration (1.98k per solve at N = 64, 27.9k at 1024: the set-up
-// grows with N), gradient-flow-h1 12 (the convergence measure it evaluates at every step
-// returns its correction by value). ceres-equilibrium is not listed: its phases do not stop at
-// an iteration cap; its Newton phase factors the weak form's Jacobian with Eigen's SparseLU,
-// which allocates at every step.
+// The process's one-off warm-up (solvers/warm_up.h) is run before counting. Measured values are
+// in docs/performance.md. ceres-equilibrium is not listed: its phases do not stop at an
+// iteration cap.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -28,6 +26,7 @@
 #include "bench/cases/analytic_case.h"
 #include "models/problem.h"
 #include "solvers/solver.h"
+#include "solvers/warm_up.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -70,6 +69,7 @@ long AllocationsOfSolve(const Problem& p, const Solver& solver, int cap) {
   o.max_iterations = cap;
   o.tolerance = 1e-300;  // never stops before the cap
   VecX x = p.x_ref();
+  WarmUpOnce(solver, p, o);  // the process's one-off warm-up (solvers/warm_up.h), not counted
   const long before = g_allocations.load();
   const Report r = solver.Solve(p, o, &x);
   const long used = g_allocations.load() - before;
