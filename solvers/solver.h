@@ -62,12 +62,11 @@ struct Report {
   std::vector<double> residual_trajectory, energy_trajectory;
   // Set by a method whose last step took the convergence measure at the state it returns (the
   // same measure on the same state, gradient and tangent): Solver::Solve then reports it instead
-  // of assembling and factoring again. Not part of the report's output; last, so that a plug-in
-  // built against the layout before it still finds every other member where it was.
+  // of assembling and factoring again. Not part of the report's output. (A new member changes
+  // the layout a plug-in sees: raise JB_PLUGIN_ABI_LAYOUT, models/plugin.h.)
   std::shared_ptr<const FinalMeasure> final_measure;
   // The one-off warm-up before the first solve of this solver (per kinematics) in the process
-  // (solvers/warm_up.h), in seconds, not counted in wall_seconds; 0 on later solves. After
-  // final_measure for the same reason.
+  // (solvers/warm_up.h), in seconds, not counted in wall_seconds; 0 on later solves.
   double setup_seconds = 0;
 
   bool converged() const { return status == SolverStatus::kConverged; }

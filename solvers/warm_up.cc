@@ -46,7 +46,12 @@ double WarmUpOnce(const Solver& solver, const Problem& like, const SolverOptions
   quiet.record_trajectory = false;
   quiet.max_seconds = quiet.max_seconds > 0 ? std::min(quiet.max_seconds, 0.05) : 0.05;
   VecX x = p.x_ref();
-  fresh->Solve(p, quiet, &x);  // its own warm-up is done: no recursion
+  try {
+    fresh->Solve(p, quiet, &x);  // its own warm-up is done: no recursion
+  } catch (...) {
+    // A solver that cannot take this scene (a plug-in that needs joints, say): the warm-up is
+    // only for timing, and the user's solve must not fail for a problem it never saw.
+  }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

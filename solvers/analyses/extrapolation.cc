@@ -234,7 +234,9 @@ bool ExtrapolationResult::converged() const {
 
 Report ExtrapolationResult::Total() const {
   Report total = CombineReports(reports);
-  total.wall_seconds = wall_seconds;
+  // The time around all the levels (prolongation and extrapolation included), without the
+  // process's one-off warm-up, which is reported apart (setup_seconds).
+  total.wall_seconds = wall_seconds - total.setup_seconds;
   return total;
 }
 

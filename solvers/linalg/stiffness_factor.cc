@@ -2,16 +2,31 @@
 #include "solvers/linalg/stiffness_factor.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 
 #include "solvers/linalg/scaling.h"
 
 namespace jb {
 
+namespace {
+// FNV-1a over the row indices: the band factor keeps the pattern's column pointers and this,
+// not a copy of its rows, to check that a metric lies on the same pattern.
+uint64_t RowHash(const SparseMatrix& m) {
+  uint64_t h = 1469598103934665603ull;
+  for (int k = 0; k < m.nonZeros(); ++k) {
+    h ^= static_cast<uint32_t>(m.innerIndexPtr()[k]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+}  // namespace
+
 StiffnessFactor::StiffnessFactor(const Problem& problem, const SparseMatrix& pattern)
     : scale_(TangentScale(problem)),
       weights_(VecX::Ones(pattern.rows())),
       outer_(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1),
+      row_hash_(RowHash(pattern)),
       held_(pattern.rows(), 0) {
   // The symbolic analysis, from the pattern itself: the band factor needs no copy of the
   // matrix (a copy made here and dropped at the first factorisation was the peak of a solve,
@@ -26,18 +41,10 @@ StiffnessFactor::StiffnessFactor(const Problem& problem, const SparseMatrix& pat
 }
 
 void StiffnessFactor::set_shift_metric(const SparseMatrix& M) {
-  // The band factor keeps the column pointers, not the row indices: the rows are checked
-  // against the band (and against the sparse factor's copy of the pattern when it has one).
-  bool same = M.rows() + 1 == static_cast<int>(outer_.size()) &&
-              std::equal(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1, outer_.begin());
-  if (same && work_.nonZeros() > 0)
-    same = std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), work_.innerIndexPtr());
-  for (int j = 0; same && j < M.outerSize(); ++j)
-    for (int k = M.outerIndexPtr()[j]; same && k < M.outerIndexPtr()[j + 1]; ++k) {
-      const int i = M.innerIndexPtr()[k];
-      same = i >= j && (k > M.outerIndexPtr()[j] || i == j) &&
-             (!use_banded_ || i - j <= banded_.bandwidth());
-    }
+  const bool same =
+      M.rows() + 1 == static_cast<int>(outer_.size()) &&
+      std::equal(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1, outer_.begin()) &&
+      RowHash(M) == row_hash_;
   if (!same)
     throw std::invalid_argument("StiffnessFactor: the metric is not on the tangent pattern");
   metric_.resize(M.nonZeros());

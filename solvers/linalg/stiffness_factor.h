@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/SparseCholesky>
+#include <cstdint>
 #include <vector>
 
 #include "models/tangent_model.h"
@@ -37,7 +38,8 @@ class StiffnessFactor {
   // False if the factorisation met an exact zero pivot (then nothing else is valid). The shift
   // is shift * W, W = diag(weights) (identity unless set), or shift * M_hat once a metric M is
   // set (M_hat = S M S, M in tangent coordinates on the pattern of the constructor: the same
-  // column pointers and row indices; throws std::invalid_argument otherwise).
+  // column pointers and row indices, the rows compared by a hash; throws
+  // std::invalid_argument otherwise).
   bool Factorize(const SparseMatrix& H, const std::vector<int>& held, double shift = 0);
   void set_shift_weights(const VecX& w) { weights_ = w; }
   void set_shift_metric(const SparseMatrix& M);
@@ -70,6 +72,7 @@ class StiffnessFactor {
   VecX metric_;             // the values of M_hat on the pattern (empty: diagonal weights)
   SparseMatrix work_;       // the sparse factor's matrix, or the kept one; else empty
   std::vector<int> outer_;  // the pattern's column pointers (every H is checked against them)
+  uint64_t row_hash_ = 0;   // a hash of its row indices (a metric is checked against it)
   std::vector<char> held_;
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_;
   BandedLdlt banded_;

@@ -218,7 +218,8 @@ NewtonResult RunNewton(const Problem& problem, const SolverOptions& options,
   }
   *x = best.x;
   out.best_residual = best_r;
-  out.residual_assemblies = tangent_steps + (system ? system->residual_assemblies : 0);
+  // A step from the measure's correction assembled the tangent once (the measure's assembly).
+  out.residual_assemblies = system ? system->residual_assemblies : 0;
   out.jacobian_assemblies = tangent_steps + (system ? system->jacobian_assemblies : 0);
   if (std::isfinite(best_r))  // Solver::Solve takes it instead of measuring again
     report->final_measure = std::make_shared<const FinalMeasure>(std::move(best));

@@ -308,7 +308,8 @@ TEST(Plugin, AbiDifferenceNamesEachField) {
             "c: the plug-in's none, this jointbench's '3'; b: the plug-in's '2', this "
             "jointbench's none");
   // The host's string holds every field the check is about.
-  for (const char* f : {"compiler=", ";c++=", ";march=", ";isa=", ";eigen_align=", ";glibcxx"})
+  for (const char* f :
+       {"compiler=", ";c++=", ";march=", ";isa=", ";eigen_align=", ";glibcxx", ";layout="})
     EXPECT_TRUE(Contains(HostPluginAbi(), f)) << HostPluginAbi();
 }
 

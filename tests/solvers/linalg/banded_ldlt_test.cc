@@ -89,6 +89,20 @@ TEST(StiffnessFactor, RefusesAMatrixItCannotPlaceAndKeepsTheScaledMatrix) {
   StiffnessFactor factor(p, tangent.pattern());
   EXPECT_THROW(factor.Factorize(wide, {}), std::invalid_argument);
   EXPECT_THROW(factor.set_shift_metric(wide), std::invalid_argument);
+  // The same column pointers, one row moved inside the band: off the pattern all the same.
+  SparseMatrix moved = H;
+  for (int j = 0; j < n; ++j) {
+    const int last = moved.outerIndexPtr()[j + 1] - 1;
+    const int row = moved.innerIndexPtr()[last];
+    if (last > moved.outerIndexPtr()[j] && row + 1 < n && row + 1 - j <= b) {
+      moved.innerIndexPtr()[last] = row + 1;
+      break;
+    }
+  }
+  ASSERT_NE(moved.outerIndexPtr()[n], 0);
+  EXPECT_FALSE(std::equal(moved.innerIndexPtr(), moved.innerIndexPtr() + moved.nonZeros(),
+                          H.innerIndexPtr()));
+  EXPECT_THROW(factor.set_shift_metric(moved), std::invalid_argument);
   factor.set_shift_metric(H);  // on the pattern: accepted
   SparseMatrix diagonal(n, n);
   diagonal.setIdentity();
