@@ -19,6 +19,8 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <utility>
+
 #include "models/problem.h"
 #include "solvers/solver.h"
 #include "tests/test_scenes.h"
@@ -32,11 +34,12 @@ double PeakRssMb() {
   return u.ru_maxrss / 1024.0;  // kB on Linux
 }
 
-void Scale(benchmark::State& state, const std::string& name) {
-  const int n = static_cast<int>(state.range(0));
-  Scene s = testing::Chain(1, n, testing::IsoSection(1e4, 1e4, 1.0, 1.0));
-  s.loads = {testing::Load(LoadType::kTipForce, 0, Vec3(0, -1, 0))};
-  const Problem problem(s);
+// One solve of `scene` by `name` per benchmark iteration, from the reference state, and the
+// counters of the header; the time per iteration is divided by `units` (elements or joints),
+// counter us_per_<unit>_iteration.
+void SolveAndCount(benchmark::State& state, const std::string& name, const Scene& scene, int units,
+                   const std::string& unit) {
+  const Problem problem(scene);
   Report r;
   for (auto _ : state) {
     VecX x = problem.x_ref();
@@ -45,8 +48,15 @@ void Scale(benchmark::State& state, const std::string& name) {
   state.counters["iterations"] = r.iterations;
   state.counters["converged"] = r.converged();
   state.counters["peak_rss_mb"] = PeakRssMb();
-  state.counters["us_per_element_iteration"] =
-      r.iterations > 0 ? 1e6 * r.wall_seconds / (double(n) * r.iterations) : 0;
+  state.counters["us_per_" + unit + "_iteration"] =
+      r.iterations > 0 ? 1e6 * r.wall_seconds / (double(units) * r.iterations) : 0;
+}
+
+void Scale(benchmark::State& state, const std::string& name) {
+  const int n = static_cast<int>(state.range(0));
+  Scene s = testing::Chain(1, n, testing::IsoSection(1e4, 1e4, 1.0, 1.0));
+  s.loads = {testing::Load(LoadType::kTipForce, 0, Vec3(0, -1, 0))};
+  SolveAndCount(state, name, s, n, "element");
 }
 
 void ScaleJoints(benchmark::State& state, const std::string& name) {
@@ -55,35 +65,21 @@ void ScaleJoints(benchmark::State& state, const std::string& name) {
   for (BeamSpec& b : s.beams) b.length = 1.0 / beams;
   for (JointSpec& j : s.joints) j = JointSpec::Pivot(0, beams * 1.0, PivotLaw::kCosine);
   s.loads = {testing::Load(LoadType::kTipForce, beams - 1, Vec3(0, -1, 0))};
-  const Problem problem(s);
-  Report r;
-  for (auto _ : state) {
-    VecX x = problem.x_ref();
-    r = MakeSolver(name)->Solve(problem, SolverOptions{}, &x);
-  }
   state.counters["joints"] = beams - 1;
-  state.counters["iterations"] = r.iterations;
-  state.counters["converged"] = r.converged();
-  state.counters["peak_rss_mb"] = PeakRssMb();
-  state.counters["us_per_joint_iteration"] =
-      r.iterations > 0 ? 1e6 * r.wall_seconds / (double(beams - 1) * r.iterations) : 0;
+  SolveAndCount(state, name, s, beams - 1, "joint");
 }
 
 bool Register() {
-  for (const std::string& name : SolverNames()) {
-    benchmark::RegisterBenchmark(("Scale/" + name).c_str(), Scale, name)
-        ->Arg(1000)
-        ->Arg(10000)
-        ->Arg(100000)
-        ->Iterations(1)
-        ->Unit(benchmark::kSecond);
-    benchmark::RegisterBenchmark(("ScaleJoints/" + name).c_str(), ScaleJoints, name)
-        ->Arg(1000)
-        ->Arg(10000)
-        ->Arg(100000)
-        ->Iterations(1)
-        ->Unit(benchmark::kSecond);
-  }
+  using Body = void (*)(benchmark::State&, const std::string&);
+  const std::pair<std::string, Body> kinds[] = {{"Scale/", Scale}, {"ScaleJoints/", ScaleJoints}};
+  for (const std::string& name : SolverNames())
+    for (const auto& [prefix, body] : kinds)
+      benchmark::RegisterBenchmark((prefix + name).c_str(), body, name)
+          ->Arg(1000)
+          ->Arg(10000)
+          ->Arg(100000)
+          ->Iterations(1)
+          ->Unit(benchmark::kSecond);
   return true;
 }
 [[maybe_unused]] const bool kRegistered = Register();
