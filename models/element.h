@@ -40,29 +40,71 @@ struct ElementStrains {
   T kappa[3], v[3], rot_W[3], q_e[4];
 };
 
-// beta(t) of T(phi)^-1 = I - phi^ / 2 + beta phi^2: (1 - t sin t / (2 (1 - cos t))) / t^2 ->
-// 1/12 + t^2/720 for small t; t2 = t^2.
+// Below t^2 = kTSeriesT2 the coefficients of T and T^-1 are their series to t^16 (nine terms in
+// t^2, Horner): the closed forms lose about eps / t^2 relative to cancellation (1 - cos t,
+// t - sin t, 1 - t/2 cot(t/2)) and their derivatives, which forward differentiation (the test
+// oracle, the boundary terms, ceres-energy) takes through them, about eps / t^4. At 0.25 that is
+// 4e-15; the series' truncation there is below 1e-19 (python3-sympy, series of the closed forms).
+inline constexpr double kTSeriesT2 = 0.25;
+
+template <typename T, int N>
+inline T Horner(const double (&c)[N], const T& x) {
+  T p = T(c[N - 1]);
+  for (int k = N - 2; k >= 0; --k) p = p * x + T(c[k]);
+  return p;
+}
+
+// beta(t) of T(phi)^-1 = I - phi^ / 2 + beta phi^2: (1 - t sin t / (2 (1 - cos t))) / t^2, 1/12
+// at t = 0; t2 = t^2.
 template <typename T>
 inline T InverseTCoefficient(const T& t2) {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  if (t2 < T(1e-4))  // series error O(t^6) < 1e-14 relative to 1/12 here
-    return T(1.0 / 12.0) + t2 / T(720.0) + t2 * t2 / T(30240.0);
+  if (t2 < T(kTSeriesT2)) {
+    static constexpr double c[9] = {1.0 / 12,
+                                    1.0 / 720,
+                                    1.0 / 30240,
+                                    1.0 / 1209600,
+                                    1.0 / 47900160,
+                                    691.0 / 1307674368000,
+                                    1.0 / 74724249600,
+                                    3617.0 / 10670622842880000,
+                                    43867.0 / 5109094217170944000};
+    return Horner(c, t2);
+  }
   const T t = sqrt(t2);
   return (T(1) - t * sin(t) / (T(2) * (T(1) - cos(t)))) / t2;
 }
 
 // alpha(t) = (1 - cos t)/t^2 and gamma(t) = (t - sin t)/t^3 of T(phi) = I + alpha phi^ +
-// gamma phi^2 (series below t^2 = 1e-4); t2 = t^2.
+// gamma phi^2; t2 = t^2.
 template <typename T>
 inline void TCoefficients(const T& t2, T* alpha, T* gamma) {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  if (t2 < T(1e-4)) {
-    *alpha = T(0.5) - t2 / T(24.0) + t2 * t2 / T(720.0);
-    *gamma = T(1.0 / 6.0) - t2 / T(120.0) + t2 * t2 / T(5040.0);
+  if (t2 < T(kTSeriesT2)) {
+    static constexpr double a[9] = {1.0 / 2,
+                                    -1.0 / 24,
+                                    1.0 / 720,
+                                    -1.0 / 40320,
+                                    1.0 / 3628800,
+                                    -1.0 / 479001600,
+                                    1.0 / 87178291200,
+                                    -1.0 / 20922789888000,
+                                    1.0 / 6402373705728000};
+    static constexpr double g[9] = {1.0 / 6,
+                                    -1.0 / 120,
+                                    1.0 / 5040,
+                                    -1.0 / 362880,
+                                    1.0 / 39916800,
+                                    -1.0 / 6227020800,
+                                    1.0 / 1307674368000,
+                                    -1.0 / 355687428096000,
+                                    1.0 / 121645100408832000};
+    *alpha = Horner(a, t2);
+    *gamma = Horner(g, t2);
   } else {
     const T t = sqrt(t2);
     *alpha = (T(1) - cos(t)) / t2;

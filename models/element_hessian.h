@@ -5,11 +5,10 @@
 // models/element_gradient.h) and H[12 x 12] row-major, symmetric, columns dr_0, omega_0, dr_1,
 // omega_1; returns the potential.
 //
-//   ElementHessian:   the closed form below for the midpoint rule; forward differentiation of
-//                     ElementGradient (ElementHessianAD) for the helicoidal kinematics.
+//   ElementHessian:   the closed forms below, for the midpoint rule and the helicoidal kinematics.
 //   ElementHessianAD: one level of ceres::Jet over the analytic gradient, 9 directions (d = r_1 -
 //                     r_0, omega_0, omega_1: the potential depends on the positions only through
-//                     d). The oracle of the closed form (tests/models/element_hessian_test.cc).
+//                     d). The oracle of the closed forms (tests/models/element_hessian_test.cc).
 //
 // Closed form (midpoint). With F(xi) the potential at Retract(x, xi) and G the spatial tangent
 // gradient of element_gradient.h, Hess F(0) = DG + 1/2 [G_omega]^ on the two rotation blocks
@@ -30,6 +29,21 @@
 //     delta beta = omega_0 x beta + R_0 delta u
 //   delta rot_W = omega_0 x rot_W + R_0 delta phi
 // and G: g_r1 = N_W - n_W = -g_r0, g_w1 = mu + beta, g_w0 = A - mu - rot_W x M_W - beta.
+//
+// Closed form (helicoidal). Same scheme; v = J^-1 b, b = R_0^T d / h, s = J^-T sigma, N_W = R_0 s,
+// mu = R_0 J^-T y', y' = m - R_0^T M_W - h z, z = Zv^T s, Zv = Z(phi, v); no beta:
+//   delta b = R_0^T (delta d + d x omega_0) / h,   delta v = J^-1 (delta b - Zv delta phi)
+//   delta s = J^-T (C delta v + Z(-phi, s) delta phi),   delta N_W = omega_0 x N_W + R_0 delta s
+//   delta z = Zv^T delta s - Z(-phi, s)^T delta v + Hf delta phi,
+//     (z = grad_phi f, f = s . J(phi) v; d z / d v = -Z(-phi, s)^T, since grad_v f = J(-phi) s),
+//     Hf = Hess_phi f = c phi^T + phi (grad k)^T + gamma (v s^T + s v^T - 2 (v.s) I) + k I,
+//     c = alpha'/t (v x s) + gamma'/t l,   l = (phi.s) v + (phi.v) s - 2 (v.s) phi,
+//     k = alpha'/t (phi x v).s + gamma'/t (phi x (phi x v)).s,
+//     grad k = (alpha''/t (phi x v).s + gamma''/t (phi x (phi x v)).s) phi + c,
+//     with alpha''/t, gamma''/t the derivatives of alpha'/t, gamma'/t over t
+//   delta mu = omega_0 x mu + R_0 J^-T (delta y' + Z(-phi, J^-T y') delta phi),
+//   delta y' = D delta phi / h + R_0^T (omega_0 x M_W) - h delta z;
+// G: g_r1 = N_W - n_W = -g_r0, g_w1 = mu, g_w0 = A - mu - rot_W x M_W.
 #pragma once
 
 #include "models/element.h"
@@ -38,6 +52,14 @@ namespace jb {
 
 double ElementHessian(const ElementData& d, const double* r0, const double* q0, const double* r1,
                       const double* q1, double* g, double* H);
+// The first variation DG of the spatial tangent gradient G (the header's blocks), 12 x 12
+// row-major, columns dr_0, omega_0, dr_1, omega_1 (delta d = dr_1 - dr_0), without the
+// retraction's 1/2 [G_omega]^: Hess = sym(DG) + 1/2 [G_omega]^ on the two rotation blocks. For an
+// element whose node 0 is a map of other unknowns (a support's or a joint's frame,
+// models/tangent_model.cc) the Hessian is M^T DG M plus the map's own second order, M its
+// tangent map. g and the return value as ElementHessian.
+double ElementVariation(const ElementData& d, const double* r0, const double* q0, const double* r1,
+                        const double* q1, double* g, double* DG);
 double ElementHessianAD(const ElementData& d, const double* r0, const double* q0, const double* r1,
                         const double* q1, double* g, double* H);
 

@@ -17,6 +17,59 @@ constexpr int kMaxTermTangent = 12 + kMaxJointTangent;
 constexpr int kElementTangent = 12;
 static_assert(kMaxTermTangent <= kJetStride, "boundary terms use the joints' JetD");
 
+// The first element of a beam (not interior): its node 0 is a map of the term's leading blocks,
+// the support's frame (a clamp (8): none; a pivot (9): the angle phi_0) or a joint's child frame
+// (a joint at the support: its coordinates; between beams: r_P, q_P and the coordinates). Its
+// node 1 is the term's last two blocks. T = double or JetD.
+template <typename T>
+void NodeZeroFrame(const Problem& problem, const Term& term, T const* const* p, T* r0, T* q0) {
+  const SupportModel& support = problem.support();
+  if (term.beam == 0 && support.joint) {  // node 0 is the ground joint's child frame
+    T coords[kMaxJointAmbient];
+    GatherCoordinates(*support.joint, p, coords);
+    support.JointFrame(coords, r0, q0);
+  } else if (term.beam == 0) {
+    support.Frame(support.type == SupportType::kPivot ? p[0] : nullptr, r0, q0);
+  } else {
+    const JointModel& j = problem.joint(term.joint);
+    T qP[4], coords[kMaxJointAmbient];
+    QuatNormalize(p[1], qP);
+    GatherCoordinates(j, p + 2, coords);
+    j.ChildFrame(p[0], qP, coords, r0, q0);
+  }
+}
+
+// The transpose of NodeZeroFrame's tangent map: from the gradient (f, mu) with respect to node
+// 0's (dr, omega) to the gradient with respect to the leading blocks' tangent coordinates, into
+// g; returns their number.
+template <typename T>
+int PullBackNodeZero(const Problem& problem, const Term& term, T const* const* p, const T* f,
+                     const T* mu, T* g) {
+  const SupportModel& support = problem.support();
+  if (term.beam == 0 && support.joint) {
+    const JointModel& j = *support.joint;
+    T coords[kMaxJointAmbient], qP[4], g_unused[3];
+    GatherCoordinates(j, p, coords);
+    const double* q = support.q_ref.coeffs().data();  // x, y, z, w
+    qP[0] = T(q[3]), qP[1] = T(q[0]), qP[2] = T(q[1]), qP[3] = T(q[2]);
+    j.PullBack(qP, coords, f, mu, g_unused, g);
+    return j.TangentSize();
+  }
+  if (term.beam == 0) {
+    if (support.type != SupportType::kPivot) return 0;
+    const T u[3] = {T(support.u0_W[0]), T(support.u0_W[1]), T(support.u0_W[2])};
+    g[0] = Dot3(u, mu);
+    return 1;
+  }
+  const JointModel& j = problem.joint(term.joint);
+  T qP[4], coords[kMaxJointAmbient];
+  QuatNormalize(p[1], qP);
+  GatherCoordinates(j, p + 2, coords);
+  for (int i = 0; i < 3; ++i) g[i] = f[i];
+  j.PullBack(qP, coords, f, mu, g + 3, g + 6);
+  return 6 + j.TangentSize();
+}
+
 // Tangent gradient of a term from the ambient values of its blocks (Term::blocks order), g in
 // the local tangent coordinates. T = double or JetD (the joints' virtual overloads).
 template <typename T>
@@ -42,42 +95,11 @@ T BoundaryGradient(const Problem& problem, const Term& term, T const* const* p, 
     return j.PotentialGradient(qP, coords, term.load, g, g + 3);
   }
   T r0[3], q0[4], g12[kElementTangent];
-  if (term.beam == 0 && support.joint) {  // node 0 is the ground joint's child frame
-    const JointModel& j = *support.joint;
-    const int nc = j.NumCoordinates(), nt = j.TangentSize();
-    T coords[kMaxJointAmbient], g_unused[3];
-    GatherCoordinates(j, p, coords);
-    support.JointFrame(coords, r0, q0);
-    const T e = ElementGradient(term.data, r0, q0, p[nc], p[nc + 1], g12);
-    const double* q = support.q_ref.coeffs().data();
-    const T qP[4] = {T(q[3]), T(q[0]), T(q[1]), T(q[2])};
-    j.PullBack(qP, coords, g12, g12 + 3, g_unused, g);
-    for (int i = 0; i < 6; ++i) g[nt + i] = g12[6 + i];
-    return e;
-  }
-  if (term.beam == 0) {  // the support's frame: clamp (8), or pivot (9) omega_0 = u_0 dphi_0
-    const SupportModel& s = problem.support();
-    const bool pivot = s.type == SupportType::kPivot;
-    s.Frame(pivot ? p[0] : nullptr, r0, q0);
-    const int k = pivot ? 1 : 0;
-    const T e = ElementGradient(term.data, r0, q0, p[k], p[k + 1], g12);
-    if (pivot) {
-      const T u[3] = {T(s.u0_W[0]), T(s.u0_W[1]), T(s.u0_W[2])};
-      g[0] = Dot3(u, g12 + 3);
-    }
-    for (int i = 0; i < 6; ++i) g[k + i] = g12[6 + i];
-    return e;
-  }
-  const JointModel& j = problem.joint(term.joint);  // the joint's child frame
-  const int nc = j.NumCoordinates(), nt = j.TangentSize();
-  T qP[4], coords[kMaxJointAmbient];
-  QuatNormalize(p[1], qP);
-  GatherCoordinates(j, p + 2, coords);
-  j.ChildFrame(p[0], qP, coords, r0, q0);
-  const T e = ElementGradient(term.data, r0, q0, p[2 + nc], p[3 + nc], g12);
-  for (int i = 0; i < 3; ++i) g[i] = g12[i];
-  j.PullBack(qP, coords, g12, g12 + 3, g + 3, g + 6);
-  for (int i = 0; i < 6; ++i) g[6 + nt + i] = g12[6 + i];
+  const int last = static_cast<int>(term.blocks.size()) - 2;  // node 1: r_1, q_1
+  NodeZeroFrame(problem, term, p, r0, q0);
+  const T e = ElementGradient(term.data, r0, q0, p[last], p[last + 1], g12);
+  const int m = PullBackNodeZero(problem, term, p, g12, g12 + 3, g);
+  for (int i = 0; i < 6; ++i) g[m + i] = g12[6 + i];
   return e;
 }
 
@@ -138,6 +160,53 @@ double InteriorHessian(const Problem& problem, const Term& term, const VecX& x, 
   return ElementHessian(term.data, p[0], p[1], p[2], p[3], g_out, H);
 }
 
+double ForwardHessian(const Problem& problem, const Term& term, const VecX& x, double* g,
+                      double* H);
+
+// The first element of a beam: node 0 is NodeZeroFrame of the m leading coordinates, with
+// tangent map M_0 (6 x m, row k = PullBackNodeZero of the unit vector e_k). With G the element's
+// spatial gradient (closed form) and DG its first variation (ElementVariation),
+//   Hess = sym(M^T DG M) + d/dxi [L(xi)^T (PullBackNodeZero(xi)[G_0], G_1)] at 0,
+// M = diag(M_0, I_6), L the retraction's J_l^T on the quaternion blocks: the second term (the
+// map's own second order, with G held) is one level of forward differentiation of the pull-back
+// alone, not of the element.
+double ChainedElementHessian(const Problem& problem, const Term& term, const VecX& x, double* g_out,
+                             double* H) {
+  const int K = TermTangentSize(problem, term), m = K - 6;
+  const int last = static_cast<int>(term.blocks.size()) - 2;
+  const double* p[8] = {};
+  for (size_t k = 0; k < term.blocks.size(); ++k)
+    p[k] = x.data() + problem.blocks()[term.blocks[k]].offset;
+  double r0[3], q0[4], g12[kElementTangent], DG[kElementTangent * kElementTangent];
+  NodeZeroFrame(problem, term, p, r0, q0);
+  const double e = ElementVariation(term.data, r0, q0, p[last], p[last + 1], g12, DG);
+  using MatK = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor,
+                             kMaxTermTangent, kMaxTermTangent>;
+  MatK M = MatK::Zero(kElementTangent, K);
+  for (int k = 0; k < 6; ++k) {
+    double unit[6] = {0, 0, 0, 0, 0, 0}, row[kMaxTermTangent];
+    unit[k] = 1;
+    PullBackNodeZero(problem, term, p, unit, unit + 3, row);
+    for (int c = 0; c < m; ++c) M(k, c) = row[c];
+  }
+  for (int i = 0; i < 6; ++i) M(6 + i, m + i) = 1;
+  // The pull-back at Retract(x, xi) with G held.
+  JetD storage[kJetStride + 2], gj[kMaxTermTangent];
+  const JetD* pj[8];
+  SeedBlocks(problem, term, x, storage, pj);
+  JetD f[3], mu[3];
+  for (int i = 0; i < 3; ++i) f[i] = JetD(g12[i]), mu[i] = JetD(g12[3 + i]);
+  PullBackNodeZero(problem, term, pj, f, mu, gj);
+  for (int i = 0; i < 6; ++i) gj[m + i] = JetD(g12[6 + i]);
+  ReadHessian(problem, term, gj, K, g_out, H);
+  const Eigen::Map<const Eigen::Matrix<double, kElementTangent, kElementTangent, Eigen::RowMajor>>
+      D(DG);
+  const MatK MDM = M.transpose() * D * M;
+  for (int i = 0; i < K; ++i)
+    for (int j = 0; j < K; ++j) H[i * K + j] += 0.5 * (MDM(i, j) + MDM(j, i));
+  return e;
+}
+
 }  // namespace
 
 int TermTangentSize(const Problem& problem, const Term& term) {
@@ -159,6 +228,28 @@ double TermHessian(const Problem& problem, const Term& term, const VecX& x, doub
   if (IsInterior(term)) return InteriorHessian(problem, term, x, g, H);
   if (K > kMaxTermTangent)
     throw std::logic_error("TermHessian: a term with more than 14 coordinates");
+  if (term.kind == TermKind::kElement) return ChainedElementHessian(problem, term, x, g, H);
+  return ForwardHessian(problem, term, x, g, H);
+}
+
+double TermHessianAD(const Problem& problem, const Term& term, const VecX& x, double* g,
+                     double* H) {
+  if (IsInterior(term)) {
+    const double* p[4];
+    for (int k = 0; k < 4; ++k) p[k] = x.data() + problem.blocks()[term.blocks[k]].offset;
+    return ElementHessianAD(term.data, p[0], p[1], p[2], p[3], g, H);
+  }
+  if (TermTangentSize(problem, term) > kMaxTermTangent)
+    throw std::logic_error("TermHessianAD: a term with more than 14 coordinates");
+  return ForwardHessian(problem, term, x, g, H);
+}
+
+namespace {
+
+// One level of forward differentiation of a term's analytic gradient (BoundaryGradient).
+double ForwardHessian(const Problem& problem, const Term& term, const VecX& x, double* g,
+                      double* H) {
+  const int K = TermTangentSize(problem, term);
   JetD storage[kJetStride + 2], gj[kMaxTermTangent];
   const JetD* p[8];
   SeedBlocks(problem, term, x, storage, p);
@@ -166,6 +257,8 @@ double TermHessian(const Problem& problem, const Term& term, const VecX& x, doub
   ReadHessian(problem, term, gj, K, g, H);
   return e.a;
 }
+
+}  // namespace
 
 TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   const int n = problem.tangent_size();

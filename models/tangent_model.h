@@ -12,8 +12,11 @@
 //
 // How. Each term's gradient is analytic in its tangent coordinates (models/element_gradient.h;
 // JointModel::PullBack and PotentialGradient; the support's fixed axis). An interior element's
-// Hessian is models/element_hessian.h (closed form for the midpoint rule). Any other term's is
-// one level of forward differentiation (ceres::Jet) of its gradient along xi: with G(xi) the
+// Hessian is models/element_hessian.h (closed forms). The first element of a beam, whose node 0
+// is the support's or a joint's frame, chains that closed form through the frame's tangent map
+// and differentiates only the pull-back (tangent_model.cc, ChainedElementHessian). A joint's or
+// the support's own term is one level of forward differentiation (ceres::Jet) of its gradient
+// along xi: with G(xi) the
 // tangent gradient at Retract(x, xi), grad F(xi) = J_l(xi_q)^T G(xi) block by block for the
 // rotations (exp(xi + t e) = exp(t J_l(xi) e) exp(xi) + O(t^2)), so
 // Hess F(0) = d/dxi [J_l(xi)^T G(xi)] at 0. No nested jets.
@@ -69,5 +72,8 @@ class TangentModel {
 int TermTangentSize(const Problem& problem, const Term& term);
 double TermGradient(const Problem& problem, const Term& term, const VecX& x, double* g);
 double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g, double* H);
+// The same Hessian by one level of forward differentiation of the term's whole gradient (the
+// test oracle of the closed forms and of the chained first elements).
+double TermHessianAD(const Problem& problem, const Term& term, const VecX& x, double* g, double* H);
 
 }  // namespace jb

@@ -6,11 +6,10 @@
 //
 // ElementStiffness/<kinematics>: every interior element of the two-link pivot chain (64
 //   elements per beam, bench/micro/micro_scenes.h) through TermHessian, i.e. the 12 x 12 element
-//   stiffness (models/element_hessian.h: the closed form for midpoint, one level of
-//   ceres::Jet<double, 12> over the analytic gradient for helicoidal); items = elements, so
+//   stiffness (models/element_hessian.h: the closed forms); items = elements, so
 //   1 / items_per_second is the time of one element stiffness.
-// ElementStiffnessAD/midpoint: the same elements through the forward-differentiation oracle
-//   (ElementHessianAD), the cost the closed form replaces.
+// ElementStiffnessAD/<kinematics>: the same elements through the forward-differentiation oracle
+//   (ElementHessianAD, one level of ceres::Jet<double, 12>), the cost the closed forms replace.
 // TangentGradient/<kinematics>: the analytic element gradient alone (TermGradient), per element.
 // AssembleFactor/N: TangentModel::Assemble (all terms, scattered into the fixed sparse pattern)
 //   plus the LDL^T factorisation with its inertia, two_link_pivot with N elements per beam.
@@ -103,6 +102,7 @@ void AssembleFactor(benchmark::State& state) {
 BENCHMARK_CAPTURE(ElementStiffness, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(ElementStiffness, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK_CAPTURE(ElementStiffnessAD, midpoint, Kinematics::kMidpoint);
+BENCHMARK_CAPTURE(ElementStiffnessAD, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK_CAPTURE(TangentGradient, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(TangentGradient, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK(AssembleFactor)

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
-// The closed-form element stiffness (models/element_hessian.h, midpoint rule) against its
-// oracle, forward differentiation of the analytic gradient (ElementHessianAD), to 1e-12 of the
-// largest entry:
+// The closed-form element stiffness (models/element_hessian.h, midpoint rule and helicoidal
+// kinematics) against its oracle, forward differentiation of the analytic gradient
+// (ElementHessianAD), to 1e-12 of the largest entry:
 //   * on random states: random frames, element turns up to 1 rad, stretch and shear, anisotropic
 //     sections, curved references, downstream forces and moments;
-//   * at element turns near 0 (1e-9 to 1e-3 rad: the series branches of element.h) and near pi
-//     (pi - 1e-2 to pi - 1e-6);
+//   * at element turns near 0 (1e-9 to 1e-2 rad), on both sides of the series thresholds of
+//     element.h and element_gradient.h (0.2, 0.5 and 1.5 rad), and near pi (pi - 1e-2 to
+//     pi - 1e-6);
 // and the gradient and energy it returns are ElementGradient's (to 1e-13 of the largest entry).
 #include "models/element_hessian.h"
 
@@ -36,10 +37,10 @@ void Store(const Quat& q, double* out) {
 }
 
 // A state whose element turns by `turn` rad about a random axis, with random loads and section.
-State RandomState(std::mt19937& gen, double turn) {
+State RandomState(std::mt19937& gen, double turn, Kinematics kinematics) {
   std::uniform_real_distribution<double> u(-1, 1), pos(0.5, 2);
   State s;
-  s.d.kinematics = Kinematics::kMidpoint;
+  s.d.kinematics = kinematics;
   s.d.h = 0.1 * pos(gen);
   s.d.C = Vec3(pos(gen) * 10, pos(gen) * 10, pos(gen) * 100);
   s.d.D = Vec3(pos(gen), pos(gen), pos(gen));
@@ -79,12 +80,14 @@ std::pair<double, double> Difference(const State& s) {
   return {dh / h, dg / gmax};
 }
 
-TEST(ElementHessian, ClosedFormEqualsForwardDifferentiationOnRandomStates) {
+class ElementHessianTest : public testing::TestWithParam<Kinematics> {};
+
+TEST_P(ElementHessianTest, ClosedFormEqualsForwardDifferentiationOnRandomStates) {
   std::mt19937 gen(2026);
   std::uniform_real_distribution<double> turn(0, 1);
   double worst = 0;
   for (int k = 0; k < 200; ++k) {
-    const auto [dh, dg] = Difference(RandomState(gen, turn(gen)));
+    const auto [dh, dg] = Difference(RandomState(gen, turn(gen), GetParam()));
     worst = std::max(worst, dh);
     EXPECT_LT(dg, 1e-13) << k;
   }
@@ -92,16 +95,23 @@ TEST(ElementHessian, ClosedFormEqualsForwardDifferentiationOnRandomStates) {
   EXPECT_LT(worst, 1e-12);
 }
 
-TEST(ElementHessian, ClosedFormEqualsForwardDifferentiationNearZeroAndPi) {
+TEST_P(ElementHessianTest, ClosedFormEqualsForwardDifferentiationNearZeroAndPi) {
   std::mt19937 gen(7);
-  for (double turn :
-       {0.0, 1e-9, 1e-6, 1e-3, 9e-3, 1.1e-2, 0.2, M_PI - 1e-2, M_PI - 1e-4, M_PI - 1e-6}) {
+  for (double turn : {0.0, 1e-9, 1e-6, 1e-3, 9e-3, 1.1e-2, 0.2, 0.49, 0.51, 1.45, 1.55, 2.5,
+                      M_PI - 1e-2, M_PI - 1e-4, M_PI - 1e-6}) {
     double worst = 0;
-    for (int k = 0; k < 20; ++k) worst = std::max(worst, Difference(RandomState(gen, turn)).first);
+    for (int k = 0; k < 20; ++k)
+      worst = std::max(worst, Difference(RandomState(gen, turn, GetParam())).first);
     std::printf("turn %.10g rad: largest relative difference %.2e\n", turn, worst);
     EXPECT_LT(worst, 1e-12) << "turn " << turn;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Kinematics, ElementHessianTest,
+                         testing::Values(Kinematics::kMidpoint, Kinematics::kHelicoidal),
+                         [](const testing::TestParamInfo<Kinematics>& info) {
+                           return info.param == Kinematics::kMidpoint ? "midpoint" : "helicoidal";
+                         });
 
 }  // namespace
 }  // namespace jb

@@ -7,12 +7,16 @@
 //     1e-6, at small and at large rotations (both branches of the series in element.h and
 //     element_gradient.h);
 //   * the Hessian is the second derivative of the energy: J_0(Retract(x, t xi)) fits
-//     J_0 + t g.xi + t^2/2 xi.H xi to O(t^3).
+//     J_0 + t g.xi + t^2/2 xi.H xi to O(t^3);
+//   * each term's Hessian equals forward differentiation of the term's whole gradient
+//     (TermHessianAD) to 1e-12 of its largest entry.
 #include "models/tangent_model.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <vector>
 
 #include "models/energy_model.h"
 #include "tests/test_scenes.h"
@@ -111,6 +115,40 @@ TEST_P(TangentModelTest, HessianIsTheSecondOrderTermOfTheEnergyAlongTheRetractio
     if (previous > 0) EXPECT_GT(previous / r, 5.0) << "t " << t;
     previous = r;
   }
+}
+
+// Every term's Hessian (the closed forms, the first elements chained through their support's or
+// joint's frame) against one level of forward differentiation of the term's whole gradient, to
+// 1e-12 of the largest entry; small and large rotations.
+TEST_P(TangentModelTest, TermHessianEqualsForwardDifferentiationOfTheTermGradient) {
+  const Problem p(GetParam().scene);
+  int chained = 0;
+  for (double scale : {0.05, 0.6, 1.5}) {
+    for (unsigned seed = 6; seed <= 8; ++seed) {
+      const VecX x = RandomConfiguration(p, scale, seed);
+      for (const Term& t : p.terms()) {
+        const int K = TermTangentSize(p, t);
+        std::vector<double> g(K), H(K * K), g_ad(K), H_ad(K * K);
+        const double e = TermHessian(p, t, x, g.data(), H.data());
+        const double e_ad = TermHessianAD(p, t, x, g_ad.data(), H_ad.data());
+        EXPECT_NEAR(e, e_ad, 1e-13 * (1 + std::abs(e_ad)));
+        double dh = 0, hmax = 0, dg = 0, gmax = 0;
+        for (int i = 0; i < K * K; ++i) {
+          dh = std::max(dh, std::abs(H[i] - H_ad[i]));
+          hmax = std::max(hmax, std::abs(H_ad[i]));
+        }
+        for (int i = 0; i < K; ++i) {
+          dg = std::max(dg, std::abs(g[i] - g_ad[i]));
+          gmax = std::max(gmax, std::abs(g_ad[i]));
+        }
+        EXPECT_LE(dh, 1e-12 * hmax) << "term of beam " << t.beam << ", element " << t.element
+                                    << ", scale " << scale << ", seed " << seed;
+        EXPECT_LE(dg, 1e-13 * (1 + gmax));
+        chained += t.kind == TermKind::kElement && t.element == 0;
+      }
+    }
+  }
+  EXPECT_GT(chained, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllJointsSupportsLoads, TangentModelTest,
