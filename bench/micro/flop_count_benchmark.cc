@@ -8,11 +8,14 @@
 // +, -, *, / and every call of sqrt, sin, cos, exp, log, atan2 counted) at the configuration of
 // stiffness_benchmark.cc and reports, per element:
 //   gradient_flops   the scalar operations of the analytic gradient (functions counted as 1);
-//   stiffness_flops  the same operations in ceres::Jet<double, 12> (one level of forward
-//                    differentiation, models/element_hessian.h ElementHessianAD; the midpoint
-//                    rule's closed form does fewer, not yet counted): an add costs 1 + 12, a
-//                    multiply 1 + 3 * 12 (a b.v + b a.v), a divide 1 + 4 * 12, a function 1 + 2 *
-//                    12;
+//   stiffness_flops  the operations of the closed-form element stiffness (gradient and
+//                    Hessian, models/element_hessian_closed_form.h) on the same counting
+//                    scalar, midpoint rule; stiffness_flops_helicoidal the same for the
+//                    helicoidal kinematics;
+//   stiffness_flops_forward  the gradient's operations in ceres::Jet<double, 12> (one level of
+//                    forward differentiation, ElementHessianAD, the test oracle): an add costs
+//                    1 + 12, a multiply 1 + 3 * 12 (a b.v + b a.v), a divide 1 + 4 * 12, a
+//                    function 1 + 2 * 12;
 //   ldlt_flops_per_unknown  n b^2 / n for the banded LDL^T of the tangent (b the half
 //                    bandwidth of TangentModel::pattern(), two_link_pivot at N = 1024).
 // The wall time of the benchmark itself is meaningless (a counting scalar); the counters are
@@ -23,8 +26,7 @@
 // with the iteration caps 2 and 4 (tolerance 0: both stop at the cap); the time of one
 // iteration is half the difference of the two solve times (medians of 5), so set-up and the
 // final measure cancel. Counters:
-//   ops_per_iteration   N stiffness_flops (assembly, at the forward-mode count: an overcount
-//                       for the midpoint closed form, so `ratio` is a lower bound)
+//   ops_per_iteration   N stiffness_flops (assembly, the closed form's own count)
 //                       + n b^2 (banded LDL^T) + 4 n b (solve),
 //                       n unknowns, b the half bandwidth; the energy, retraction and curvature
 //                       terms (a few hundred flops per element) are left out;
@@ -44,6 +46,7 @@
 #include "bench/cases/analytic_case.h"
 #include "bench/micro/micro_scenes.h"
 #include "models/element_gradient.h"
+#include "models/element_hessian_closed_form.h"
 #include "models/tangent_model.h"
 #include "solvers/linalg/banded_ldlt.h"
 #include "solvers/solver.h"
@@ -108,6 +111,30 @@ inline Counted atan2(Counted a, Counted b) {
   return std::atan2(a.v, b.v);
 }
 
+}  // namespace
+}  // namespace jb::micro
+
+// Eigen's view of the counting scalar: the closed forms compute on Eigen 3 x 3 matrices of it.
+template <>
+struct Eigen::NumTraits<jb::micro::Counted> : Eigen::NumTraits<double> {
+  using Real = jb::micro::Counted;
+  using NonInteger = jb::micro::Counted;
+  using Literal = jb::micro::Counted;
+  using Nested = jb::micro::Counted;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1,
+    AddCost = 1,
+    MulCost = 1
+  };
+};
+
+namespace jb::micro {
+namespace {
+
 // The operations of one interior element gradient of the two-link chain, counted.
 Counts CountElementGradient() {
   const Problem problem(TwoLinkPivot(64, Kinematics::kMidpoint));
@@ -124,7 +151,32 @@ Counts CountElementGradient() {
   return g_counts;
 }
 
-// The same operations in ceres::Jet<double, 12> (header).
+// The operations of one interior element stiffness in closed form (gradient and Hessian,
+// models/element_hessian_closed_form.h), counted, at the same configuration.
+Counts CountElementStiffness(Kinematics kinematics) {
+  const Problem problem(TwoLinkPivot(64, kinematics));
+  const VecX x = testing::RandomConfiguration(problem, 1e-2, 1);
+  const Term* interior = nullptr;
+  for (const Term& t : problem.terms())
+    if (t.kind == TermKind::kElement && t.element > 0) interior = &t;
+  Counted p[14], g[12], H[144];
+  int k = 0;
+  for (int b : interior->blocks)
+    for (int i = 0; i < problem.blocks()[b].size; ++i) p[k++] = x[problem.blocks()[b].offset + i];
+  g_counts = {};
+  const ElementData& d = interior->data;
+  if (kinematics == Kinematics::kMidpoint)
+    benchmark::DoNotOptimize(closed_form::MidpointHessian(d, p, p + 3, p + 7, p + 10, g, H, false));
+  else
+    benchmark::DoNotOptimize(
+        closed_form::HelicoidalHessian(d, p, p + 3, p + 7, p + 10, g, H, false));
+  return g_counts;
+}
+
+double Flops(const Counts& c) { return c.add + c.mul + c.div + c.fn; }
+
+// The gradient's operations in ceres::Jet<double, 12> (header): the forward-differentiation
+// oracle's cost.
 double StiffnessFlops(const Counts& c) {
   constexpr double d = 12;
   return c.add * (1 + d) + c.mul * (1 + 3 * d) + c.div * (1 + 4 * d) + c.fn * (1 + 2 * d);
@@ -138,7 +190,10 @@ void FlopCount(benchmark::State& state) {
   state.counters["divs"] = c.div;
   state.counters["functions"] = c.fn;
   state.counters["gradient_flops"] = c.add + c.mul + c.div + c.fn;
-  state.counters["stiffness_flops"] = StiffnessFlops(c);
+  state.counters["stiffness_flops_forward"] = StiffnessFlops(c);
+  state.counters["stiffness_flops"] = Flops(CountElementStiffness(Kinematics::kMidpoint));
+  state.counters["stiffness_flops_helicoidal"] =
+      Flops(CountElementStiffness(Kinematics::kHelicoidal));
   const Problem big(TwoLinkPivot(1024, Kinematics::kMidpoint));
   const TangentModel big_model(big);
   const int bandwidth = BandedLdlt::HalfBandwidth(big_model.pattern());
@@ -183,10 +238,11 @@ double SolveSeconds(const Problem& p, int cap) {
 
 void IterationCost(benchmark::State& state) {
   const int n_el = static_cast<int>(state.range(0));
-  const Problem p(MakeCase("curved-cantilever-45-600")->BuildScene(n_el));
+  const Scene scene = MakeCase("curved-cantilever-45-600")->BuildScene(n_el);
+  const Problem p(scene);
   const int b = BandedLdlt::HalfBandwidth(TangentModel(p).pattern());
   const double n = p.tangent_size();
-  const double ops = n_el * StiffnessFlops(CountElementGradient()) + n * b * b + 4 * n * b;
+  const double ops = n_el * Flops(CountElementStiffness(scene.kinematics)) + n * b * b + 4 * n * b;
   double per_iteration = 0;
   for (auto _ : state) per_iteration = (SolveSeconds(p, 4) - SolveSeconds(p, 2)) / 2;
   const double gemm = GemmGflops();

@@ -10,6 +10,9 @@
 //   1 / items_per_second is the time of one element stiffness.
 // ElementStiffnessAD/<kinematics>: the same elements through the forward-differentiation oracle
 //   (ElementHessianAD, one level of ceres::Jet<double, 12>), the cost the closed forms replace.
+// FirstElementStiffness/chained|forward: the first element of each beam (node 0 the clamp's
+//   frame or the pivot's child frame) through TermHessian or the oracle TermHessianAD; items =
+//   elements.
 // TangentGradient/<kinematics>: the analytic element gradient alone (TermGradient), per element.
 // AssembleFactor/N: TangentModel::Assemble (all terms, scattered into the fixed sparse pattern)
 //   plus the LDL^T factorisation with its inertia, two_link_pivot with N elements per beam.
@@ -17,6 +20,7 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <vector>
 
 #include "bench/micro/micro_scenes.h"
 #include "models/element_hessian.h"
@@ -71,6 +75,25 @@ void ElementStiffnessAD(benchmark::State& state, Kinematics kinematics) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size()));
 }
 
+// The first element of each beam of the two-link chain (the clamp's and the pivot's child),
+// through TermHessian (closed form chained through the frame's tangent map) or TermHessianAD
+// (forward differentiation of the whole term gradient).
+void FirstElementStiffness(benchmark::State& state, bool forward) {
+  const Fixture f = Build(64, Kinematics::kMidpoint);
+  std::vector<const Term*> first;
+  for (const Term& t : f.problem->terms())
+    if (t.kind == TermKind::kElement && t.element == 0) first.push_back(&t);
+  double g[14], H[14 * 14];
+  for (auto _ : state) {
+    for (const Term* t : first) {
+      benchmark::DoNotOptimize(forward ? TermHessianAD(*f.problem, *t, f.x, g, H)
+                                       : TermHessian(*f.problem, *t, f.x, g, H));
+      benchmark::ClobberMemory();
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(first.size()));
+}
+
 void TangentGradient(benchmark::State& state, Kinematics kinematics) {
   const Fixture f = Build(64, kinematics);
   double g[14];
@@ -103,6 +126,8 @@ BENCHMARK_CAPTURE(ElementStiffness, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(ElementStiffness, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK_CAPTURE(ElementStiffnessAD, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(ElementStiffnessAD, helicoidal, Kinematics::kHelicoidal);
+BENCHMARK_CAPTURE(FirstElementStiffness, chained, false);
+BENCHMARK_CAPTURE(FirstElementStiffness, forward, true);
 BENCHMARK_CAPTURE(TangentGradient, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(TangentGradient, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK(AssembleFactor)
