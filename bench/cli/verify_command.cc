@@ -63,6 +63,10 @@ int RunVerify(const VerifyArgs& a) {
     std::printf(" (expected %g; amplitude %g): %s%s\n", r.expected_order, r.amplitude,
                 r.passed ? "passed" : "FAILED",
                 r.message.empty() ? "" : ("; " + r.message).c_str());
+    for (size_t k = 0; k < r.joint_wrench_scales.size(); ++k)
+      if (r.joint_wrench_scales[k] < 1)
+        std::printf("joint %zu: the wrench its child transmits scaled by %.3g (a soft joint)\n", k,
+                    r.joint_wrench_scales[k]);
     if (!a.json_path.empty()) WriteJsonFile(a.json_path, VerifyToJson(scene, c.name, r));
     if (!a.write_scene.empty()) {
       WriteManufacturedScene(scene, r, elements.back(), a.write_scene);

@@ -102,10 +102,16 @@ struct BeamField {
   }
 };
 
+// The shape of one beam's field beyond its end conditions at s = l: K_i gains
+// (t - 1)^2 (A_i + B_i t) (i = 1, 2) and N3 gains alpha (t - 1)(1 + c t).
+struct Shape {
+  double A[2], B[2], alpha;
+};
+
 // The end conditions at s = l fix K(l) and, through N(l), the slopes K1'(l), K2'(l); the shape
-// terms A_i (t - 1)^2 (1 + c_i t) and N3's A_3 (t - 1)(1 + c_3 t) make the field non-trivial.
-BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end, double amp,
-                     int index) {
+// terms make the field non-trivial (BuildField).
+BeamField BuildField(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end, int index,
+                     const Shape& shape) {
   BeamField f;
   const Section& sec = spec.section;
   f.l = spec.length;
@@ -118,16 +124,10 @@ BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end,
   // b(l) from N(l): b1 = N2 (N3 a - 1), b2 = N1 (1 - N3 a); M'(l) = -b(l) - (K x M)(l).
   const double b1 = N_end[1] * (N_end[2] * f.a - 1), b2 = N_end[0] * (1 - N_end[2] * f.a);
   const double slope[2] = {(-b1 - KxM[0]) / f.D[0], (-b2 - KxM[1]) / f.D[1]};
-  const double c1 = 0.7 - 0.3 * index, c2 = -0.4 + 0.2 * index;
   const Poly u{{-1, 1}};  // t - 1
-  const double A[2] = {0.8 * amp / f.l, -0.6 * amp / f.l};
-  const double c[2] = {c1, c2};
   for (int i = 0; i < 2; ++i)
-    f.K[i] = Constant(K_end[i]) + (slope[i] * f.l) * u + A[i] * (u * u * Poly{{1, c[i]}});
-  // Tension growing towards the base (a compressed manufactured state could buckle, and the
-  // solvers would find another equilibrium): N3 = N3(l) + 0.5 amp EI/l^2 (1 - t)(1 + c t).
-  const double EI = std::max(f.D[0], f.D[1]);
-  f.N3 = Constant(N_end[2]) + (-0.5 * amp * EI / (f.l * f.l)) * (u * Poly{{1, 0.5 - 0.2 * index}});
+    f.K[i] = Constant(K_end[i]) + (slope[i] * f.l) * u + (u * u * Poly{{shape.A[i], shape.B[i]}});
+  f.N3 = Constant(N_end[2]) + shape.alpha * (u * Poly{{1, 0.5 - 0.2 * index}});
   // GJ K3' = -(K x M)_3 = -(K1 M2 - K2 M1), M_i = D_i (K_i - u0_i): K3(t) = K3(1) - l int_t^1.
   const Poly M1 = f.D[0] * (f.K[0] + Constant(-f.u0[0])),
              M2 = f.D[1] * (f.K[1] + Constant(-f.u0[1]));
@@ -141,6 +141,44 @@ BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end,
       throw InputError(spec.id, spec.line, "section",
                        "verify: the manufactured tension reaches half the shear stiffness");
   return f;
+}
+
+// The beam's field: shape terms A_i = (0.8, -0.6) amp / l, B_i = A_i c_i, and a tension growing
+// towards the base, alpha = -0.5 amp EI / l^2 (a compressed manufactured state could buckle, and
+// the solvers would find another equilibrium). With start_scale < 1 the wrench at the start,
+// the moment D (K(0) - u0) and the force N(0), is that fraction of this field's: the child of a
+// soft joint, whose coordinates are the transmitted wrench over the joint's stiffness. A_i sets
+// K_i(0), B_i then K_i'(0) and so, through b(0) = -(M' + K x M)(0), the shear forces, and alpha
+// N3(0); K3(0), which the torsion integral ties to the whole field, is iterated.
+BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end, double amp,
+                     int index, double start_scale) {
+  const double l = spec.length;
+  const double c[2] = {0.7 - 0.3 * index, -0.4 + 0.2 * index};
+  const double EI = std::max(spec.section.EI1, spec.section.EI2);
+  Shape shape{{0.8 * amp / l, -0.6 * amp / l}, {0, 0}, -0.5 * amp * EI / (l * l)};
+  for (int i = 0; i < 2; ++i) shape.B[i] = shape.A[i] * c[i];
+  BeamField f = BuildField(spec, K_end, N_end, index, shape);
+  if (start_scale == 1) return f;
+  const Vec3 K0 = f.Curvature(0);
+  const double b0[2] = {f.b1(0), f.b2(0)};
+  const double N3_0 = f.N3(0);
+  // K_i(0) = K_i(l) - l K_i'(l) + A_i: moved towards u0_i.
+  for (int i = 0; i < 2; ++i) shape.A[i] += (start_scale - 1) * (K0[i] - f.u0[i]);
+  shape.alpha = N_end[2] - start_scale * N3_0;  // N3(0) = N3(l) - alpha
+  for (int pass = 0; pass < 20; ++pass) {
+    f = BuildField(spec, K_end, N_end, index, shape);
+    // M'(0) = -b(0) - (K x M)(0) with b(0) the scaled one; l dK_i/ds(0) = l K_i'(l) - 2 A_i + B_i.
+    const Vec3 K = f.Curvature(0), KxM = K.cross(f.Moment(0));
+    double change = 0;
+    for (int i = 0; i < 2; ++i) {
+      const double target = (-start_scale * b0[i] - KxM[i]) / f.D[i];
+      const double delta = (target - f.dK[i](0)) * l;
+      shape.B[i] += delta;
+      change = std::max(change, std::abs(delta) / (std::abs(shape.B[i]) + 1e-300));
+    }
+    if (change <= 1e-15) break;
+  }
+  return BuildField(spec, K_end, N_end, index, shape);
 }
 
 // The kinematics of one beam: r' = R (e3 + C^-1 N), q' = q (0, K) / 2.
@@ -297,7 +335,30 @@ struct Manufactured {
   std::vector<std::vector<double>> xi;  // joints' tangent parameters
   Vec3 tip_force_W = Vec3::Zero();
   std::vector<NodeFrame> starts, ends;  // each beam's frames at s = 0 and s = l
+  // Per beam, the scale of its start wrench (DesignBeam's start_scale; 1 on beam 0).
+  std::vector<double> wrench_scale;
 };
+
+// The largest of a joint's coordinates relative to what verify allows: turns 0.5 rad, slides
+// half their stop (0.1 L without one, L the chain's length); a larger one could make the solvers
+// find another equilibrium of the chain, or the joint's law have no solution (a cosine pivot).
+double CoordinateRatio(const JointModel& joint, const std::vector<double>& xi, double L) {
+  const std::vector<double> c = Ambient(joint, xi);
+  double worst = 0;
+  for (int i = 0, a = 0; i < joint.NumCoordinates(); a += AmbientSize(joint.Kind(i)), ++i) {
+    if (joint.Kind(i) == CoordinateKind::kRotation)
+      worst = std::max(
+          worst, Quat(c[a], c[a + 1], c[a + 2], c[a + 3]).angularDistance(Quat::Identity()) / 0.5);
+    else if (joint.Kind(i) == CoordinateKind::kAngle)
+      worst = std::max(worst, std::abs(c[a]) / 0.5);
+    else
+      worst = std::max(worst, std::abs(c[a]) / std::max(std::isfinite(joint.UpperBound(i))
+                                                            ? 0.5 * joint.UpperBound(i)
+                                                            : 0.1 * L,
+                                                        1e-300));
+  }
+  return worst;
+}
 
 Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
   const int nb = static_cast<int>(scene.beams.size());
@@ -310,6 +371,7 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
     m.ends.push_back(ref[b].back());
   }
   m.beams.resize(nb);
+  m.wrench_scale.assign(nb, 1.0);
   for (int pass = 0; pass < 40; ++pass) {
     // Statics from the tip backwards, with the parents' end frames of the last pass.
     const BeamSpec& last = scene.beams[nb - 1];
@@ -320,19 +382,38 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
     const Vec3 tip_N = N_end;
     double change = 0;
     for (int b = nb - 1; b >= 0; --b) {
-      m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b);
-      if (b == 0) break;
-      const BeamField& f = m.beams[b];
-      Vec3 N0, dN0;
-      f.Force(0, &N0, &dN0);
-      const Vec3 M0 = f.Moment(0);
-      const double scale = std::max({f.D.maxCoeff() / f.l, N0.norm() * f.l, 1e-300});
+      if (b == 0) {
+        m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b, 1.0);
+        break;
+      }
+      // A soft joint moves far under the wrench the child's start transmits: that wrench is
+      // scaled down (DesignBeam) until the joint's law has an equilibrium with moderate
+      // coordinates (CoordinateRatio); where scaling does not help, Verify reduces the amplitude.
       const std::vector<double> before = m.xi[b - 1];
+      const JointModel& joint = p0.joint(b - 1);
       Vec3 n_P, m_P;
-      if (!SolveJoint(p0.joint(b - 1), m.ends[b - 1], N0, M0, scale, &m.xi[b - 1], &n_P, &m_P))
-        throw InputError(scene.file, scene.beams[b].line, "joints[" + std::to_string(b - 1) + "]",
-                         "verify: the joint's law has no equilibrium for the manufactured force "
-                         "and moment (a free or very soft joint; try a smaller --amplitude)");
+      for (int attempt = 0;; ++attempt) {
+        m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b, m.wrench_scale[b]);
+        const BeamField& f = m.beams[b];
+        Vec3 N0, dN0;
+        f.Force(0, &N0, &dN0);
+        const Vec3 M0 = f.Moment(0);
+        const double scale = std::max({f.D.maxCoeff() / f.l, N0.norm() * f.l, 1e-300});
+        std::vector<double> xi = m.xi[b - 1];
+        const bool solved = SolveJoint(joint, m.ends[b - 1], N0, M0, scale, &xi, &n_P, &m_P);
+        const double ratio = solved ? CoordinateRatio(joint, xi, scene.TotalLength()) : HUGE_VAL;
+        if (solved && ratio <= 1) {
+          m.xi[b - 1] = xi;
+          break;
+        }
+        if (attempt >= 60 || m.wrench_scale[b] < 1e-14)
+          throw InputError(scene.file, scene.beams[b].line, "joints[" + std::to_string(b - 1) + "]",
+                           "verify: the joint's law has no equilibrium with moderate coordinates "
+                           "for the manufactured force and moment (a free joint; try a smaller "
+                           "--amplitude)");
+        m.wrench_scale[b] *= solved ? 0.8 / ratio : 0.1;
+        if (!solved) m.xi[b - 1].assign(joint.TangentSize(), 0.0);
+      }
       for (size_t i = 0; i < before.size(); ++i)
         change = std::max(change, std::abs(before[i] - m.xi[b - 1][i]));
       const Quat& qP = m.ends[b - 1].q;
@@ -423,9 +504,8 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   const Problem p0(scene);
   VerifyResult res;
   res.has_joints = p0.num_joints() > 0;
-  // The amplitude is reduced until every joint coordinate is moderate: turns up to 0.5 rad,
-  // slides up to half their stop (0.1 L without one); a larger one could make the solvers find
-  // another equilibrium of the chain, or the joint's law have no solution (a cosine pivot).
+  // The amplitude is reduced until every joint coordinate is moderate (CoordinateRatio), where
+  // scaling a joint's transmitted wrench (Build) did not make it so.
   Manufactured m;
   double amp = o.amplitude;
   for (int attempt = 0;; ++attempt) {
@@ -437,23 +517,8 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
       continue;
     }
     double worst = 0;  // the largest coordinate relative to its allowance
-    for (int k = 0; k < p0.num_joints(); ++k) {
-      const JointModel& j = p0.joint(k);
-      const std::vector<double> c = Ambient(j, m.xi[k]);
-      for (int i = 0, a = 0; i < j.NumCoordinates(); a += AmbientSize(j.Kind(i)), ++i) {
-        if (j.Kind(i) == CoordinateKind::kRotation)
-          worst = std::max(
-              worst,
-              Quat(c[a], c[a + 1], c[a + 2], c[a + 3]).angularDistance(Quat::Identity()) / 0.5);
-        else if (j.Kind(i) == CoordinateKind::kAngle)
-          worst = std::max(worst, std::abs(c[a]) / 0.5);
-        else
-          worst = std::max(worst, std::abs(c[a]) / std::max(std::isfinite(j.UpperBound(i))
-                                                                ? 0.5 * j.UpperBound(i)
-                                                                : 0.1 * scene.TotalLength(),
-                                                            1e-300));
-      }
-    }
+    for (int k = 0; k < p0.num_joints(); ++k)
+      worst = std::max(worst, CoordinateRatio(p0.joint(k), m.xi[k], scene.TotalLength()));
     if (worst <= 1) break;
     if (attempt >= 12)
       throw InputError(scene.file, 0, "joints",
@@ -462,6 +527,8 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     amp *= 0.8 / worst;
   }
   res.amplitude = amp;
+  for (int k = 0; k < p0.num_joints(); ++k)
+    res.joint_wrench_scales.push_back(m.wrench_scale[k + 1]);
   for (int k = 0; k < p0.num_joints(); ++k)
     res.joint_coordinates.push_back(Ambient(p0.joint(k), m.xi[k]));
   const double L = scene.TotalLength();
@@ -664,6 +731,7 @@ nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const
           {"orders", orders},
           {"expected_order", r.expected_order},
           {"amplitude", r.amplitude},
+          {"joint_wrench_scales", r.joint_wrench_scales},
           {"meshes_left_out", r.order_meshes},
           {"joint_coordinates", r.joint_coordinates},
           {"passed", r.passed},

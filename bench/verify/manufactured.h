@@ -77,6 +77,9 @@ struct VerifyResult {
   // set by the transmitted force alone, which the discrete chain carries exactly): no order.
   bool joints_exact = false;
   bool passed = false;
+  // Per joint, the scale of the wrench (force and moment) its child's start transmits (1, or less
+  // joint: DesignBeam in manufactured.cc), for reports.
+  std::vector<double> joint_wrench_scales;
   // The manufactured joint coordinates (ambient, per joint), for reports.
   std::vector<std::vector<double>> joint_coordinates;
   std::string message;  // what went wrong in the solves ("a solve did not converge"), or empty
@@ -93,9 +96,9 @@ struct VerifyResult {
 };
 
 // Throws InputError (naming the scene file) for what verify cannot manufacture: a support other
-// than a clamp, a section with GA1 != GA2, a joint whose law has no solution for the
-// manufactured stress (a free or very soft joint: the amplitude is reduced first), a slide
-// beyond its stop.
+// than a clamp, a section with GA1 != GA2, a joint whose law has no solution with moderate turns
+// for the manufactured stress (a soft joint's transmitted moment is scaled down first, then the
+// amplitude), a slide beyond its stop.
 VerifyResult Verify(const Scene& scene, const Solver& solver, const SolverOptions& solver_options,
                     const VerifyOptions& options);
 

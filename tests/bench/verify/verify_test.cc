@@ -138,6 +138,42 @@ TEST(Verify, TheWrittenSceneReproducesTheManufacturedProblem) {
   EXPECT_EQ(bad_status, 2) << bad;
 }
 
+// A soft pivot (kappa = 1e-4 and 1e-8 EI/L, the extremes suite's) turns by M / kappa, and a
+// slide against a stop at 1e-9 L moves by the force it transmits: the wrench the joint's child
+// transmits is scaled down until the coordinate is moderate, and the rest of the state keeps
+// the full amplitude. A turn stays away from 0 (a real test of the joint), the orders are 2,
+// and a pivot's scale is about kappa / (the unscaled moment).
+TEST(Verify, ASoftJointKeepsTheAmplitudeAndScalesTheWrenchItTransmits) {
+  for (const char* name :
+       {"pivot-1e-04-cosine", "pivot-1e-08-cosine", "pivot-1e-08-linear", "stop-1e-09-pull"}) {
+    SCOPED_TRACE(name);
+    const Scene scene =
+        ReadSceneFile(std::string(JB_SOURCE_DIR "/data/extremes/") + name + ".yaml");
+    VerifyOptions o;
+    o.elements = {8, 16, 32};
+    const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
+    EXPECT_TRUE(r.passed) << r.message;
+    EXPECT_EQ(r.amplitude, o.amplitude);
+    ASSERT_EQ(r.joint_wrench_scales.size(), 1u);
+    if (std::string(name).rfind("stop", 0) == 0) {
+      EXPECT_LT(r.joint_wrench_scales[0], 1e-6);
+      EXPECT_TRUE(r.joints_exact);  // a slide is set by the force alone
+      EXPECT_NEAR(r.order_position, 2, 0.2);
+      EXPECT_NEAR(r.order_rotation, 2, 0.2);
+      continue;
+    }
+    const double kappa = scene.joints[0].Number("kappa");
+    EXPECT_GT(r.joint_wrench_scales[0], 0.1 * kappa);
+    EXPECT_LT(r.joint_wrench_scales[0], 10 * kappa);
+    const double turn = std::abs(r.joint_coordinates[0][0]);
+    EXPECT_GT(turn, 0.05);
+    EXPECT_LE(turn, 0.5);
+    EXPECT_NEAR(r.order_position, 2, 0.2);
+    EXPECT_NEAR(r.order_rotation, 2, 0.2);
+    EXPECT_NEAR(r.order_joints, 2, 0.2);
+  }
+}
+
 TEST(Verify, RefusesWhatItCannotManufacture) {
   const std::string beam =
       "beams:\n  - {id: a, length: 1, elements: 4, section: {EA: 100, GA1: 50, GA2: 60, EI: 1, "
