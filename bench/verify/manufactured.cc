@@ -335,6 +335,7 @@ struct Manufactured {
   std::vector<std::vector<double>> xi;  // joints' tangent parameters
   Vec3 tip_force_W = Vec3::Zero();
   std::vector<NodeFrame> starts, ends;  // each beam's frames at s = 0 and s = l
+  std::vector<double> xi_support;       // a joint support's tangent parameters
   // Per beam, the scale of its start wrench (DesignBeam's start_scale; 1 on beam 0).
   std::vector<double> wrench_scale;
 };
@@ -372,6 +373,8 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
   }
   m.beams.resize(nb);
   m.wrench_scale.assign(nb, 1.0);
+  const SupportModel& support = p0.support();
+  if (support.joint) m.xi_support.assign(support.joint->TangentSize(), 0.0);
   for (int pass = 0; pass < 40; ++pass) {
     // Statics from the tip backwards, with the parents' end frames of the last pass.
     const BeamSpec& last = scene.beams[nb - 1];
@@ -381,17 +384,14 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
                amp * std::max(last.section.EI1, last.section.EI2) / (last.length * last.length));
     const Vec3 tip_N = N_end;
     double change = 0;
-    for (int b = nb - 1; b >= 0; --b) {
-      if (b == 0) {
-        m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b, 1.0);
-        break;
-      }
-      // A soft joint moves far under the wrench the child's start transmits: that wrench is
-      // scaled down (DesignBeam) until the joint's law has an equilibrium with moderate
-      // coordinates (CoordinateRatio); where scaling does not help, Verify reduces the amplitude.
-      const std::vector<double> before = m.xi[b - 1];
-      const JointModel& joint = p0.joint(b - 1);
-      Vec3 n_P, m_P;
+    // A soft joint moves far under the wrench the child's start transmits: that wrench is
+    // scaled down (DesignBeam) until the joint's law has an equilibrium with moderate
+    // coordinates (CoordinateRatio); where scaling does not help, Verify reduces the amplitude.
+    // Beam b is the joint's child, `parent` the parent's end frame; the parent's end force and
+    // moment (world) into n_P, m_P.
+    auto design_child = [&](int b, const JointModel& joint, const NodeFrame& parent,
+                            const std::string& key, std::vector<double>* xi_out, Vec3* n_P,
+                            Vec3* m_P) {
       for (int attempt = 0;; ++attempt) {
         m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b, m.wrench_scale[b]);
         const BeamField& f = m.beams[b];
@@ -399,21 +399,40 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
         f.Force(0, &N0, &dN0);
         const Vec3 M0 = f.Moment(0);
         const double scale = std::max({f.D.maxCoeff() / f.l, N0.norm() * f.l, 1e-300});
-        std::vector<double> xi = m.xi[b - 1];
-        const bool solved = SolveJoint(joint, m.ends[b - 1], N0, M0, scale, &xi, &n_P, &m_P);
+        std::vector<double> xi = *xi_out;
+        const bool solved = SolveJoint(joint, parent, N0, M0, scale, &xi, n_P, m_P);
         const double ratio = solved ? CoordinateRatio(joint, xi, scene.TotalLength()) : HUGE_VAL;
         if (solved && ratio <= 1) {
-          m.xi[b - 1] = xi;
-          break;
+          *xi_out = xi;
+          return;
         }
         if (attempt >= 60 || m.wrench_scale[b] < 1e-14)
-          throw InputError(scene.file, scene.beams[b].line, "joints[" + std::to_string(b - 1) + "]",
+          throw InputError(scene.file, scene.beams[b].line, key,
                            "verify: the joint's law has no equilibrium with moderate coordinates "
                            "for the manufactured force and moment (a free joint; try a smaller "
                            "--amplitude)");
         m.wrench_scale[b] *= solved ? 0.8 / ratio : 0.1;
-        if (!solved) m.xi[b - 1].assign(joint.TangentSize(), 0.0);
+        if (!solved) xi_out->assign(joint.TangentSize(), 0.0);
       }
+    };
+    for (int b = nb - 1; b >= 0; --b) {
+      if (b == 0) {
+        if (support.joint) {  // a joint whose parent is the fixed frame (0, q_ref)
+          const std::vector<double> before = m.xi_support;
+          Vec3 n_P, m_P;
+          design_child(0, *support.joint, NodeFrame{Vec3::Zero(), support.q_ref}, "support",
+                       &m.xi_support, &n_P, &m_P);
+          for (size_t i = 0; i < before.size(); ++i)
+            change = std::max(change, std::abs(before[i] - m.xi_support[i]));
+        } else {
+          m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b, 1.0);
+        }
+        break;
+      }
+      const std::vector<double> before = m.xi[b - 1];
+      Vec3 n_P, m_P;
+      design_child(b, p0.joint(b - 1), m.ends[b - 1], "joints[" + std::to_string(b - 1) + "]",
+                   &m.xi[b - 1], &n_P, &m_P);
       for (size_t i = 0; i < before.size(); ++i)
         change = std::max(change, std::abs(before[i] - m.xi[b - 1][i]));
       const Quat& qP = m.ends[b - 1].q;
@@ -425,6 +444,13 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
     // Kinematics forwards from the support.
     double frame_change = 0;
     for (int b = 0; b < nb; ++b) {
+      if (b == 0 && support.joint) {
+        const std::vector<double> c = Ambient(*support.joint, m.xi_support);
+        double r_C[3], q_C[4];
+        support.JointFrame(c.data(), r_C, q_C);
+        m.starts[0].r_W = Vec3(r_C[0], r_C[1], r_C[2]);
+        m.starts[0].q = Quat(q_C[0], q_C[1], q_C[2], q_C[3]);
+      }
       if (b > 0) {
         const std::vector<double> c = Ambient(p0.joint(b - 1), m.xi[b - 1]);
         double r_P[3], q_P[4], r_C[3], q_C[4];
@@ -488,10 +514,10 @@ constexpr double kExactFloor = 1e-11;
 
 VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOptions& so,
                     const VerifyOptions& o) {
-  if (scene_in.support.type != SupportType::kClamp)
+  if (scene_in.support.type == SupportType::kPivot)
     throw InputError(scene_in.file, scene_in.support.line, "support",
-                     "verify: only a clamped support is manufactured so far (the pivot and joint "
-                     "supports are not yet), expected type: clamp");
+                     "verify: a pivot support is not manufactured yet, expected type: clamp or "
+                     "joint");
   for (const BeamSpec& b : scene_in.beams)
     if (b.section.GA1 != b.section.GA2)
       throw InputError(scene_in.file, b.line, "section",
@@ -503,7 +529,15 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   scene.loads.clear();
   const Problem p0(scene);
   VerifyResult res;
-  res.has_joints = p0.num_joints() > 0;
+  // Every set of joint coordinates: the joints', then a joint support's.
+  std::vector<const JointModel*> models;
+  for (int k = 0; k < p0.num_joints(); ++k) models.push_back(&p0.joint(k));
+  if (p0.support().joint) models.push_back(p0.support().joint.get());
+  const int nm = static_cast<int>(models.size());
+  auto manufactured_xi = [&](const Manufactured& mf, int k) -> const std::vector<double>& {
+    return k < p0.num_joints() ? mf.xi[k] : mf.xi_support;
+  };
+  res.has_joints = nm > 0;
   // The amplitude is reduced until every joint coordinate is moderate (CoordinateRatio), where
   // scaling a joint's transmitted wrench (Build) did not make it so.
   Manufactured m;
@@ -517,8 +551,9 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
       continue;
     }
     double worst = 0;  // the largest coordinate relative to its allowance
-    for (int k = 0; k < p0.num_joints(); ++k)
-      worst = std::max(worst, CoordinateRatio(p0.joint(k), m.xi[k], scene.TotalLength()));
+    for (int k = 0; k < nm; ++k)
+      worst =
+          std::max(worst, CoordinateRatio(*models[k], manufactured_xi(m, k), scene.TotalLength()));
     if (worst <= 1) break;
     if (attempt >= 12)
       throw InputError(scene.file, 0, "joints",
@@ -529,8 +564,11 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   res.amplitude = amp;
   for (int k = 0; k < p0.num_joints(); ++k)
     res.joint_wrench_scales.push_back(m.wrench_scale[k + 1]);
-  for (int k = 0; k < p0.num_joints(); ++k)
-    res.joint_coordinates.push_back(Ambient(p0.joint(k), m.xi[k]));
+  res.support_wrench_scale = m.wrench_scale[0];
+  std::vector<std::vector<double>> exact_coords;  // per entry of `models`
+  for (int k = 0; k < nm; ++k) exact_coords.push_back(Ambient(*models[k], manufactured_xi(m, k)));
+  res.joint_coordinates.assign(exact_coords.begin(), exact_coords.begin() + p0.num_joints());
+  if (p0.support().joint) res.support_coordinates = exact_coords.back();
   const double L = scene.TotalLength();
   const int nb = static_cast<int>(scene.beams.size());
   {
@@ -587,9 +625,12 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     VecX x = p.x_ref();
     out.report = solver.Solve(p, so, &x);
     out.frames = NodeFrames(p, x);
-    for (int k = 0; k < p.num_joints(); ++k) {
-      std::vector<double> c(p.joint(k).AmbientSize());
-      JointCoordinates(p, k, x, c.data());
+    for (int k = 0; k < nm; ++k) {
+      std::vector<double> c(models[k]->AmbientSize());
+      if (k < p.num_joints())
+        JointCoordinates(p, k, x, c.data());
+      else
+        SupportCoordinates(p, x, c.data());
       out.coords.push_back(c);
     }
     return out;
@@ -621,8 +662,8 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
             combine(s.back().frames[b][n << (s.size() - 1)].q,
                     [&](const Solved& l, size_t i) { return l.frames[b][n << i].q; });
       }
-    for (int k = 0; k < p0.num_joints(); ++k) {
-      const JointModel& j = p0.joint(k);
+    for (int k = 0; k < nm; ++k) {
+      const JointModel& j = *models[k];
       for (int i = 0, a = 0; i < j.NumCoordinates(); a += AmbientSize(j.Kind(i)), ++i) {
         auto quat = [&](const Solved& l, size_t) {
           const std::vector<double>& c = l.coords[k];
@@ -658,9 +699,9 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
         lv.rotation_error =
             std::max(lv.rotation_error, sv.frames[b][n].q.angularDistance(sv.exact[b][n].q));
       }
-    for (int k = 0; k < p0.num_joints(); ++k) {
-      const std::vector<double>&c = sv.coords[k], &e = res.joint_coordinates[k];
-      const JointModel& j = p0.joint(k);
+    for (int k = 0; k < nm; ++k) {
+      const std::vector<double>&c = sv.coords[k], &e = exact_coords[k];
+      const JointModel& j = *models[k];
       for (int i = 0, a = 0; i < j.NumCoordinates(); a += AmbientSize(j.Kind(i)), ++i) {
         double d = 0;
         if (j.Kind(i) == CoordinateKind::kRotation)
@@ -721,22 +762,28 @@ nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const
   nlohmann::json orders = {{"position", r.order_position}, {"rotation", r.order_rotation}};
   if (r.has_joints)
     orders["joints"] = r.joints_exact ? nlohmann::json("exact") : nlohmann::json(r.order_joints);
-  return {{"scene", scene.name},
-          {"file", scene.file},
-          {"solver", solver},
-          {"kinematics", scene.kinematics == Kinematics::kMidpoint ? "midpoint" : "helicoidal"},
-          {"extrapolate", r.expected_order > 2},
-          {"extrapolate_levels", r.expected_order > 2 ? int(r.expected_order / 2) : 0},
-          {"levels", levels},
-          {"orders", orders},
-          {"expected_order", r.expected_order},
-          {"amplitude", r.amplitude},
-          {"joint_wrench_scales", r.joint_wrench_scales},
-          {"meshes_left_out", r.order_meshes},
-          {"joint_coordinates", r.joint_coordinates},
-          {"passed", r.passed},
-          {"message", r.message},
-          {"provenance", Provenance()}};
+  nlohmann::json out = {
+      {"scene", scene.name},
+      {"file", scene.file},
+      {"solver", solver},
+      {"kinematics", scene.kinematics == Kinematics::kMidpoint ? "midpoint" : "helicoidal"},
+      {"extrapolate", r.expected_order > 2},
+      {"extrapolate_levels", r.expected_order > 2 ? int(r.expected_order / 2) : 0},
+      {"levels", levels},
+      {"orders", orders},
+      {"expected_order", r.expected_order},
+      {"amplitude", r.amplitude},
+      {"joint_wrench_scales", r.joint_wrench_scales},
+      {"meshes_left_out", r.order_meshes},
+      {"joint_coordinates", r.joint_coordinates},
+      {"passed", r.passed},
+      {"message", r.message},
+      {"provenance", Provenance()}};
+  if (!r.support_coordinates.empty()) {
+    out["support_coordinates"] = r.support_coordinates;
+    out["support_wrench_scale"] = r.support_wrench_scale;
+  }
+  return out;
 }
 
 }  // namespace jb

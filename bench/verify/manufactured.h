@@ -19,11 +19,14 @@
 // joint the coordinates are solved from the child's start force and moment through the joint's
 // own law, J^T [n; m] = grad Q (PullBack and PotentialGradient of its JointModel: no code per
 // joint type, plug-ins included), which then give the parent's end force and moment, and so
-// the parent's end curvature and its slope. The kinematics r' = R (e3 + Gamma), R' = R K^ are
-// integrated forwards from the support (GSL rk8pd, 1e-13); joints whose axes are fixed in space
-// make the statics depend on the frames, so statics and kinematics are iterated to a fixed point.
-// Loads on a mesh: the consistent nodal forces int f phi_n ds (4-point Gauss per element) and the
-// tip force at the last node.
+// the parent's end curvature and its slope. A soft joint would move far under the child's
+// start wrench: that wrench is scaled down through the child's shape terms until the joint's
+// coordinates are moderate (VerifyResult::joint_wrench_scales). A joint support is solved as a
+// joint whose parent is the fixed frame at the origin. The kinematics r' = R (e3 + Gamma), R' = R
+// K^ are integrated forwards from the support (GSL rk8pd, 1e-13); joints whose axes are fixed in
+// space make the statics depend on the frames, so statics and kinematics are iterated to a fixed
+// point. Loads on a mesh: the consistent nodal forces int f phi_n ds (4-point Gauss per element)
+// and the tip force at the last node.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -80,6 +83,10 @@ struct VerifyResult {
   // Per joint, the scale of the wrench (force and moment) its child's start transmits (1, or less
   // joint: DesignBeam in manufactured.cc), for reports.
   std::vector<double> joint_wrench_scales;
+  // A joint support's manufactured coordinates (ambient; empty for a clamp) and the scale of
+  // the wrench beam 0 transmits to it.
+  std::vector<double> support_coordinates;
+  double support_wrench_scale = 1;
   // The manufactured joint coordinates (ambient, per joint), for reports.
   std::vector<std::vector<double>> joint_coordinates;
   std::string message;  // what went wrong in the solves ("a solve did not converge"), or empty
@@ -95,8 +102,8 @@ struct VerifyResult {
   Vec3 tip_force_W = Vec3::Zero();
 };
 
-// Throws InputError (naming the scene file) for what verify cannot manufacture: a support other
-// than a clamp, a section with GA1 != GA2, a joint whose law has no solution with moderate turns
+// Throws InputError (naming the scene file) for what verify cannot manufacture: a pivot
+// support, a section with GA1 != GA2, a joint whose law has no solution with moderate turns
 // for the manufactured stress (a soft joint's transmitted moment is scaled down first, then the
 // amplitude), a slide beyond its stop.
 VerifyResult Verify(const Scene& scene, const Solver& solver, const SolverOptions& solver_options,

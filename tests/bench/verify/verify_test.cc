@@ -174,6 +174,43 @@ TEST(Verify, ASoftJointKeepsTheAmplitudeAndScalesTheWrenchItTransmits) {
   }
 }
 
+// A joint support is manufactured like a joint whose parent is the fixed frame: a ball
+// (spherical, kappa 2) and a universal support (kappa 1 and 3) under a pivot chain, at order 2
+// and 4 extrapolated, the support's coordinates among the joint errors; a ball of kappa 1e-6
+// turns under the chain's torsion, which no force density changes, so its amplitude is reduced.
+TEST(Verify, JointSupportsAreSolvedLikeJoints) {
+  const std::string chain =
+      "beams:\n"
+      "  - {id: a, length: 1.0, elements: 8, section: {EA: 1000, GA: 1000, EI: 1.0, GJ: 1.0}}\n"
+      "  - {id: b, length: 1.0, elements: 8, section: {EA: 1000, GA: 1000, EI: 1.0, GJ: 1.0}}\n"
+      "joints:\n  - {type: pivot, axis: 1, kappa: 1.0}\n";
+  for (const char* support :
+       {"{type: spherical, kappa: 2.0}", "{type: universal, axes: [1, 2], kappa: [1.0, 3.0]}",
+        "{type: spherical, kappa: 1e-6}"}) {
+    for (int levels : {0, 2}) {
+      SCOPED_TRACE(std::string(support) + (levels ? " extrapolated" : ""));
+      const Scene scene =
+          ReadSceneString("name: s\n" + chain + "support: " + support + "\n", "s.yaml");
+      VerifyOptions o;
+      o.elements = {8, 16, 32};
+      o.extrapolate_levels = levels;
+      const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
+      const double expected = levels ? 4 : 2;
+      EXPECT_TRUE(r.passed) << r.message;
+      const bool universal = std::string(support).find("universal") != std::string::npos;
+      EXPECT_EQ(r.support_coordinates.size(), universal ? 2u : 4u);  // two angles, a quaternion
+      EXPECT_NEAR(r.order_position, expected, 0.1 * expected);
+      EXPECT_NEAR(r.order_rotation, expected, 0.1 * expected);
+      if (!r.joints_exact) EXPECT_NEAR(r.order_joints, expected, 0.1 * expected);
+      const bool soft = std::string(support).find("1e-6") != std::string::npos;
+      if (soft)
+        EXPECT_LT(r.amplitude, 0.01);
+      else
+        EXPECT_EQ(r.amplitude, o.amplitude);
+    }
+  }
+}
+
 TEST(Verify, RefusesWhatItCannotManufacture) {
   const std::string beam =
       "beams:\n  - {id: a, length: 1, elements: 4, section: {EA: 100, GA1: 50, GA2: 60, EI: 1, "
