@@ -150,14 +150,20 @@ BeamField BuildField(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end,
 // soft joint, whose coordinates are the transmitted wrench over the joint's stiffness. A_i sets
 // K_i(0), B_i then K_i'(0) and so, through b(0) = -(M' + K x M)(0), the shear forces, and alpha
 // N3(0); K3(0), which the torsion integral ties to the whole field, is iterated.
+// free_axis (0 or 1; -1 none): the start's bending moment about that director is zero (a
+// pivot support turns freely about it).
 BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end, double amp,
-                     int index, double start_scale) {
+                     int index, double start_scale, int free_axis = -1) {
   const double l = spec.length;
   const double c[2] = {0.7 - 0.3 * index, -0.4 + 0.2 * index};
   const double EI = std::max(spec.section.EI1, spec.section.EI2);
   Shape shape{{0.8 * amp / l, -0.6 * amp / l}, {0, 0}, -0.5 * amp * EI / (l * l)};
   for (int i = 0; i < 2; ++i) shape.B[i] = shape.A[i] * c[i];
   BeamField f = BuildField(spec, K_end, N_end, index, shape);
+  if (free_axis >= 0) {
+    shape.A[free_axis] -= f.Curvature(0)[free_axis] - f.u0[free_axis];
+    f = BuildField(spec, K_end, N_end, index, shape);
+  }
   if (start_scale == 1) return f;
   const Vec3 K0 = f.Curvature(0);
   const double b0[2] = {f.b1(0), f.b2(0)};
@@ -336,6 +342,7 @@ struct Manufactured {
   Vec3 tip_force_W = Vec3::Zero();
   std::vector<NodeFrame> starts, ends;  // each beam's frames at s = 0 and s = l
   std::vector<double> xi_support;       // a joint support's tangent parameters
+  double pivot_angle = 0;               // a pivot support's angle phi_0, rad
   // Per beam, the scale of its start wrench (DesignBeam's start_scale; 1 on beam 0).
   std::vector<double> wrench_scale;
 };
@@ -375,6 +382,7 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
   m.wrench_scale.assign(nb, 1.0);
   const SupportModel& support = p0.support();
   if (support.joint) m.xi_support.assign(support.joint->TangentSize(), 0.0);
+  if (support.type == SupportType::kPivot) m.pivot_angle = amp;
   for (int pass = 0; pass < 40; ++pass) {
     // Statics from the tip backwards, with the parents' end frames of the last pass.
     const BeamSpec& last = scene.beams[nb - 1];
@@ -425,7 +433,9 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
           for (size_t i = 0; i < before.size(); ++i)
             change = std::max(change, std::abs(before[i] - m.xi_support[i]));
         } else {
-          m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b, 1.0);
+          const bool pivot = support.type == SupportType::kPivot;
+          m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b, 1.0,
+                                  pivot ? support.axis_index : -1);
         }
         break;
       }
@@ -444,6 +454,11 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
     // Kinematics forwards from the support.
     double frame_change = 0;
     for (int b = 0; b < nb; ++b) {
+      if (b == 0 && support.type == SupportType::kPivot) {
+        double r0[3], q0[4];
+        support.Frame(&m.pivot_angle, r0, q0);
+        m.starts[0].q = Quat(q0[0], q0[1], q0[2], q0[3]);
+      }
       if (b == 0 && support.joint) {
         const std::vector<double> c = Ambient(*support.joint, m.xi_support);
         double r_C[3], q_C[4];
@@ -514,10 +529,6 @@ constexpr double kExactFloor = 1e-11;
 
 VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOptions& so,
                     const VerifyOptions& o) {
-  if (scene_in.support.type == SupportType::kPivot)
-    throw InputError(scene_in.file, scene_in.support.line, "support",
-                     "verify: a pivot support is not manufactured yet, expected type: clamp or "
-                     "joint");
   for (const BeamSpec& b : scene_in.beams)
     if (b.section.GA1 != b.section.GA2)
       throw InputError(scene_in.file, b.line, "section",
@@ -528,6 +539,12 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   Scene scene = scene_in;
   scene.loads.clear();
   const Problem p0(scene);
+  const bool pivot = p0.support().type == SupportType::kPivot;
+  if (pivot && p0.support().axis_index == 2)
+    throw InputError(scene_in.file, scene_in.support.line, "support",
+                     "verify: a pivot support about the first beam's own axis (a torsion pivot) "
+                     "is not manufactured (the torsion at its start is the chain's), expected an "
+                     "axis along a bending director");
   VerifyResult res;
   // Every set of joint coordinates: the joints', then a joint support's.
   std::vector<const JointModel*> models;
@@ -537,7 +554,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   auto manufactured_xi = [&](const Manufactured& mf, int k) -> const std::vector<double>& {
     return k < p0.num_joints() ? mf.xi[k] : mf.xi_support;
   };
-  res.has_joints = nm > 0;
+  res.has_joints = nm > 0 || pivot;
   // The amplitude is reduced until every joint coordinate is moderate (CoordinateRatio), where
   // scaling a joint's transmitted wrench (Build) did not make it so.
   Manufactured m;
@@ -569,6 +586,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   for (int k = 0; k < nm; ++k) exact_coords.push_back(Ambient(*models[k], manufactured_xi(m, k)));
   res.joint_coordinates.assign(exact_coords.begin(), exact_coords.begin() + p0.num_joints());
   if (p0.support().joint) res.support_coordinates = exact_coords.back();
+  if (pivot) res.support_coordinates = {m.pivot_angle};
   const double L = scene.TotalLength();
   const int nb = static_cast<int>(scene.beams.size());
   {
@@ -589,6 +607,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     Report report;
     std::vector<std::vector<NodeFrame>> frames, exact;
     std::vector<std::vector<double>> coords;
+    double pivot_angle = 0;
   };
   // The density's consistent lumping (as models/load_lumping.h), 4 Gauss points per element.
   const QuadratureRule gauss = GaussLegendre01(4);
@@ -625,6 +644,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     VecX x = p.x_ref();
     out.report = solver.Solve(p, so, &x);
     out.frames = NodeFrames(p, x);
+    if (pivot) out.pivot_angle = x[p.blocks()[p.support().block].offset];
     for (int k = 0; k < nm; ++k) {
       std::vector<double> c(models[k]->AmbientSize());
       if (k < p.num_joints())
@@ -662,6 +682,8 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
             combine(s.back().frames[b][n << (s.size() - 1)].q,
                     [&](const Solved& l, size_t i) { return l.frames[b][n << i].q; });
       }
+    e.pivot_angle = 0;
+    for (size_t l = 0; l < s.size(); ++l) e.pivot_angle += w[l] * s[l].pivot_angle;
     for (int k = 0; k < nm; ++k) {
       const JointModel& j = *models[k];
       for (int i = 0, a = 0; i < j.NumCoordinates(); a += AmbientSize(j.Kind(i)), ++i) {
@@ -699,6 +721,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
         lv.rotation_error =
             std::max(lv.rotation_error, sv.frames[b][n].q.angularDistance(sv.exact[b][n].q));
       }
+    if (pivot) lv.joint_error = std::abs(sv.pivot_angle - m.pivot_angle);
     for (int k = 0; k < nm; ++k) {
       const std::vector<double>&c = sv.coords[k], &e = exact_coords[k];
       const JointModel& j = *models[k];

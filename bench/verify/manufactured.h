@@ -22,11 +22,12 @@
 // the parent's end curvature and its slope. A soft joint would move far under the child's
 // start wrench: that wrench is scaled down through the child's shape terms until the joint's
 // coordinates are moderate (VerifyResult::joint_wrench_scales). A joint support is solved as a
-// joint whose parent is the fixed frame at the origin. The kinematics r' = R (e3 + Gamma), R' = R
-// K^ are integrated forwards from the support (GSL rk8pd, 1e-13); joints whose axes are fixed in
-// space make the statics depend on the frames, so statics and kinematics are iterated to a fixed
-// point. Loads on a mesh: the consistent nodal forces int f phi_n ds (4-point Gauss per element)
-// and the tip force at the last node.
+// joint whose parent is the fixed frame at the origin; a pivot support (about a bending director)
+// turns by the amplitude, the first beam's start moment about its axis zero. The kinematics r' = R
+// (e3 + Gamma), R' = R K^ are integrated forwards from the support (GSL rk8pd, 1e-13); joints whose
+// axes are fixed in space make the statics depend on the frames, so statics and kinematics are
+// iterated to a fixed point. Loads on a mesh: the consistent nodal forces int f phi_n ds (4-point
+// Gauss per element) and the tip force at the last node.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -102,8 +103,8 @@ struct VerifyResult {
   Vec3 tip_force_W = Vec3::Zero();
 };
 
-// Throws InputError (naming the scene file) for what verify cannot manufacture: a pivot
-// support, a section with GA1 != GA2, a joint whose law has no solution with moderate turns
+// Throws InputError (naming the scene file) for what verify cannot manufacture: a torsion
+// pivot support, a section with GA1 != GA2, a joint whose law has no solution with moderate turns
 // for the manufactured stress (a soft joint's transmitted moment is scaled down first, then the
 // amplitude), a slide beyond its stop.
 VerifyResult Verify(const Scene& scene, const Solver& solver, const SolverOptions& solver_options,

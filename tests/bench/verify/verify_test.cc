@@ -178,7 +178,9 @@ TEST(Verify, ASoftJointKeepsTheAmplitudeAndScalesTheWrenchItTransmits) {
 // (spherical, kappa 2) and a universal support (kappa 1 and 3) under a pivot chain, at order 2
 // and 4 extrapolated, the support's coordinates among the joint errors; a ball of kappa 1e-6
 // turns under the chain's torsion, which no force density changes, so its amplitude is reduced.
-TEST(Verify, JointSupportsAreSolvedLikeJoints) {
+// A pivot support about either bending director: the first beam's start moment about it is
+// zero, its angle 0.3 rad (the amplitude) and among the joint errors.
+TEST(Verify, SupportsWithCoordinatesAreSolvedLikeJoints) {
   const std::string chain =
       "beams:\n"
       "  - {id: a, length: 1.0, elements: 8, section: {EA: 1000, GA: 1000, EI: 1.0, GJ: 1.0}}\n"
@@ -186,7 +188,8 @@ TEST(Verify, JointSupportsAreSolvedLikeJoints) {
       "joints:\n  - {type: pivot, axis: 1, kappa: 1.0}\n";
   for (const char* support :
        {"{type: spherical, kappa: 2.0}", "{type: universal, axes: [1, 2], kappa: [1.0, 3.0]}",
-        "{type: spherical, kappa: 1e-6}"}) {
+        "{type: spherical, kappa: 1e-6}", "{type: pivot, axis: [1, 0, 0]}",
+        "{type: pivot, axis: [0, 1, 0]}"}) {
     for (int levels : {0, 2}) {
       SCOPED_TRACE(std::string(support) + (levels ? " extrapolated" : ""));
       const Scene scene =
@@ -198,7 +201,9 @@ TEST(Verify, JointSupportsAreSolvedLikeJoints) {
       const double expected = levels ? 4 : 2;
       EXPECT_TRUE(r.passed) << r.message;
       const bool universal = std::string(support).find("universal") != std::string::npos;
-      EXPECT_EQ(r.support_coordinates.size(), universal ? 2u : 4u);  // two angles, a quaternion
+      const bool pivot = std::string(support).find("pivot") != std::string::npos;
+      // two angles, the pivot's angle, a quaternion
+      EXPECT_EQ(r.support_coordinates.size(), universal ? 2u : pivot ? 1u : 4u);
       EXPECT_NEAR(r.order_position, expected, 0.1 * expected);
       EXPECT_NEAR(r.order_rotation, expected, 0.1 * expected);
       if (!r.joints_exact) EXPECT_NEAR(r.order_joints, expected, 0.1 * expected);
@@ -231,6 +236,7 @@ TEST(Verify, RefusesWhatItCannotManufacture) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "support") << e.what();
     EXPECT_EQ(e.line(), 4) << e.what();
+    EXPECT_NE(std::string(e.what()).find("torsion pivot"), std::string::npos) << e.what();
   }
 }
 
