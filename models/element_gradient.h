@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Analytic gradient of the element potential of models/element.h in the tangent coordinates of
 // the two nodes, templated on the scalar. Its first variation is the element stiffness
-// (models/element_hessian.h: in closed form for the midpoint rule, by one level of forward
-// differentiation, ceres::Jet, for the helicoidal kinematics and as the test oracle). The strains
+// (models/element_hessian.h: in closed form for both kinematics; one level of forward
+// differentiation, ceres::Jet, is the test oracle). The strains
 // and the energy density are those of element.h (ComputeStrains, EnergyDensity): only their first
 // variation is written here, and tests/models/element_gradient_test.cc checks it against automatic
 // differentiation of ElementPotential.
@@ -39,9 +39,10 @@ namespace jb {
 //   Z^T s = alpha v x s + gamma ((phi.s) v + (phi.v) s - 2 (v.s) phi)
 //           + phi ((alpha'/t) (phi x v).s + (gamma'/t) (phi x (phi x v)).s),
 // alpha'/t = (t sin t - 2 (1 - cos t)) / t^4, gamma'/t = (t (1 - cos t) - 3 (t - sin t)) / t^5.
-// Below t^2 = kZSeriesT2 the series (to t^8; truncation < 1e-15 relative there) replace the
-// closed forms, whose cancellation would cost ~eps / t^2 relative.
-inline constexpr double kZSeriesT2 = 4e-2;
+// Below t^2 = kZSeriesT2 (that of T's coefficients, element.h) the series to t^16 (truncation
+// below 1e-20 relative there; python3-sympy) replace the closed forms, which lose about
+// eps / t^4 relative to cancellation (1e-11 at t = 0.2, 4e-15 at 0.5).
+inline constexpr double kZSeriesT2 = kTSeriesT2;
 
 // alpha, gamma, alpha'/t and gamma'/t of Z (above), from t2 = t^2.
 template <typename T>
@@ -50,13 +51,27 @@ inline void ZCoefficients(const T& t2, T* alpha, T* gamma, T* dalpha, T* dgamma)
   using std::sin;
   using std::sqrt;
   if (t2 < T(kZSeriesT2)) {
-    const T t4 = t2 * t2, t6 = t4 * t2, t8 = t4 * t4;
-    *alpha = T(0.5) - t2 / T(24.0) + t4 / T(720.0) - t6 / T(40320.0) + t8 / T(3628800.0);
-    *gamma = T(1.0 / 6.0) - t2 / T(120.0) + t4 / T(5040.0) - t6 / T(362880.0) + t8 / T(39916800.0);
-    *dalpha =
-        T(-1.0 / 12.0) + t2 / T(180.0) - t4 / T(6720.0) + t6 / T(453600.0) - t8 / T(47900160.0);
-    *dgamma =
-        T(-1.0 / 60.0) + t2 / T(1260.0) - t4 / T(60480.0) + t6 / T(4989600.0) - t8 / T(622702080.0);
+    static constexpr double da[9] = {-1.0 / 12.0,
+                                     1.0 / 180.0,
+                                     -1.0 / 6720.0,
+                                     1.0 / 453600.0,
+                                     -1.0 / 47900160.0,
+                                     1.0 / 7264857600.0,
+                                     -1.0 / 1494484992000.0,
+                                     1.0 / 400148356608000.0,
+                                     -1.0 / 135161222676480000.0};
+    static constexpr double dg[9] = {-1.0 / 60.0,
+                                     1.0 / 1260.0,
+                                     -1.0 / 60480.0,
+                                     1.0 / 4989600.0,
+                                     -1.0 / 622702080.0,
+                                     1.0 / 108972864000.0,
+                                     -1.0 / 25406244864000.0,
+                                     1.0 / 7602818775552000.0,
+                                     -1.0 / 2838385676206080000.0};
+    TCoefficients(t2, alpha, gamma);
+    *dalpha = Horner(da, t2);
+    *dgamma = Horner(dg, t2);
   } else {
     const T t = sqrt(t2), c = cos(t), sn = sin(t);
     *alpha = (T(1) - c) / t2;

@@ -59,32 +59,39 @@ M3<S> ZMatrix(const V3<S>& psi, const V3<S>& u, S za, S zg, S zda, S zdg) {
 // The second coefficients of Z's variation in psi: alpha''/t and gamma''/t, the derivatives of
 // alpha'/t and gamma'/t (ZCoefficients) divided by t:
 //   (t^2 cos t - 5 t sin t - 8 cos t + 8) / t^6,   (t^2 sin t + 7 t cos t + 8 t - 15 sin t) / t^7.
-// Their closed forms lose about 700 eps / t^6 relative, so below t^2 = 2.25 the series (to t^16,
-// truncation below 1e-16 relative there; python3-sympy, series of the closed forms) replace them.
+// Their closed forms lose about 8000 eps / t^7 relative to cancellation (1e-13 at t = 1.5), so
+// below t^2 = 4 the series to t^22 (twelve terms in t^2; truncation below 1e-20 relative there;
+// python3-sympy, series of the closed forms) replace them.
 template <typename S>
 void ZSecondCoefficients(const S& t2, S* ddalpha, S* ddgamma) {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  if (t2 < S(2.25)) {
-    static constexpr double a[9] = {1.0 / 90,
-                                    -1.0 / 1680,
-                                    1.0 / 75600,
-                                    -1.0 / 5987520,
-                                    1.0 / 726485760,
-                                    -1.0 / 124540416000,
-                                    1.0 / 28582025472000,
-                                    -1.0 / 8447576417280000,
-                                    1.0 / 3122224243826688000.0};
-    static constexpr double c[9] = {1.0 / 630,
-                                    -1.0 / 15120,
-                                    1.0 / 831600,
-                                    -1.0 / 77837760,
-                                    1.0 / 10897286400,
-                                    -1.0 / 2117187072000,
-                                    1.0 / 543058483968000,
-                                    -1.0 / 177399104762880000.0,
-                                    1.0 / 71811157608013824000.0};
+  if (t2 < S(4.0)) {
+    static constexpr double a[12] = {1.0 / 90.0,
+                                     -1.0 / 1680.0,
+                                     1.0 / 75600.0,
+                                     -1.0 / 5987520.0,
+                                     1.0 / 726485760.0,
+                                     -1.0 / 124540416000.0,
+                                     1.0 / 28582025472000.0,
+                                     -1.0 / 8447576417280000.0,
+                                     1.0 / 3122224243826688000.0,
+                                     -1.0 / 1410110003939180544000.0,
+                                     1.0 / 763809585467056128000000.0,
+                                     -1.0 / 488603116364926058496000000.0};
+    static constexpr double c[12] = {1.0 / 630.0,
+                                     -1.0 / 15120.0,
+                                     1.0 / 831600.0,
+                                     -1.0 / 77837760.0,
+                                     1.0 / 10897286400.0,
+                                     -1.0 / 2117187072000.0,
+                                     1.0 / 543058483968000.0,
+                                     -1.0 / 177399104762880000.0,
+                                     1.0 / 71811157608013824000.0,
+                                     -1.0 / 35252750098479513600000.0,
+                                     1.0 / 20622858807610515456000000.0,
+                                     -1.0 / 14169490374582855696384000000.0};
     *ddalpha = Horner(a, t2);
     *ddgamma = Horner(c, t2);
     return;

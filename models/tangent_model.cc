@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "models/element_gradient.h"
 #include "models/element_hessian.h"
@@ -12,9 +13,9 @@
 namespace jb {
 namespace {
 
-// The largest term reads r_N, q_N, the joint's coordinates, r_1, q_1.
-constexpr int kMaxTermTangent = 12 + kMaxJointTangent;
 constexpr int kElementTangent = 12;
+// The largest term's ambient values: r_P, q_P, the joint's coordinates, r_1, q_1.
+constexpr int kMaxTermAmbient = 7 + kMaxJointAmbient + 7;
 static_assert(kMaxTermTangent <= kJetStride, "boundary terms use the joints' JetD");
 
 // The first element of a beam (not interior): its node 0 is a map of the term's leading blocks,
@@ -163,6 +164,12 @@ double InteriorHessian(const Problem& problem, const Term& term, const VecX& x, 
 double ForwardHessian(const Problem& problem, const Term& term, const VecX& x, double* g,
                       double* H);
 
+void CheckTermSize(int K) {
+  if (K > kMaxTermTangent)
+    throw std::logic_error("a term with " + std::to_string(K) + " tangent coordinates (at most " +
+                           std::to_string(kMaxTermTangent) + ")");
+}
+
 // The first element of a beam: node 0 is NodeZeroFrame of the m leading coordinates, with
 // tangent map M_0 (6 x m, row k = PullBackNodeZero of the unit vector e_k). With G the element's
 // spatial gradient (closed form) and DG its first variation (ElementVariation),
@@ -191,7 +198,7 @@ double ChainedElementHessian(const Problem& problem, const Term& term, const Vec
   }
   for (int i = 0; i < 6; ++i) M(6 + i, m + i) = 1;
   // The pull-back at Retract(x, xi) with G held.
-  JetD storage[kJetStride + 2], gj[kMaxTermTangent];
+  JetD storage[kMaxTermAmbient], gj[kMaxTermTangent];
   const JetD* pj[8];
   SeedBlocks(problem, term, x, storage, pj);
   JetD f[3], mu[3];
@@ -226,8 +233,7 @@ double TermGradient(const Problem& problem, const Term& term, const VecX& x, dou
 double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g, double* H) {
   const int K = TermTangentSize(problem, term);
   if (IsInterior(term)) return InteriorHessian(problem, term, x, g, H);
-  if (K > kMaxTermTangent)
-    throw std::logic_error("TermHessian: a term with more than 14 coordinates");
+  CheckTermSize(K);
   if (term.kind == TermKind::kElement) return ChainedElementHessian(problem, term, x, g, H);
   return ForwardHessian(problem, term, x, g, H);
 }
@@ -239,8 +245,7 @@ double TermHessianAD(const Problem& problem, const Term& term, const VecX& x, do
     for (int k = 0; k < 4; ++k) p[k] = x.data() + problem.blocks()[term.blocks[k]].offset;
     return ElementHessianAD(term.data, p[0], p[1], p[2], p[3], g, H);
   }
-  if (TermTangentSize(problem, term) > kMaxTermTangent)
-    throw std::logic_error("TermHessianAD: a term with more than 14 coordinates");
+  CheckTermSize(TermTangentSize(problem, term));
   return ForwardHessian(problem, term, x, g, H);
 }
 
@@ -250,7 +255,7 @@ namespace {
 double ForwardHessian(const Problem& problem, const Term& term, const VecX& x, double* g,
                       double* H) {
   const int K = TermTangentSize(problem, term);
-  JetD storage[kJetStride + 2], gj[kMaxTermTangent];
+  JetD storage[kMaxTermAmbient], gj[kMaxTermTangent];
   const JetD* p[8];
   SeedBlocks(problem, term, x, storage, p);
   const JetD e = BoundaryGradient(problem, term, p, gj);

@@ -66,6 +66,9 @@ class TangentModel {
   double offset_ = 0;
 };
 
+// The largest term's tangent size: r_N, q_N, a joint's coordinates, r_1, q_1.
+inline constexpr int kMaxTermTangent = 12 + kMaxJointTangent;
+
 // Term-level kernels, exposed for tests and benchmarks: the tangent gradient g (local tangent
 // coordinates of the term's blocks, in the order of Term::blocks) and Hessian H (row-major,
 // local size K x K) of term t at x. Returns the term's potential.

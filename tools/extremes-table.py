@@ -25,7 +25,9 @@ def main(argv):
     cells = defaultdict(dict)
     keys = []
     for r in rows:
-        name = os.path.splitext(os.path.basename(r["case"]))[0]
+        name = os.path.basename(r["case"])
+        if name.endswith(".yaml"):
+            name = name[: -len(".yaml")]
         k = (int(r["elements"]), float(r["tolerance"]))
         if k not in keys:
             keys.append(k)

@@ -24,5 +24,6 @@ void AddElasticaCases(CaseList* cases);
 void AddTwoLinkPivotCases(CaseList* cases);
 void AddUniversalTwoSpringsCases(CaseList* cases);
 void AddBallChainObliqueCases(CaseList* cases);
+void AddShearSoftColumnCases(CaseList* cases);
 
 }  // namespace jb

@@ -19,6 +19,7 @@ std::vector<std::unique_ptr<AnalyticCase>> AllCases() {
   AddTwoLinkPivotCases(&cases);
   AddUniversalTwoSpringsCases(&cases);
   AddBallChainObliqueCases(&cases);
+  AddShearSoftColumnCases(&cases);
   return cases;
 }
 

@@ -67,6 +67,9 @@ int RunVerify(const VerifyArgs& a) {
       if (r.joint_wrench_scales[k] < 1)
         std::printf("joint %zu: the wrench its child transmits scaled by %.3g (a soft joint)\n", k,
                     r.joint_wrench_scales[k]);
+    if (!r.support_coordinates.empty() && r.support_wrench_scale < 1)
+      std::printf("support: the wrench the first beam transmits scaled by %.3g (a soft joint)\n",
+                  r.support_wrench_scale);
     if (!a.json_path.empty()) WriteJsonFile(a.json_path, VerifyToJson(scene, c.name, r));
     if (!a.write_scene.empty()) {
       WriteManufacturedScene(scene, r, elements.back(), a.write_scene);

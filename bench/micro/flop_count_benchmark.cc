@@ -12,7 +12,8 @@
 //                    Hessian, models/element_hessian_closed_form.h) on the same counting
 //                    scalar, midpoint rule; stiffness_flops_helicoidal the same for the
 //                    helicoidal kinematics;
-//   stiffness_flops_forward  the gradient's operations in ceres::Jet<double, 12> (one level of
+//   stiffness_flops_forward  the midpoint gradient's operations in ceres::Jet<double, 12> (one
+//   level of
 //                    forward differentiation, ElementHessianAD, the test oracle): an add costs
 //                    1 + 12, a multiply 1 + 3 * 12 (a b.v + b a.v), a divide 1 + 4 * 12, a
 //                    function 1 + 2 * 12;

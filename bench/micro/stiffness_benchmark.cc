@@ -83,7 +83,7 @@ void FirstElementStiffness(benchmark::State& state, bool forward) {
   std::vector<const Term*> first;
   for (const Term& t : f.problem->terms())
     if (t.kind == TermKind::kElement && t.element == 0) first.push_back(&t);
-  double g[14], H[14 * 14];
+  double g[kMaxTermTangent], H[kMaxTermTangent * kMaxTermTangent];
   for (auto _ : state) {
     for (const Term* t : first) {
       benchmark::DoNotOptimize(forward ? TermHessianAD(*f.problem, *t, f.x, g, H)

@@ -146,10 +146,12 @@ BeamField BuildField(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end,
 // The beam's field: shape terms A_i = (0.8, -0.6) amp / l, B_i = A_i c_i, and a tension growing
 // towards the base, alpha = -0.5 amp EI / l^2 (a compressed manufactured state could buckle, and
 // the solvers would find another equilibrium). With start_scale < 1 the wrench at the start,
-// the moment D (K(0) - u0) and the force N(0), is that fraction of this field's: the child of a
-// soft joint, whose coordinates are the transmitted wrench over the joint's stiffness. A_i sets
-// K_i(0), B_i then K_i'(0) and so, through b(0) = -(M' + K x M)(0), the shear forces, and alpha
-// N3(0); K3(0), which the torsion integral ties to the whole field, is iterated.
+// the bending moment D_i (K_i(0) - u0_i) and the force N(0), is that fraction of this field's
+// (the shear forces about so: they divide by 1 - N3 a): the child of a soft joint, whose
+// coordinates are the transmitted wrench over the joint's stiffness. A_i sets K_i(0), B_i then
+// K_i'(0) and so, through b(0) = -(M' + K x M)(0), the shear forces, and alpha N3(0); K3(0)
+// enters b(0), and the torsion integral ties it to the whole field, so B is iterated. The
+// torsion M3(0) is not scaled: GJ K3' = -(K x M)_3 fixes it from K3(l), the chain downstream.
 // free_axis (0 or 1; -1 none): the start's bending moment about that director is zero (a
 // pivot support turns freely about it).
 BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end, double amp,
@@ -180,7 +182,7 @@ BeamField DesignBeam(const BeamSpec& spec, const Vec3& K_end, const Vec3& N_end,
       const double target = (-start_scale * b0[i] - KxM[i]) / f.D[i];
       const double delta = (target - f.dK[i](0)) * l;
       shape.B[i] += delta;
-      change = std::max(change, std::abs(delta) / (std::abs(shape.B[i]) + 1e-300));
+      change = std::max(change, std::abs(delta) / (std::abs(shape.B[i]) + amp / l + 1e-300));
     }
     if (change <= 1e-15) break;
   }
@@ -343,7 +345,8 @@ struct Manufactured {
   std::vector<NodeFrame> starts, ends;  // each beam's frames at s = 0 and s = l
   std::vector<double> xi_support;       // a joint support's tangent parameters
   double pivot_angle = 0;               // a pivot support's angle phi_0, rad
-  // Per beam, the scale of its start wrench (DesignBeam's start_scale; 1 on beam 0).
+  // Per beam, the scale of its start wrench (DesignBeam's start_scale; on beam 0 a joint
+  // support's, else 1).
   std::vector<double> wrench_scale;
 };
 
@@ -398,15 +401,19 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
     // Beam b is the joint's child, `parent` the parent's end frame; the parent's end force and
     // moment (world) into n_P, m_P.
     auto design_child = [&](int b, const JointModel& joint, const NodeFrame& parent,
-                            const std::string& key, std::vector<double>* xi_out, Vec3* n_P,
-                            Vec3* m_P) {
+                            const std::string& key, int line, std::vector<double>* xi_out,
+                            Vec3* n_P, Vec3* m_P) {
+      double previous_ratio = HUGE_VAL;
       for (int attempt = 0;; ++attempt) {
         m.beams[b] = DesignBeam(scene.beams[b], K_end, N_end, amp, b, m.wrench_scale[b]);
         const BeamField& f = m.beams[b];
         Vec3 N0, dN0;
         f.Force(0, &N0, &dN0);
         const Vec3 M0 = f.Moment(0);
-        const double scale = std::max({f.D.maxCoeff() / f.l, N0.norm() * f.l, 1e-300});
+        // The joint's equations are resolved relative to the wrench it carries (not to the
+        // section: a scaled wrench would be "solved" at any coordinates).
+        const double scale =
+            std::max({M0.norm(), N0.norm() * f.l, 1e-12 * f.D.maxCoeff() / f.l, 1e-300});
         std::vector<double> xi = *xi_out;
         const bool solved = SolveJoint(joint, parent, N0, M0, scale, &xi, n_P, m_P);
         const double ratio = solved ? CoordinateRatio(joint, xi, scene.TotalLength()) : HUGE_VAL;
@@ -414,11 +421,15 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
           *xi_out = xi;
           return;
         }
-        if (attempt >= 60 || m.wrench_scale[b] < 1e-14)
-          throw InputError(scene.file, scene.beams[b].line, key,
+        // A coordinate that a cut of the wrench does not move (the torsion M3(0), which the
+        // torsion integral ties to the chain downstream, DesignBeam) is left to the amplitude.
+        const bool stuck = solved && previous_ratio < HUGE_VAL && ratio > 0.9 * previous_ratio;
+        if (attempt >= 60 || m.wrench_scale[b] < 1e-14 || stuck)
+          throw InputError(scene.file, line, key,
                            "verify: the joint's law has no equilibrium with moderate coordinates "
-                           "for the manufactured force and moment (a free joint; try a smaller "
-                           "--amplitude)");
+                           "for the manufactured force and moment (a free joint, or a soft one "
+                           "turned by torsion from downstream; try a smaller --amplitude)");
+        previous_ratio = ratio;
         m.wrench_scale[b] *= solved ? 0.8 / ratio : 0.1;
         if (!solved) xi_out->assign(joint.TangentSize(), 0.0);
       }
@@ -429,7 +440,7 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
           const std::vector<double> before = m.xi_support;
           Vec3 n_P, m_P;
           design_child(0, *support.joint, NodeFrame{Vec3::Zero(), support.q_ref}, "support",
-                       &m.xi_support, &n_P, &m_P);
+                       scene.support.line, &m.xi_support, &n_P, &m_P);
           for (size_t i = 0; i < before.size(); ++i)
             change = std::max(change, std::abs(before[i] - m.xi_support[i]));
         } else {
@@ -442,7 +453,7 @@ Manufactured Build(const Scene& scene, const Problem& p0, double amp) {
       const std::vector<double> before = m.xi[b - 1];
       Vec3 n_P, m_P;
       design_child(b, p0.joint(b - 1), m.ends[b - 1], "joints[" + std::to_string(b - 1) + "]",
-                   &m.xi[b - 1], &n_P, &m_P);
+                   scene.beams[b].line, &m.xi[b - 1], &n_P, &m_P);
       for (size_t i = 0; i < before.size(); ++i)
         change = std::max(change, std::abs(before[i] - m.xi[b - 1][i]));
       const Quat& qP = m.ends[b - 1].q;

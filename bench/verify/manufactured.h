@@ -20,8 +20,9 @@
 // own law, J^T [n; m] = grad Q (PullBack and PotentialGradient of its JointModel: no code per
 // joint type, plug-ins included), which then give the parent's end force and moment, and so
 // the parent's end curvature and its slope. A soft joint would move far under the child's
-// start wrench: that wrench is scaled down through the child's shape terms until the joint's
-// coordinates are moderate (VerifyResult::joint_wrench_scales). A joint support is solved as a
+// start wrench: that wrench (force and bending moment; the torsion is the chain's) is scaled
+// down through the child's shape terms until the joint's coordinates are moderate
+// (VerifyResult::joint_wrench_scales). A joint support is solved as a
 // joint whose parent is the fixed frame at the origin; a pivot support (about a bending director)
 // turns by the amplitude, the first beam's start moment about its axis zero. The kinematics r' = R
 // (e3 + Gamma), R' = R K^ are integrated forwards from the support (GSL rk8pd, 1e-13); joints whose
@@ -81,8 +82,8 @@ struct VerifyResult {
   // set by the transmitted force alone, which the discrete chain carries exactly): no order.
   bool joints_exact = false;
   bool passed = false;
-  // Per joint, the scale of the wrench (force and moment) its child's start transmits (1, or less
-  // joint: DesignBeam in manufactured.cc), for reports.
+  // Per joint, the scale of the wrench (force and bending moment) its child's start transmits:
+  // 1, or less for a soft joint (DesignBeam in manufactured.cc), for reports.
   std::vector<double> joint_wrench_scales;
   // A joint support's manufactured coordinates (ambient; empty for a clamp) and the scale of
   // the wrench beam 0 transmits to it.

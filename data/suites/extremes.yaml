@@ -1,7 +1,8 @@
 # The extremes, every solver with its default options: slenderness EA L^2/EI to
 # 1e10, roll-ups to four turns (both kinematics), pivot stiffness 1e-8 ... 1e8 EI/L (both laws),
 # slide stops from 1e-9 to none, pulled onto and pushed against, tip loads to P L^2/EI = 100,
-# compression at 0.99 and 1.01 of the critical load, tolerances to 1e-14, N = 32 and 1024 per
+# compression at 0.99 and 1.01 of the critical load, shear-soft columns (GA L^2/EI = 1, 8, 1e3)
+# at 1.05 and 3 times theirs, tolerances to 1e-14, N = 32 and 1024 per
 # beam (to 1e5: the Scale benchmark, docs/performance.md). The scenes are written by
 # tools/extreme-scenes.py; their error is the tip against the shooting reference of the same
 # scene (scene_reference: shooting). The cases add closed forms at the extremes.
@@ -9,7 +10,9 @@
 #   /usr/bin/python3 tools/extremes-table.py results/extremes > docs/extremes-table.md
 name: extremes
 cases: [pure-bending-two-turns, pure-bending-one-turn-helicoidal, elastica-150,
-        cantilever-tip-load-5, prismatic-stop-active]
+        cantilever-tip-load-5, prismatic-stop-active, shear-soft-ga1-at1.05, shear-soft-ga1-at3,
+        shear-soft-ga8-at1.05, shear-soft-ga8-at3, shear-soft-ga1000-at1.05,
+        shear-soft-ga1000-at3]
 scenes:
   - ../extremes/slender-1e06.yaml
   - ../extremes/slender-1e08.yaml

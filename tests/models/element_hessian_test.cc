@@ -4,9 +4,9 @@
 // (ElementHessianAD), to 1e-12 of the largest entry:
 //   * on random states: random frames, element turns up to 1 rad, stretch and shear, anisotropic
 //     sections, curved references, downstream forces and moments;
-//   * at element turns near 0 (1e-9 to 1e-2 rad), on both sides of the series thresholds of
-//     element.h and element_gradient.h (0.2, 0.5 and 1.5 rad), and near pi (pi - 1e-2 to
-//     pi - 1e-6);
+//   * at element turns near 0 (1e-9 to 1e-2 rad), on both sides of 0.2 and 1.5 rad (the old
+//     thresholds of the series), 0.5 (element.h, element_gradient.h) and 2 rad
+//     (element_hessian_closed_form.h), and near pi (pi - 1e-2 to pi - 1e-6);
 // and the gradient and energy it returns are ElementGradient's (to 1e-13 of the largest entry).
 #include "models/element_hessian.h"
 
@@ -97,8 +97,8 @@ TEST_P(ElementHessianTest, ClosedFormEqualsForwardDifferentiationOnRandomStates)
 
 TEST_P(ElementHessianTest, ClosedFormEqualsForwardDifferentiationNearZeroAndPi) {
   std::mt19937 gen(7);
-  for (double turn : {0.0, 1e-9, 1e-6, 1e-3, 9e-3, 1.1e-2, 0.2, 0.49, 0.51, 1.45, 1.55, 2.5,
-                      M_PI - 1e-2, M_PI - 1e-4, M_PI - 1e-6}) {
+  for (double turn : {0.0, 1e-9, 1e-6, 1e-3, 1e-2, 0.199, 0.201, 0.49, 0.51, 1.45, 1.55, 1.99, 2.01,
+                      2.5, M_PI - 1e-2, M_PI - 1e-4, M_PI - 1e-6}) {
     double worst = 0;
     for (int k = 0; k < 20; ++k)
       worst = std::max(worst, Difference(RandomState(gen, turn, GetParam())).first);

@@ -117,9 +117,10 @@ TEST_P(TangentModelTest, HessianIsTheSecondOrderTermOfTheEnergyAlongTheRetractio
   }
 }
 
-// Every term's Hessian (the closed forms, the first elements chained through their support's or
-// joint's frame) against one level of forward differentiation of the term's whole gradient, to
-// 1e-12 of the largest entry; small and large rotations.
+// Every element's Hessian (the closed forms, the first elements chained through their support's
+// or joint's frame) against one level of forward differentiation of the term's whole gradient,
+// to 1e-12 of the largest entry; small and large rotations. (A joint's or the support's own term
+// is forward differentiation on both sides: not compared.)
 TEST_P(TangentModelTest, TermHessianEqualsForwardDifferentiationOfTheTermGradient) {
   const Problem p(GetParam().scene);
   int chained = 0;
@@ -127,6 +128,7 @@ TEST_P(TangentModelTest, TermHessianEqualsForwardDifferentiationOfTheTermGradien
     for (unsigned seed = 6; seed <= 8; ++seed) {
       const VecX x = RandomConfiguration(p, scale, seed);
       for (const Term& t : p.terms()) {
+        if (t.kind != TermKind::kElement) continue;
         const int K = TermTangentSize(p, t);
         std::vector<double> g(K), H(K * K), g_ad(K), H_ad(K * K);
         const double e = TermHessian(p, t, x, g.data(), H.data());
