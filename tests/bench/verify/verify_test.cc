@@ -144,13 +144,21 @@ TEST(Verify, TheWrittenSceneReproducesTheManufacturedProblem) {
 // the full amplitude. A turn stays away from 0 (a real test of the joint), the orders are 2,
 // and a pivot's scale is about kappa / (the unscaled moment).
 TEST(Verify, ASoftJointKeepsTheAmplitudeAndScalesTheWrenchItTransmits) {
-  for (const char* name :
-       {"pivot-1e-04-cosine", "pivot-1e-08-cosine", "pivot-1e-08-linear", "stop-1e-09-pull"}) {
+  for (const char* name : {"pivot-1e-04-cosine", "pivot-1e-08-cosine", "pivot-1e-08-linear",
+                           "pivot-1e-14-linear", "stop-1e-09-pull"}) {
     SCOPED_TRACE(name);
-    const Scene scene =
-        ReadSceneFile(std::string(JB_SOURCE_DIR "/data/extremes/") + name + ".yaml");
+    // pivot-1e-14-linear: the 1e-8 scene with kappa 1e-14, below what a joint residual relative
+    // to the section resolves (it was once accepted unturned).
+    const bool tiny = std::string(name) == "pivot-1e-14-linear";
+    const std::string path = std::string(JB_SOURCE_DIR "/data/extremes/") +
+                             (tiny ? "pivot-1e-08-linear" : name) + ".yaml";
+    std::ifstream in(path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (tiny) text.replace(text.find("kappa: 1e-08"), 12, "kappa: 1e-14");
+    const Scene scene = ReadSceneString(text, path);
     VerifyOptions o;
     o.elements = {8, 16, 32};
+    o.amplitude = 0.3;
     const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
     EXPECT_TRUE(r.passed) << r.message;
     EXPECT_EQ(r.amplitude, o.amplitude);
@@ -196,6 +204,7 @@ TEST(Verify, SupportsWithCoordinatesAreSolvedLikeJoints) {
           ReadSceneString("name: s\n" + chain + "support: " + support + "\n", "s.yaml");
       VerifyOptions o;
       o.elements = {8, 16, 32};
+      o.amplitude = 0.3;
       o.extrapolate_levels = levels;
       const VerifyResult r = Verify(scene, *MakeSolver("newton-rtr"), {}, o);
       const double expected = levels ? 4 : 2;
@@ -206,7 +215,8 @@ TEST(Verify, SupportsWithCoordinatesAreSolvedLikeJoints) {
       EXPECT_EQ(r.support_coordinates.size(), universal ? 2u : pivot ? 1u : 4u);
       EXPECT_NEAR(r.order_position, expected, 0.1 * expected);
       EXPECT_NEAR(r.order_rotation, expected, 0.1 * expected);
-      if (!r.joints_exact) EXPECT_NEAR(r.order_joints, expected, 0.1 * expected);
+      EXPECT_FALSE(r.joints_exact);  // turns are never set by the force alone
+      EXPECT_NEAR(r.order_joints, expected, 0.1 * expected);
       const bool soft = std::string(support).find("1e-6") != std::string::npos;
       if (soft)
         EXPECT_LT(r.amplitude, 0.01);
