@@ -538,35 +538,6 @@ constexpr double kExactFloor = 1e-11;
 
 }  // namespace
 
-double SceneAmplitude(const Scene& scene, const Solver& solver, const SolverOptions& options,
-                      std::string* source) {
-  constexpr double kDefault = 0.3;
-  if (scene.loads.empty()) {
-    *source = "default (the scene has no loads)";
-    return kDefault;
-  }
-  const Problem p(scene);
-  VecX x = p.x_ref();
-  const Report report = solver.Solve(p, options, &x);
-  if (!report.converged()) {
-    *source = "default (the scene's own solve did not converge)";
-    return kDefault;
-  }
-  const auto frames = NodeFrames(p, x);
-  double largest = 0;
-  for (size_t b = 0; b < frames.size(); ++b) {
-    const BeamSpec& beam = scene.beams[b];
-    const double h = beam.length / (frames[b].size() - 1);
-    for (size_t n = 0; n + 1 < frames[b].size(); ++n) {
-      const Eigen::AngleAxisd rel(frames[b][n].q.conjugate() * frames[b][n + 1].q);
-      const Vec3 K = rel.angle() * rel.axis() / h;
-      largest = std::max(largest, beam.length * (K - beam.section.curvature0).norm());
-    }
-  }
-  *source = "scene";
-  return std::clamp(largest, 0.1, 0.5);
-}
-
 VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOptions& so,
                     const VerifyOptions& o) {
   for (const BeamSpec& b : scene_in.beams)
@@ -599,8 +570,6 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   // scaling a joint's transmitted wrench (Build) did not make it so.
   Manufactured m;
   double amp = o.amplitude;
-  res.amplitude_source = "option";
-  if (amp <= 0) amp = SceneAmplitude(scene_in, solver, so, &res.amplitude_source);
   for (int attempt = 0;; ++attempt) {
     try {
       m = Build(scene, p0, amp);
@@ -838,7 +807,6 @@ nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const
       {"orders", orders},
       {"expected_order", r.expected_order},
       {"amplitude", r.amplitude},
-      {"amplitude_source", r.amplitude_source},
       {"joint_wrench_scales", r.joint_wrench_scales},
       {"meshes_left_out", r.order_meshes},
       {"joint_coordinates", r.joint_coordinates},
