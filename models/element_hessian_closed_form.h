@@ -133,6 +133,38 @@ void AssembleHessian(const M3<S> (&G)[4][3], const S* g, S* H) {
       H[i * K + j] = H[j * K + i] = S(0.5) * (D[i * K + j] + D[j * K + i]);
 }
 
+// H (AssembleHessian) or, with `variation`, DG (WriteVariation), from the blocks G.
+template <typename S>
+void WriteOutput(const M3<S> (&G)[4][3], const S* g, S* H, bool variation) {
+  if (variation)
+    WriteVariation(G, H);
+  else
+    AssembleHessian(G, g, H);
+}
+
+// What both closed forms read first: the strains, R_0, phi = h kappa, v, d = r_1 - r_0, t^2 =
+// |phi|^2 and the element's data in the scalar S.
+template <typename S>
+struct ElementState {
+  ElementState(const ElementData& d, const S* r0, const S* q0, const S* r1, const S* q1)
+      : s(ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1)),
+        R0(Rotation(q0)),
+        h(S(d.h)),
+        phi(h * V3<S>(s.kappa[0], s.kappa[1], s.kappa[2])),
+        v(s.v[0], s.v[1], s.v[2]),
+        dr(V3<S>(r1[0], r1[1], r1[2]) - V3<S>(r0[0], r0[1], r0[2])),
+        C(Cast<S>(d.C)),
+        D(Cast<S>(d.D)),
+        M_W(Cast<S>(d.M_W)),
+        n_W(Cast<S>(d.n_W)),
+        t2(phi.squaredNorm()) {}
+  ElementStrains<S> s;
+  M3<S> R0;
+  S h;
+  V3<S> phi, v, dr, C, D, M_W, n_W;
+  S t2;
+};
+
 // The midpoint closed form (element_hessian.h), block by block: a 3 x 9 variation X is kept as
 // its three 3 x 3 blocks (delta d, omega_0, omega_1), so the selections S_0, S_w cost nothing.
 template <typename S>
@@ -140,14 +172,12 @@ S MidpointHessian(const ElementData& d, const S* r0, const S* q0, const S* r1, c
                   S* H, bool variation) {
   using Mat = M3<S>;
   using Vec = V3<S>;
-  const ElementStrains<S> s = ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1);
-  const Mat R0 = Rotation(q0), Re = Rotation(s.q_e);
-  const S h = S(d.h);
-  const Vec phi = h * Vec(s.kappa[0], s.kappa[1], s.kappa[2]);
-  const Vec v(s.v[0], s.v[1], s.v[2]);
-  const Vec dr = Vec(r1[0], r1[1], r1[2]) - Vec(r0[0], r0[1], r0[2]);
-  const Vec C = Cast<S>(d.C), D = Cast<S>(d.D), M_W = Cast<S>(d.M_W), n_W = Cast<S>(d.n_W);
-  const S t2 = phi.squaredNorm();
+  const ElementState<S> st(d, r0, q0, r1, q1);
+  const ElementStrains<S>& s = st.s;
+  const Mat &R0 = st.R0, Re = Rotation(s.q_e);
+  const S h = st.h, t2 = st.t2;
+  const Vec &phi = st.phi, &v = st.v, &dr = st.dr, &C = st.C, &D = st.D, &M_W = st.M_W,
+            &n_W = st.n_W;
   // J^-1 = I - phi^/2 + b phi^2; T(phi/2) = I + a_h phi^/2 + g_h phi^2/4; Z's coefficients.
   const S b = InverseTCoefficient(t2);
   S a_h, g_h, za, zg, zda, zdg;
@@ -202,10 +232,7 @@ S MidpointHessian(const ElementData& d, const S* r0, const S* q0, const S* r1, c
       {A_d - beta_d, A_0 - mu_0 + HM * rot_0 - beta_0, A_1 - mu_1 + HM * rot_1 - beta_1},
       {N_d, N_0, N_1},
       {beta_d, mu_0 + beta_0, mu_1 + beta_1}};
-  if (variation)
-    WriteVariation(G, H);
-  else
-    AssembleHessian(G, g, H);
+  WriteOutput(G, g, H, variation);
   return e;
 }
 
@@ -215,14 +242,12 @@ S HelicoidalHessian(const ElementData& d, const S* r0, const S* q0, const S* r1,
                     S* H, bool variation) {
   using Mat = M3<S>;
   using Vec = V3<S>;
-  const ElementStrains<S> s = ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1);
-  const Mat R0 = Rotation(q0), R0T = R0.transpose();
-  const S h = S(d.h);
-  const Vec phi = h * Vec(s.kappa[0], s.kappa[1], s.kappa[2]);
-  const Vec v(s.v[0], s.v[1], s.v[2]);
-  const Vec dr = Vec(r1[0], r1[1], r1[2]) - Vec(r0[0], r0[1], r0[2]);
-  const Vec C = Cast<S>(d.C), D = Cast<S>(d.D), M_W = Cast<S>(d.M_W), n_W = Cast<S>(d.n_W);
-  const S t2 = phi.squaredNorm();
+  const ElementState<S> st(d, r0, q0, r1, q1);
+  const ElementStrains<S>& s = st.s;
+  const Mat &R0 = st.R0, R0T = R0.transpose();
+  const S h = st.h, t2 = st.t2;
+  const Vec &phi = st.phi, &v = st.v, &dr = st.dr, &C = st.C, &D = st.D, &M_W = st.M_W,
+            &n_W = st.n_W;
   const S b = InverseTCoefficient(t2);
   S za, zg, zda, zdg, zdda, zddg;
   ZCoefficients(t2, &za, &zg, &zda, &zdg);
@@ -288,10 +313,7 @@ S HelicoidalHessian(const ElementData& d, const S* r0, const S* q0, const S* r1,
                        {A_d - mu_d, A_0 - mu_0 + HM * rot_0, A_1 - mu_1 + HM * rot_1},
                        {N_d, N_0, N_1},
                        {mu_d, mu_0, mu_1}};
-  if (variation)
-    WriteVariation(G, H);
-  else
-    AssembleHessian(G, g, H);
+  WriteOutput(G, g, H, variation);
   return e;
 }
 

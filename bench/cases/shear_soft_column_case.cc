@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <mutex>
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cases/case_factories.h"
@@ -112,10 +113,13 @@ class ShearSoftColumnCase : public AnalyticCase {
   }
 
   double Error(const Problem& problem, const VecX& x) const override {
-    const double P = factor_ * CriticalLoad();
-    const Vec3 exact = BuckledTip(Column{kEA, GA_, kEI, P, kImperfection * P}, kLength);
-    if (!exact.allFinite()) return std::numeric_limits<double>::infinity();
-    return (TipPosition(problem, x, 0) - exact).norm() / kLength;
+    // The reference depends on the case alone: shot once (about 600 integrations), on first use.
+    std::call_once(exact_once_, [this] {
+      const double P = factor_ * CriticalLoad();
+      exact_ = BuckledTip(Column{kEA, GA_, kEI, P, kImperfection * P}, kLength);
+    });
+    if (!exact_.allFinite()) return std::numeric_limits<double>::infinity();
+    return (TipPosition(problem, x, 0) - exact_).norm() / kLength;
   }
 
  private:
@@ -126,6 +130,8 @@ class ShearSoftColumnCase : public AnalyticCase {
   static constexpr double kLength = 1.0, kEI = 1.0, kEA = 50.0, kImperfection = 1e-3;
   std::string name_;
   double GA_, factor_;
+  mutable std::once_flag exact_once_;
+  mutable Vec3 exact_ = Vec3::Zero();
 };
 
 }  // namespace
