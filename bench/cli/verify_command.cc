@@ -24,7 +24,7 @@ namespace {
 struct VerifyArgs {
   std::string scene_path, json_path, kinematics, write_scene;
   std::vector<int> elements;  // empty: DefaultVerifyMeshes
-  double amplitude = 0.3;
+  double amplitude = 0;       // 0: from the scene's loads
   bool extrapolate = false;
   int extrapolate_levels = 0;  // 0: two when --extrapolate is given
   SolverFlags flags;
@@ -58,10 +58,11 @@ int RunVerify(const VerifyArgs& a) {
     std::printf("orders (last two meshes%s): position %.3f, rotation %.3f",
                 r.order_meshes > 0 ? " above 10 x tolerance" : "", r.order_position,
                 r.order_rotation);
-    if (r.has_joints && r.joints_exact) std::printf(", joints exact (rounding)");
+    if (r.has_joints && r.joints_exact)
+      std::printf(", joints exact (rounding, or never above the floor)");
     if (r.has_joints && !r.joints_exact) std::printf(", joints %.3f", r.order_joints);
-    std::printf(" (expected %g; amplitude %g): %s%s\n", r.expected_order, r.amplitude,
-                r.passed ? "passed" : "FAILED",
+    std::printf(" (expected %g; amplitude %g, %s): %s%s\n", r.expected_order, r.amplitude,
+                r.amplitude_source.c_str(), r.passed ? "passed" : "FAILED",
                 r.message.empty() ? "" : ("; " + r.message).c_str());
     for (size_t k = 0; k < r.joint_wrench_scales.size(); ++k)
       if (r.joint_wrench_scales[k] < 1)
@@ -107,7 +108,8 @@ void RegisterVerifyCommand(CLI::App& app) {
   cmd->add_option("--kinematics", va->kinematics, "override the scene's kinematics")
       ->check(CLI::IsMember({"midpoint", "helicoidal"}));
   cmd->add_option("--amplitude", va->amplitude,
-                  "size of the manufactured bending, rad (strains scale with it; default 0.3)")
+                  "size of the manufactured bending, rad (strains scale with it; default: the "
+                  "bending the scene's own loads induce, clamped to [0.15, 0.3])")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--extrapolate", va->extrapolate,
                 "Richardson-extrapolate N and 2N at every level (expected order 4)");

@@ -18,7 +18,7 @@
 //   solvers(), solver_options(), cases(),
 //   critical(scene, elements=None, solver=None, **options) -> dict (options: also tolerance),
 //   path(scene, to, steps, elements=None, imperfection=0.0, solver=None, **options) -> list,
-//   verify(scene, elements=None, kinematics=None, extrapolate=False, amplitude=0.3,
+//   verify(scene, elements=None, kinematics=None, extrapolate=False, amplitude=0 (from the scene),
 //          solver=None, **options) -> dict (the JSON of `verify --json`; extrapolate as solve's),
 //   run_suite(suite=None, out="results/run", quick=False, jobs=1, resume=False, plugins=[])
 //     -> dict
@@ -318,7 +318,8 @@ py::object Critical(const PyScene& s, const py::object& elements, const py::obje
   return ToPython(j);
 }
 
-// verify(scene, elements=None, kinematics=None, extrapolate=False, amplitude=0.3, solver=None,
+// verify(scene, elements=None, kinematics=None, extrapolate=False, amplitude=0 (from the scene),
+// solver=None,
 // **options): the JSON of `jointbench verify --json`; elements None: DefaultVerifyMeshes.
 py::object VerifyPy(const PyScene& s, const py::object& elements, const py::object& kinematics,
                     const py::object& extrapolate, double amplitude, const py::object& solver,
@@ -524,7 +525,7 @@ PYBIND11_MODULE(jointbench, m) {
         py::arg("solver") = py::none(), "critical load factor (the JSON of `critical --json`)");
   m.def("verify", &VerifyPy, py::arg("scene"), py::arg("elements") = py::none(),
         py::arg("kinematics") = py::none(), py::arg("extrapolate") = false,
-        py::arg("amplitude") = 0.3, py::arg("solver") = py::none(),
+        py::arg("amplitude") = 0.0, py::arg("solver") = py::none(),
         "verify a scene by a manufactured solution (the JSON of `jointbench verify --json`)");
   m.def("path", &Path, py::arg("scene"), py::arg("to"), py::arg("steps"),
         py::arg("elements") = py::none(), py::arg("imperfection") = 0.0,

@@ -538,6 +538,43 @@ constexpr double kExactFloor = 1e-11;
 
 }  // namespace
 
+// The range of the amplitude taken from a scene. Above 0.3 rad the manufactured state of some
+// joints and supports stops being the equilibrium the solvers reach from the reference state
+// (cylindrical.yaml with the helicoidal kinematics at 0.5: joint order 1.0; a free pivot support
+// about a bending director: another equilibrium); below 0.15 the extrapolated errors of the
+// coarse meshes reach the solves' floor (euler_column.yaml, ceres-energy, helicoidal, 0.1:
+// rotation order 3.6; 0.15 and 0.2: 4.00).
+constexpr double kSceneAmplitudeMin = 0.15, kSceneAmplitudeMax = 0.3;
+
+double SceneAmplitude(const Scene& scene, const Solver& solver, const SolverOptions& options,
+                      std::string* source) {
+  constexpr double kDefault = 0.3;
+  if (scene.loads.empty()) {
+    *source = "default (the scene has no loads)";
+    return kDefault;
+  }
+  const Problem p(scene);
+  VecX x = p.x_ref();
+  const Report report = solver.Solve(p, options, &x);
+  if (!report.converged()) {
+    *source = "default (the scene's own solve did not converge)";
+    return kDefault;
+  }
+  const auto frames = NodeFrames(p, x);
+  double largest = 0;
+  for (size_t b = 0; b < frames.size(); ++b) {
+    const BeamSpec& beam = scene.beams[b];
+    const double h = beam.length / (frames[b].size() - 1);
+    for (size_t n = 0; n + 1 < frames[b].size(); ++n) {
+      const Eigen::AngleAxisd rel(frames[b][n].q.conjugate() * frames[b][n + 1].q);
+      const Vec3 K = rel.angle() * rel.axis() / h;
+      largest = std::max(largest, beam.length * (K - beam.section.curvature0).norm());
+    }
+  }
+  *source = "scene";
+  return std::clamp(largest, kSceneAmplitudeMin, kSceneAmplitudeMax);
+}
+
 VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOptions& so,
                     const VerifyOptions& o) {
   for (const BeamSpec& b : scene_in.beams)
@@ -570,6 +607,8 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   // scaling a joint's transmitted wrench (Build) did not make it so.
   Manufactured m;
   double amp = o.amplitude;
+  res.amplitude_source = "option";
+  if (amp <= 0) amp = SceneAmplitude(scene_in, solver, so, &res.amplitude_source);
   for (int attempt = 0;; ++attempt) {
     try {
       m = Build(scene, p0, amp);
@@ -766,8 +805,17 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   if (n >= 2) {
     res.order_position = order(&VerifyLevel::position_error);
     res.order_rotation = order(&VerifyLevel::rotation_error);
-    res.joints_exact = res.has_joints && std::max(res.levels[n - 2].joint_error,
-                                                  res.levels[n - 1].joint_error) <= kExactFloor;
+    // Exact: at rounding on the last two meshes, or never above what the solves resolve and
+    // not falling with refinement (a slide inside a stop at 1e-9 L: its coordinate is below that
+    // floor and its errors, 3e-14 to 1.5e-11, rounding in the solves).
+    double largest_joint_error = 0;
+    for (const VerifyLevel& lv : res.levels)
+      largest_joint_error = std::max(largest_joint_error, lv.joint_error);
+    const bool at_rounding =
+        std::max(res.levels[n - 2].joint_error, res.levels[n - 1].joint_error) <= kExactFloor;
+    const bool below_floor =
+        largest_joint_error <= floor && res.levels[n - 1].joint_error >= res.levels[0].joint_error;
+    res.joints_exact = res.has_joints && (at_rounding || below_floor);
     res.order_joints = res.has_joints && !res.joints_exact ? order(&VerifyLevel::joint_error) : 0;
   }
   const double expected = res.expected_order;
@@ -807,6 +855,7 @@ nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const
       {"orders", orders},
       {"expected_order", r.expected_order},
       {"amplitude", r.amplitude},
+      {"amplitude_source", r.amplitude_source},
       {"joint_wrench_scales", r.joint_wrench_scales},
       {"meshes_left_out", r.order_meshes},
       {"joint_coordinates", r.joint_coordinates},

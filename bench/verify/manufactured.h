@@ -48,9 +48,9 @@ std::vector<int> DefaultVerifyMeshes(int levels);
 
 struct VerifyOptions {
   std::vector<int> elements = DefaultVerifyMeshes(0);  // per beam, increasing
-  // Rotations of the manufactured bending, rad (strains scale with it); reduced until every
-  // joint coordinate is moderate (turns up to 0.5 rad, slides up to half their stop).
-  double amplitude = 0.3;
+  // Rotations of the manufactured bending, rad (strains scale with it); 0: from the scene's own
+  // loads (SceneAmplitude). Reduced where a joint's coordinates cannot otherwise be moderate.
+  double amplitude = 0;
   // Richardson levels (0: none): each mesh N solves N and 2N (2), or N, 2N and 4N (3), and
   // compares the extrapolation of the nodal values at the N + 1 common nodes, x_2N + (x_2N -
   // x_N) / 3 for two (RichardsonWeights; rotations and rotation blocks through rotation vectors
@@ -77,9 +77,14 @@ struct VerifyResult {
   // 10 * tolerance (the orders are then from the last two meshes above it).
   int order_meshes = 0;
   double amplitude = 0;  // the one used (reduced from the option's until the joints are moderate)
+  // Where it came from: "option", "scene" (the scene's own load-induced bending), or
+  // "default (...)" with the reason the scene's could not be used.
+  std::string amplitude_source;
   bool has_joints = false;
   // The joint coordinates are exact at the rounding floor on the last two meshes (a slide is
-  // set by the transmitted force alone, which the discrete chain carries exactly): no order.
+  // set by the transmitted force alone, which the discrete chain carries exactly), or their
+  // errors are never above the floor 10 * tolerance and do not fall with refinement (a slide
+  // inside a stop at 1e-9 L): no order.
   bool joints_exact = false;
   bool passed = false;
   // Per joint, the scale of the wrench (force and bending moment) its child's start transmits:
@@ -103,6 +108,16 @@ struct VerifyResult {
   double density_fit_error = 0;
   Vec3 tip_force_W = Vec3::Zero();
 };
+
+// The bending the scene's own loads induce, as verify's amplitude: the scene solved with its
+// loads on its own mesh (from the reference state, with `solver`), then the largest over its
+// elements of l |log(R_n^T R_n+1) / h - u0| (l the beam's length: the rotation that curvature
+// turns over the beam), clamped to [0.15, 0.3] rad (above, some joints' and supports'
+// manufactured state is not the equilibrium the solvers reach; below, the extrapolated errors
+// reach the solves' floor on the coarse meshes). 0.3 when the scene has no loads or its solve
+// does not converge; *source says which.
+double SceneAmplitude(const Scene& scene, const Solver& solver, const SolverOptions& options,
+                      std::string* source);
 
 // Throws InputError (naming the scene file) for what verify cannot manufacture: a torsion
 // pivot support, a section with GA1 != GA2, a joint whose law has no solution with moderate turns

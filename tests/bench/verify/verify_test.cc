@@ -9,11 +9,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "bench/verify/manufactured.h"
 #include "bench/verify/manufactured_scene.h"
@@ -143,6 +145,43 @@ TEST(Verify, TheWrittenSceneReproducesTheManufacturedProblem) {
 // transmits is scaled down until the coordinate is moderate, and the rest of the state keeps
 // the full amplitude. A turn stays away from 0 (a real test of the joint), the orders are 2,
 // and a pivot's scale is about kappa / (the unscaled moment).
+// The default amplitude is the bending the scene's loads induce: a cantilever under an end
+// moment M about d2 bends uniformly, curvature M / EI (the discrete chain is exact in pure
+// bending), so the amplitude is L M / EI, clamped to [0.15, 0.3]; without loads the default 0.3.
+TEST(Verify, TheDefaultAmplitudeIsTheBendingTheScenesLoadsInduce) {
+  const auto scene = [](double M, double EI, double L) {
+    char text[600];
+    std::snprintf(text, sizeof text,
+                  "name: bending\nbeams:\n  - {id: b, length: %.17g, elements: 16, section: {EA: "
+                  "1e4, GA: 1e4, "
+                  "EI: %.17g, GJ: 1.0}, direction: [1, 0, 0], normal: [0, 1, 0]}\n"
+                  "loads:\n  - {type: tip_moment, beam: b, value: [0, 0, %.17g]}\n",
+                  L, EI, M);
+    return ReadSceneString(text, "bending.yaml");
+  };
+  const auto solver = MakeSolver("newton-rtr");
+  for (const auto& [M, EI, L] :
+       {std::tuple{0.1, 1.0, 2.0}, std::tuple{0.5, 2.0, 1.0}, std::tuple{0.06, 0.25, 1.0},
+        std::tuple{3.0, 1.0, 1.0}, std::tuple{0.01, 1.0, 1.0}}) {
+    SCOPED_TRACE(::testing::Message() << "M " << M << " EI " << EI << " L " << L);
+    std::string source;
+    const double a = SceneAmplitude(scene(M, EI, L), *solver, {}, &source);
+    EXPECT_EQ(source, "scene");
+    EXPECT_NEAR(a, std::clamp(L * M / EI, 0.15, 0.3), 1e-9);
+  }
+  std::string source;
+  Scene unloaded = scene(0.2, 1.0, 1.0);
+  unloaded.loads.clear();
+  EXPECT_EQ(SceneAmplitude(unloaded, *solver, {}, &source), 0.3);
+  EXPECT_NE(source.find("no loads"), std::string::npos) << source;
+  VerifyOptions o;
+  o.elements = {8, 16};
+  const VerifyResult r = Verify(scene(0.2, 1.0, 1.0), *solver, {}, o);
+  EXPECT_NEAR(r.amplitude, 0.2, 1e-9);
+  EXPECT_EQ(r.amplitude_source, "scene");
+  EXPECT_TRUE(r.passed) << r.order_position << " " << r.order_rotation;
+}
+
 TEST(Verify, ASoftJointKeepsTheAmplitudeAndScalesTheWrenchItTransmits) {
   for (const char* name : {"pivot-1e-04-cosine", "pivot-1e-08-cosine", "pivot-1e-08-linear",
                            "pivot-1e-14-linear", "stop-1e-09-pull"}) {
