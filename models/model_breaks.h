@@ -12,6 +12,9 @@ struct ModelBreaks {
   // (PivotPart::SpringDerivative, models/joints/joint_parts.h), its energy Q unchanged: what the
   // gradient-based solvers (newton-rtr, the flows, ceres-equilibrium) solve is then wrong.
   bool pivot_torque_sign = false;
+  // A constant added to that torque (0: none): on a stiff pivot the joint's error is then a
+  // constant below the solves' floor, which verify must not take for the solves' rounding.
+  double pivot_torque_bias = 0;
   // The rigid-turn curvature term of the chord retraction's Hessian (ChordRetraction::
   // AddCurvature, models/chord_retraction.h) left out: it changes the solvers' steps, not the
   // discrete equations, so the solution (and what verify measures) stays the same.

@@ -59,7 +59,10 @@ int RunVerify(const VerifyArgs& a) {
                 r.order_meshes > 0 ? " above 10 x tolerance" : "", r.order_position,
                 r.order_rotation);
     if (r.has_joints && r.joints_exact)
-      std::printf(", joints exact (rounding, or never above the floor)");
+      std::printf(r.joints_resolved_tighter
+                      ? ", joints exact (their errors were the solves': they fell solved 100 "
+                        "times tighter)"
+                      : ", joints exact (rounding)");
     if (r.has_joints && !r.joints_exact) std::printf(", joints %.3f", r.order_joints);
     std::printf(" (expected %g; amplitude %g, %s): %s%s\n", r.expected_order, r.amplitude,
                 r.amplitude_source.c_str(), r.passed ? "passed" : "FAILED",

@@ -119,13 +119,14 @@ def path(scene: Scene, to: float, steps: int, elements: Optional[int] = None,
 
 
 def verify(scene: Scene, elements: Optional[List[int]] = None, kinematics: Optional[str] = None,
-           extrapolate: Union[bool, int] = False, amplitude: float = 0.3,
+           extrapolate: Union[bool, int] = False, amplitude: float = 0.0,
            solver: Optional[str] = None, **options: Any) -> Dict[str, Any]:
     """Verify the scene by a manufactured solution on the meshes `elements` (per beam; default
     8, 16, 32, 64, and 2, 4, 8, 16 with `extrapolate=3`): errors of the nodal positions (/ L),
     rotations (rad) and joint coordinates, their orders, and `passed` (every order within 10 %
     of 2, 4 with `extrapolate=True`, 6 with `extrapolate=3`); the JSON of `jointbench verify
-    --json`. `amplitude`: the manufactured bending, rad."""
+    --json`. `amplitude`: the manufactured bending, rad; 0 or less: the bending the scene's own
+    loads induce, clamped to [0.15, 0.3] (`amplitude_source` in the result says which)."""
 
 
 def run_suite(suite: Optional[str] = None, out: str = "results/run", quick: bool = False,

@@ -538,27 +538,27 @@ constexpr double kExactFloor = 1e-11;
 
 }  // namespace
 
-// The range of the amplitude taken from a scene. Above 0.3 rad the manufactured state of some
-// joints and supports stops being the equilibrium the solvers reach from the reference state
-// (cylindrical.yaml with the helicoidal kinematics at 0.5: joint order 1.0; a free pivot support
-// about a bending director: another equilibrium); below 0.15 the extrapolated errors of the
-// coarse meshes reach the solves' floor (euler_column.yaml, ceres-energy, helicoidal, 0.1:
-// rotation order 3.6; 0.15 and 0.2: 4.00).
+// The range of the amplitude taken from a scene: above 0.3 rad a free pivot support about a
+// bending director has other equilibria that the solvers find, and the observed orders of some
+// joints swing where the leading error terms nearly cancel; below 0.15 the extrapolated errors
+// of the coarse meshes reach the solves' floor (docs/cli.md#verify).
 constexpr double kSceneAmplitudeMin = 0.15, kSceneAmplitudeMax = 0.3;
 
-double SceneAmplitude(const Scene& scene, const Solver& solver, const SolverOptions& options,
-                      std::string* source) {
-  constexpr double kDefault = 0.3;
+double SceneAmplitude(const Scene& scene, std::string* source) {
   if (scene.loads.empty()) {
     *source = "default (the scene has no loads)";
-    return kDefault;
+    return kSceneAmplitudeMax;
   }
-  const Problem p(scene);
+  AssemblyOptions ao;
+  ao.elements_override = kSceneAmplitudeElements;
+  const Problem p(scene, ao);
   VecX x = p.x_ref();
-  const Report report = solver.Solve(p, options, &x);
+  SolverOptions options;  // the default solver's defaults, bounded in time
+  options.max_seconds = kSceneAmplitudeSeconds;
+  const Report report = MakeSolver("newton-rtr")->Solve(p, options, &x);
   if (!report.converged()) {
-    *source = "default (the scene's own solve did not converge)";
-    return kDefault;
+    *source = "default (the scene's own solve did not converge: " + ToString(report.status) + ")";
+    return kSceneAmplitudeMax;
   }
   const auto frames = NodeFrames(p, x);
   double largest = 0;
@@ -608,7 +608,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   Manufactured m;
   double amp = o.amplitude;
   res.amplitude_source = "option";
-  if (amp <= 0) amp = SceneAmplitude(scene_in, solver, so, &res.amplitude_source);
+  if (amp <= 0) amp = SceneAmplitude(scene_in, &res.amplitude_source);
   for (int attempt = 0;; ++attempt) {
     try {
       m = Build(scene, p0, amp);
@@ -661,7 +661,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   };
   // The density's consistent lumping (as models/load_lumping.h), 4 Gauss points per element.
   const QuadratureRule gauss = GaussLegendre01(4);
-  auto solve_on = [&](int N) {
+  auto solve_on = [&](int N, const SolverOptions& opt) {
     Solved out;
     AssemblyOptions ao;
     ao.elements_override = N;
@@ -692,7 +692,7 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
     }
     const Problem p(scene, ao);
     VecX x = p.x_ref();
-    out.report = solver.Solve(p, so, &x);
+    out.report = solver.Solve(p, opt, &x);
     out.frames = NodeFrames(p, x);
     if (pivot) out.pivot_angle = x[p.blocks()[p.support().block].offset];
     for (int k = 0; k < nm; ++k) {
@@ -757,9 +757,10 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   const int levels = o.extrapolate_levels;
   if (levels) RichardsonWeights(levels);  // throws on a level count it has no weights for
   res.expected_order = levels ? 2 * levels : 2;
-  for (int N : o.elements) {
+  // One level: the solves at N (, 2N, 4N), their extrapolation, its errors.
+  auto level_at = [&](int N, const SolverOptions& opt, std::vector<std::vector<NodeFrame>>* exact) {
     std::vector<Solved> solves;
-    for (int i = 0; i < std::max(levels, 1); ++i) solves.push_back(solve_on(N << i));
+    for (int i = 0; i < std::max(levels, 1); ++i) solves.push_back(solve_on(N << i, opt));
     const Solved sv = levels ? extrapolated(solves) : solves[0];
     VerifyLevel lv;
     lv.elements = N;
@@ -785,9 +786,10 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
         lv.joint_error = std::max(lv.joint_error, d);
       }
     }
-    res.levels.push_back(lv);
-    res.exact_nodes = sv.exact;
-  }
+    if (exact) *exact = sv.exact;
+    return lv;
+  };
+  for (int N : o.elements) res.levels.push_back(level_at(N, so, &res.exact_nodes));
   const size_t n = res.levels.size();
   bool converged = true;
   for (const VerifyLevel& lv : res.levels) converged = converged && lv.report.converged();
@@ -805,21 +807,29 @@ VerifyResult Verify(const Scene& scene_in, const Solver& solver, const SolverOpt
   if (n >= 2) {
     res.order_position = order(&VerifyLevel::position_error);
     res.order_rotation = order(&VerifyLevel::rotation_error);
-    // Exact: at rounding on the last two meshes, or never above what the solves resolve and
-    // not falling with refinement (a slide inside a stop at 1e-9 L: its coordinate is below that
-    // floor and its errors, 3e-14 to 1.5e-11, rounding in the solves).
-    double largest_joint_error = 0;
-    for (const VerifyLevel& lv : res.levels)
-      largest_joint_error = std::max(largest_joint_error, lv.joint_error);
-    const bool at_rounding =
-        std::max(res.levels[n - 2].joint_error, res.levels[n - 1].joint_error) <= kExactFloor;
-    const bool below_floor =
-        largest_joint_error <= floor && res.levels[n - 1].joint_error >= res.levels[0].joint_error;
-    res.joints_exact = res.has_joints && (at_rounding || below_floor);
+    res.joints_exact = res.has_joints && std::max(res.levels[n - 2].joint_error,
+                                                  res.levels[n - 1].joint_error) <= kExactFloor;
     res.order_joints = res.has_joints && !res.joints_exact ? order(&VerifyLevel::joint_error) : 0;
   }
   const double expected = res.expected_order;
   auto near = [expected](double order) { return std::abs(order - expected) <= 0.1 * expected; };
+  // Joint errors that never rise above the solves' floor and show no order may be the solves'
+  // own (a slide inside a stop at 1e-9 L is itself below that floor; the discrete chain carries
+  // its force exactly): the finest mesh is solved again 100 times tighter, and the joints are
+  // exact if their error falls 10 times. An error of the model (a wrong law) stays.
+  if (n >= 2 && res.has_joints && !res.joints_exact && !near(res.order_joints)) {
+    double largest = 0;
+    for (const VerifyLevel& lv : res.levels) largest = std::max(largest, lv.joint_error);
+    if (largest <= floor && converged) {
+      SolverOptions tight = so;
+      tight.tolerance = so.tolerance / 100;
+      const VerifyLevel finer = level_at(res.levels.back().elements, tight, nullptr);
+      if (finer.report.converged() && finer.joint_error <= res.levels.back().joint_error / 10) {
+        res.joints_exact = true;
+        res.joints_resolved_tighter = true;
+      }
+    }
+  }
   res.passed = converged && n >= 2 && near(res.order_position) && near(res.order_rotation) &&
                (!res.has_joints || res.joints_exact || near(res.order_joints));
   if (!converged) res.message = "a solve did not converge";
@@ -859,6 +869,7 @@ nlohmann::json VerifyToJson(const Scene& scene, const std::string& solver, const
       {"joint_wrench_scales", r.joint_wrench_scales},
       {"meshes_left_out", r.order_meshes},
       {"joint_coordinates", r.joint_coordinates},
+      {"joints_resolved_tighter", r.joints_resolved_tighter},
       {"passed", r.passed},
       {"message", r.message},
       {"provenance", Provenance()}};

@@ -83,9 +83,10 @@ struct VerifyResult {
   bool has_joints = false;
   // The joint coordinates are exact at the rounding floor on the last two meshes (a slide is
   // set by the transmitted force alone, which the discrete chain carries exactly), or their
-  // errors are never above the floor 10 * tolerance and do not fall with refinement (a slide
-  // inside a stop at 1e-9 L): no order.
+  // errors never rose above the floor 10 * tolerance, showed no order, and fell 10 times when
+  // the finest mesh was solved 100 times tighter (joints_resolved_tighter): no order.
   bool joints_exact = false;
+  bool joints_resolved_tighter = false;
   bool passed = false;
   // Per joint, the scale of the wrench (force and bending moment) its child's start transmits:
   // 1, or less for a soft joint (DesignBeam in manufactured.cc), for reports.
@@ -110,14 +111,15 @@ struct VerifyResult {
 };
 
 // The bending the scene's own loads induce, as verify's amplitude: the scene solved with its
-// loads on its own mesh (from the reference state, with `solver`), then the largest over its
-// elements of l |log(R_n^T R_n+1) / h - u0| (l the beam's length: the rotation that curvature
-// turns over the beam), clamped to [0.15, 0.3] rad (above, some joints' and supports'
-// manufactured state is not the equilibrium the solvers reach; below, the extrapolated errors
-// reach the solves' floor on the coarse meshes). 0.3 when the scene has no loads or its solve
-// does not converge; *source says which.
-double SceneAmplitude(const Scene& scene, const Solver& solver, const SolverOptions& options,
-                      std::string* source);
+// loads from the reference state on kSceneAmplitudeElements elements per beam by the default
+// solver (newton-rtr, default options, at most kSceneAmplitudeSeconds), so that the amplitude
+// depends on the scene alone; then the largest over its elements of l |log(R_n^T R_n+1) / h -
+// u0| (l the beam's length: the rotation that curvature turns over the beam), clamped to
+// [0.15, 0.3] rad. 0.3 when the scene has no loads or that solve does not converge; *source
+// says which ("scene" or "default (why)").
+inline constexpr int kSceneAmplitudeElements = 16;
+inline constexpr double kSceneAmplitudeSeconds = 10;
+double SceneAmplitude(const Scene& scene, std::string* source);
 
 // Throws InputError (naming the scene file) for what verify cannot manufacture: a torsion
 // pivot support, a section with GA1 != GA2, a joint whose law has no solution with moderate turns

@@ -38,7 +38,8 @@ struct PivotPart {
   T SpringDerivative(const T& phi) const {
     using std::sin;
     const T d = law == PivotLaw::kCosine ? T(kappa) * sin(phi) : T(kappa) * phi;
-    return g_model_breaks.pivot_torque_sign ? -d : d;  // a test's break (model_breaks.h)
+    // Tests' breaks (model_breaks.h).
+    return (g_model_breaks.pivot_torque_sign ? -d : d) + T(g_model_breaks.pivot_torque_bias);
   }
   // Spatial direction of the shared director, R_P e_axis.
   template <typename T>

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -72,6 +73,33 @@ TEST(ModelBreaks, APivotTorqueOfTheWrongSignIsReportedAsAWrongOrder) {
     for (double order : {broken.order_position, broken.order_rotation, broken.order_joints})
       EXPECT_GT(std::abs(order - 2), 0.5);
     EXPECT_GT(broken.levels.back().joint_error, 1e3 * sound.levels.back().joint_error);
+  }
+}
+
+// A small constant torque bias on a stiff pivot (kappa 1e4, bias 5e-6: the joint angle off by
+// 5e-10, below the solves' floor 10 x tolerance, at every N): the joint error does not fall,
+// and solving 100 times tighter does not move it, so it is not the solves' rounding: not
+// passed, plain and extrapolated. Sound, the same scene passes.
+TEST(ModelBreaks, ASmallConstantErrorOfAJointLawBelowTheFloorIsReported) {
+  const Scene scene = ReadSceneFile(JB_SOURCE_DIR "/data/extremes/pivot-1e04-linear.yaml");
+  for (int levels : {0, 2}) {
+    SCOPED_TRACE(levels);
+    VerifyOptions o;
+    o.extrapolate_levels = levels;
+    const auto solver = MakeSolver("newton-rtr");
+    const VerifyResult sound = Verify(scene, *solver, {}, o);
+    EXPECT_TRUE(sound.passed) << sound.order_joints;
+    g_model_breaks.pivot_torque_bias = 5e-6;
+    const VerifyResult broken = Verify(scene, *solver, {}, o);
+    g_model_breaks.pivot_torque_bias = 0;
+    double largest = 0;
+    for (const VerifyLevel& l : broken.levels) largest = std::max(largest, l.joint_error);
+    std::printf("pivot torque bias 5e-6, %d levels: joint errors up to %.3e, order %.3f, %s\n",
+                levels, largest, broken.order_joints, broken.passed ? "passed" : "not passed");
+    // bias / kappa, plus the discretisation error where not extrapolated
+    EXPECT_NEAR(broken.levels.back().joint_error, 5e-6 / 1e4, levels ? 1e-12 : 2e-10);
+    EXPECT_FALSE(broken.joints_exact);
+    EXPECT_FALSE(broken.passed);
   }
 }
 

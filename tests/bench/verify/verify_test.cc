@@ -140,11 +140,6 @@ TEST(Verify, TheWrittenSceneReproducesTheManufacturedProblem) {
   EXPECT_EQ(bad_status, 2) << bad;
 }
 
-// A soft pivot (kappa = 1e-4 and 1e-8 EI/L, the extremes suite's) turns by M / kappa, and a
-// slide against a stop at 1e-9 L moves by the force it transmits: the wrench the joint's child
-// transmits is scaled down until the coordinate is moderate, and the rest of the state keeps
-// the full amplitude. A turn stays away from 0 (a real test of the joint), the orders are 2,
-// and a pivot's scale is about kappa / (the unscaled moment).
 // The default amplitude is the bending the scene's loads induce: a cantilever under an end
 // moment M about d2 bends uniformly, curvature M / EI (the discrete chain is exact in pure
 // bending), so the amplitude is L M / EI, clamped to [0.15, 0.3]; without loads the default 0.3.
@@ -165,14 +160,14 @@ TEST(Verify, TheDefaultAmplitudeIsTheBendingTheScenesLoadsInduce) {
         std::tuple{3.0, 1.0, 1.0}, std::tuple{0.01, 1.0, 1.0}}) {
     SCOPED_TRACE(::testing::Message() << "M " << M << " EI " << EI << " L " << L);
     std::string source;
-    const double a = SceneAmplitude(scene(M, EI, L), *solver, {}, &source);
+    const double a = SceneAmplitude(scene(M, EI, L), &source);
     EXPECT_EQ(source, "scene");
     EXPECT_NEAR(a, std::clamp(L * M / EI, 0.15, 0.3), 1e-9);
   }
   std::string source;
   Scene unloaded = scene(0.2, 1.0, 1.0);
   unloaded.loads.clear();
-  EXPECT_EQ(SceneAmplitude(unloaded, *solver, {}, &source), 0.3);
+  EXPECT_EQ(SceneAmplitude(unloaded, &source), 0.3);
   EXPECT_NE(source.find("no loads"), std::string::npos) << source;
   VerifyOptions o;
   o.elements = {8, 16};
@@ -182,6 +177,11 @@ TEST(Verify, TheDefaultAmplitudeIsTheBendingTheScenesLoadsInduce) {
   EXPECT_TRUE(r.passed) << r.order_position << " " << r.order_rotation;
 }
 
+// A soft pivot (kappa = 1e-4 and 1e-8 EI/L, the extremes suite's) turns by M / kappa, and a
+// slide against a stop at 1e-9 L moves by the force it transmits: the wrench the joint's child
+// transmits is scaled down until the coordinate is moderate, and the rest of the state keeps
+// the full amplitude. A turn stays away from 0 (a real test of the joint), the orders are 2,
+// and a pivot's scale is about kappa / (the unscaled moment).
 TEST(Verify, ASoftJointKeepsTheAmplitudeAndScalesTheWrenchItTransmits) {
   for (const char* name : {"pivot-1e-04-cosine", "pivot-1e-08-cosine", "pivot-1e-08-linear",
                            "pivot-1e-14-linear", "stop-1e-09-pull"}) {
@@ -219,6 +219,23 @@ TEST(Verify, ASoftJointKeepsTheAmplitudeAndScalesTheWrenchItTransmits) {
     EXPECT_NEAR(r.order_rotation, 2, 0.2);
     EXPECT_NEAR(r.order_joints, 2, 0.2);
   }
+}
+
+// A slide inside a stop at 1e-9 L (3.5e-10 L manufactured) is below the solves' floor
+// 10 x tolerance, and ceres-energy's extrapolated errors of it, 1e-14 to 1.5e-11, show no
+// order: solved 100 times tighter they fall, so they were the solves' (the discrete chain
+// carries the slide's force exactly), and the joints are reported exact.
+TEST(Verify, AJointErrorThatIsTheSolvesOwnFallsWhenSolvedTighter) {
+  const Scene scene = ReadSceneFile(JB_SOURCE_DIR "/data/extremes/stop-1e-09-pull.yaml");
+  VerifyOptions o;
+  o.extrapolate_levels = 2;
+  const VerifyResult r = Verify(scene, *MakeSolver("ceres-energy"), {}, o);
+  double largest = 0;
+  for (const VerifyLevel& l : r.levels) largest = std::max(largest, l.joint_error);
+  EXPECT_LE(largest, 1e-9);
+  EXPECT_TRUE(r.joints_exact);
+  EXPECT_TRUE(r.joints_resolved_tighter);
+  EXPECT_TRUE(r.passed) << r.order_position << " " << r.order_rotation;
 }
 
 // A joint support is manufactured like a joint whose parent is the fixed frame: a ball
