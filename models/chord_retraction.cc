@@ -10,19 +10,19 @@
 namespace jb {
 namespace {
 
-int Slot(const SparseMatrix& pattern, int row, int col) {
-  const int* begin = pattern.innerIndexPtr() + pattern.outerIndexPtr()[col];
-  const int* end = pattern.innerIndexPtr() + pattern.outerIndexPtr()[col + 1];
-  const int* it = std::lower_bound(begin, end, row);
-  if (it == end || *it != row) throw std::logic_error("ChordRetraction: pair outside the pattern");
-  return static_cast<int>(it - pattern.innerIndexPtr());
+void CheckOnPattern(PatternView pattern, int row, int col) {
+  const int k = SlotOf(pattern, row, col);
+  if (k >= pattern.outer[col + 1] || pattern.inner[k] != row)
+    throw std::logic_error("ChordRetraction: pair outside the pattern");
 }
 
 }  // namespace
 
-ChordRetraction::ChordRetraction(const Problem& problem, const SparseMatrix& pattern)
-    : problem_(problem) {
+ChordRetraction::ChordRetraction(const Problem& problem, PatternView pattern) : problem_(problem) {
   const auto& blocks = problem.blocks();
+  size_t num_chords = 0;
+  for (const BeamLayout& bl : problem.beams()) num_chords += bl.elements;
+  chords_.reserve(num_chords);
   for (size_t b = 0; b < problem.beams().size(); ++b) {
     const BeamLayout& bl = problem.beams()[b];
     for (int n = 1; n <= bl.elements; ++n) {
@@ -37,11 +37,10 @@ ChordRetraction::ChordRetraction(const Problem& problem, const SparseMatrix& pat
         index[i] = c.omega_prev >= 0 ? c.omega_prev + i : -1;
         index[3 + i] = c.omega + i;
       }
-      for (int a = 0; a < 6; ++a)
+      for (int a = 0; a < 6; ++a)  // every pair AddCurvature writes is on the pattern
         for (int e = 0; e < 6; ++e)
-          c.slots[a][e] = index[a] >= 0 && index[e] >= 0 && index[a] >= index[e]
-                              ? Slot(pattern, index[a], index[e])
-                              : -1;
+          if (index[a] >= 0 && index[e] >= 0 && index[a] >= index[e])
+            CheckOnPattern(pattern, index[a], index[e]);
       chords_.push_back(c);
     }
   }
@@ -227,6 +226,7 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
   NodeFrames(problem_, x, &frames_);
   const std::vector<std::vector<NodeFrame>>& frames = frames_;
   double* values = H->valuePtr();
+  const PatternView pattern(*H);
   // G_k: the position gradient carried by chord k, a suffix sum over the chain.
   Vec3 G = Vec3::Zero();
   for (size_t k = chords_.size(); k-- > 0;) {
@@ -238,9 +238,15 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     M *= factor;
     // w = A (omega_prev, omega): A = [I/2 I/2], or [0 I] for the first chord of a beam.
     const double f[2] = {c.omega_prev >= 0 ? 0.5 : 0.0, c.omega_prev >= 0 ? 0.5 : 1.0};
+    int index[6];
+    for (int i = 0; i < 3; ++i) {
+      index[i] = c.omega_prev >= 0 ? c.omega_prev + i : -1;
+      index[3 + i] = c.omega + i;
+    }
     for (int a = 0; a < 6; ++a)
       for (int e = 0; e < 6; ++e)
-        if (c.slots[a][e] >= 0) values[c.slots[a][e]] += f[a / 3] * f[e / 3] * M(a % 3, e % 3);
+        if (index[a] >= 0 && index[e] >= 0 && index[a] >= index[e])
+          values[SlotOf(pattern, index[a], index[e])] += f[a / 3] * f[e / 3] * M(a % 3, e % 3);
   }
 }
 

@@ -51,7 +51,7 @@ namespace jb {
 class ChordRetraction {
  public:
   // `pattern`: the lower-triangular pattern of TangentModel::pattern().
-  ChordRetraction(const Problem& problem, const SparseMatrix& pattern);
+  ChordRetraction(const Problem& problem, PatternView pattern);
 
   // x_out = R(x, xi). x_out must not alias x.
   void Retract(const VecX& x, const VecX& xi, VecX* x_out) const;
@@ -65,9 +65,6 @@ class ChordRetraction {
     int omega_prev = -1;     // tangent offset of omega_{node-1} (-1: node 0, not an unknown)
     int omega = 0;           // tangent offset of omega_node
     int position = 0;        // tangent offset of r_node
-    // Value slot of H(index[a], index[b]) for the local coordinates (omega_{node-1}, omega_node),
-    // -1 where index[a] < index[b] (the upper triangle) or the coordinate does not exist.
-    int slots[6][6];
   };
   const Problem& problem_;
   std::vector<Chord> chords_;

@@ -136,6 +136,11 @@ void Problem::BuildReference() {
 // (as its model declares them: kinds and bounds) and its nodes 1..N, at the reference state.
 void Problem::AddBlocks() {
   int offset = 0, tangent = 0;
+  // Sized once (capacity doubling would hold up to twice the blocks at 1e5 elements): two per
+  // node, at most kMaxJointTangent per joint and per support, and the pivot support's angle.
+  size_t num_blocks = 1 + kMaxJointTangent * scene_.beams.size();
+  for (const BeamSpec& b : scene_.beams) num_blocks += 2 * (b.elements + 1);
+  blocks_.reserve(num_blocks);
   const SupportSpec& sup = scene_.support;
   support_.type = sup.type;
   const Mat3 R0 = scene_.beams[0].rotation;
@@ -246,6 +251,9 @@ void Problem::CollectLoads() {
 
 void Problem::AddTerms() {
   const int nb = static_cast<int>(beams_.size());
+  size_t num_terms = 1 + nb;  // the support's, one per joint, one per element
+  for (const BeamLayout& bl : beams_) num_terms += bl.elements;
+  terms_.reserve(num_terms);
   // Forces at each node and suffix sums downstream (static determinacy, docs/design.md).
   std::vector<std::vector<Vec3>> F(nb);
   for (int b = 0; b < nb; ++b) F[b].assign(beams_[b].elements + 1, Vec3::Zero());
@@ -351,6 +359,7 @@ void NodeFrames(const Problem& problem, const VecX& x,
   const auto& blocks = problem.blocks();
   for (size_t b = 0; b < frames.size(); ++b) {
     const BeamLayout& bl = problem.beams()[b];
+    frames[b].reserve(bl.elements + 1);
     NodeFrame f0;
     double r[3], q[4];
     if (b == 0) {

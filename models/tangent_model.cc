@@ -9,6 +9,7 @@
 
 #include "models/element_gradient.h"
 #include "models/element_hessian.h"
+#include "models/terms.h"
 
 namespace jb {
 namespace {
@@ -269,7 +270,6 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   const int n = problem.tangent_size();
   const auto& terms = problem.terms();
   index_begin_.reserve(terms.size() + 1);
-  slot_begin_.reserve(terms.size() + 1);
   index_begin_.push_back(0);
   size_t local_size = 0;
   for (const Term& t : terms)
@@ -289,43 +289,20 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
     for (int a = index_begin_[t]; a < index_begin_[t + 1]; ++a)
       for (int c = index_begin_[t]; c < index_begin_[t + 1]; ++c)
         if (index_[a] > index_[c]) rows[index_[c]].push_back(index_[a]);
-  pattern_.resize(n, n);
   std::vector<int> outer(n + 1, 0);
   for (int j = 0; j < n; ++j) {
     std::sort(rows[j].begin(), rows[j].end());
     rows[j].erase(std::unique(rows[j].begin(), rows[j].end()), rows[j].end());
     outer[j + 1] = outer[j] + static_cast<int>(rows[j].size());
   }
-  pattern_.reserve(outer[n]);
-  pattern_.resizeNonZeros(outer[n]);
-  std::copy(outer.begin(), outer.end(), pattern_.outerIndexPtr());
-  for (int j = 0; j < n; ++j)
-    std::copy(rows[j].begin(), rows[j].end(), pattern_.innerIndexPtr() + outer[j]);
-  std::fill(pattern_.valuePtr(), pattern_.valuePtr() + outer[n], 0.0);
-  // Slots only for the lower pairs (i >= j), in row-major order of (a, b): RawGradient walks
-  // the pairs in the same order. Counted first, so the array is allocated once and exactly.
-  size_t lower_pairs = 0;
-  for (size_t t = 0; t < terms.size(); ++t)
-    for (int a = index_begin_[t]; a < index_begin_[t + 1]; ++a)
-      for (int c = index_begin_[t]; c < index_begin_[t + 1]; ++c)
-        lower_pairs += index_[a] >= index_[c];
-  slot_.reserve(lower_pairs);
-  slot_begin_.push_back(0);
-  for (size_t t = 0; t < terms.size(); ++t) {
-    const int* index = index_.data() + index_begin_[t];
-    const int K = index_begin_[t + 1] - index_begin_[t];
-    for (int a = 0; a < K; ++a)
-      for (int b = 0; b < K; ++b) {
-        const int i = index[a], j = index[b];
-        if (i < j) continue;
-        const int* begin = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j];
-        const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j + 1];
-        slot_.push_back(
-            static_cast<int>(std::lower_bound(begin, end, i) - pattern_.innerIndexPtr()));
-      }
-    slot_begin_.push_back(static_cast<int>(slot_.size()));
+  std::vector<int> inner(outer[n]);
+  for (int j = 0; j < n; ++j) {
+    std::copy(rows[j].begin(), rows[j].end(), inner.begin() + outer[j]);
+    std::vector<int>().swap(rows[j]);
   }
+  pattern_ = SparsityPattern(std::move(outer), std::move(inner));
   offset_ = RawGradient(problem.x_ref(), nullptr, nullptr);
+  for (const Term& t : terms) potential_offset_ += TermPotential(problem, t, problem.x_ref());
   num_gradient_evaluations = 0;
 }
 
@@ -333,7 +310,8 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
   const auto& terms = problem_.terms();
   if (g) g->setZero(problem_.tangent_size());
   if (H) {
-    if (H->nonZeros() != pattern_.nonZeros() || H->rows() != pattern_.rows()) *H = pattern_;
+    if (H->nonZeros() != pattern_.nonZeros() || H->rows() != pattern_.rows())
+      SetZeroMatrixOn(pattern_, H);
     std::fill(H->valuePtr(), H->valuePtr() + H->nonZeros(), 0.0);
   }
   double e = 0, gt[kMaxTermTangent], Ht[kMaxTermTangent * kMaxTermTangent];
@@ -345,12 +323,18 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
     for (int a = 0; a < K; ++a) (*g)[index[a]] += gt[a];
     if (!H) continue;
     double* values = H->valuePtr();
-    const int* slot = slot_.data() + slot_begin_[t];
     for (int a = 0; a < K; ++a)
       for (int b = 0; b < K; ++b)
-        if (index[a] >= index[b]) values[*slot++] += Ht[a * K + b];
+        if (index[a] >= index[b]) values[SlotOf(pattern_, index[a], index[b])] += Ht[a * K + b];
   }
   return e;
+}
+
+double TangentModel::Energy(const VecX& x) const {
+  ++num_energy_evaluations;
+  double e = 0;
+  for (const Term& t : problem_.terms()) e += TermPotential(problem_, t, x);
+  return e - potential_offset_;
 }
 
 double TangentModel::Gradient(const VecX& x, VecX* g) const {

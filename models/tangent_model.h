@@ -30,24 +30,27 @@
 #include <vector>
 
 #include "models/problem.h"
+#include "models/sparsity_pattern.h"
 
 namespace jb {
-
-using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 class TangentModel {
  public:
   explicit TangentModel(const Problem& problem);
 
   const Problem& problem() const { return problem_; }
+  // J_0(x) alone, the sum of the terms' potentials (TermPotential, models/terms.h): the same
+  // numbers as EnergyModel::Energy, with no per-term object (a trust region's trial points).
+  double Energy(const VecX& x) const;
   // J_0(x) (from the reference configuration, as EnergyModel) and its tangent gradient.
   double Gradient(const VecX& x, VecX* gradient) const;
   // J_0(x), the gradient and the lower triangle of the Hessian, in place of *H's values (*H
   // takes the pattern on first use).
   double Assemble(const VecX& x, VecX* gradient, SparseMatrix* H) const;
-  // The fixed pattern (lower triangle, zero values).
-  const SparseMatrix& pattern() const { return pattern_; }
+  // The fixed pattern (lower triangle, no values).
+  const SparsityPattern& pattern() const { return pattern_; }
 
+  mutable long num_energy_evaluations = 0;
   mutable long num_gradient_evaluations = 0;
   mutable long num_hessian_evaluations = 0;
 
@@ -55,15 +58,12 @@ class TangentModel {
   double RawGradient(const VecX& x, VecX* gradient, SparseMatrix* H) const;
 
   const Problem& problem_;
-  SparseMatrix pattern_;
-  // Per term: the global tangent index of each local tangent coordinate, and for each local
-  // pair (i, j) with global(i) >= global(j) the index of H(global i, global j) in the values
-  // (the upper pairs have no slot).
-  // Flat, term by term: term t's indices are index_[index_begin_[t] .. index_begin_[t + 1]),
-  // the slots of its lower pairs, in row-major order, slot_[slot_begin_[t] ..) (two arrays
-  // for all terms, allocated once: 312 bytes per 12-coordinate element).
-  std::vector<int> index_, index_begin_, slot_, slot_begin_;
-  double offset_ = 0;
+  SparsityPattern pattern_;
+  // Per term, the global tangent index of each local tangent coordinate; flat, term by term:
+  // term t's are index_[index_begin_[t] .. index_begin_[t + 1]) (allocated once).
+  std::vector<int> index_, index_begin_;
+  double offset_ = 0;            // RawGradient's J at the reference state
+  double potential_offset_ = 0;  // the sum of TermPotential there
 };
 
 // The largest term's tangent size: r_N, q_N, a joint's coordinates, r_1, q_1.

@@ -128,6 +128,22 @@ std::string TermName(const Problem& problem, const Term& t) {
 
 }  // namespace
 
+// The most blocks of a term: r_N, q_N, a joint's coordinate blocks, r_1, q_1.
+constexpr size_t kMaxTermBlocks = 8;
+
+double TermPotential(const Problem& problem, const Term& t, const VecX& x) {
+  const double* p[kMaxTermBlocks];
+  if (t.blocks.size() > kMaxTermBlocks) throw std::logic_error("TermPotential: too many blocks");
+  for (size_t i = 0; i < t.blocks.size(); ++i)
+    p[i] = x.data() + problem.blocks()[t.blocks[i]].offset;
+  double out = 0;
+  if (IsInterior(t))
+    out = ElementPotential(t.data, p[0], p[1], p[2], p[3]);
+  else
+    BoundaryTerm{&problem, &t, Form::kPotential}(p, &out);
+  return out;
+}
+
 std::unique_ptr<ceres::CostFunction> MakePotentialCost(const Problem& problem, const Term& t) {
   if (IsInterior(t)) return Interior<1>(t.data, Form::kPotential);
   return Boundary(problem, t, Form::kPotential);

@@ -20,6 +20,10 @@ namespace jb {
 
 std::unique_ptr<ceres::CostFunction> MakePotentialCost(const Problem& problem, const Term& term);
 
+// The term's potential at x, the same numbers as MakePotentialCost's residual (the same functor
+// on doubles), without building a cost function: an energy-only pass needs no per-term object.
+double TermPotential(const Problem& problem, const Term& term, const VecX& x);
+
 // nullptr when the term has no squares (a support that transmits no moment about its axis);
 // throws std::invalid_argument with the reason when the term is not a sum of squares.
 std::unique_ptr<ceres::CostFunction> MakeSquaresCost(const Problem& problem, const Term& term);

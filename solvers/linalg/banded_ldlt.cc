@@ -6,16 +6,15 @@
 
 namespace jb {
 
-int BandedLdlt::HalfBandwidth(const SparseMatrix& lower) {
+int BandedLdlt::HalfBandwidth(PatternView lower) {
   int b = 0;
-  for (int j = 0; j < lower.outerSize(); ++j)
-    for (int k = lower.outerIndexPtr()[j]; k < lower.outerIndexPtr()[j + 1]; ++k)
-      b = std::max(b, lower.innerIndexPtr()[k] - j);
+  for (int j = 0; j < lower.n; ++j)
+    for (int k = lower.outer[j]; k < lower.outer[j + 1]; ++k) b = std::max(b, lower.inner[k] - j);
   return b;
 }
 
-void BandedLdlt::Analyze(const SparseMatrix& lower) {
-  n_ = static_cast<int>(lower.rows());
+void BandedLdlt::Analyze(PatternView lower) {
+  n_ = lower.n;
   b_ = std::max(1, HalfBandwidth(lower));
   band_.assign(static_cast<size_t>(n_) * b_, 0.0);
   d_.assign(n_, 0.0);

@@ -16,8 +16,8 @@ namespace jb {
 class BandedLdlt {
  public:
   // The half bandwidth b = max(i - j) over the pattern (lower triangle, compressed columns).
-  static int HalfBandwidth(const SparseMatrix& lower);
-  void Analyze(const SparseMatrix& lower);
+  static int HalfBandwidth(PatternView lower);
+  void Analyze(PatternView lower);
   // Factors the matrix with the pattern of Analyze and these values. False at a zero or
   // non-finite pivot.
   bool Factorize(const SparseMatrix& lower);

@@ -12,22 +12,22 @@ namespace jb {
 namespace {
 // FNV-1a over the row indices: the band factor keeps the pattern's column pointers and this,
 // not a copy of its rows, to check that a metric lies on the same pattern.
-uint64_t RowHash(const SparseMatrix& m) {
+uint64_t RowHash(PatternView m) {
   uint64_t h = 1469598103934665603ull;
   for (int k = 0; k < m.nonZeros(); ++k) {
-    h ^= static_cast<uint32_t>(m.innerIndexPtr()[k]);
+    h ^= static_cast<uint32_t>(m.inner[k]);
     h *= 1099511628211ull;
   }
   return h;
 }
 }  // namespace
 
-StiffnessFactor::StiffnessFactor(const Problem& problem, const SparseMatrix& pattern)
+StiffnessFactor::StiffnessFactor(const Problem& problem, PatternView pattern)
     : scale_(TangentScale(problem)),
-      weights_(VecX::Ones(pattern.rows())),
-      outer_(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1),
+      weights_(VecX::Ones(pattern.n)),
+      outer_(pattern.outer, pattern.outer + pattern.n + 1),
       row_hash_(RowHash(pattern)),
-      held_(pattern.rows(), 0) {
+      held_(pattern.n, 0) {
   // The symbolic analysis, from the pattern itself: the band factor needs no copy of the
   // matrix (a copy made here and dropped at the first factorisation was the peak of a solve,
   // 68 MB at 6e5 unknowns); the sparse one factors a copy of it.
@@ -35,7 +35,7 @@ StiffnessFactor::StiffnessFactor(const Problem& problem, const SparseMatrix& pat
   if (use_banded_) {
     banded_.Analyze(pattern);
   } else {
-    work_ = pattern;
+    work_ = ZeroMatrixOn(pattern);
     ldlt_.analyzePattern(work_);
   }
 }

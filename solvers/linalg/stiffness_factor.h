@@ -33,7 +33,7 @@ class StiffnessFactor {
   // The symbolic analysis of `pattern` (lower triangle), done here; the band factor keeps no
   // copy of it. Every H factored later has this pattern (the band factor accepts any lower
   // matrix inside the band without a metric; otherwise std::invalid_argument).
-  StiffnessFactor(const Problem& problem, const SparseMatrix& pattern);
+  StiffnessFactor(const Problem& problem, PatternView pattern);
 
   // False if the factorisation met an exact zero pivot (then nothing else is valid). The shift
   // is shift * W, W = diag(weights) (identity unless set), or shift * M_hat once a metric M is

@@ -34,10 +34,9 @@ void FlowMetricWorkspace::FactorStiffness(const std::vector<int>& held) {
     throw std::logic_error("the reference stiffness is not positive definite");
 }
 
-SparseMatrix FlowMetricWorkspace::Matrix(const SparseMatrix& pattern) const {
+SparseMatrix FlowMetricWorkspace::Matrix(PatternView pattern) const {
   if (metric_ == FlowMetric::kStiffness) return stiffness_;
-  SparseMatrix G = pattern;
-  G.coeffs().setZero();
+  SparseMatrix G = ZeroMatrixOn(pattern);
   auto add = [&](int i, int j, double v) {  // G(i, j) += v, lower triangle
     if (i < j) std::swap(i, j);
     const int* begin = G.innerIndexPtr() + G.outerIndexPtr()[j];

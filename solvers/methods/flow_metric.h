@@ -77,7 +77,7 @@ class FlowMetricWorkspace {
   // diagonal weight, and node 1 of a child beam is coupled to the parent's last node), the sparse
   // form; the relative coordinates of the explicit steps make G dense in the joint columns.
   // kStiffness: the reference stiffness.
-  SparseMatrix Matrix(const SparseMatrix& pattern) const;
+  SparseMatrix Matrix(PatternView pattern) const;
 
  private:
   struct Node {            // one unknown node of the chain, in chain order

@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "models/chord_retraction.h"
-#include "models/energy_model.h"
 #include "solvers/linalg/scaling.h"
 #include "solvers/linalg/zero_modes.h"
 #include "solvers/measure/convergence.h"
@@ -158,9 +157,10 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   const TangentModel& tangent = conv.tangent();  // one tangent model for the steps and the stop
   const long hessians_before = tangent.num_hessian_evaluations;  // a shared model's earlier count
   const ChordRetraction retraction(problem, tangent.pattern());
-  const EnergyModel energy(problem);
+  const long energies_before = tangent.num_energy_evaluations;
   StiffnessFactor& factor = conv.factor();  // shared with the measure (refactored after it)
-  const VecX scale = TangentScale(problem), w = MeshWeights(problem);
+  const VecX& scale = factor.scale();       // TangentScale(problem), held once by the factor
+  const VecX w = MeshWeights(problem);
   factor.set_shift_weights(w);
   ClampSlides(problem, x);
   TrustRegionResult out;
@@ -242,7 +242,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     tangent_step = scale.cwiseProduct(step.p);
     retraction.Retract(*x, tangent_step, &trial);
     ClampSlides(problem, &trial);
-    const double e_trial = energy.Energy(trial);
+    const double e_trial = tangent.Energy(trial);  // no per-term cost objects: a lean pass
     // The rounding of J_0 (header, step 4): a sum of terms that nearly cancel (stored energy
     // against the work of the loads) is resolved to a few eps times their size, F_s L.
     const double resolution = 1024 * std::numeric_limits<double>::epsilon() *
@@ -279,7 +279,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
       break;
     }
   }
-  report->energy_evaluations += energy.num_energy_evaluations;
+  report->energy_evaluations += tangent.num_energy_evaluations - energies_before;
   report->gradient_evaluations += tangent.num_hessian_evaluations - hessians_before;
   report->jacobian_evaluations += tangent.num_hessian_evaluations - hessians_before;
   if (measured)

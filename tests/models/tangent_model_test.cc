@@ -71,6 +71,25 @@ TEST_P(TangentModelTest, GradientEqualsAutomaticDifferentiationOfThePotential) {
   }
 }
 
+// The energy-only pass (no per-term cost objects) runs the same functors on doubles as the
+// automatic-differentiation cost functions' values: the same numbers, bit for bit.
+TEST_P(TangentModelTest, EnergyIsTheEnergyModelsBitForBit) {
+  const Problem p(GetParam().scene);
+  const EnergyModel energy(p);
+  const TangentModel tangent(p);
+  EXPECT_EQ(tangent.Energy(p.x_ref()), 0.0);
+  for (double scale : {0.05, 0.6}) {
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const VecX x = RandomConfiguration(p, scale, seed);
+      EXPECT_EQ(tangent.Energy(x), energy.Energy(x)) << "scale " << scale;
+      VecX g;
+      EXPECT_NEAR(tangent.Energy(x), tangent.Gradient(x, &g),
+                  1e-11 * (1 + std::abs(energy.Energy(x))));
+    }
+  }
+  EXPECT_EQ(tangent.num_energy_evaluations, 1 + 2 * 2 * 3);
+}
+
 TEST_P(TangentModelTest, HessianMatchesCentralDifferences) {
   const Problem p(GetParam().scene);
   const TangentModel tangent(p);

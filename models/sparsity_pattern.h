@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// The sparsity pattern of a symmetric matrix's lower triangle, without values: what the
+// tangent model fixes at construction (models/tangent_model.h) and what the factor's symbolic
+// analysis, the retraction's value slots and the flow metric read. It keeps no values (8 of
+// the 12 bytes per entry of a matrix on the pattern).
+//
+// SparsityPattern owns the compressed-column arrays (column pointers, sorted row indices);
+// PatternView is a non-owning view of either a SparsityPattern or a compressed Eigen matrix, so
+// that a function reading a pattern takes both.
+#pragma once
+
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+namespace jb {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+class SparsityPattern {
+ public:
+  SparsityPattern() = default;
+  // outer: n + 1 column pointers; inner: the rows of each column, sorted.
+  SparsityPattern(std::vector<int> outer, std::vector<int> inner)
+      : outer_(std::move(outer)), inner_(std::move(inner)) {}
+  int rows() const { return outer_.empty() ? 0 : static_cast<int>(outer_.size()) - 1; }
+  int outerSize() const { return rows(); }
+  int nonZeros() const { return static_cast<int>(inner_.size()); }
+  const int* outerIndexPtr() const { return outer_.data(); }
+  const int* innerIndexPtr() const { return inner_.data(); }
+
+ private:
+  std::vector<int> outer_, inner_;
+};
+
+struct PatternView {
+  PatternView(const SparsityPattern& p)  // NOLINT: implicit, as the functions taking it read
+      : n(p.rows()), outer(p.outerIndexPtr()), inner(p.innerIndexPtr()) {}
+  PatternView(const SparseMatrix& m)  // NOLINT: a compressed matrix's pattern
+      : n(static_cast<int>(m.outerSize())), outer(m.outerIndexPtr()), inner(m.innerIndexPtr()) {
+    if (!m.isCompressed()) throw std::invalid_argument("PatternView: an uncompressed matrix");
+  }
+  int rows() const { return n; }
+  int nonZeros() const { return n ? outer[n] : 0; }
+  int n;
+  const int* outer;
+  const int* inner;
+};
+
+// The index in the values of the entry (i, j), i >= j, a pair of the pattern. A column of a
+// chain's pattern holds consecutive rows (a node's coordinates, the next node's, a joint's
+// between them): the slot is then an offset; otherwise a search of the column.
+inline int SlotOf(PatternView p, int i, int j) {
+  const int k = p.outer[j] + (i - p.inner[p.outer[j]]);
+  if (k < p.outer[j + 1] && p.inner[k] == i) return k;
+  return static_cast<int>(std::lower_bound(p.inner + p.outer[j], p.inner + p.outer[j + 1], i) -
+                          p.inner);
+}
+
+// *m becomes a matrix on the pattern, every value zero, in place (no temporary of its size).
+inline void SetZeroMatrixOn(PatternView p, SparseMatrix* m) {
+  m->resize(p.n, p.n);
+  m->data().clear();
+  m->data().squeeze();
+  m->resizeNonZeros(p.nonZeros());
+  std::copy(p.outer, p.outer + p.n + 1, m->outerIndexPtr());
+  std::copy(p.inner, p.inner + p.nonZeros(), m->innerIndexPtr());
+  std::fill(m->valuePtr(), m->valuePtr() + p.nonZeros(), 0.0);
+}
+
+inline SparseMatrix ZeroMatrixOn(PatternView p) {
+  SparseMatrix m;
+  SetZeroMatrixOn(p, &m);
+  return m;
+}
+
+}  // namespace jb
