@@ -298,19 +298,27 @@ TEST_P(EveryJointType, EverySolverConvergesAtOrderTwoToTheShootingReference) {
 }
 
 // `verify` (bench/verify/manufactured.h) on three beams and two joints of the type, with every
-// solver: the manufactured state's errors fall at order 2 from 8 to 16 elements per beam (a
-// joint set by the transmitted force alone is exact to rounding: no order).
+// solver and both kinematics: the manufactured state's errors fall at order 2 from 8 to 16
+// elements per beam, and at order 4 extrapolated (a joint set by the transmitted force alone
+// is exact to rounding: no order).
 TEST_P(EveryJointType, VerifyPassesOnAThreeBeamChainWithEverySolver) {
   Scene s = Chain(3, 8, IsoSection(1e3, 5e2, 2.0, 1.5));
   s.joints[0] = s.joints[1] = MakeJointSpec(type().name, ExampleValues(type()));
-  VerifyOptions o;
-  o.elements = {8, 16};
-  for (const std::string& solver : SolverNames()) {
-    const VerifyResult r = Verify(s, *MakeSolver(solver), SolverOptions{}, o);
-    EXPECT_TRUE(r.passed) << solver << ": orders " << r.order_position << ", " << r.order_rotation
-                          << ", " << r.order_joints << "; " << r.message << "; amplitude "
-                          << r.amplitude;
-  }
+  for (Kinematics k : {Kinematics::kMidpoint, Kinematics::kHelicoidal})
+    for (int levels : {0, 2}) {
+      s.kinematics = k;
+      VerifyOptions o;
+      o.elements = {8, 16};
+      o.extrapolate_levels = levels;
+      for (const std::string& solver : SolverNames()) {
+        const VerifyResult r = Verify(s, *MakeSolver(solver), SolverOptions{}, o);
+        EXPECT_TRUE(r.passed) << solver
+                              << (k == Kinematics::kMidpoint ? " midpoint" : " helicoidal")
+                              << (levels ? " extrapolated" : "") << ": orders " << r.order_position
+                              << ", " << r.order_rotation << ", " << r.order_joints << "; "
+                              << r.message << "; amplitude " << r.amplitude;
+      }
+    }
 }
 
 std::string ParamName(const ::testing::TestParamInfo<std::string>& i) {
