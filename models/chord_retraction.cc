@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "models/model_breaks.h"
 #include "models/rotation.h"
@@ -10,10 +11,13 @@
 namespace jb {
 namespace {
 
-void CheckOnPattern(PatternView pattern, int row, int col) {
-  const int k = SlotOf(pattern, row, col);
-  if (k >= pattern.outer[col + 1] || pattern.inner[k] != row)
-    throw std::logic_error("ChordRetraction: pair outside the pattern");
+// The tangent indices of (omega_{node-1}, omega_node) of a chord, -1 where omega_{node-1} is
+// not an unknown (node 0).
+void ChordIndices(int omega_prev, int omega, int index[6]) {
+  for (int i = 0; i < 3; ++i) {
+    index[i] = omega_prev >= 0 ? omega_prev + i : -1;
+    index[3 + i] = omega + i;
+  }
 }
 
 }  // namespace
@@ -33,14 +37,11 @@ ChordRetraction::ChordRetraction(const Problem& problem, PatternView pattern) : 
       c.omega = blocks[bl.QuaternionBlock(n)].tangent_offset;
       c.omega_prev = n > 1 ? blocks[bl.QuaternionBlock(n - 1)].tangent_offset : -1;
       int index[6];
-      for (int i = 0; i < 3; ++i) {
-        index[i] = c.omega_prev >= 0 ? c.omega_prev + i : -1;
-        index[3 + i] = c.omega + i;
-      }
+      ChordIndices(c.omega_prev, c.omega, index);
       for (int a = 0; a < 6; ++a)  // every pair AddCurvature writes is on the pattern
         for (int e = 0; e < 6; ++e)
           if (index[a] >= 0 && index[e] >= 0 && index[a] >= index[e])
-            CheckOnPattern(pattern, index[a], index[e]);
+            CheckedSlotOf(pattern, index[a], index[e], "ChordRetraction");
       chords_.push_back(c);
     }
   }
@@ -239,14 +240,12 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     // w = A (omega_prev, omega): A = [I/2 I/2], or [0 I] for the first chord of a beam.
     const double f[2] = {c.omega_prev >= 0 ? 0.5 : 0.0, c.omega_prev >= 0 ? 0.5 : 1.0};
     int index[6];
-    for (int i = 0; i < 3; ++i) {
-      index[i] = c.omega_prev >= 0 ? c.omega_prev + i : -1;
-      index[3 + i] = c.omega + i;
-    }
+    ChordIndices(c.omega_prev, c.omega, index);
     for (int a = 0; a < 6; ++a)
       for (int e = 0; e < 6; ++e)
         if (index[a] >= 0 && index[e] >= 0 && index[a] >= index[e])
-          values[SlotOf(pattern, index[a], index[e])] += f[a / 3] * f[e / 3] * M(a % 3, e % 3);
+          values[CheckedSlotOf(pattern, index[a], index[e], "ChordRetraction")] +=
+              f[a / 3] * f[e / 3] * M(a % 3, e % 3);
   }
 }
 

@@ -12,6 +12,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace jb {
@@ -25,7 +26,6 @@ class SparsityPattern {
   SparsityPattern(std::vector<int> outer, std::vector<int> inner)
       : outer_(std::move(outer)), inner_(std::move(inner)) {}
   int rows() const { return outer_.empty() ? 0 : static_cast<int>(outer_.size()) - 1; }
-  int outerSize() const { return rows(); }
   int nonZeros() const { return static_cast<int>(inner_.size()); }
   const int* outerIndexPtr() const { return outer_.data(); }
   const int* innerIndexPtr() const { return inner_.data(); }
@@ -41,21 +41,30 @@ struct PatternView {
       : n(static_cast<int>(m.outerSize())), outer(m.outerIndexPtr()), inner(m.innerIndexPtr()) {
     if (!m.isCompressed()) throw std::invalid_argument("PatternView: an uncompressed matrix");
   }
-  int rows() const { return n; }
   int nonZeros() const { return n ? outer[n] : 0; }
   int n;
   const int* outer;
   const int* inner;
 };
 
-// The index in the values of the entry (i, j), i >= j, a pair of the pattern. A column of a
+// The index in the values of the entry (i, j) of column j, if stored; else -1. A column of a
 // chain's pattern holds consecutive rows (a node's coordinates, the next node's, a joint's
-// between them): the slot is then an offset; otherwise a search of the column.
-inline int SlotOf(PatternView p, int i, int j) {
-  const int k = p.outer[j] + (i - p.inner[p.outer[j]]);
-  if (k < p.outer[j + 1] && p.inner[k] == i) return k;
-  return static_cast<int>(std::lower_bound(p.inner + p.outer[j], p.inner + p.outer[j + 1], i) -
-                          p.inner);
+// between them): the slot is then an offset from the column's first row, checked; otherwise a
+// search of the column. `begin` and `end` are column j's range (outer[j], outer[j + 1]), so
+// that a caller scattering a whole column reads them once.
+inline int SlotInColumn(PatternView p, int begin, int end, int i) {
+  if (begin == end) return -1;
+  const int k = begin + (i - p.inner[begin]);
+  if (k >= begin && k < end && p.inner[k] == i) return k;
+  const int* it = std::lower_bound(p.inner + begin, p.inner + end, i);
+  return it != p.inner + end && *it == i ? static_cast<int>(it - p.inner) : -1;
+}
+
+// The same for any column; throws std::logic_error (naming `who`) when (i, j) is not stored.
+inline int CheckedSlotOf(PatternView p, int i, int j, const char* who) {
+  const int k = SlotInColumn(p, p.outer[j], p.outer[j + 1], i);
+  if (k < 0) throw std::logic_error(std::string(who) + ": an entry outside the pattern");
+  return k;
 }
 
 // *m becomes a matrix on the pattern, every value zero, in place (no temporary of its size).

@@ -323,9 +323,20 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
     for (int a = 0; a < K; ++a) (*g)[index[a]] += gt[a];
     if (!H) continue;
     double* values = H->valuePtr();
-    for (int a = 0; a < K; ++a)
-      for (int b = 0; b < K; ++b)
-        if (index[a] >= index[b]) values[SlotOf(pattern_, index[a], index[b])] += Ht[a * K + b];
+    const PatternView pattern(pattern_);
+    for (int b = 0; b < K; ++b) {  // column by column: each column's range is read once
+      const int j = index[b], begin = pattern.outer[j], end = pattern.outer[j + 1];
+      // Consecutive rows (every column of a chain's pattern): the slot is the offset from the
+      // first row; the term's pairs are on the pattern by construction.
+      const int first = pattern.inner[begin];
+      const bool consecutive = pattern.inner[end - 1] - first == end - 1 - begin;
+      for (int a = 0; a < K; ++a) {
+        const int i = index[a];
+        if (i < j) continue;
+        values[consecutive ? begin + (i - first) : SlotInColumn(pattern, begin, end, i)] +=
+            Ht[a * K + b];
+      }
+    }
   }
   return e;
 }

@@ -39,12 +39,7 @@ SparseMatrix FlowMetricWorkspace::Matrix(PatternView pattern) const {
   SparseMatrix G = ZeroMatrixOn(pattern);
   auto add = [&](int i, int j, double v) {  // G(i, j) += v, lower triangle
     if (i < j) std::swap(i, j);
-    const int* begin = G.innerIndexPtr() + G.outerIndexPtr()[j];
-    const int* end = G.innerIndexPtr() + G.outerIndexPtr()[j + 1];
-    const int* it = std::lower_bound(begin, end, i);
-    if (it == end || *it != i)
-      throw std::logic_error("flow metric entry outside the tangent pattern");
-    G.valuePtr()[it - G.innerIndexPtr()] += v;
+    G.valuePtr()[CheckedSlotOf(G, i, j, "the flow metric")] += v;
   };
   const int n = static_cast<int>(nodes_.size());
   for (int k = 0; k < n; ++k)

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "models/problem.h"
@@ -16,12 +18,12 @@
 namespace jb {
 namespace {
 
-// Every stored (i, j) of m's lower triangle: SlotOf gives the index of its value.
+// Every stored (i, j) of m's lower triangle: CheckedSlotOf gives the index of its value.
 void ExpectSlotsOfEveryEntry(const SparseMatrix& m, PatternView p) {
   for (int j = 0; j < m.outerSize(); ++j)
     for (SparseMatrix::InnerIterator it(m, j); it; ++it)
       if (it.row() >= j) {
-        const int k = SlotOf(p, static_cast<int>(it.row()), j);
+        const int k = CheckedSlotOf(p, static_cast<int>(it.row()), j, "test");
         ASSERT_EQ(m.valuePtr()[k], it.value()) << it.row() << ", " << j;
       }
 }
@@ -51,6 +53,26 @@ TEST(SparsityPattern, SlotsOfAPatternWithGaps) {
   m.setFromTriplets(t.begin(), t.end());
   m.makeCompressed();
   ExpectSlotsOfEveryEntry(m, m);
+  // Pairs not stored: before a column's first row, after its last, in a gap, in an empty
+  // column's place (the last column holds only its diagonal here): none is found.
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const bool stored = m.coeff(std::max(i, j), std::min(i, j)) != 0 && i >= j;
+      const int k = SlotInColumn(m, m.outerIndexPtr()[j], m.outerIndexPtr()[j + 1], i);
+      if (stored)
+        EXPECT_GE(k, 0);
+      else
+        EXPECT_EQ(k, -1) << i << ", " << j;
+    }
+  EXPECT_THROW(CheckedSlotOf(m, 0, 1, "test"), std::logic_error);  // above the diagonal
+  SparseMatrix empty_last(3, 3);                                   // column 2 stores nothing
+  empty_last.insert(0, 0) = 1;
+  empty_last.insert(2, 0) = 2;
+  empty_last.insert(1, 1) = 3;
+  empty_last.makeCompressed();
+  EXPECT_EQ(SlotInColumn(empty_last, 3, 3, 2), -1);
+  EXPECT_THROW(CheckedSlotOf(empty_last, 2, 2, "test"), std::logic_error);
+  EXPECT_EQ(CheckedSlotOf(empty_last, 2, 0, "test"), 1);
   const SparseMatrix z = ZeroMatrixOn(m);
   EXPECT_EQ(z.nonZeros(), m.nonZeros());
   EXPECT_EQ((z - 0 * m).norm(), 0.0);
