@@ -26,15 +26,7 @@ void EnergyModel::TermParameters(int t, const VecX& x, const double** params) co
 
 double EnergyModel::RawEnergy(const VecX& x) const {
   ++num_energy_evaluations;
-  double e = 0;
-  const double* params[8];
-  for (size_t t = 0; t < costs_.size(); ++t) {
-    TermParameters(static_cast<int>(t), x, params);
-    double r = 0;
-    costs_[t]->Evaluate(params, &r, nullptr);
-    e += r;
-  }
-  return e;
+  return ChainPotential(problem_, x);  // the cost functions' values, without calling them
 }
 
 double EnergyModel::Energy(const VecX& x) const { return RawEnergy(x) - offset_; }

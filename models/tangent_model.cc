@@ -302,7 +302,7 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   }
   pattern_ = SparsityPattern(std::move(outer), std::move(inner));
   offset_ = RawGradient(problem.x_ref(), nullptr, nullptr);
-  for (const Term& t : terms) potential_offset_ += TermPotential(problem, t, problem.x_ref());
+  potential_offset_ = ChainPotential(problem, problem.x_ref());
   num_gradient_evaluations = 0;
 }
 
@@ -343,9 +343,7 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
 
 double TangentModel::Energy(const VecX& x) const {
   ++num_energy_evaluations;
-  double e = 0;
-  for (const Term& t : problem_.terms()) e += TermPotential(problem_, t, x);
-  return e - potential_offset_;
+  return ChainPotential(problem_, x) - potential_offset_;
 }
 
 double TangentModel::Gradient(const VecX& x, VecX* g) const {

@@ -39,7 +39,7 @@ class TangentModel {
   explicit TangentModel(const Problem& problem);
 
   const Problem& problem() const { return problem_; }
-  // J_0(x) alone, the sum of the terms' potentials (TermPotential, models/terms.h): the same
+  // J_0(x) alone, the sum of the terms' potentials (ChainPotential, models/terms.h): the same
   // numbers as EnergyModel::Energy, with no per-term object (a trust region's trial points).
   double Energy(const VecX& x) const;
   // J_0(x) (from the reference configuration, as EnergyModel) and its tangent gradient.
@@ -63,7 +63,7 @@ class TangentModel {
   // term t's are index_[index_begin_[t] .. index_begin_[t + 1]) (allocated once).
   std::vector<int> index_, index_begin_;
   double offset_ = 0;            // RawGradient's J at the reference state
-  double potential_offset_ = 0;  // the sum of TermPotential there
+  double potential_offset_ = 0;  // ChainPotential there
 };
 
 // The largest term's tangent size: r_N, q_N, a joint's coordinates, r_1, q_1.

@@ -144,6 +144,12 @@ double TermPotential(const Problem& problem, const Term& t, const VecX& x) {
   return out;
 }
 
+double ChainPotential(const Problem& problem, const VecX& x) {
+  double e = 0;
+  for (const Term& t : problem.terms()) e += TermPotential(problem, t, x);
+  return e;
+}
+
 std::unique_ptr<ceres::CostFunction> MakePotentialCost(const Problem& problem, const Term& t) {
   if (IsInterior(t)) return Interior<1>(t.data, Form::kPotential);
   return Boundary(problem, t, Form::kPotential);

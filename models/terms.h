@@ -2,7 +2,8 @@
 // Ceres cost functions of the energy terms of an assembled problem, in two forms built from the
 // same templated mechanics (models/element.h, models/joints/):
 //   * the potential form: one residual, the term's contribution to J_0 (its Jacobian row is the
-//     term's gradient); used by EnergyModel for every solver's energy and gradient;
+//     term's gradient); used by EnergyModel for every solver's gradient. The energy alone is
+//     the same functors on doubles, without cost functions (TermPotential, ChainPotential);
 //   * the sum-of-squares form of docs/design.md: term = 1/2 |residuals|^2 + constant; used by
 //     the ceres-energy solver.
 // Interior elements use fixed-size automatic differentiation; the few terms that involve the
@@ -23,6 +24,9 @@ std::unique_ptr<ceres::CostFunction> MakePotentialCost(const Problem& problem, c
 // The term's potential at x, the same numbers as MakePotentialCost's residual (the same functor
 // on doubles), without building a cost function: an energy-only pass needs no per-term object.
 double TermPotential(const Problem& problem, const Term& term, const VecX& x);
+// The sum of every term's TermPotential at x, in term order: the chain's J_0 before the
+// reference offset (EnergyModel::RawEnergy, TangentModel::Energy).
+double ChainPotential(const Problem& problem, const VecX& x);
 
 // nullptr when the term has no squares (a support that transmits no moment about its axis);
 // throws std::invalid_argument with the reason when the term is not a sum of squares.
