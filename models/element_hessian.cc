@@ -8,6 +8,7 @@
 
 #include "models/element_gradient.h"
 #include "models/element_hessian_closed_form.h"
+#include "models/lanes.h"
 
 namespace jb {
 namespace {
@@ -26,6 +27,26 @@ constexpr int K = 12;
                                           const double* r1, const double* q1, double* g, double* H,
                                           bool variation) {
   return closed_form::HelicoidalHessian(d, r0, q0, r1, q1, g, H, variation);
+}
+
+// The closed forms on four lanes (models/lanes.h), flattened as above.
+[[gnu::flatten]] Lanes MidpointHessian4(const ElementData& d,
+                                        const closed_form::ElementLoads<Lanes>& loads,
+                                        const Lanes* r0, const Lanes* q0, const Lanes* r1,
+                                        const Lanes* q1, Lanes* g, Lanes* H) {
+  return closed_form::MidpointHessian(d, loads, r0, q0, r1, q1, g, H, false);
+}
+
+[[gnu::flatten]] Lanes HelicoidalHessian4(const ElementData& d,
+                                          const closed_form::ElementLoads<Lanes>& loads,
+                                          const Lanes* r0, const Lanes* q0, const Lanes* r1,
+                                          const Lanes* q1, Lanes* g, Lanes* H) {
+  return closed_form::HelicoidalHessian(d, loads, r0, q0, r1, q1, g, H, false);
+}
+
+// The data the lanes share: everything but the loads.
+bool ShareLanes(const ElementData& a, const ElementData& b) {
+  return a.h == b.h && a.C == b.C && a.D == b.D && a.u0 == b.u0 && a.kinematics == b.kinematics;
 }
 
 // An interior element depends on the positions only through d = r_1 - r_0 (translation
@@ -77,6 +98,39 @@ double ElementHessian(const ElementData& d, const double* r0, const double* q0, 
                       const double* q1, double* g, double* H) {
   if (d.kinematics == Kinematics::kMidpoint) return MidpointHessian(d, r0, q0, r1, q1, g, H, false);
   return HelicoidalHessian(d, r0, q0, r1, q1, g, H, false);
+}
+
+bool ElementHessian4(const ElementData* const d[4], const double* const r0[4],
+                     const double* const q0[4], const double* const r1[4],
+                     const double* const q1[4], double e[4], double (*g)[12], double (*H)[144]) {
+  for (int k = 1; k < kLanes; ++k)
+    if (!ShareLanes(*d[0], *d[k])) return false;
+  Lanes r0l[3], q0l[4], r1l[3], q1l[4];
+  closed_form::ElementLoads<Lanes> loads;
+  for (int k = 0; k < kLanes; ++k) {
+    for (int i = 0; i < 3; ++i) {
+      r0l[i].v[k] = r0[k][i];
+      r1l[i].v[k] = r1[k][i];
+      loads.n_W[i].v[k] = d[k]->n_W[i];
+      loads.M_W[i].v[k] = d[k]->M_W[i];
+    }
+    for (int i = 0; i < 4; ++i) {
+      q0l[i].v[k] = q0[k][i];
+      q1l[i].v[k] = q1[k][i];
+    }
+  }
+  Lanes gl[K], Hl[K * K];
+  ResetLanesDiverged();
+  const Lanes el = d[0]->kinematics == Kinematics::kMidpoint
+                       ? MidpointHessian4(*d[0], loads, r0l, q0l, r1l, q1l, gl, Hl)
+                       : HelicoidalHessian4(*d[0], loads, r0l, q0l, r1l, q1l, gl, Hl);
+  if (LanesDiverged()) return false;
+  for (int k = 0; k < kLanes; ++k) {
+    e[k] = el.v[k];
+    for (int i = 0; i < K; ++i) g[k][i] = gl[i].v[k];
+    for (int i = 0; i < K * K; ++i) H[k][i] = Hl[i].v[k];
+  }
+  return true;
 }
 
 double ElementVariation(const ElementData& d, const double* r0, const double* q0, const double* r1,

@@ -63,4 +63,15 @@ double ElementVariation(const ElementData& d, const double* r0, const double* q0
 double ElementHessianAD(const ElementData& d, const double* r0, const double* q0, const double* r1,
                         const double* q1, double* g, double* H);
 
+// Four interior elements at once: the closed forms on the four-lane scalar of models/lanes.h
+// (one AVX register), each element's values in its lane. d[k] and the nodes' values r0[k],
+// q0[k], r1[k], q1[k] of element k; its potential into e[k], its g and H into g[k], H[k] (as
+// ElementHessian). False when the four cannot share the lanes: their data other than the loads
+// n_W, M_W differ (h, C, D, u0, kinematics), or a series threshold or a sign flip of the closed
+// forms falls differently on them (LanesDiverged). Then nothing written is to be used, and the
+// caller computes the four with ElementHessian.
+bool ElementHessian4(const ElementData* const d[4], const double* const r0[4],
+                     const double* const q0[4], const double* const r1[4],
+                     const double* const q1[4], double e[4], double (*g)[12], double (*H)[144]);
+
 }  // namespace jb

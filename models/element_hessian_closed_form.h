@@ -142,11 +142,23 @@ void WriteOutput(const M3<S> (&G)[4][3], const S* g, S* H, bool variation) {
     AssembleHessian(G, g, H);
 }
 
+// The element's load data n_W and M_W (ElementData) in the scalar S: per lane when four
+// elements are computed at once (models/lanes.h), whose other data must be the same.
+template <typename S>
+struct ElementLoads {
+  V3<S> n_W, M_W;
+};
+template <typename S>
+ElementLoads<S> LoadsOf(const ElementData& d) {
+  return {Cast<S>(d.n_W), Cast<S>(d.M_W)};
+}
+
 // What both closed forms read first: the strains, R_0, phi = h kappa, v, d = r_1 - r_0, t^2 =
 // |phi|^2 and the element's data in the scalar S.
 template <typename S>
 struct ElementState {
-  ElementState(const ElementData& d, const S* r0, const S* q0, const S* r1, const S* q1)
+  ElementState(const ElementData& d, const ElementLoads<S>& loads, const S* r0, const S* q0,
+               const S* r1, const S* q1)
       : s(ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1)),
         R0(Rotation(q0)),
         h(S(d.h)),
@@ -155,8 +167,8 @@ struct ElementState {
         dr(V3<S>(r1[0], r1[1], r1[2]) - V3<S>(r0[0], r0[1], r0[2])),
         C(Cast<S>(d.C)),
         D(Cast<S>(d.D)),
-        M_W(Cast<S>(d.M_W)),
-        n_W(Cast<S>(d.n_W)),
+        M_W(loads.M_W),
+        n_W(loads.n_W),
         t2(phi.squaredNorm()) {}
   ElementStrains<S> s;
   M3<S> R0;
@@ -168,11 +180,11 @@ struct ElementState {
 // The midpoint closed form (element_hessian.h), block by block: a 3 x 9 variation X is kept as
 // its three 3 x 3 blocks (delta d, omega_0, omega_1), so the selections S_0, S_w cost nothing.
 template <typename S>
-S MidpointHessian(const ElementData& d, const S* r0, const S* q0, const S* r1, const S* q1, S* g,
-                  S* H, bool variation) {
+S MidpointHessian(const ElementData& d, const ElementLoads<S>& loads, const S* r0, const S* q0,
+                  const S* r1, const S* q1, S* g, S* H, bool variation) {
   using Mat = M3<S>;
   using Vec = V3<S>;
-  const ElementState<S> st(d, r0, q0, r1, q1);
+  const ElementState<S> st(d, loads, r0, q0, r1, q1);
   const ElementStrains<S>& s = st.s;
   const Mat &R0 = st.R0, Re = Rotation(s.q_e);
   const S h = st.h, t2 = st.t2;
@@ -238,11 +250,11 @@ S MidpointHessian(const ElementData& d, const S* r0, const S* q0, const S* r1, c
 
 // The helicoidal closed form (element_hessian.h), block by block (as MidpointHessian).
 template <typename S>
-S HelicoidalHessian(const ElementData& d, const S* r0, const S* q0, const S* r1, const S* q1, S* g,
-                    S* H, bool variation) {
+S HelicoidalHessian(const ElementData& d, const ElementLoads<S>& loads, const S* r0, const S* q0,
+                    const S* r1, const S* q1, S* g, S* H, bool variation) {
   using Mat = M3<S>;
   using Vec = V3<S>;
-  const ElementState<S> st(d, r0, q0, r1, q1);
+  const ElementState<S> st(d, loads, r0, q0, r1, q1);
   const ElementStrains<S>& s = st.s;
   const Mat &R0 = st.R0, R0T = R0.transpose();
   const S h = st.h, t2 = st.t2;
@@ -315,6 +327,18 @@ S HelicoidalHessian(const ElementData& d, const S* r0, const S* q0, const S* r1,
                        {mu_d, mu_0, mu_1}};
   WriteOutput(G, g, H, variation);
   return e;
+}
+
+// The same with the element's own loads.
+template <typename S>
+S MidpointHessian(const ElementData& d, const S* r0, const S* q0, const S* r1, const S* q1, S* g,
+                  S* H, bool variation) {
+  return MidpointHessian(d, LoadsOf<S>(d), r0, q0, r1, q1, g, H, variation);
+}
+template <typename S>
+S HelicoidalHessian(const ElementData& d, const S* r0, const S* q0, const S* r1, const S* q1, S* g,
+                    S* H, bool variation) {
+  return HelicoidalHessian(d, LoadsOf<S>(d), r0, q0, r1, q1, g, H, variation);
 }
 
 }  // namespace jb::closed_form

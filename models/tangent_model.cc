@@ -9,6 +9,7 @@
 
 #include "models/element_gradient.h"
 #include "models/element_hessian.h"
+#include "models/lanes.h"
 #include "models/terms.h"
 
 namespace jb {
@@ -301,6 +302,18 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
     std::vector<int>().swap(rows[j]);
   }
   pattern_ = SparsityPattern(std::move(outer), std::move(inner));
+  // Groups of four consecutive interior elements, for the lanes of ElementHessian4.
+  lane_group_.assign(terms.size(), 0);
+  for (size_t t = 0; t + kLanes <= terms.size();) {
+    bool interior = true;
+    for (int k = 0; k < kLanes; ++k) interior = interior && IsInterior(terms[t + k]);
+    if (interior) {
+      lane_group_[t] = 1;
+      t += kLanes;
+    } else {
+      ++t;
+    }
+  }
   offset_ = RawGradient(problem.x_ref(), nullptr, nullptr);
   potential_offset_ = ChainPotential(problem, problem.x_ref());
   num_gradient_evaluations = 0;
@@ -308,37 +321,74 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
 
 double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const {
   const auto& terms = problem_.terms();
+  const auto& blocks = problem_.blocks();
   if (g) g->setZero(problem_.tangent_size());
   if (H) {
     if (H->nonZeros() != pattern_.nonZeros() || H->rows() != pattern_.rows())
       SetZeroMatrixOn(pattern_, H);
     std::fill(H->valuePtr(), H->valuePtr() + H->nonZeros(), 0.0);
   }
-  double e = 0, gt[kMaxTermTangent], Ht[kMaxTermTangent * kMaxTermTangent];
-  for (size_t t = 0; t < terms.size(); ++t) {
-    e += H ? TermHessian(problem_, terms[t], x, gt, Ht) : TermGradient(problem_, terms[t], x, gt);
-    if (!g) continue;
-    const int* index = index_.data() + index_begin_[t];
-    const int K = index_begin_[t + 1] - index_begin_[t];
-    for (int a = 0; a < K; ++a) (*g)[index[a]] += gt[a];
-    if (!H) continue;
-    double* values = H->valuePtr();
-    const PatternView pattern(pattern_);
-    for (int b = 0; b < K; ++b) {  // column by column: each column's range is read once
-      const int j = index[b], begin = pattern.outer[j], end = pattern.outer[j + 1];
-      // Consecutive rows (every column of a chain's pattern): the slot is the offset from the
-      // first row; the term's pairs are on the pattern by construction.
-      const int first = pattern.inner[begin];
-      const bool consecutive = pattern.inner[end - 1] - first == end - 1 - begin;
-      for (int a = 0; a < K; ++a) {
-        const int i = index[a];
-        if (i < j) continue;
-        values[consecutive ? begin + (i - first) : SlotInColumn(pattern, begin, end, i)] +=
-            Ht[a * K + b];
+  const PatternView pattern(pattern_);
+  double e = 0, e4[kLanes], g4[kLanes][kMaxTermTangent],
+         H4[kLanes][kMaxTermTangent * kMaxTermTangent];
+  for (size_t t = 0; t < terms.size();) {
+    // Four interior elements at once where they can share the lanes (ElementHessian4).
+    int count = 0;
+    if (H && lane_group_[t]) {
+      const ElementData* d[kLanes];
+      const double *r0[kLanes], *q0[kLanes], *r1[kLanes], *q1[kLanes];
+      for (int k = 0; k < kLanes; ++k) {
+        const Term& term = terms[t + k];
+        d[k] = &term.data;
+        r0[k] = x.data() + blocks[term.blocks[0]].offset;
+        q0[k] = x.data() + blocks[term.blocks[1]].offset;
+        r1[k] = x.data() + blocks[term.blocks[2]].offset;
+        q1[k] = x.data() + blocks[term.blocks[3]].offset;
       }
+      static_assert(kMaxTermTangent >= 12);
+      double g12[kLanes][12], H12[kLanes][144];
+      if (ElementHessian4(d, r0, q0, r1, q1, e4, g12, H12)) {
+        count = kLanes;
+        for (int k = 0; k < kLanes; ++k) {
+          std::copy(g12[k], g12[k] + 12, g4[k]);
+          std::copy(H12[k], H12[k] + 144, H4[k]);
+        }
+      }
+    }
+    if (count == 0) {
+      e4[0] = H ? TermHessian(problem_, terms[t], x, g4[0], H4[0])
+                : TermGradient(problem_, terms[t], x, g4[0]);
+      count = 1;
+    }
+    for (int k = 0; k < count; ++k, ++t) {
+      e += e4[k];
+      if (g) Scatter(pattern, t, g4[k], H ? H4[k] : nullptr, g, H);
     }
   }
   return e;
+}
+
+// Adds term t's local gradient gt (and Hessian Ht, row-major, unless null) into g and H.
+void TangentModel::Scatter(const PatternView& pattern, size_t t, const double* gt, const double* Ht,
+                           VecX* g, SparseMatrix* H) const {
+  const int* index = index_.data() + index_begin_[t];
+  const int K = index_begin_[t + 1] - index_begin_[t];
+  for (int a = 0; a < K; ++a) (*g)[index[a]] += gt[a];
+  if (!Ht) return;
+  double* values = H->valuePtr();
+  for (int b = 0; b < K; ++b) {  // column by column: each column's range is read once
+    const int j = index[b], begin = pattern.outer[j], end = pattern.outer[j + 1];
+    // Consecutive rows (every column of a chain's pattern): the slot is the offset from the
+    // first row; the term's pairs are on the pattern by construction.
+    const int first = pattern.inner[begin];
+    const bool consecutive = pattern.inner[end - 1] - first == end - 1 - begin;
+    for (int a = 0; a < K; ++a) {
+      const int i = index[a];
+      if (i < j) continue;
+      values[consecutive ? begin + (i - first) : SlotInColumn(pattern, begin, end, i)] +=
+          Ht[a * K + b];
+    }
+  }
 }
 
 double TangentModel::Energy(const VecX& x) const {

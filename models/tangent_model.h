@@ -12,7 +12,8 @@
 //
 // How. Each term's gradient is analytic in its tangent coordinates (models/element_gradient.h;
 // JointModel::PullBack and PotentialGradient; the support's fixed axis). An interior element's
-// Hessian is models/element_hessian.h (closed forms). The first element of a beam, whose node 0
+// Hessian is models/element_hessian.h (closed forms), four consecutive elements at once in the
+// lanes of ElementHessian4 where their branches agree. The first element of a beam, whose node 0
 // is the support's or a joint's frame, chains that closed form through the frame's tangent map
 // and differentiates only the pull-back (tangent_model.cc, ChainedElementHessian). A joint's or
 // the support's own term is one level of forward differentiation (ceres::Jet) of its gradient
@@ -56,12 +57,16 @@ class TangentModel {
 
  private:
   double RawGradient(const VecX& x, VecX* gradient, SparseMatrix* H) const;
+  void Scatter(const PatternView& pattern, size_t t, const double* gt, const double* Ht, VecX* g,
+               SparseMatrix* H) const;
 
   const Problem& problem_;
   SparsityPattern pattern_;
   // Per term, the global tangent index of each local tangent coordinate; flat, term by term:
   // term t's are index_[index_begin_[t] .. index_begin_[t + 1]) (allocated once).
   std::vector<int> index_, index_begin_;
+  // 1 where four consecutive interior elements start (ElementHessian4, models/lanes.h).
+  std::vector<char> lane_group_;
   double offset_ = 0;            // RawGradient's J at the reference state
   double potential_offset_ = 0;  // ChainPotential there
 };

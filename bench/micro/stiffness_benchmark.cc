@@ -60,6 +60,39 @@ void ElementStiffness(benchmark::State& state, Kinematics kinematics) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size()));
 }
 
+// The same elements four at a time through ElementHessian4 (models/lanes.h), as the assembly
+// computes them; a group the lanes cannot share falls back on ElementHessian, element by element.
+void ElementStiffness4(benchmark::State& state, Kinematics kinematics) {
+  const Fixture f = Build(64, kinematics);
+  const auto& blocks = f.problem->blocks();
+  double e[4], g[4][12], H[4][144];
+  long shared = 0, groups = 0;
+  for (auto _ : state) {
+    for (size_t t = 0; t + 4 <= f.interior.size(); t += 4) {
+      const ElementData* d[4];
+      const double *r0[4], *q0[4], *r1[4], *q1[4];
+      for (int k = 0; k < 4; ++k) {
+        const Term& term = *f.interior[t + k];
+        d[k] = &term.data;
+        r0[k] = f.x.data() + blocks[term.blocks[0]].offset;
+        q0[k] = f.x.data() + blocks[term.blocks[1]].offset;
+        r1[k] = f.x.data() + blocks[term.blocks[2]].offset;
+        q1[k] = f.x.data() + blocks[term.blocks[3]].offset;
+      }
+      const bool ok = ElementHessian4(d, r0, q0, r1, q1, e, g, H);
+      shared += ok;
+      ++groups;
+      if (!ok)
+        for (int k = 0; k < 4; ++k)
+          e[k] = ElementHessian(*d[k], r0[k], q0[k], r1[k], q1[k], g[k], H[k]);
+      benchmark::DoNotOptimize(e);
+      benchmark::ClobberMemory();
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size() / 4 * 4));
+  state.counters["shared_groups"] = groups ? double(shared) / groups : 0;
+}
+
 void ElementStiffnessAD(benchmark::State& state, Kinematics kinematics) {
   const Fixture f = Build(64, kinematics);
   const auto& blocks = f.problem->blocks();
@@ -124,6 +157,8 @@ void AssembleFactor(benchmark::State& state) {
 
 BENCHMARK_CAPTURE(ElementStiffness, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(ElementStiffness, helicoidal, Kinematics::kHelicoidal);
+BENCHMARK_CAPTURE(ElementStiffness4, midpoint, Kinematics::kMidpoint);
+BENCHMARK_CAPTURE(ElementStiffness4, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK_CAPTURE(ElementStiffnessAD, midpoint, Kinematics::kMidpoint);
 BENCHMARK_CAPTURE(ElementStiffnessAD, helicoidal, Kinematics::kHelicoidal);
 BENCHMARK_CAPTURE(FirstElementStiffness, chained, false);

@@ -7,13 +7,16 @@
 //   * at element turns near 0 (1e-9 to 1e-2 rad), on both sides of 0.2 and 1.5 rad (the old
 //     thresholds of the series), 0.5 (element.h, element_gradient.h) and 2 rad
 //     (element_hessian_closed_form.h), and near pi (pi - 1e-2 to pi - 1e-6);
-// and the gradient and energy it returns are ElementGradient's (to 1e-13 of the largest entry).
+// and the gradient and energy it returns are ElementGradient's (to 1e-13 of the largest entry);
+// and four elements in the lanes of ElementHessian4 are each its own closed form (1e-13), or
+// refused where a branch falls differently on them.
 #include "models/element_hessian.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "models/element_gradient.h"
 
@@ -105,6 +108,78 @@ TEST_P(ElementHessianTest, ClosedFormEqualsForwardDifferentiationNearZeroAndPi) 
     std::printf("turn %.10g rad: largest relative difference %.2e\n", turn, worst);
     EXPECT_LT(worst, 1e-12) << "turn " << turn;
   }
+}
+
+// Four elements that share a section (h, C, D, u0) but not their loads or states, in the lanes
+// of ElementHessian4 (models/lanes.h), all turning by `turn` (so that every branch falls alike).
+struct Group {
+  State s[4];
+  const ElementData* d[4];
+  const double *r0[4], *q0[4], *r1[4], *q1[4];
+};
+Group RandomGroup(std::mt19937& gen, double turn, Kinematics kinematics) {
+  Group grp;
+  for (int k = 0; k < 4; ++k) {
+    grp.s[k] = RandomState(gen, turn, kinematics);
+    grp.s[k].d.h = grp.s[0].d.h, grp.s[k].d.C = grp.s[0].d.C, grp.s[k].d.D = grp.s[0].d.D;
+    grp.s[k].d.u0 = grp.s[0].d.u0;
+  }
+  for (int k = 0; k < 4; ++k) {
+    grp.d[k] = &grp.s[k].d;
+    grp.r0[k] = grp.s[k].r0, grp.q0[k] = grp.s[k].q0, grp.r1[k] = grp.s[k].r1;
+    grp.q1[k] = grp.s[k].q1;
+  }
+  return grp;
+}
+
+TEST_P(ElementHessianTest, FourLanesAreEachElementsOwnClosedForm) {
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> random_turn(0, 1);
+  std::vector<double> turns = {0.0,  1e-9, 1e-6, 1e-3,        0.49,
+                               0.51, 1.99, 2.01, M_PI - 1e-2, M_PI - 1e-6};
+  for (int k = 0; k < 40; ++k) turns.push_back(random_turn(gen));
+  double worst_h = 0, worst_g = 0;
+  for (double turn : turns) {
+    const Group grp = RandomGroup(gen, turn, GetParam());
+    double e[4], g[4][K], H[4][K * K];
+    ASSERT_TRUE(ElementHessian4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e, g, H)) << turn;
+    for (int k = 0; k < 4; ++k) {
+      const State& s = grp.s[k];
+      double g1[K], H1[K * K];
+      const double e1 = ElementHessian(s.d, s.r0, s.q0, s.r1, s.q1, g1, H1);
+      EXPECT_NEAR(e[k], e1, 1e-14 * (1 + std::abs(e1))) << turn;
+      double dh = 0, h = 0, dg = 0, gm = 0;
+      for (int i = 0; i < K * K; ++i)
+        dh = std::max(dh, std::abs(H[k][i] - H1[i])), h = std::max(h, std::abs(H1[i]));
+      for (int i = 0; i < K; ++i)
+        dg = std::max(dg, std::abs(g[k][i] - g1[i])), gm = std::max(gm, std::abs(g1[i]));
+      worst_h = std::max(worst_h, dh / h);
+      worst_g = std::max(worst_g, dg / gm);
+    }
+  }
+  std::printf("four lanes against one: largest relative difference H %.2e, g %.2e\n", worst_h,
+              worst_g);
+  EXPECT_LT(worst_h, 1e-13);
+  EXPECT_LT(worst_g, 1e-13);
+}
+
+// Lanes on both sides of a branch (the series threshold t = 0.5 of element.h, QuatLog's small
+// angle), or with different sections, are refused: the caller then computes them one by one.
+TEST_P(ElementHessianTest, FourLanesOnBothSidesOfABranchOrWithOtherSectionsAreRefused) {
+  std::mt19937 gen(12);
+  double e[4], g[4][K], H[4][K * K];
+  for (auto [a, b] : {std::pair{0.49, 0.51}, std::pair{1e-9, 1e-3}}) {
+    Group grp = RandomGroup(gen, a, GetParam());
+    const Group other = RandomGroup(gen, b, GetParam());
+    grp.s[2] = other.s[2];
+    grp.s[2].d.h = grp.s[0].d.h, grp.s[2].d.C = grp.s[0].d.C, grp.s[2].d.D = grp.s[0].d.D;
+    grp.s[2].d.u0 = grp.s[0].d.u0;
+    EXPECT_FALSE(ElementHessian4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e, g, H)) << a << " " << b;
+  }
+  Group grp = RandomGroup(gen, 0.3, GetParam());
+  EXPECT_TRUE(ElementHessian4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e, g, H));
+  grp.s[3].d.C[2] *= 2;
+  EXPECT_FALSE(ElementHessian4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e, g, H));
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinematics, ElementHessianTest,
