@@ -221,21 +221,27 @@ TEST(Verify, ASoftJointKeepsTheAmplitudeAndScalesTheWrenchItTransmits) {
   }
 }
 
-// A slide inside a stop at 1e-9 L (3.5e-10 L manufactured) is below the solves' floor
-// 10 x tolerance, and ceres-energy's extrapolated errors of it, 1e-14 to 1.5e-11, show no
-// order: solved 100 times tighter they fall, so they were the solves' (the discrete chain
-// carries the slide's force exactly), and the joints are reported exact.
+// A slide inside a stop at 1e-9 L (3.5e-10 L manufactured) is carried exactly by the discrete
+// chain (its force alone sets it), so its errors are the solves' own. Solved to 1e-8 they are
+// up to 1e-9, above the exact-by-rounding bound and never above 10 x tolerance, and show no
+// order: re-solved 100 times tighter they fall, and the joints are reported exact. At the
+// default tolerance the run passes, its joints exact either way.
 TEST(Verify, AJointErrorThatIsTheSolvesOwnFallsWhenSolvedTighter) {
   const Scene scene = ReadSceneFile(JB_SOURCE_DIR "/data/extremes/stop-1e-09-pull.yaml");
   VerifyOptions o;
   o.extrapolate_levels = 2;
-  const VerifyResult r = Verify(scene, *MakeSolver("ceres-energy"), {}, o);
+  SolverOptions loose;
+  loose.tolerance = 1e-8;
+  const VerifyResult r = Verify(scene, *MakeSolver("ceres-energy"), loose, o);
   double largest = 0;
   for (const VerifyLevel& l : r.levels) largest = std::max(largest, l.joint_error);
-  EXPECT_LE(largest, 1e-9);
+  EXPECT_GT(largest, 1e-11);  // not exact by rounding: the solve's own
+  EXPECT_LE(largest, 10 * loose.tolerance);
   EXPECT_TRUE(r.joints_exact);
   EXPECT_TRUE(r.joints_resolved_tighter);
-  EXPECT_TRUE(r.passed) << r.order_position << " " << r.order_rotation;
+  const VerifyResult d = Verify(scene, *MakeSolver("ceres-energy"), {}, o);
+  EXPECT_TRUE(d.joints_exact);
+  EXPECT_TRUE(d.passed) << d.order_position << " " << d.order_rotation;
 }
 
 // A joint support is manufactured like a joint whose parent is the fixed frame: a ball
