@@ -76,7 +76,7 @@ double ElementHessianAD(const ElementData& d, const double* r0_in, const double*
   seed_rotation(q1_in, 6, q1);
   JetI g[K];
   const JetI e = ElementGradient(d, r0, q0, r1, q1, g);
-  for (const auto [slot, direction] : {std::pair{3, 3}, std::pair{9, 6}}) {  // J_l(xi)^T G(xi)
+  for (const auto& [slot, direction] : {std::pair{3, 3}, std::pair{9, 6}}) {  // J_l(xi)^T G(xi)
     const JetI xi[3] = {JetI(0.0, direction), JetI(0.0, direction + 1), JetI(0.0, direction + 2)};
     JetI out[3];
     ApplyTransposeT(xi, g + slot, out);

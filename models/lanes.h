@@ -22,7 +22,7 @@
 namespace jb {
 
 using LaneVector = double __attribute__((vector_size(32)));
-using LaneBits = long __attribute__((vector_size(32)));
+using LaneBits = decltype(LaneVector{} < LaneVector{});  // a comparison's lanes: 0 or -1
 inline constexpr int kLanes = 4;
 
 namespace lanes_internal {
@@ -47,7 +47,7 @@ struct Lanes {
   LaneVector v;
   Lanes() = default;                  // uninitialised, as a double
   Lanes(double x) : v{x, x, x, x} {}  // NOLINT: implicit, as a scalar
-  static Lanes Of(LaneVector x) {
+  static Lanes Of(const LaneVector& x) {
     Lanes l;
     l.v = x;
     return l;
@@ -55,22 +55,22 @@ struct Lanes {
   double operator[](int k) const { return v[k]; }
 };
 
-inline Lanes operator+(Lanes a, Lanes b) { return Lanes::Of(a.v + b.v); }
-inline Lanes operator-(Lanes a, Lanes b) { return Lanes::Of(a.v - b.v); }
-inline Lanes operator*(Lanes a, Lanes b) { return Lanes::Of(a.v * b.v); }
-inline Lanes operator/(Lanes a, Lanes b) { return Lanes::Of(a.v / b.v); }
-inline Lanes operator-(Lanes a) { return Lanes::Of(-a.v); }
-inline Lanes& operator+=(Lanes& a, Lanes b) { return a = a + b; }
-inline Lanes& operator-=(Lanes& a, Lanes b) { return a = a - b; }
-inline Lanes& operator*=(Lanes& a, Lanes b) { return a = a * b; }
-inline Lanes& operator/=(Lanes& a, Lanes b) { return a = a / b; }
-inline LaneMask operator<(Lanes a, Lanes b) { return {a.v < b.v}; }
-inline LaneMask operator>(Lanes a, Lanes b) { return {a.v > b.v}; }
-inline LaneMask operator<=(Lanes a, Lanes b) { return {a.v <= b.v}; }
-inline LaneMask operator>=(Lanes a, Lanes b) { return {a.v >= b.v}; }
+inline Lanes operator+(const Lanes& a, const Lanes& b) { return Lanes::Of(a.v + b.v); }
+inline Lanes operator-(const Lanes& a, const Lanes& b) { return Lanes::Of(a.v - b.v); }
+inline Lanes operator*(const Lanes& a, const Lanes& b) { return Lanes::Of(a.v * b.v); }
+inline Lanes operator/(const Lanes& a, const Lanes& b) { return Lanes::Of(a.v / b.v); }
+inline Lanes operator-(const Lanes& a) { return Lanes::Of(-a.v); }
+inline Lanes& operator+=(Lanes& a, const Lanes& b) { return a = a + b; }
+inline Lanes& operator-=(Lanes& a, const Lanes& b) { return a = a - b; }
+inline Lanes& operator*=(Lanes& a, const Lanes& b) { return a = a * b; }
+inline Lanes& operator/=(Lanes& a, const Lanes& b) { return a = a / b; }
+inline LaneMask operator<(const Lanes& a, const Lanes& b) { return {a.v < b.v}; }
+inline LaneMask operator>(const Lanes& a, const Lanes& b) { return {a.v > b.v}; }
+inline LaneMask operator<=(const Lanes& a, const Lanes& b) { return {a.v <= b.v}; }
+inline LaneMask operator>=(const Lanes& a, const Lanes& b) { return {a.v >= b.v}; }
 
 #define JB_LANE_FUNCTION(f)            \
-  inline Lanes f(Lanes a) {            \
+  inline Lanes f(const Lanes& a) {     \
     Lanes r;                           \
     for (int k = 0; k < kLanes; ++k) { \
       r.v[k] = std::f(a.v[k]);         \
@@ -81,7 +81,7 @@ JB_LANE_FUNCTION(sqrt)
 JB_LANE_FUNCTION(sin)
 JB_LANE_FUNCTION(cos)
 #undef JB_LANE_FUNCTION
-inline Lanes atan2(Lanes a, Lanes b) {
+inline Lanes atan2(const Lanes& a, const Lanes& b) {
   Lanes r;
   for (int k = 0; k < kLanes; ++k) r.v[k] = std::atan2(a.v[k], b.v[k]);
   return r;
