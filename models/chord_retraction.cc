@@ -22,7 +22,8 @@ void ChordIndices(int omega_prev, int omega, int index[6]) {
 
 }  // namespace
 
-ChordRetraction::ChordRetraction(const Problem& problem, PatternView pattern) : problem_(problem) {
+ChordRetraction::ChordRetraction(const Problem& problem, PatternView pattern)
+    : problem_(problem), pattern_rows_(pattern.n), pattern_nonzeros_(pattern.nonZeros()) {
   const auto& blocks = problem.blocks();
   size_t num_chords = 0;
   for (const BeamLayout& bl : problem.beams()) num_chords += bl.elements;
@@ -226,6 +227,8 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
   if (g_model_breaks.retraction_curvature) return;  // a test's break (models/model_breaks.h)
   NodeFrames(problem_, x, &frames_);
   const std::vector<std::vector<NodeFrame>>& frames = frames_;
+  if (H->rows() != pattern_rows_ || H->nonZeros() != pattern_nonzeros_)
+    throw std::logic_error("ChordRetraction::AddCurvature: H is not on the constructor's pattern");
   double* values = H->valuePtr();
   const PatternView pattern(*H);
   // G_k: the position gradient carried by chord k, a suffix sum over the chain.
@@ -241,11 +244,12 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     const double f[2] = {c.omega_prev >= 0 ? 0.5 : 0.0, c.omega_prev >= 0 ? 0.5 : 1.0};
     int index[6];
     ChordIndices(c.omega_prev, c.omega, index);
-    for (int a = 0; a < 6; ++a)
-      for (int e = 0; e < 6; ++e)
-        if (index[a] >= 0 && index[e] >= 0 && index[a] >= index[e])
-          values[CheckedSlotOf(pattern, index[a], index[e], "ChordRetraction")] +=
-              f[a / 3] * f[e / 3] * M(a % 3, e % 3);
+    for (int e = 0; e < 6; ++e) {  // the pairs the constructor validated
+      if (index[e] < 0) continue;
+      const ColumnSlots slot(pattern, index[e]);
+      for (int a = 0; a < 6; ++a)
+        if (index[a] >= index[e]) values[slot(index[a])] += f[a / 3] * f[e / 3] * M(a % 3, e % 3);
+    }
   }
 }
 

@@ -67,6 +67,8 @@ class ChordRetraction {
     int position = 0;        // tangent offset of r_node
   };
   const Problem& problem_;
+  // The constructor's pattern, whose pairs it validated: AddCurvature's H must have its size.
+  int pattern_rows_ = 0, pattern_nonzeros_ = 0;
   std::vector<Chord> chords_;
   mutable std::vector<std::vector<NodeFrame>> frames_;
 };

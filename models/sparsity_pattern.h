@@ -67,6 +67,25 @@ inline int CheckedSlotOf(PatternView p, int i, int j, const char* who) {
   return k;
 }
 
+// The slots of one column j, for a caller scattering into it: the column's range is read once,
+// and when its rows are consecutive (every column of a chain's pattern) the slot of row i is
+// an unchecked offset from the first row, for pairs the caller knows to be stored (a term's own
+// pairs; pairs validated once with CheckedSlotOf). Otherwise a search: SlotInColumn, -1 when
+// (i, j) is not stored.
+struct ColumnSlots {
+  ColumnSlots(PatternView pattern, int j)
+      : p(pattern), begin(pattern.outer[j]), end(pattern.outer[j + 1]) {
+    first = begin < end ? p.inner[begin] : 0;
+    consecutive = begin < end && p.inner[end - 1] - first == end - 1 - begin;
+  }
+  int operator()(int i) const {
+    return consecutive ? begin + (i - first) : SlotInColumn(p, begin, end, i);
+  }
+  PatternView p;
+  int begin, end, first = 0;
+  bool consecutive = false;
+};
+
 // *m becomes a matrix on the pattern, every value zero, in place (no temporary of its size).
 inline void SetZeroMatrixOn(PatternView p, SparseMatrix* m) {
   m->resize(p.n, p.n);

@@ -377,17 +377,11 @@ void TangentModel::Scatter(const PatternView& pattern, size_t t, const double* g
   if (!Ht) return;
   double* values = H->valuePtr();
   for (int b = 0; b < K; ++b) {  // column by column: each column's range is read once
-    const int j = index[b], begin = pattern.outer[j], end = pattern.outer[j + 1];
-    // Consecutive rows (every column of a chain's pattern): the slot is the offset from the
-    // first row; the term's pairs are on the pattern by construction.
-    const int first = pattern.inner[begin];
-    const bool consecutive = pattern.inner[end - 1] - first == end - 1 - begin;
-    for (int a = 0; a < K; ++a) {
-      const int i = index[a];
-      if (i < j) continue;
-      values[consecutive ? begin + (i - first) : SlotInColumn(pattern, begin, end, i)] +=
-          Ht[a * K + b];
-    }
+    // The term's pairs are on the pattern by construction.
+    const int j = index[b];
+    const ColumnSlots slot(pattern, j);
+    for (int a = 0; a < K; ++a)
+      if (index[a] >= j) values[slot(index[a])] += Ht[a * K + b];
   }
 }
 

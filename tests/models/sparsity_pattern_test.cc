@@ -25,6 +25,9 @@ void ExpectSlotsOfEveryEntry(const SparseMatrix& m, PatternView p) {
       if (it.row() >= j) {
         const int k = CheckedSlotOf(p, static_cast<int>(it.row()), j, "test");
         ASSERT_EQ(m.valuePtr()[k], it.value()) << it.row() << ", " << j;
+        // A column's slots (the scatter's path): the same index, whether the column's rows are
+        // consecutive (an offset) or not (a search).
+        ASSERT_EQ(ColumnSlots(p, j)(static_cast<int>(it.row())), k) << it.row() << ", " << j;
       }
 }
 
