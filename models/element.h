@@ -178,15 +178,36 @@ inline T EnergyDensity(const ElementData& d, const ElementStrains<T>& s) {
 }
 
 // Direct element potential h w - n_W . (r_{n+1} - r_n) - M_W . rot_W: the stored energy plus
-// the element's share of the load potential -L, after summation by parts (docs/design.md).
+// the element's share of the load potential -L, after summation by parts (docs/design.md). The
+// loads n_W, M_W in the scalar T (per lane on the four-lane scalar, models/lanes.h).
+template <typename T>
+inline T ElementPotential(const ElementData& d, const T* n_W, const T* M_W, const T* r0,
+                          const T* q0, const T* r1, const T* q1) {
+  const ElementStrains<T> s = ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1);
+  T e = T(d.h) * EnergyDensity(d, s);
+  for (int i = 0; i < 3; ++i) e -= n_W[i] * (r1[i] - r0[i]) + M_W[i] * s.rot_W[i];
+  return e;
+}
 template <typename T>
 inline T ElementPotential(const ElementData& d, const T* r0, const T* q0, const T* r1,
                           const T* q1) {
-  const ElementStrains<T> s = ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1);
-  T e = T(d.h) * EnergyDensity(d, s);
-  for (int i = 0; i < 3; ++i) e -= T(d.n_W[i]) * (r1[i] - r0[i]) + T(d.M_W[i]) * s.rot_W[i];
-  return e;
+  const T n_W[3] = {T(d.n_W[0]), T(d.n_W[1]), T(d.n_W[2])};
+  const T M_W[3] = {T(d.M_W[0]), T(d.M_W[1]), T(d.M_W[2])};
+  return ElementPotential(d, n_W, M_W, r0, q0, r1, q1);
 }
+
+// The data four elements computed at once in the lanes of models/lanes.h share: all but the
+// loads n_W, M_W.
+inline bool ShareLanes(const ElementData& a, const ElementData& b) {
+  return a.h == b.h && a.C == b.C && a.D == b.D && a.u0 == b.u0 && a.kinematics == b.kinematics;
+}
+
+// ElementPotential of four interior elements at once (models/lanes.h), element k's data d[k]
+// and nodes' values r0[k] .. q1[k], into e[k]. False, with e not to be used, when they do not
+// ShareLanes or a branch falls differently on them (LanesDiverged): then one by one.
+bool ElementPotential4(const ElementData* const d[4], const double* const r0[4],
+                       const double* const q0[4], const double* const r1[4],
+                       const double* const q1[4], double e[4]);
 
 // Number of residuals of the sum-of-squares form of one element.
 inline int NumElementSquares(const ElementData& d) {

@@ -44,11 +44,6 @@ constexpr int K = 12;
   return closed_form::HelicoidalHessian(d, loads, r0, q0, r1, q1, g, H, false);
 }
 
-// The data the lanes share: everything but the loads.
-bool ShareLanes(const ElementData& a, const ElementData& b) {
-  return a.h == b.h && a.C == b.C && a.D == b.D && a.u0 == b.u0 && a.kinematics == b.kinematics;
-}
-
 // An interior element depends on the positions only through d = r_1 - r_0 (translation
 // invariance of (5) and of the load term n . (r_1 - r_0)), so one level of forward
 // differentiation needs 9 directions, not 12: d (seeded on r_1, r_0 constant), omega_0,
@@ -125,11 +120,12 @@ bool ElementHessian4(const ElementData* const d[4], const double* const r0[4],
                        ? MidpointHessian4(*d[0], loads, r0l, q0l, r1l, q1l, gl, Hl)
                        : HelicoidalHessian4(*d[0], loads, r0l, q0l, r1l, q1l, gl, Hl);
   if (LanesDiverged()) return false;
-  for (int k = 0; k < kLanes; ++k) {
-    e[k] = el.v[k];
-    for (int i = 0; i < K; ++i) g[k][i] = gl[i].v[k];
-    for (int i = 0; i < K * K; ++i) H[k][i] = Hl[i].v[k];
-  }
+  static_assert(K % 4 == 0);
+  double* const g_out[kLanes] = {g[0], g[1], g[2], g[3]};
+  double* const H_out[kLanes] = {H[0], H[1], H[2], H[3]};
+  StoreLanes(gl, K, g_out);
+  StoreLanes(Hl, K * K, H_out);
+  for (int k = 0; k < kLanes; ++k) e[k] = el.v[k];
   return true;
 }
 

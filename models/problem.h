@@ -99,6 +99,12 @@ struct Term {
   TransmittedLoad load;  // support term: the moment transmitted by the support
 };
 
+// An element both of whose nodes are unknowns (not a beam's first): blocks r_n, q_n, r_{n+1},
+// q_{n+1}.
+inline bool IsInteriorElement(const Term& t) {
+  return t.kind == TermKind::kElement && t.element > 0;
+}
+
 struct NodalForce {
   int beam, node;
   Vec3 F_W;

@@ -106,8 +106,6 @@ T BoundaryGradient(const Problem& problem, const Term& term, T const* const* p, 
   return e;
 }
 
-bool IsInterior(const Term& t) { return t.kind == TermKind::kElement && t.element > 0; }
-
 // Values of the term's blocks at Retract(x, xi) with xi the jet's infinitesimal part: positions
 // and scalars x + xi, quaternions exp(xi) q. `storage` holds them, `p` points per block.
 template <typename J>
@@ -228,13 +226,13 @@ double TermGradient(const Problem& problem, const Term& term, const VecX& x, dou
   const double* p[8];
   for (size_t k = 0; k < term.blocks.size(); ++k)
     p[k] = x.data() + problem.blocks()[term.blocks[k]].offset;
-  if (IsInterior(term)) return ElementGradient(term.data, p[0], p[1], p[2], p[3], g);
+  if (IsInteriorElement(term)) return ElementGradient(term.data, p[0], p[1], p[2], p[3], g);
   return BoundaryGradient(problem, term, p, g);
 }
 
 double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g, double* H) {
   const int K = TermTangentSize(problem, term);
-  if (IsInterior(term)) return InteriorHessian(problem, term, x, g, H);
+  if (IsInteriorElement(term)) return InteriorHessian(problem, term, x, g, H);
   CheckTermSize(K);
   if (term.kind == TermKind::kElement) return ChainedElementHessian(problem, term, x, g, H);
   return ForwardHessian(problem, term, x, g, H);
@@ -242,7 +240,7 @@ double TermHessian(const Problem& problem, const Term& term, const VecX& x, doub
 
 double TermHessianAD(const Problem& problem, const Term& term, const VecX& x, double* g,
                      double* H) {
-  if (IsInterior(term)) {
+  if (IsInteriorElement(term)) {
     const double* p[4];
     for (int k = 0; k < 4; ++k) p[k] = x.data() + problem.blocks()[term.blocks[k]].offset;
     return ElementHessianAD(term.data, p[0], p[1], p[2], p[3], g, H);
@@ -302,11 +300,17 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
     std::vector<int>().swap(rows[j]);
   }
   pattern_ = SparsityPattern(std::move(outer), std::move(inner));
+  // The terms whose local coordinates are consecutive tangent indices (an interior element's
+  // r_n, omega_n, r_n+1, omega_n+1), for Scatter's contiguous path.
+  consecutive_term_.assign(terms.size(), 1);
+  for (size_t t = 0; t < terms.size(); ++t)
+    for (int a = index_begin_[t] + 1; a < index_begin_[t + 1]; ++a)
+      if (index_[a] != index_[a - 1] + 1) consecutive_term_[t] = 0;
   // Groups of four consecutive interior elements, for the lanes of ElementHessian4.
   lane_group_.assign(terms.size(), 0);
   for (size_t t = 0; t + kLanes <= terms.size();) {
     bool interior = true;
-    for (int k = 0; k < kLanes; ++k) interior = interior && IsInterior(terms[t + k]);
+    for (int k = 0; k < kLanes; ++k) interior = interior && IsInteriorElement(terms[t + k]);
     if (interior) {
       lane_group_[t] = 1;
       t += kLanes;
@@ -321,7 +325,6 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
 
 double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const {
   const auto& terms = problem_.terms();
-  const auto& blocks = problem_.blocks();
   if (g) g->setZero(problem_.tangent_size());
   if (H) {
     if (H->nonZeros() != pattern_.nonZeros() || H->rows() != pattern_.rows())
@@ -329,41 +332,23 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
     std::fill(H->valuePtr(), H->valuePtr() + H->nonZeros(), 0.0);
   }
   const PatternView pattern(pattern_);
-  double e = 0, e4[kLanes], g4[kLanes][kMaxTermTangent],
-         H4[kLanes][kMaxTermTangent * kMaxTermTangent];
+  double e = 0, e4[kLanes], g1[kMaxTermTangent], H1[kMaxTermTangent * kMaxTermTangent];
+  double g12[kLanes][12], H12[kLanes][144];  // four interior elements' (ElementHessian4)
   for (size_t t = 0; t < terms.size();) {
-    // Four interior elements at once where they can share the lanes (ElementHessian4).
-    int count = 0;
-    if (H && lane_group_[t]) {
-      const ElementData* d[kLanes];
-      const double *r0[kLanes], *q0[kLanes], *r1[kLanes], *q1[kLanes];
-      for (int k = 0; k < kLanes; ++k) {
-        const Term& term = terms[t + k];
-        d[k] = &term.data;
-        r0[k] = x.data() + blocks[term.blocks[0]].offset;
-        q0[k] = x.data() + blocks[term.blocks[1]].offset;
-        r1[k] = x.data() + blocks[term.blocks[2]].offset;
-        q1[k] = x.data() + blocks[term.blocks[3]].offset;
-      }
-      static_assert(kMaxTermTangent >= 12);
-      double g12[kLanes][12], H12[kLanes][144];
-      if (ElementHessian4(d, r0, q0, r1, q1, e4, g12, H12)) {
-        count = kLanes;
-        for (int k = 0; k < kLanes; ++k) {
-          std::copy(g12[k], g12[k] + 12, g4[k]);
-          std::copy(H12[k], H12[k] + 144, H4[k]);
+    // Four interior elements at once where they can share the lanes.
+    FourElements f;
+    if (H && lane_group_[t] && GatherFourElements(problem_, x, t, &f)) {
+      if (ElementHessian4(f.d, f.r0, f.q0, f.r1, f.q1, e4, g12, H12)) {
+        for (int k = 0; k < kLanes; ++k, ++t) {
+          e += e4[k];
+          if (g) Scatter(pattern, t, g12[k], H12[k], g, H);
         }
+        continue;
       }
     }
-    if (count == 0) {
-      e4[0] = H ? TermHessian(problem_, terms[t], x, g4[0], H4[0])
-                : TermGradient(problem_, terms[t], x, g4[0]);
-      count = 1;
-    }
-    for (int k = 0; k < count; ++k, ++t) {
-      e += e4[k];
-      if (g) Scatter(pattern, t, g4[k], H ? H4[k] : nullptr, g, H);
-    }
+    e += H ? TermHessian(problem_, terms[t], x, g1, H1) : TermGradient(problem_, terms[t], x, g1);
+    if (g) Scatter(pattern, t, g1, H ? H1 : nullptr, g, H);
+    ++t;
   }
   return e;
 }
@@ -376,10 +361,19 @@ void TangentModel::Scatter(const PatternView& pattern, size_t t, const double* g
   for (int a = 0; a < K; ++a) (*g)[index[a]] += gt[a];
   if (!Ht) return;
   double* values = H->valuePtr();
+  const bool consecutive = consecutive_term_[t];
   for (int b = 0; b < K; ++b) {  // column by column: each column's range is read once
     // The term's pairs are on the pattern by construction.
     const int j = index[b];
     const ColumnSlots slot(pattern, j);
+    if (consecutive && slot.consecutive) {
+      // Rows j .. index[K - 1], consecutive in the column: its slots from j's on; Ht's row b
+      // (= its column b: Ht is symmetric) from the diagonal on.
+      double* v = values + slot(j);
+      const double* h = Ht + b * K;
+      for (int a = b; a < K; ++a) v[a - b] += h[a];
+      continue;
+    }
     for (int a = 0; a < K; ++a)
       if (index[a] >= j) values[slot(index[a])] += Ht[a * K + b];
   }

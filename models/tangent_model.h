@@ -57,6 +57,8 @@ class TangentModel {
 
  private:
   double RawGradient(const VecX& x, VecX* gradient, SparseMatrix* H) const;
+  // Adds term t's local gradient gt (and Hessian Ht, symmetric, row-major, unless null) into g
+  // and H.
   void Scatter(const PatternView& pattern, size_t t, const double* gt, const double* Ht, VecX* g,
                SparseMatrix* H) const;
 
@@ -67,8 +69,9 @@ class TangentModel {
   std::vector<int> index_, index_begin_;
   // 1 where four consecutive interior elements start (ElementHessian4, models/lanes.h).
   std::vector<char> lane_group_;
-  double offset_ = 0;            // RawGradient's J at the reference state
-  double potential_offset_ = 0;  // ChainPotential there
+  std::vector<char> consecutive_term_;  // 1 where a term's tangent indices are consecutive
+  double offset_ = 0;                   // RawGradient's J at the reference state
+  double potential_offset_ = 0;         // ChainPotential there
 };
 
 // The largest term's tangent size: r_N, q_N, a joint's coordinates, r_1, q_1.

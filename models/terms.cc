@@ -6,6 +6,8 @@
 
 #include <stdexcept>
 
+#include "models/lanes.h"
+
 namespace jb {
 namespace {
 
@@ -118,8 +120,6 @@ std::unique_ptr<ceres::CostFunction> Boundary(const Problem& problem, const Term
   return std::unique_ptr<ceres::CostFunction>(cost);
 }
 
-bool IsInterior(const Term& t) { return t.kind == TermKind::kElement && t.element > 0; }
-
 std::string TermName(const Problem& problem, const Term& t) {
   if (t.kind == TermKind::kSupport)
     return problem.support().joint ? "the support" : "the pivot support";
@@ -137,21 +137,51 @@ double TermPotential(const Problem& problem, const Term& t, const VecX& x) {
   for (size_t i = 0; i < t.blocks.size(); ++i)
     p[i] = x.data() + problem.blocks()[t.blocks[i]].offset;
   double out = 0;
-  if (IsInterior(t))
+  if (IsInteriorElement(t))
     out = ElementPotential(t.data, p[0], p[1], p[2], p[3]);
   else
     BoundaryTerm{&problem, &t, Form::kPotential}(p, &out);
   return out;
 }
 
+bool GatherFourElements(const Problem& problem, const VecX& x, size_t t, FourElements* out) {
+  const auto& terms = problem.terms();
+  const auto& blocks = problem.blocks();
+  if (t + kLanes > terms.size()) return false;
+  for (int k = 0; k < kLanes; ++k) {
+    const Term& term = terms[t + k];
+    if (!IsInteriorElement(term)) return false;
+    const int* b = term.blocks.data();
+    out->d[k] = &term.data;
+    out->r0[k] = x.data() + blocks[b[0]].offset;
+    out->q0[k] = x.data() + blocks[b[1]].offset;
+    out->r1[k] = x.data() + blocks[b[2]].offset;
+    out->q1[k] = x.data() + blocks[b[3]].offset;
+  }
+  return true;
+}
+
 double ChainPotential(const Problem& problem, const VecX& x) {
+  const auto& terms = problem.terms();
   double e = 0;
-  for (const Term& t : problem.terms()) e += TermPotential(problem, t, x);
+  for (size_t t = 0; t < terms.size();) {
+    // Four interior elements at once where they share the lanes (element.h).
+    FourElements f;
+    double e4[kLanes];
+    if (GatherFourElements(problem, x, t, &f) &&
+        ElementPotential4(f.d, f.r0, f.q0, f.r1, f.q1, e4)) {
+      for (int k = 0; k < kLanes; ++k) e += e4[k];
+      t += kLanes;
+      continue;
+    }
+    e += TermPotential(problem, terms[t], x);
+    ++t;
+  }
   return e;
 }
 
 std::unique_ptr<ceres::CostFunction> MakePotentialCost(const Problem& problem, const Term& t) {
-  if (IsInterior(t)) return Interior<1>(t.data, Form::kPotential);
+  if (IsInteriorElement(t)) return Interior<1>(t.data, Form::kPotential);
   return Boundary(problem, t, Form::kPotential);
 }
 
@@ -193,7 +223,7 @@ std::unique_ptr<ceres::CostFunction> MakeSquaresCost(const Problem& problem, con
   }
   if (t.kind == TermKind::kJoint && !problem.joint(t.joint).SquaresSupported(t.load, &why))
     throw std::invalid_argument(TermName(problem, t) + ": " + why);
-  if (IsInterior(t)) {
+  if (IsInteriorElement(t)) {
     switch (NumElementSquares(t.data)) {
       case 12:
         return Interior<12>(t.data, Form::kSquares);

@@ -28,6 +28,15 @@ double TermPotential(const Problem& problem, const Term& term, const VecX& x);
 // reference offset (EnergyModel::RawEnergy, TangentModel::Energy).
 double ChainPotential(const Problem& problem, const VecX& x);
 
+// The inputs of the four-lane element kernels (ElementHessian4, ElementPotential4): the data and
+// nodes' values of terms t .. t + 3 at x.
+struct FourElements {
+  const ElementData* d[4];
+  const double *r0[4], *q0[4], *r1[4], *q1[4];
+};
+// False unless the four terms are interior elements (IsInteriorElement).
+bool GatherFourElements(const Problem& problem, const VecX& x, size_t t, FourElements* out);
+
 // nullptr when the term has no squares (a support that transmits no moment about its axis);
 // throws std::invalid_argument with the reason when the term is not a sum of squares.
 std::unique_ptr<ceres::CostFunction> MakeSquaresCost(const Problem& problem, const Term& term);

@@ -25,6 +25,7 @@
 #include "bench/micro/micro_scenes.h"
 #include "models/element_hessian.h"
 #include "models/tangent_model.h"
+#include "models/terms.h"
 #include "solvers/linalg/stiffness_factor.h"
 
 namespace jb::micro {
@@ -64,32 +65,27 @@ void ElementStiffness(benchmark::State& state, Kinematics kinematics) {
 // computes them; a group the lanes cannot share falls back on ElementHessian, element by element.
 void ElementStiffness4(benchmark::State& state, Kinematics kinematics) {
   const Fixture f = Build(64, kinematics);
-  const auto& blocks = f.problem->blocks();
+  const auto& terms = f.problem->terms();
   double e[4], g[4][12], H[4][144];
-  long shared = 0, groups = 0;
+  long shared = 0, groups = 0, elements = 0;
   for (auto _ : state) {
-    for (size_t t = 0; t + 4 <= f.interior.size(); t += 4) {
-      const ElementData* d[4];
-      const double *r0[4], *q0[4], *r1[4], *q1[4];
-      for (int k = 0; k < 4; ++k) {
-        const Term& term = *f.interior[t + k];
-        d[k] = &term.data;
-        r0[k] = f.x.data() + blocks[term.blocks[0]].offset;
-        q0[k] = f.x.data() + blocks[term.blocks[1]].offset;
-        r1[k] = f.x.data() + blocks[term.blocks[2]].offset;
-        q1[k] = f.x.data() + blocks[term.blocks[3]].offset;
-      }
-      const bool ok = ElementHessian4(d, r0, q0, r1, q1, e, g, H);
+    for (size_t t = 0; t < terms.size(); ++t) {
+      FourElements four;
+      if (!GatherFourElements(*f.problem, f.x, t, &four)) continue;
+      const bool ok = ElementHessian4(four.d, four.r0, four.q0, four.r1, four.q1, e, g, H);
       shared += ok;
       ++groups;
       if (!ok)
         for (int k = 0; k < 4; ++k)
-          e[k] = ElementHessian(*d[k], r0[k], q0[k], r1[k], q1[k], g[k], H[k]);
+          e[k] = ElementHessian(*four.d[k], four.r0[k], four.q0[k], four.r1[k], four.q1[k], g[k],
+                                H[k]);
       benchmark::DoNotOptimize(e);
       benchmark::ClobberMemory();
+      elements += 4;
+      t += 3;
     }
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size() / 4 * 4));
+  state.SetItemsProcessed(elements);
   state.counters["shared_groups"] = groups ? double(shared) / groups : 0;
 }
 
