@@ -2,8 +2,8 @@
 // The banded LDL^T (solvers/linalg/banded_ldlt.h) against dense linear algebra: on random symmetric
 // banded matrices, definite and indefinite, the solve has a residual at rounding and the signs
 // of D count the eigenvalues of each sign (Sylvester's law of inertia, Eigen's
-// SelfAdjointEigenSolver as the independent count); and on the tangent of a chain it is the
-// factor StiffnessFactor uses.
+// SelfAdjointEigenSolver as the independent count), on every band of the vectorised kernels and
+// around their bounds; and on the tangent of a chain it is the factor StiffnessFactor uses.
 #include "solvers/linalg/banded_ldlt.h"
 
 #include <gtest/gtest.h>
@@ -51,6 +51,49 @@ TEST(BandedLdlt, SolvesAndCountsTheInertiaOfDenseEigenvalues) {
       for (int i = 0; i < n; ++i) negative_eigen += ev[i] < 0;
       for (double d : f.D()) negative_pivots += d < 0;
       EXPECT_EQ(negative_pivots, negative_eigen) << "shift " << shift << " b " << b;
+    }
+  }
+}
+
+// The same on every band of its own kernels (4 .. 24, solvers/linalg/banded_ldlt.cc) and past
+// them, at sizes around each kernel's bounds (the generic head and tail, n < b): the residual
+// at rounding, the inertia of the dense eigenvalues, and the factor the same as the generic
+// arithmetic's on a band without its kernels (a band of 30 holding the same matrix: every
+// entry past the real band zero, which the factorisation keeps zero).
+TEST(BandedLdlt, EveryBandAndSizeAgainstDenseAndTheGenericKernel) {
+  for (int b : {4, 5, 6, 7, 11, 12, 13, 16, 17, 23, 24, 30}) {
+    for (int n : {1, 3, 5, 13, 17, 29, 30, 31, 57, 101, 203}) {
+      for (double shift : {8.0, -8.0}) {
+        const SparseMatrix A = RandomBanded(n, b, shift, 100 * b + n);
+        BandedLdlt f;
+        f.Analyze(A);
+        ASSERT_TRUE(f.Factorize(A)) << "b " << b << " n " << n;
+        const Eigen::MatrixXd L = Eigen::MatrixXd(A);
+        Eigen::MatrixXd full = L + L.transpose();
+        full.diagonal() = L.diagonal();
+        VecX rhs = VecX::LinSpaced(n, -1, 2), x = rhs;
+        f.Solve(x.data());
+        EXPECT_LE((full * x - rhs).norm(), 1e-12 * (full.norm() * x.norm() + rhs.norm()))
+            << "b " << b << " n " << n << " shift " << shift;
+        const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(full).eigenvalues();
+        int negative_eigen = 0, negative_pivots = 0;
+        for (int i = 0; i < n; ++i) negative_eigen += ev[i] < 0;
+        for (double d : f.D()) negative_pivots += d < 0;
+        EXPECT_EQ(negative_pivots, negative_eigen) << "b " << b << " n " << n;
+        // The generic kernels: the same matrix in a band of 30 plus an entry of zero at the
+        // band's edge (the pattern fixes the band).
+        if (b >= 30 || n <= 30) continue;
+        SparseMatrix wide = A;
+        wide.coeffRef(30, 0) = 0.0;
+        wide.makeCompressed();
+        BandedLdlt generic;
+        generic.Analyze(wide);
+        ASSERT_EQ(generic.bandwidth(), 30);
+        ASSERT_TRUE(generic.Factorize(wide));
+        for (int i = 0; i < n; ++i)
+          EXPECT_NEAR(f.D()[i], generic.D()[i], 1e-13 * std::abs(generic.D()[i]))
+              << "b " << b << " n " << n << " i " << i;
+      }
     }
   }
 }
