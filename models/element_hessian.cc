@@ -120,12 +120,11 @@ bool ElementHessian4(const ElementData* const d[4], const double* const r0[4],
                        ? MidpointHessian4(*d[0], loads, r0l, q0l, r1l, q1l, gl, Hl)
                        : HelicoidalHessian4(*d[0], loads, r0l, q0l, r1l, q1l, gl, Hl);
   if (LanesDiverged()) return false;
-  static_assert(K % 4 == 0);
-  double* const g_out[kLanes] = {g[0], g[1], g[2], g[3]};
-  double* const H_out[kLanes] = {H[0], H[1], H[2], H[3]};
-  StoreLanes(gl, K, g_out);
-  StoreLanes(Hl, K * K, H_out);
-  for (int k = 0; k < kLanes; ++k) e[k] = el.v[k];
+  for (int k = 0; k < kLanes; ++k) {
+    e[k] = el.v[k];
+    for (int i = 0; i < K; ++i) g[k][i] = gl[i].v[k];
+    for (int i = 0; i < K * K; ++i) H[k][i] = Hl[i].v[k];
+  }
   return true;
 }
 

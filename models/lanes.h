@@ -87,22 +87,6 @@ inline Lanes atan2(const Lanes& a, const Lanes& b) {
   return r;
 }
 
-// Lane k of in[0 .. count) into out[k][0 .. count), count a multiple of 4: a 4 x 4 transpose
-// per four lanes values (eight shuffles, four stores) instead of 16 scalar stores.
-inline void StoreLanes(const Lanes* in, int count, double* const out[kLanes]) {
-  for (int i = 0; i < count; i += 4) {
-    const LaneVector a = in[i].v, b = in[i + 1].v, c = in[i + 2].v, d = in[i + 3].v;
-    const LaneVector t0 = __builtin_shufflevector(a, b, 0, 4, 2, 6);  // a0 b0 a2 b2
-    const LaneVector t1 = __builtin_shufflevector(a, b, 1, 5, 3, 7);  // a1 b1 a3 b3
-    const LaneVector t2 = __builtin_shufflevector(c, d, 0, 4, 2, 6);
-    const LaneVector t3 = __builtin_shufflevector(c, d, 1, 5, 3, 7);
-    const LaneVector r[kLanes] = {
-        __builtin_shufflevector(t0, t2, 0, 1, 4, 5), __builtin_shufflevector(t1, t3, 0, 1, 4, 5),
-        __builtin_shufflevector(t0, t2, 2, 3, 6, 7), __builtin_shufflevector(t1, t3, 2, 3, 6, 7)};
-    for (int k = 0; k < kLanes; ++k) __builtin_memcpy(out[k] + i, &r[k], sizeof(LaneVector));
-  }
-}
-
 }  // namespace jb
 
 // Eigen's view of the lanes: the closed forms compute on Eigen 3 x 3 matrices of them.
