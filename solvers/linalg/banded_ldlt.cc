@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 
@@ -378,19 +380,17 @@ void BandedLdlt::Analyze(PatternView lower) {
   work_.assign(b_, 0.0);
 }
 
-void BandedLdlt::Clear() {
-  std::fill(band_.begin(), band_.end(), 0.0);
-  std::fill(d_.begin(), d_.end(), 0.0);
+void BandedLdlt::ThrowOutsideTheBand() const {
+  throw std::invalid_argument("BandedLdlt: an entry outside the band (or another size) of " +
+                              std::to_string(n_) + " unknowns, half bandwidth " +
+                              std::to_string(b_));
 }
 
 bool BandedLdlt::Factorize(const SparseMatrix& lower) {
-  Clear();
-  const int* outer = lower.outerIndexPtr();
-  const int* inner = lower.innerIndexPtr();
   const double* values = lower.valuePtr();
-  for (int j = 0; j < n_; ++j)
-    for (int k = outer[j]; k < outer[j + 1]; ++k)
-      if (inner[k] >= j) Set(inner[k], j, values[k]);
+  Fill(
+      lower, [values](int k, int, int) { return values[k]; },
+      [values](int k, int) { return values[k]; });
   return FactorizeInPlace();
 }
 

@@ -7,6 +7,7 @@
 // (Sylvester: the signs of D); n b^2 flops, on contiguous columns.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "models/tangent_model.h"
@@ -21,15 +22,13 @@ class BandedLdlt {
   // Factors the matrix with the pattern of Analyze and these values. False at a zero or
   // non-finite pivot.
   bool Factorize(const SparseMatrix& lower);
-  // The same in two steps, without a matrix: Clear, Set every entry (i >= j, inside the band),
-  // then FactorizeInPlace.
-  void Clear();
-  void Set(int i, int j, double value) {
-    if (i == j)
-      d_[j] = value;
-    else
-      band_[static_cast<size_t>(j) * b_ + (i - j - 1)] = value;
-  }
+  // The same in two steps, without a matrix: Fill, then FactorizeInPlace. Fill writes the band
+  // from `lower` (the pattern of Analyze, lower triangle), entry (i, j) stored at index k of its
+  // values as off(k, i, j) and (j, j) as diagonal(k, j), column by column, each band column
+  // cleared just before it is written (one pass over the band); std::invalid_argument for an
+  // entry outside the band.
+  template <typename Off, typename Diagonal>
+  void Fill(PatternView lower, Off&& off, Diagonal&& diagonal);
   bool FactorizeInPlace();
   const std::vector<double>& D() const { return d_; }
   // x = A^-1 b in place (x may be b).
@@ -37,9 +36,37 @@ class BandedLdlt {
   int bandwidth() const { return b_; }
 
  private:
+  void ThrowOutsideTheBand() const;
+
   int n_ = 0, b_ = 0;
   // Column j holds L(j+1 .. j+b, j) at band_[j * b_ + (i - j - 1)] (zero past the end).
   std::vector<double> band_, d_, work_;
 };
+
+template <typename Off, typename Diagonal>
+void BandedLdlt::Fill(PatternView lower, Off&& off, Diagonal&& diagonal) {
+  if (lower.n != n_) ThrowOutsideTheBand();
+  for (int j = 0; j < n_; ++j) {
+    double* col = band_.data() + static_cast<size_t>(j) * b_;
+    std::fill(col, col + b_, 0.0);
+    d_[j] = 0;
+    int k = lower.outer[j];
+    const int end = lower.outer[j + 1];
+    while (k < end && lower.inner[k] < j) ++k;
+    if (k < end && lower.inner[k] == j) d_[j] = diagonal(k++, j);
+    if (k == end) continue;
+    const int first = lower.inner[k], m = end - k;
+    if (first == j + 1 && lower.inner[end - 1] == j + m && m <= b_) {
+      // Rows j+1 .. j+m (a chain's column): a contiguous run, which the compiler vectorises.
+      for (int r = 0; r < m; ++r) col[r] = off(k + r, j + 1 + r, j);
+      continue;
+    }
+    for (; k < end; ++k) {
+      const int i = lower.inner[k];
+      if (i - j > b_) ThrowOutsideTheBand();
+      col[i - j - 1] = off(k, i, j);
+    }
+  }
+}
 
 }  // namespace jb

@@ -66,21 +66,25 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
   negative_ = zero_ = 0;
   if (use_banded_ && !keep_matrix_) {
     // S H S + shift (weights or metric), held rows and columns as identity, into the band.
-    banded_.Clear();
-    const int* outer = H.outerIndexPtr();
-    const int* inner = H.innerIndexPtr();
     const double* in = H.valuePtr();
-    for (int j = 0; j < H.outerSize(); ++j) {
-      for (int k = outer[j]; k < outer[j + 1]; ++k) {
-        const int i = inner[k];
-        if (i < j) continue;
-        if (i - j > banded_.bandwidth())
-          throw std::invalid_argument("StiffnessFactor::Factorize: an entry outside the band");
-        double v = (held_[i] || held_[j]) ? 0.0 : scale_[i] * in[k] * scale_[j];
-        if (metric_.size() && !(held_[i] || held_[j])) v += shift * metric_[k];
-        if (i == j) v = held_[j] ? 1.0 : (metric_.size() ? v : v + shift * weights_[j]);
-        banded_.Set(i, j, v);
-      }
+    const double* s = scale_.data();
+    const double* w = weights_.data();
+    if (metric_.size() == 0 && held.empty()) {  // the common case: no branch per entry
+      banded_.Fill(
+          H, [&](int k, int i, int j) { return s[i] * in[k] * s[j]; },
+          [&](int k, int j) { return s[j] * in[k] * s[j] + shift * w[j]; });
+    } else {
+      const char* hd = held_.data();
+      const double* metric = metric_.data();
+      const bool has_metric = metric_.size() > 0;
+      auto value = [&](int k, int i, int j) {
+        if (hd[i] || hd[j]) return i == j ? 1.0 : 0.0;
+        double v = s[i] * in[k] * s[j];
+        if (has_metric) v += shift * metric[k];
+        if (i == j && !has_metric) v += shift * w[j];
+        return v;
+      };
+      banded_.Fill(H, value, [&](int k, int j) { return value(k, j, j); });
     }
     ok_ = banded_.FactorizeInPlace();
     if (!ok_) return false;
