@@ -13,7 +13,10 @@
 //   factorize   StiffnessFactor::Factorize: S (K + C) S into the band and its LDL^T;
 //   solve       StiffnessFactor::SolveScaled: the Newton step from the factor;
 //   energy      TangentModel::Energy at the trial point;
-//   retract     ChordRetraction::Retract: the trial point.
+//   retract     ChordRetraction::Retract: the trial point;
+//   product     (K + C) p, the symmetric product of the model decrease (ModelDecrease);
+//   all         the parts above one after the other (curvature once), each reading what the
+//               others left in the caches, as in the iteration.
 // Their sum is what one accepted Newton iteration costs at least; IterationCost's measured
 // time per iteration against it shows what the loop itself adds.
 #include <benchmark/benchmark.h>
@@ -57,7 +60,7 @@ State Build(int elements) {
   return s;
 }
 
-enum class Part { kAssemble, kCurvature, kFactorize, kSolve, kEnergy, kRetract };
+enum class Part { kAssemble, kCurvature, kFactorize, kSolve, kEnergy, kRetract, kProduct, kAll };
 
 void IterationPart(benchmark::State& state, Part part) {
   State s = Build(static_cast<int>(state.range(0)));
@@ -83,6 +86,18 @@ void IterationPart(benchmark::State& state, Part part) {
       case Part::kRetract:
         s.retraction->Retract(s.x, s.step, &trial);
         break;
+      case Part::kProduct:
+        out.noalias() = s.H.selfadjointView<Eigen::Lower>() * s.step;
+        break;
+      case Part::kAll:  // one after the other, as the iteration calls them
+        s.tangent->Assemble(s.x, &s.g, &s.H);
+        s.retraction->AddCurvature(s.x, s.g, &s.H);
+        s.factor->Factorize(s.H, {});
+        s.factor->SolveScaled(s.g, &out);
+        out.noalias() = s.H.selfadjointView<Eigen::Lower>() * s.step;
+        s.retraction->Retract(s.x, s.step, &trial);
+        benchmark::DoNotOptimize(s.tangent->Energy(trial));
+        break;
     }
     benchmark::ClobberMemory();
   }
@@ -103,6 +118,8 @@ JB_PART(factorize, Part::kFactorize);
 JB_PART(solve, Part::kSolve);
 JB_PART(energy, Part::kEnergy);
 JB_PART(retract, Part::kRetract);
+JB_PART(product, Part::kProduct);
+JB_PART(all, Part::kAll);
 #undef JB_PART
 
 }  // namespace
