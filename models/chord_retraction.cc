@@ -247,8 +247,12 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     for (int e = 0; e < 6; ++e) {  // the pairs the constructor validated
       if (index[e] < 0) continue;
       const ColumnSlots slot(pattern, index[e]);
-      for (int a = 0; a < 6; ++a)
-        if (index[a] >= index[e]) values[slot(index[a])] += f[a / 3] * f[e / 3] * M(a % 3, e % 3);
+      for (int a = 0; a < 6; ++a) {
+        if (index[a] < index[e]) continue;
+        const int k = slot(index[a]);  // -1 only off the pattern: a column searched, not found
+        if (k < 0) throw std::logic_error("ChordRetraction::AddCurvature: H is not on its pattern");
+        values[k] += f[a / 3] * f[e / 3] * M(a % 3, e % 3);
+      }
     }
   }
 }

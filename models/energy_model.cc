@@ -26,7 +26,7 @@ void EnergyModel::TermParameters(int t, const VecX& x, const double** params) co
 
 double EnergyModel::RawEnergy(const VecX& x) const {
   ++num_energy_evaluations;
-  return ChainPotential(problem_, x);  // the cost functions' values, without calling them
+  return ChainPotential(problem_, x);  // the cost functions' values to rounding, without them
 }
 
 double EnergyModel::Energy(const VecX& x) const { return RawEnergy(x) - offset_; }

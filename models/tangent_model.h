@@ -79,7 +79,8 @@ inline constexpr int kMaxTermTangent = 12 + kMaxJointTangent;
 
 // Term-level kernels, exposed for tests and benchmarks: the tangent gradient g (local tangent
 // coordinates of the term's blocks, in the order of Term::blocks) and Hessian H (row-major,
-// local size K x K) of term t at x. Returns the term's potential.
+// local size K x K, exactly symmetric: TangentModel's scatter reads a row for a column) of
+// term t at x. Returns the term's potential.
 int TermTangentSize(const Problem& problem, const Term& term);
 double TermGradient(const Problem& problem, const Term& term, const VecX& x, double* g);
 double TermHessian(const Problem& problem, const Term& term, const VecX& x, double* g, double* H);

@@ -24,8 +24,11 @@ std::unique_ptr<ceres::CostFunction> MakePotentialCost(const Problem& problem, c
 // The term's potential at x, the same numbers as MakePotentialCost's residual (the same functor
 // on doubles), without building a cost function: an energy-only pass needs no per-term object.
 double TermPotential(const Problem& problem, const Term& term, const VecX& x);
-// The sum of every term's TermPotential at x, in term order: the chain's J_0 before the
-// reference offset (EnergyModel::RawEnergy, TangentModel::Energy).
+// The sum of every term's potential at x, in term order: the chain's J_0 before the reference
+// offset (EnergyModel::RawEnergy, TangentModel::Energy). Four consecutive interior elements
+// that can share the lanes of models/lanes.h go through ElementPotential4, the others through
+// TermPotential: each term's value to rounding (1e-15 relative), not bit for bit its cost
+// function's.
 double ChainPotential(const Problem& problem, const VecX& x);
 
 // The inputs of the four-lane element kernels (ElementHessian4, ElementPotential4): the data and

@@ -22,11 +22,13 @@ namespace jb {
 // on 4-wide vectors, for the interior columns; the generic kernels do the first and last few.
 // Why: the generic loops have short variable trip counts, and each column's update reads what
 // the previous column's update has just stored, in pieces of other sizes (the store-to-load
-// forwarding fails): a chain of about 40 cycles per column where the arithmetic needs ~10.
+// forwarding fails): a chain of dependent loads and stores per column, several times the
+// arithmetic's latency (docs/performance.md, the iteration's parts).
 //
 // The factorisation and the forward substitution do the same operations in the same order as
 // the generic kernels (one fused multiply-add per update, the updates of an entry in increasing
-// column order): the factor, hence the inertia, is bit for bit that of the generic code. The
+// column order): the factor, hence the inertia, is bit for bit that of the generic code where
+// the compiler contracts the generic a - b * c into an FMA (GCC at -O2 and above). The
 // back substitution sums its dot products in another order (reassociation: a few ulps, the
 // terms of the rows just computed last, so that the chain from a row to the next is one
 // multiply-add). Lanes outside the band are updated with a zero coefficient (x - 0 * y = x for
@@ -270,12 +272,12 @@ int ForwardFast(int n, const double* band, double* x) {
 // rows 0 .. 3. Row j = 4g+S: x_j = z_j - sum_{r>=K} L(j+1+r, j) x_j+1+r (on vectors, from the
 // window) - L(j+K, j) x_j+K - .. - L(j+1, j) x_j+1 (scalars, the K rows just computed, the
 // newest last): the chain from a row to the next is one multiply-add, and the vector sum has K
-// rows to come in. K, measured (AMD Zen 5): all of the band up to 12 (no vector sum), 8 up to
-// 24, 4 up to 32, 2 past it.
+// rows to come in: all of the band up to 12 (no vector sum), 8 past it (the fastest on this
+// project's machines; bench/micro IterationPart/solve).
 template <int B>
 void BackwardFast(int top, const double* band, double* x) {
   constexpr int NV = (B + 3) / 4;
-  constexpr int K = B <= 12 ? B : B <= 24 ? 8 : B <= 32 ? 4 : 2;
+  constexpr int K = B <= 12 ? B : 8;
   __m256d Y[NV + 1];
   Unroll<NV + 1>([&](auto vc) { Y[vc] = _mm256_loadu_pd(x + 4 * top + 4 * vc); });
   double xs[K];  // x_j+1 .. x_j+K

@@ -2,9 +2,13 @@
 // LDL^T of a symmetric banded matrix without pivoting, in place, allocation-free after
 // Analyze: the factorisation of the tangent stiffness (solvers/linalg/stiffness_factor.h) in the
 // chain order, where the pattern of models/tangent_model.h is banded (half bandwidth 12 for a
-// chain of beams: two nodes of six coordinates per element). Same arithmetic as a sparse
-// LDL^T in the natural order (no fill outside the band, no pivoting), so the same inertia
-// (Sylvester: the signs of D); n b^2 flops, on contiguous columns.
+// chain of beams: two nodes of six coordinates per element). A sparse LDL^T in the natural
+// order has no fill outside the band either, and without pivoting the same inertia (Sylvester:
+// the signs of D); n b^2 flops, on contiguous columns. With AVX2 and FMA, bands of 4 to 24 run
+// vectorised kernels (banded_ldlt.cc): the factor is the generic loops' operations in their
+// order, each update one fused multiply-add (bit for bit the generic code's where the compiler
+// contracts its a - b * c into an FMA, as the Release build does), and the back substitution
+// sums in another order (a few ulps).
 #pragma once
 
 #include <algorithm>
@@ -24,7 +28,8 @@ class BandedLdlt {
   bool Factorize(const SparseMatrix& lower);
   // The same in two steps, without a matrix: Fill, then FactorizeInPlace. Fill writes the band
   // from `lower` (the pattern of Analyze, lower triangle), entry (i, j) stored at index k of its
-  // values as off(k, i, j) and (j, j) as diagonal(k, j), column by column, each band column
+  // values as off(k, i, j) and (j, j) as diagonal(k, j) (upper entries skipped), column by
+  // column, each band column
   // cleared just before it is written (one pass over the band); std::invalid_argument for an
   // entry outside the band.
   template <typename Off, typename Diagonal>
@@ -63,8 +68,13 @@ void BandedLdlt::Fill(PatternView lower, Off&& off, Diagonal&& diagonal) {
     }
     for (; k < end; ++k) {
       const int i = lower.inner[k];
-      if (i - j > b_) ThrowOutsideTheBand();
-      col[i - j - 1] = off(k, i, j);
+      if (i < j) continue;  // an upper entry (rows not sorted): not the lower triangle's
+      if (i == j)
+        d_[j] = diagonal(k, j);
+      else if (i - j <= b_)
+        col[i - j - 1] = off(k, i, j);
+      else
+        ThrowOutsideTheBand();
     }
   }
 }

@@ -124,12 +124,15 @@ Group RandomGroup(std::mt19937& gen, double turn, Kinematics kinematics) {
     grp.s[k].d.h = grp.s[0].d.h, grp.s[k].d.C = grp.s[0].d.C, grp.s[k].d.D = grp.s[0].d.D;
     grp.s[k].d.u0 = grp.s[0].d.u0;
   }
-  for (int k = 0; k < 4; ++k) {
-    grp.d[k] = &grp.s[k].d;
-    grp.r0[k] = grp.s[k].r0, grp.q0[k] = grp.s[k].q0, grp.r1[k] = grp.s[k].r1;
-    grp.q1[k] = grp.s[k].q1;
-  }
   return grp;
+}
+// The lanes' inputs, pointing into grp (set where grp lives, not in a copy).
+void Point(Group* grp) {
+  for (int k = 0; k < 4; ++k) {
+    grp->d[k] = &grp->s[k].d;
+    grp->r0[k] = grp->s[k].r0, grp->q0[k] = grp->s[k].q0, grp->r1[k] = grp->s[k].r1;
+    grp->q1[k] = grp->s[k].q1;
+  }
 }
 
 TEST_P(ElementHessianTest, FourLanesAreEachElementsOwnClosedForm) {
@@ -140,14 +143,19 @@ TEST_P(ElementHessianTest, FourLanesAreEachElementsOwnClosedForm) {
   for (int k = 0; k < 40; ++k) turns.push_back(random_turn(gen));
   double worst_h = 0, worst_g = 0;
   for (double turn : turns) {
-    const Group grp = RandomGroup(gen, turn, GetParam());
-    double e[4], g[4][K], H[4][K * K];
+    Group grp = RandomGroup(gen, turn, GetParam());
+    Point(&grp);
+    double e[4], g[4][K], H[4][K * K], e_potential[4];
+    ASSERT_TRUE(ElementPotential4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e_potential)) << turn;
     ASSERT_TRUE(ElementHessian4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e, g, H)) << turn;
     for (int k = 0; k < 4; ++k) {
       const State& s = grp.s[k];
       double g1[K], H1[K * K];
       const double e1 = ElementHessian(s.d, s.r0, s.q0, s.r1, s.q1, g1, H1);
       EXPECT_NEAR(e[k], e1, 1e-14 * (1 + std::abs(e1))) << turn;
+      EXPECT_NEAR(e_potential[k], ElementPotential(s.d, s.r0, s.q0, s.r1, s.q1),
+                  1e-14 * (1 + std::abs(e1)))
+          << turn;
       double dh = 0, h = 0, dg = 0, gm = 0;
       for (int i = 0; i < K * K; ++i)
         dh = std::max(dh, std::abs(H[k][i] - H1[i])), h = std::max(h, std::abs(H1[i]));
@@ -174,12 +182,22 @@ TEST_P(ElementHessianTest, FourLanesOnBothSidesOfABranchOrWithOtherSectionsAreRe
     grp.s[2] = other.s[2];
     grp.s[2].d.h = grp.s[0].d.h, grp.s[2].d.C = grp.s[0].d.C, grp.s[2].d.D = grp.s[0].d.D;
     grp.s[2].d.u0 = grp.s[0].d.u0;
+    Point(&grp);
     EXPECT_FALSE(ElementHessian4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e, g, H)) << a << " " << b;
+    // The potential meets the series threshold of T only with the helicoidal kinematics
+    // (ApplyInverseT); QuatLog's small angle with both.
+    if (a < 1e-6 || GetParam() == Kinematics::kHelicoidal)
+      EXPECT_FALSE(ElementPotential4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e)) << a << " " << b;
+    else
+      EXPECT_TRUE(ElementPotential4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e)) << a << " " << b;
   }
   Group grp = RandomGroup(gen, 0.3, GetParam());
+  Point(&grp);
   EXPECT_TRUE(ElementHessian4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e, g, H));
+  EXPECT_TRUE(ElementPotential4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e));
   grp.s[3].d.C[2] *= 2;
   EXPECT_FALSE(ElementHessian4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e, g, H));
+  EXPECT_FALSE(ElementPotential4(grp.d, grp.r0, grp.q0, grp.r1, grp.q1, e));
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinematics, ElementHessianTest,

@@ -9,7 +9,8 @@
 //   * the Hessian is the second derivative of the energy: J_0(Retract(x, t xi)) fits
 //     J_0 + t g.xi + t^2/2 xi.H xi to O(t^3);
 //   * each term's Hessian equals forward differentiation of the term's whole gradient
-//     (TermHessianAD) to 1e-12 of its largest entry.
+//     (TermHessianAD) to 1e-12 of its largest entry;
+//   * the assembly is the sum of its terms one by one (the lanes and the scatter's runs).
 #include "models/tangent_model.h"
 
 #include <gtest/gtest.h>
@@ -71,8 +72,8 @@ TEST_P(TangentModelTest, GradientEqualsAutomaticDifferentiationOfThePotential) {
   }
 }
 
-// The energy-only pass (no per-term cost objects) runs the same functors on doubles as the
-// automatic-differentiation cost functions' values: the same numbers, bit for bit.
+// The energy-only pass (no per-term cost objects) and the energy model take one route to J_0
+// (ChainPotential): the same numbers, bit for bit.
 TEST_P(TangentModelTest, EnergyIsTheEnergyModelsBitForBit) {
   const Problem p(GetParam().scene);
   const EnergyModel energy(p);
@@ -170,6 +171,42 @@ TEST_P(TangentModelTest, TermHessianEqualsForwardDifferentiationOfTheTermGradien
     }
   }
   EXPECT_GT(chained, 0);
+}
+
+// The assembly (four interior elements at once in the lanes of models/lanes.h where they can,
+// the scatter's contiguous runs) is the sum of its terms' TermHessian and TermGradient, each
+// exactly symmetric, scattered one entry at a time: to 1e-13 of the largest entry.
+TEST_P(TangentModelTest, AssembleIsTheSumOfItsTermsOneByOne) {
+  const Problem p(GetParam().scene);
+  const TangentModel model(p);
+  const int n = p.tangent_size();
+  for (double scale : {0.05, 1.5}) {
+    const VecX x = RandomConfiguration(p, scale, 9);
+    VecX g;
+    SparseMatrix H;
+    model.Assemble(x, &g, &H);
+    Eigen::MatrixXd H_ref = Eigen::MatrixXd::Zero(n, n);
+    VecX g_ref = VecX::Zero(n);
+    for (const Term& t : p.terms()) {
+      std::vector<int> index;
+      for (int b : t.blocks)
+        for (int k = 0; k < p.blocks()[b].tangent_size; ++k)
+          index.push_back(p.blocks()[b].tangent_offset + k);
+      const int K = static_cast<int>(index.size());
+      std::vector<double> gt(K), Ht(K * K);
+      TermHessian(p, t, x, gt.data(), Ht.data());
+      for (int a = 0; a < K; ++a) {
+        g_ref[index[a]] += gt[a];
+        for (int b = 0; b < K; ++b) {
+          ASSERT_EQ(Ht[a * K + b], Ht[b * K + a]) << "term of beam " << t.beam;
+          H_ref(index[a], index[b]) += Ht[a * K + b];
+        }
+      }
+    }
+    const Eigen::MatrixXd full = Dense(H);
+    EXPECT_LE((full - H_ref).cwiseAbs().maxCoeff(), 1e-13 * H_ref.cwiseAbs().maxCoeff());
+    EXPECT_LE((g - g_ref).cwiseAbs().maxCoeff(), 1e-13 * (1 + g_ref.cwiseAbs().maxCoeff()));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllJointsSupportsLoads, TangentModelTest,
