@@ -8,6 +8,9 @@
 //   elements per beam, bench/micro/micro_scenes.h) through TermHessian, i.e. the 12 x 12 element
 //   stiffness (models/element_hessian.h: the closed forms); items = elements, so
 //   1 / items_per_second is the time of one element stiffness.
+// ElementStiffness4/<kinematics>: the same elements four at a time (GatherFourElements,
+//   ElementHessian4: the closed forms on the lanes of models/lanes.h, as the assembly computes
+//   them); items = elements; shared_groups = the fraction of groups the lanes took.
 // ElementStiffnessAD/<kinematics>: the same elements through the forward-differentiation oracle
 //   (ElementHessianAD, one level of ceres::Jet<double, 12>), the cost the closed forms replace.
 // FirstElementStiffness/chained|forward: the first element of each beam (node 0 the clamp's
@@ -61,8 +64,7 @@ void ElementStiffness(benchmark::State& state, Kinematics kinematics) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size()));
 }
 
-// The same elements four at a time through ElementHessian4 (models/lanes.h), as the assembly
-// computes them; a group the lanes cannot share falls back on ElementHessian, element by element.
+// A group the lanes cannot share falls back on ElementHessian, element by element.
 void ElementStiffness4(benchmark::State& state, Kinematics kinematics) {
   const Fixture f = Build(64, kinematics);
   const auto& terms = f.problem->terms();
