@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 #include <random>
+#include <string>
 
 #include "solvers/linalg/stiffness_factor.h"
 #include "tests/test_scenes.h"
@@ -30,6 +31,24 @@ SparseMatrix RandomBanded(int n, int b, double shift, unsigned seed) {
   return A;
 }
 
+// f, the factor of A (lower triangle), solves A x = rhs with a residual below tol relative, and
+// its negative pivots count the negative eigenvalues of dense A.
+void ExpectSolvesWithTheDenseInertia(const SparseMatrix& A, const BandedLdlt& f, double tol) {
+  SCOPED_TRACE("n " + std::to_string(A.rows()) + " b " + std::to_string(f.bandwidth()));
+  const int n = static_cast<int>(A.rows());
+  const Eigen::MatrixXd L = Eigen::MatrixXd(A);
+  Eigen::MatrixXd full = L + L.transpose();
+  full.diagonal() = L.diagonal();
+  VecX rhs = VecX::LinSpaced(n, -1, 2), x = rhs;
+  f.Solve(x.data());
+  EXPECT_LE((full * x - rhs).norm(), tol * (full.norm() * x.norm() + rhs.norm()));
+  const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(full).eigenvalues();
+  int negative_eigen = 0, negative_pivots = 0;
+  for (int i = 0; i < n; ++i) negative_eigen += ev[i] < 0;
+  for (double d : f.D()) negative_pivots += d < 0;
+  EXPECT_EQ(negative_pivots, negative_eigen);
+}
+
 TEST(BandedLdlt, SolvesAndCountsTheInertiaOfDenseEigenvalues) {
   for (double shift : {8.0, 0.5, -8.0}) {
     for (int b : {1, 5, 12}) {
@@ -39,18 +58,7 @@ TEST(BandedLdlt, SolvesAndCountsTheInertiaOfDenseEigenvalues) {
       f.Analyze(A);
       EXPECT_EQ(f.bandwidth(), b);
       ASSERT_TRUE(f.Factorize(A));
-      const Eigen::MatrixXd L = Eigen::MatrixXd(A);
-      Eigen::MatrixXd full = L + L.transpose();
-      full.diagonal() = L.diagonal();
-      VecX rhs = VecX::LinSpaced(n, -1, 2), x = rhs;
-      f.Solve(x.data());
-      EXPECT_LE((full * x - rhs).norm(), 1e-10 * (full.norm() * x.norm() + rhs.norm()))
-          << "shift " << shift << " b " << b;
-      const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(full).eigenvalues();
-      int negative_eigen = 0, negative_pivots = 0;
-      for (int i = 0; i < n; ++i) negative_eigen += ev[i] < 0;
-      for (double d : f.D()) negative_pivots += d < 0;
-      EXPECT_EQ(negative_pivots, negative_eigen) << "shift " << shift << " b " << b;
+      ExpectSolvesWithTheDenseInertia(A, f, 1e-10);
     }
   }
 }
@@ -68,18 +76,7 @@ TEST(BandedLdlt, EveryBandAndSizeAgainstDenseAndTheGenericKernel) {
         BandedLdlt f;
         f.Analyze(A);
         ASSERT_TRUE(f.Factorize(A)) << "b " << b << " n " << n;
-        const Eigen::MatrixXd L = Eigen::MatrixXd(A);
-        Eigen::MatrixXd full = L + L.transpose();
-        full.diagonal() = L.diagonal();
-        VecX rhs = VecX::LinSpaced(n, -1, 2), x = rhs;
-        f.Solve(x.data());
-        EXPECT_LE((full * x - rhs).norm(), 1e-12 * (full.norm() * x.norm() + rhs.norm()))
-            << "b " << b << " n " << n << " shift " << shift;
-        const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(full).eigenvalues();
-        int negative_eigen = 0, negative_pivots = 0;
-        for (int i = 0; i < n; ++i) negative_eigen += ev[i] < 0;
-        for (double d : f.D()) negative_pivots += d < 0;
-        EXPECT_EQ(negative_pivots, negative_eigen) << "b " << b << " n " << n;
+        ExpectSolvesWithTheDenseInertia(A, f, 1e-12);
         // The generic kernels: the same matrix in a band of 30 plus an entry of zero at the
         // band's edge (the pattern fixes the band).
         if (b >= 30 || n <= 30) continue;
