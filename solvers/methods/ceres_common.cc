@@ -76,8 +76,20 @@ ceres::CallbackReturnType ResidualCallback::operator()(const ceres::IterationSum
     report_->energy_trajectory.push_back(e);
   }
   if (options_.verbose)
-    std::cerr << "  iteration " << s.iteration << "  energy " << e << "  residual " << r << "\n";
+    std::cerr << "  iteration " << s.iteration << "  energy " << e << "  residual " << r
+              << (s.step_is_successful ? "" : "  (step rejected)") << "\n";
   if (r <= options_.tolerance) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  if (s.iteration == 0 || r <= 0.5 * reference_) {
+    reference_ = r;
+    since_halved_ = 0;
+  } else {
+    ++since_halved_;
+  }
+  if (stall_iterations_ > 0 && since_halved_ >= stall_iterations_ &&
+      r <= std::sqrt(options_.tolerance)) {
+    stalled_ = true;
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;  // keeps the state (ceres_common.h)
+  }
   return CancelRequested() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
 }
 

@@ -140,7 +140,12 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
   const Budget budget(options);
   EnergyModel energy(problem);
   const ConvergenceMeasure measure(problem);
-  ResidualCallback callback(measure, x, options, report);
+  // Four iterations below sqrt(tolerance) without halving the measure hand over to the polish
+  // (ResidualCallback). Without the rule Ceres takes 35 steps at a measure of 5.5e-9 on the
+  // cantilever at N = 1e5 (bench/micro/scale_benchmark.cc), and 25 at 3.6e-10 on
+  // data/scenes/two_link_pivot.yaml, before its parameter tolerance ends the pass.
+  constexpr int kStallIterations = 4;
+  ResidualCallback callback(measure, x, options, report, kStallIterations);
   ceres::Solver::Options co = CeresOptions(problem, options);
   co.callbacks.push_back(&callback);
   // Active set for the stops (33): Ceres projects steps onto the bounds, which stalls once a
@@ -164,6 +169,11 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
     ceres::Solve(co, &cp, &summary);
     FillFromCeresSummary(summary, report);
     iterations += report->iterations;
+    if (callback.stalled()) {
+      report->status = SolverStatus::kFailed;
+      report->message = "Ceres stalled: " + std::to_string(kStallIterations) +
+                        " iterations without halving the measure near the minimiser";
+    }
     if (report->converged()) break;
     if (probe && report->status == SolverStatus::kMaxIterations) {
       HoldSlidesAtStops(problem, energy, x, &cp);
@@ -176,6 +186,11 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
         report->message +=
             "; then " + std::to_string(polished) + " Newton (or Gauss-Newton) polishing steps";
       if (measure.Measure(*x).residual <= options.tolerance) break;
+      if (callback.stalled()) {  // the polish did not finish it: resume Ceres without the rule
+        callback.DisableStall();
+        --pass;  // the resumed pass is the same pass
+        continue;
+      }
     }
     if (!HoldSlidesAtStops(problem, energy, x, &cp)) break;
   }
