@@ -29,7 +29,6 @@ struct Linearisation {
   // was 68 MB at 6e5 unknowns.
   SparseMatrix H;
   std::vector<int> held;  // tangent indices of the held slides
-  std::vector<char> is_held;
   // Scratch vectors of the tangent size, sized once (no allocation per iteration; measured by
   // bench/micro/allocation_benchmark.cc).
   mutable VecX scaled, product;
@@ -66,6 +65,12 @@ VecX NegativeMode(const StiffnessFactor& f, const Linearisation& l, const VecX& 
 
 // Trust-region subproblem by shifted factorisations (header, step 3).
 double Norm(const VecX& w, const VecX& p) { return std::sqrt(p.dot(w.cwiseProduct(p))); }
+// Norm(w^-1, p), the dual norm, without a temporary.
+double DualNorm(const VecX& w, const VecX& p) {
+  double s = 0;
+  for (Eigen::Index i = 0; i < p.size(); ++i) s += p[i] * p[i] / w[i];
+  return std::sqrt(s);
+}
 
 Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double radius,
                 StiffnessFactor* f) {
@@ -171,6 +176,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
   FinalMeasure last_measure;
   bool measured = false;
   VecX trial(x->size()), tangent_step(problem.tangent_size()), g_trial;
+  std::vector<int> held_x;  // x's held slides while l is the trial point's
   Step step;
   Linearise(problem, tangent, retraction, *x, scale, &l);
   bool last_newton = false;
@@ -242,26 +248,43 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     tangent_step = scale.cwiseProduct(step.p);
     retraction.Retract(*x, tangent_step, &trial);
     ClampSlides(problem, &trial);
-    const double e_trial = tangent.Energy(trial);  // no per-term cost objects: a lean pass
+    // After an accepted Newton step a Newton step is, but for rare exceptions, accepted too:
+    // the trial point is then linearised at once and its energy read off the assembly, instead
+    // of an energy pass before the same assembly (IterationPart/energy: 42 of 711 us at
+    // N = 1024). A rejected trial point costs a linearisation at x again.
+    const bool linearise_trial = step.newton && last_newton;
+    const double e_x = l.energy;
+    const double gnorm_x = DualNorm(w, l.g_hat);
+    double e_trial;
+    if (linearise_trial) {
+      held_x.swap(l.held);  // x's held slides, for the gradient test below
+      Linearise(problem, tangent, retraction, trial, scale, &l);
+      e_trial = l.energy;
+    } else {
+      e_trial = tangent.Energy(trial);  // no per-term cost objects: a lean pass
+    }
+    const std::vector<int>& held = linearise_trial ? held_x : l.held;
     // The rounding of J_0 (header, step 4): a sum of terms that nearly cancel (stored energy
     // against the work of the loads) is resolved to a few eps times their size, F_s L.
     const double resolution = 1024 * std::numeric_limits<double>::epsilon() *
-                              std::max({std::abs(l.energy), std::abs(e_trial),
+                              std::max({std::abs(e_x), std::abs(e_trial),
                                         problem.force_scale() * problem.length_scale()});
-    const double rho = (e_trial - l.energy) / predicted;
+    const double rho = (e_trial - e_x) / predicted;
     const bool noise = std::abs(predicted) < resolution;
     bool accept = std::isfinite(e_trial) && (noise ? step.newton : predicted < 0 && rho > 0.1);
-    if (!accept && noise && e_trial <= l.energy + resolution) {
+    if (!accept && noise && e_trial <= e_x + resolution) {
       // Within the rounding of J_0 the energy cannot rank a step that is not Newton's, as near a
       // family of equilibria (a buckled isotropic column turning its plane), whose neutral mode
       // has a curvature of the size of the gradient, so that H is indefinite until the very
       // end: the step is accepted if it lowers the gradient's dual norm (else the radius would
       // shrink to collapse one step away from the family).
-      tangent.Gradient(trial, &g_trial);
+      if (linearise_trial)
+        g_trial = l.g;
+      else
+        tangent.Gradient(trial, &g_trial);
       g_trial.array() *= scale.array();
-      for (int i : l.held) g_trial[i] = 0;
-      accept =
-          g_trial.allFinite() && Norm(w.cwiseInverse(), g_trial) < Norm(w.cwiseInverse(), l.g_hat);
+      for (int i : held) g_trial[i] = 0;
+      accept = g_trial.allFinite() && DualNorm(w, g_trial) < gnorm_x;
     }
     const double pnorm = Norm(w, step.p);
     if (!accept || (!noise && !(rho >= 0.25)))
@@ -272,7 +295,11 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     last_newton = accept && step.newton;
     if (accept) {
       *x = trial;
+      if (!linearise_trial) Linearise(problem, tangent, retraction, *x, scale, &l);
+    } else if (linearise_trial) {  // back to x, with the slides held there (blocked ones too)
       Linearise(problem, tangent, retraction, *x, scale, &l);
+      l.held.swap(held_x);
+      for (int i : l.held) l.g_hat[i] = 0;
     }
     if (radius < 1e-15) {
       out.stop = StopReason::kTrustRegionCollapsed;

@@ -26,7 +26,11 @@
 //      predicted decrease is below the rounding of J_0, 1024 eps max(|J_0|, F_s L) (a sum of
 //      nearly cancelling terms is resolved to eps times their size, not eps |J_0|), a Newton
 //      step of a positive definite H is accepted as it is: rho is noise there, and Newton
-//      converges quadratically.
+//      converges quadratically. After an accepted Newton step, a Newton step's trial point is
+//      linearised at once (step 1 at the trial point, its J_0 read off the assembly), which
+//      saves the energy pass where the step is accepted, as it is but for rare exceptions; a
+//      rejected one is linearised at x again. The iterates are those of the plain order, to
+//      the rounding of J_0 between its two evaluations (the assembly's and the energy pass's).
 // A factorisation, not a truncated CG: the tangent of a slender beam has a condition number of
 // about (EA/EI)(L/h)^2, which CG cannot take without a preconditioner as good as the
 // factorisation itself, and the banded factorisation costs O(N).
