@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "models/lanes.h"
 #include "models/rotation.h"
 #include "models/scene/scene.h"
 
@@ -191,6 +192,8 @@ inline T ElementPotential(const ElementData& d, const T* n_W, const T* M_W, cons
 template <typename T>
 inline T ElementPotential(const ElementData& d, const T* r0, const T* q0, const T* r1,
                           const T* q1) {
+  static_assert(!kIsLanes<T>,
+                "reads d.n_W and d.M_W: one element's loads, not per lane (models/lanes.h)");
   const T n_W[3] = {T(d.n_W[0]), T(d.n_W[1]), T(d.n_W[2])};
   const T M_W[3] = {T(d.M_W[0]), T(d.M_W[1]), T(d.M_W[2])};
   return ElementPotential(d, n_W, M_W, r0, q0, r1, q1);
@@ -230,6 +233,8 @@ double ElementSquaresConstant(const ElementData& d);
 template <typename T>
 inline void ElementSquares(const ElementData& d, const T* r0, const T* q0, const T* r1, const T* q1,
                            T* res) {
+  static_assert(!kIsLanes<T>,
+                "reads d.n_W and d.M_W: one element's loads, not per lane (models/lanes.h)");
   using std::sqrt;
   const ElementStrains<T> s = ComputeStrains(d.kinematics, d.h, r0, q0, r1, q1);
   const T sh = T(std::sqrt(d.h));

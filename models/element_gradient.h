@@ -99,6 +99,8 @@ inline void ApplyTransposeZ(const T* phi, const T* v, const T* s, T* out) {
 template <typename T>
 inline T ElementGradient(const ElementData& d, const T* r0, const T* q0_in, const T* r1,
                          const T* q1_in, T* g) {
+  static_assert(!kIsLanes<T>,
+                "reads d.n_W and d.M_W: one element's loads, not per lane (models/lanes.h)");
   const ElementStrains<T> s = ComputeStrains(d.kinematics, d.h, r0, q0_in, r1, q1_in);
   T q0[4];
   QuatNormalize(q0_in, q0);

@@ -150,6 +150,8 @@ struct ElementLoads {
 };
 template <typename S>
 ElementLoads<S> LoadsOf(const ElementData& d) {
+  static_assert(!kIsLanes<S>,
+                "reads d.n_W and d.M_W: one element's loads, not per lane (models/lanes.h)");
   return {Cast<S>(d.n_W), Cast<S>(d.M_W)};
 }
 

@@ -87,6 +87,14 @@ inline Lanes atan2(const Lanes& a, const Lanes& b) {
   return r;
 }
 
+// True for the lanes. A template that reads the loads of one ElementData (d.n_W, d.M_W) would
+// give every lane lane 0's loads; those templates static_assert(!kIsLanes<T>), and the lanes
+// take the loads per lane (ElementPotential's seven-argument form, closed_form::ElementLoads).
+template <typename T>
+inline constexpr bool kIsLanes = false;
+template <>
+inline constexpr bool kIsLanes<Lanes> = true;
+
 }  // namespace jb
 
 // Eigen's view of the lanes: the closed forms compute on Eigen 3 x 3 matrices of them.
