@@ -83,6 +83,22 @@ Problem::Problem(const Scene& scene, const AssemblyOptions& options)
   AddBlocks();
   CollectLoads();
   AddTerms();
+  GroupLanes();
+}
+
+void Problem::GroupLanes() {
+  lane_group_.assign(terms_.size(), 0);
+  for (size_t t = 0; t + kLanes <= terms_.size();) {
+    bool shared = true;
+    for (int k = 0; k < kLanes && shared; ++k)
+      shared = IsInteriorElement(terms_[t + k]) && ShareLanes(terms_[t].data, terms_[t + k].data);
+    if (shared) {
+      lane_group_[t] = 1;
+      t += kLanes;
+    } else {
+      ++t;
+    }
+  }
 }
 
 int Problem::total_elements() const {

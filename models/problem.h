@@ -143,6 +143,11 @@ class Problem {
   const JointLayout& joint_layout(int k) const { return joint_layout_[k]; }
   int num_joints() const { return static_cast<int>(joints_.size()); }
   const std::vector<Term>& terms() const { return terms_; }
+  // Groups for the four-lane element kernels (models/lanes.h): lane_group(t) is true when terms
+  // t .. t + kLanes - 1 are interior elements (IsInteriorElement) that ShareLanes
+  // (models/element.h). Groups are consecutive and do not overlap; computed once, read by the
+  // tangent model's assembly and by ChainPotential.
+  bool lane_group(size_t t) const { return lane_group_[t] != 0; }
   const std::vector<NodalForce>& nodal_forces() const { return nodal_forces_; }
   const std::vector<EndMoment>& end_moments() const { return end_moments_; }
   // Every conservative moment, tip moments included, by node.
@@ -161,6 +166,7 @@ class Problem {
   void BuildReference();
   void CollectLoads();
   void AddTerms();
+  void GroupLanes();
 
   Scene scene_;
   AssemblyOptions options_;
@@ -170,6 +176,7 @@ class Problem {
   std::vector<std::unique_ptr<JointModel>> joints_;
   std::vector<JointLayout> joint_layout_;
   std::vector<Term> terms_;
+  std::vector<char> lane_group_;  // one per term
   std::vector<NodalForce> nodal_forces_;
   std::vector<EndMoment> end_moments_;
   std::vector<NodalMoment> nodal_moments_;

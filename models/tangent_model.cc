@@ -306,18 +306,6 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   for (size_t t = 0; t < terms.size(); ++t)
     for (int a = index_begin_[t] + 1; a < index_begin_[t + 1]; ++a)
       if (index_[a] != index_[a - 1] + 1) consecutive_term_[t] = 0;
-  // Groups of four consecutive interior elements, for the lanes of ElementHessian4.
-  lane_group_.assign(terms.size(), 0);
-  for (size_t t = 0; t + kLanes <= terms.size();) {
-    bool interior = true;
-    for (int k = 0; k < kLanes; ++k) interior = interior && IsInteriorElement(terms[t + k]);
-    if (interior) {
-      lane_group_[t] = 1;
-      t += kLanes;
-    } else {
-      ++t;
-    }
-  }
   offset_ = RawGradient(problem.x_ref(), nullptr, nullptr);
   potential_offset_ = ChainPotential(problem, problem.x_ref());
   num_gradient_evaluations = 0;
@@ -337,7 +325,7 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
   for (size_t t = 0; t < terms.size();) {
     // Four interior elements at once where they can share the lanes.
     FourElements f;
-    if (H && lane_group_[t] && GatherFourElements(problem_, x, t, &f)) {
+    if (H && GatherFourElements(problem_, x, t, &f)) {
       if (ElementHessian4(f.d, f.r0, f.q0, f.r1, f.q1, e4, g12, H12)) {
         for (int k = 0; k < kLanes; ++k, ++t) {
           e += e4[k];

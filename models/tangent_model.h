@@ -67,8 +67,6 @@ class TangentModel {
   // Per term, the global tangent index of each local tangent coordinate; flat, term by term:
   // term t's are index_[index_begin_[t] .. index_begin_[t + 1]) (allocated once).
   std::vector<int> index_, index_begin_;
-  // 1 where four consecutive interior elements start (ElementHessian4, models/lanes.h).
-  std::vector<char> lane_group_;
   std::vector<char> consecutive_term_;  // 1 where a term's tangent indices are consecutive
   double offset_ = 0;                   // RawGradient's J at the reference state
   double potential_offset_ = 0;         // ChainPotential there

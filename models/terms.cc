@@ -147,10 +147,9 @@ double TermPotential(const Problem& problem, const Term& t, const VecX& x) {
 bool GatherFourElements(const Problem& problem, const VecX& x, size_t t, FourElements* out) {
   const auto& terms = problem.terms();
   const auto& blocks = problem.blocks();
-  if (t + kLanes > terms.size()) return false;
+  if (!problem.lane_group(t)) return false;
   for (int k = 0; k < kLanes; ++k) {
     const Term& term = terms[t + k];
-    if (!IsInteriorElement(term)) return false;
     const int* b = term.blocks.data();
     out->d[k] = &term.data;
     out->r0[k] = x.data() + blocks[b[0]].offset;
@@ -165,7 +164,7 @@ double ChainPotential(const Problem& problem, const VecX& x) {
   const auto& terms = problem.terms();
   double e = 0;
   for (size_t t = 0; t < terms.size();) {
-    // Four interior elements at once where they share the lanes (element.h).
+    // Four interior elements at once where they share the lanes (Problem::lane_group).
     FourElements f;
     double e4[kLanes];
     if (GatherFourElements(problem, x, t, &f) &&

@@ -37,7 +37,7 @@ struct FourElements {
   const ElementData* d[4];
   const double *r0[4], *q0[4], *r1[4], *q1[4];
 };
-// False unless the four terms are interior elements (IsInteriorElement).
+// False unless terms t .. t + 3 are a lane group (Problem::lane_group).
 bool GatherFourElements(const Problem& problem, const VecX& x, size_t t, FourElements* out);
 
 // nullptr when the term has no squares (a support that transmits no moment about its axis);

@@ -263,6 +263,31 @@ TEST_P(ProblemTest, ConstraintsOfKHoldAtRandomConfigurations) {
   }
 }
 
+// The lane groups (Problem::lane_group): within each beam, its elements but the first are
+// interior and share the beam's section, so the greedy grouping takes floor((E - 1) / 4) groups
+// of four consecutive interior elements per beam of E elements, and no group reaches across a
+// beam (a joint's or a beam's first element is not interior).
+TEST_P(ProblemTest, LaneGroupsAreFloorOfInteriorOverFourPerBeamAndNeverOverlap) {
+  const Problem p(GetParam().scene);
+  const auto& terms = p.terms();
+  int expected = 0;
+  for (const BeamLayout& bl : p.beams()) expected += (bl.elements - 1) / kLanes;
+  int groups = 0;
+  for (size_t t = 0; t < terms.size(); ++t) {
+    if (!p.lane_group(t)) continue;
+    ++groups;
+    ASSERT_LE(t + kLanes, terms.size());
+    for (int k = 0; k < kLanes; ++k) {
+      const Term& e = terms[t + k];
+      EXPECT_TRUE(IsInteriorElement(e)) << t << " + " << k;
+      EXPECT_EQ(e.beam, terms[t].beam) << t << " + " << k;
+      EXPECT_EQ(e.element, terms[t].element + k) << t << " + " << k;
+      if (k > 0) EXPECT_FALSE(p.lane_group(t + k)) << "overlapping groups at " << t + k;
+    }
+  }
+  EXPECT_EQ(groups, expected);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllJointsSupportsLoads, ProblemTest, ::testing::ValuesIn(Cases()),
                          [](const auto& info) { return info.param.name; });
 
