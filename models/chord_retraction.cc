@@ -104,7 +104,10 @@ void QuatRate(const double* omega, const double* q, double* dq) {
 
 }  // namespace
 
-void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const {
+// flatten: the quaternion helpers on Jet<1> inlined too (GCC kept QuatMul<Jet<1>> out of line,
+// 12 % of the retraction's samples; IterationPart/retract/1024 105-108 us against 116-136 us,
+// alternating the two builds).
+[[gnu::flatten]] void ChordRetraction::Retract(const VecX& x, const VecX& xi, VecX* x_out) const {
   const Problem& p = problem_;
   const auto& blocks = p.blocks();
   const Kinematics kin = p.scene().kinematics;
