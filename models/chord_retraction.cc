@@ -243,18 +243,27 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     Mat3 M = 0.5 * (G * chord.transpose() + chord * G.transpose());
     M.diagonal().array() -= G.dot(chord);
     M *= factor;
-    // w = A (omega_prev, omega): A = [I/2 I/2], or [0 I] for the first chord of a beam.
+    // w = A (omega_prev, omega): A = [I/2 I/2], or [0 I] for the first chord of a beam. The
+    // 6 x 6 term A^T M A by node blocks (eb, ab) of three columns and rows, lower triangle.
     const double f[2] = {c.omega_prev >= 0 ? 0.5 : 0.0, c.omega_prev >= 0 ? 0.5 : 1.0};
-    int index[6];
-    ChordIndices(c.omega_prev, c.omega, index);
-    for (int e = 0; e < 6; ++e) {  // the pairs the constructor validated
-      if (index[e] < 0) continue;
-      const ColumnSlots slot(pattern, index[e]);
-      for (int a = 0; a < 6; ++a) {
-        if (index[a] < index[e]) continue;
-        const int k = slot(index[a]);  // -1 only off the pattern: a column searched, not found
-        if (k < 0) throw std::logic_error("ChordRetraction::AddCurvature: H is not on its pattern");
-        values[k] += f[a / 3] * f[e / 3] * M(a % 3, e % 3);
+    const int base[2] = {c.omega_prev, c.omega};
+    for (int eb = 0; eb < 2; ++eb) {
+      if (base[eb] < 0) continue;
+      for (int ec = 0; ec < 3; ++ec) {  // the pairs the constructor validated
+        const int j = base[eb] + ec;
+        const ColumnSlots slot(pattern, j);
+        for (int ab = 0; ab < 2; ++ab) {
+          if (base[ab] < 0) continue;
+          const double fae = f[ab] * f[eb];
+          for (int ac = 0; ac < 3; ++ac) {
+            const int i = base[ab] + ac;
+            if (i < j) continue;
+            const int k = slot(i);  // -1 only off the pattern: a column searched, not found
+            if (k < 0)
+              throw std::logic_error("ChordRetraction::AddCurvature: H is not on its pattern");
+            values[k] += fae * M(ac, ec);
+          }
+        }
       }
     }
   }
