@@ -147,7 +147,7 @@ class Problem {
   // t .. t + kLanes - 1 are interior elements (IsInteriorElement) that ShareLanes
   // (models/element.h). Groups are consecutive and do not overlap; computed once, read by the
   // tangent model's assembly and by ChainPotential.
-  bool lane_group(size_t t) const { return lane_group_[t] != 0; }
+  bool lane_group(size_t t) const { return t < lane_group_.size() && lane_group_[t] != 0; }
   const std::vector<NodalForce>& nodal_forces() const { return nodal_forces_; }
   const std::vector<EndMoment>& end_moments() const { return end_moments_; }
   // Every conservative moment, tip moments included, by node.

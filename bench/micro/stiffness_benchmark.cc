@@ -64,7 +64,8 @@ void ElementStiffness(benchmark::State& state, Kinematics kinematics) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(f.interior.size()));
 }
 
-// A group the lanes cannot share falls back on ElementHessian, element by element.
+// The problem's lane groups (Problem::lane_group); a group whose branches fall differently on
+// its lanes (LanesDiverged) falls back on ElementHessian, element by element.
 void ElementStiffness4(benchmark::State& state, Kinematics kinematics) {
   const Fixture f = Build(64, kinematics);
   const auto& terms = f.problem->terms();

@@ -79,6 +79,7 @@ ceres::CallbackReturnType ResidualCallback::operator()(const ceres::IterationSum
     std::cerr << "  iteration " << s.iteration << "  energy " << e << "  residual " << r
               << (s.step_is_successful ? "" : "  (step rejected)") << "\n";
   if (r <= options_.tolerance) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  if (s.iteration == 0) stalled_ = false;  // a new Ceres solve
   if (s.iteration == 0 || r <= 0.5 * reference_) {
     reference_ = r;
     since_halved_ = 0;

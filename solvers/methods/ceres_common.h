@@ -46,7 +46,8 @@ class ResidualCallback : public ceres::IterationCallback {
         stall_iterations_(stall_iterations) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override;
 
-  // True if the last solve was stopped by the stall rule; cleared by DisableStall.
+  // True if the last Ceres solve was ended by the stall rule (cleared when the next one starts,
+  // and by DisableStall).
   bool stalled() const { return stalled_; }
   // Turns the stall rule off (after a polish that did not converge, Ceres resumes unhindered).
   void DisableStall() {

@@ -160,7 +160,8 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
     return b.kind == BlockKind::kSlide && std::isfinite(b.upper);
   });
   int iterations = 0;
-  for (int pass = 0; pass <= problem.num_joints() + (stops ? 1 : 0); ++pass) {
+  int resumed = 0;  // 1 after a stall the polish did not finish: one more pass, not a probe
+  for (int pass = 0; pass <= problem.num_joints() + (stops ? 1 : 0) + resumed; ++pass) {
     const bool probe = stops && pass == 0 && options.max_iterations > kStopProbeIterations;
     co.max_num_iterations = probe ? kStopProbeIterations : budget.iterations_left(iterations);
     co.max_solver_time_in_seconds = budget.seconds_left();
@@ -188,7 +189,8 @@ void CeresEnergySolver::DoSolve(const Problem& problem, const SolverOptions& opt
       if (measure.Measure(*x).residual <= options.tolerance) break;
       if (callback.stalled()) {  // the polish did not finish it: resume Ceres without the rule
         callback.DisableStall();
-        --pass;  // the resumed pass is the same pass
+        resumed = 1;
+        HoldSlidesAtStops(problem, energy, x, &cp);
         continue;
       }
     }

@@ -74,7 +74,7 @@ double DualNorm(const VecX& w, const VecX& p) {
 
 Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double radius,
                 StiffnessFactor* f) {
-  const double gnorm = Norm(w.cwiseInverse(), l.g_hat);  // the dual norm
+  const double gnorm = DualNorm(w, l.g_hat);
   double lo = 0, hi = std::numeric_limits<double>::infinity();
   double lambda = std::max(gnorm / radius, 1e-300);
   VecX best;
@@ -254,7 +254,7 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     // N = 1024). A rejected trial point costs a linearisation at x again.
     const bool linearise_trial = step.newton && last_newton;
     const double e_x = l.energy;
-    const double gnorm_x = DualNorm(w, l.g_hat);
+    const double gnorm_x = linearise_trial ? DualNorm(w, l.g_hat) : 0;  // else computed below
     double e_trial;
     if (linearise_trial) {
       held_x.swap(l.held);  // x's held slides, for the gradient test below
@@ -284,7 +284,8 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
         tangent.Gradient(trial, &g_trial);
       g_trial.array() *= scale.array();
       for (int i : held) g_trial[i] = 0;
-      accept = g_trial.allFinite() && DualNorm(w, g_trial) < gnorm_x;
+      accept = g_trial.allFinite() &&
+               DualNorm(w, g_trial) < (linearise_trial ? gnorm_x : DualNorm(w, l.g_hat));
     }
     const double pnorm = Norm(w, step.p);
     if (!accept || (!noise && !(rho >= 0.25)))

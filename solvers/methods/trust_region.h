@@ -30,7 +30,8 @@
 //      linearised at once (step 1 at the trial point, its J_0 read off the assembly), which
 //      saves the energy pass where the step is accepted, as it is but for rare exceptions; a
 //      rejected one is linearised at x again. The iterates are those of the plain order, to
-//      the rounding of J_0 between its two evaluations (the assembly's and the energy pass's).
+//      the rounding between the assembly's J_0 and gradient (four elements per register) and
+//      the energy and gradient passes'.
 // A factorisation, not a truncated CG: the tangent of a slender beam has a condition number of
 // about (EA/EI)(L/h)^2, which CG cannot take without a preconditioner as good as the
 // factorisation itself, and the banded factorisation costs O(N).

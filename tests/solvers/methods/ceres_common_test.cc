@@ -25,7 +25,7 @@ Scene BentCantilever() {
   return s;
 }
 
-// A state whose measure r0 lies in (1e-12, 1e-6): newton-rtr stopped early.
+// A state whose measure r0 lies in (1e-14, 1e-3): newton-rtr stopped early.
 struct NearState {
   VecX x;
   double r0;
