@@ -52,48 +52,64 @@ namespace {
 
 using Jet1 = ceres::Jet<double, 1>;
 
-// The chord of an element from its end rotations and its axial-shear strain v (unit length):
-// midpoint c = R_e v, helicoidal c = R_0 T(phi) v (models/element.h, (4)).
+// The map P(q0, q1) from an element's axial-shear strain v (unit length) to its chord, as
+// what both directions need (models/element.h, (4)): midpoint c = R(q_e) v, q_e the mean
+// rotation; helicoidal c = R(q0) T(phi) v = R(q0) T(-phi)^T v, phi = log(q0^-1 q1).
 template <typename T>
-void ChordFromStrain(Kinematics kin, const T* q0, const T* q1, const double* v, T* c) {
-  T q0c[4], q_rel[4], vt[3] = {T(v[0]), T(v[1]), T(v[2])};
+struct ChordMap {
+  T q[4];    // q_e (midpoint) or q0 (helicoidal)
+  T phi[3];  // helicoidal only
+};
+
+template <typename T>
+ChordMap<T> MakeChordMap(Kinematics kin, const T* q0, const T* q1) {
+  ChordMap<T> m;
+  T q0c[4], q_rel[4];
   QuatConj(q0, q0c);
   QuatMul(q0c, q1, q_rel);
   if (q_rel[0] < T(0))
     for (int i = 0; i < 4; ++i) q_rel[i] = -q_rel[i];
   if (kin == Kinematics::kMidpoint) {
-    T half[4], q_e[4];
+    T half[4];
     QuatHalf(q_rel, half);
-    QuatMul(q0, half, q_e);
-    QuatRotate(q_e, vt, c);
+    QuatMul(q0, half, m.q);
   } else {
-    T phi[3], minus[3], a[3];
-    QuatLog(q_rel, phi);
-    for (int i = 0; i < 3; ++i) minus[i] = -phi[i];
-    ApplyTransposeT(minus, vt, a);  // T(phi) v = T(-phi)^T v
-    QuatRotate(q0, a, c);
+    for (int i = 0; i < 4; ++i) m.q[i] = q0[i];
+    QuatLog(q_rel, m.phi);
+  }
+  return m;
+}
+
+// c = P v.
+template <typename T>
+void ApplyChordMap(Kinematics kin, const ChordMap<T>& m, const T* v, T* c) {
+  if (kin == Kinematics::kMidpoint) {
+    QuatRotate(m.q, v, c);
+  } else {
+    T minus[3], a[3];
+    for (int i = 0; i < 3; ++i) minus[i] = -m.phi[i];
+    ApplyTransposeT(minus, v, a);  // T(phi) v = T(-phi)^T v
+    QuatRotate(m.q, a, c);
   }
 }
 
-// The inverse map: v from the chord.
-void StrainFromChord(Kinematics kin, const double* q0, const double* q1, const double* c,
-                     double* v) {
-  double q0c[4], q_rel[4];
-  QuatConj(q0, q0c);
-  QuatMul(q0c, q1, q_rel);
-  if (q_rel[0] < 0)
-    for (int i = 0; i < 4; ++i) q_rel[i] = -q_rel[i];
+// v = P^-1 c.
+void InvertChordMap(Kinematics kin, const ChordMap<double>& m, const double* c, double* v) {
   if (kin == Kinematics::kMidpoint) {
-    double half[4], q_e[4];
-    QuatHalf(q_rel, half);
-    QuatMul(q0, half, q_e);
-    QuatRotateInverse(q_e, c, v);
+    QuatRotateInverse(m.q, c, v);
   } else {
-    double phi[3], a[3];
-    QuatLog(q_rel, phi);
-    QuatRotateInverse(q0, c, a);
-    ApplyInverseT(phi, a, v);
+    double a[3];
+    QuatRotateInverse(m.q, c, a);
+    ApplyInverseT(m.phi, a, v);
   }
+}
+
+ChordMap<double> ValueOf(Kinematics kin, const ChordMap<Jet1>& m) {
+  ChordMap<double> out;
+  for (int i = 0; i < 4; ++i) out.q[i] = m.q[i].a;
+  if (kin != Kinematics::kMidpoint)
+    for (int i = 0; i < 3; ++i) out.phi[i] = m.phi[i].a;
+  return out;
 }
 
 // d/dt exp(t omega) q at t = 0: [0, omega / 2] q.
@@ -202,17 +218,21 @@ void QuatRate(const double* omega, const double* q, double* dq) {
       }
       QuatRate(xi.data() + c.omega, qb_old, dqb);
       const Vec3 chord = old_frames[b][n].r_W - old_frames[b][n - 1].r_W;
-      double v[3], c_new[3];
-      StrainFromChord(kin, qa_old, qb_old, chord.data(), v);
-      ChordFromStrain(kin, qa_new, qb_new, v, c_new);
-      Jet1 ja[4], jb4[4], jc[3];
+      // The map at x with its first-order change along the step (one forward-mode direction):
+      // v from its value, dc_j from its derivative; then the map at the new rotations.
+      Jet1 ja[4], jb4[4], jc[3], vj[3];
       for (int i = 0; i < 4; ++i) {
         ja[i] = Jet1(qa_old[i], 0);
         ja[i].v[0] = dqa[i];
         jb4[i] = Jet1(qb_old[i], 0);
         jb4[i].v[0] = dqb[i];
       }
-      ChordFromStrain(kin, ja, jb4, v, jc);
+      const ChordMap<Jet1> old_map = MakeChordMap(kin, ja, jb4);
+      double v[3], c_new[3];
+      InvertChordMap(kin, ValueOf(kin, old_map), chord.data(), v);
+      for (int i = 0; i < 3; ++i) vj[i] = Jet1(v[i]);
+      ApplyChordMap(kin, old_map, vj, jc);
+      ApplyChordMap(kin, MakeChordMap(kin, qa_new, qb_new), v, c_new);
       for (int i = 0; i < 3; ++i) acc[i] += (c_new[i] - jc[i].a) - jc[i].v[0];
       const int o = blocks[bl.PositionBlock(n)].offset;
       x_out->segment<3>(o) = x.segment<3>(o) + xi.segment<3>(c.position) + acc;
