@@ -7,16 +7,21 @@
 // $JB_STALL_PATH (a folder with its trailing '/', or a file), once $JB_STALL_LINES newlines
 // (default 0) have been written to such files, is stalled: the first half of its bytes is
 // written, $JB_STALL_MARKER is created (atomically, holding "PID TID" of the stalled thread), and
-// the thread waits in pause() until a signal is handled in it; SIGKILL ends it there. After a
+// the thread waits until a signal is handled in it; SIGKILL ends it there. After a
 // handled signal (sent to that thread with tgkill: a signal to the process may be handled by
 // another thread) the rest of the bytes is written and the process goes on; only the first such
-// write stalls. Without JB_STALL_PATH nothing changes.
+// write stalls. Without JB_STALL_PATH nothing changes. The thread blocks every signal before it
+// creates the marker and waits in sigsuspend with its old mask: a signal sent as soon as the
+// marker appears stays pending until the wait begins, instead of being handled before a pause()
+// that would then wait for ever (a test hung so in CI).
 //
 // Whatever strategy the writer uses, the kill lands in the middle of its first write into the
 // folder: a writer that writes its destination in place leaves it cut there, one that writes a
 // temporary file and renames it leaves the destination as it was.
 #include <dlfcn.h>
 #include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <sys/uio.h>
@@ -94,8 +99,12 @@ ssize_t Write(int fd, const char* buf, size_t n) {
   if (g_newlines.load() >= Threshold() && g_stalled.compare_exchange_strong(expected, true)) {
     const size_t half = n / 2;
     if (!WriteAll(fd, buf, half)) return -1;
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, &old);
     CreateMarker();
-    pause();  // until a signal is handled (SIGKILL: never returns)
+    sigsuspend(&old);  // until a signal is handled (SIGKILL: never returns)
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
     if (!WriteAll(fd, buf + half, n - half)) return -1;
     return static_cast<ssize_t>(n);
   }
