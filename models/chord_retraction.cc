@@ -11,12 +11,51 @@
 namespace jb {
 namespace {
 
-// The tangent indices of (omega_{node-1}, omega_node) of a chord, -1 where omega_{node-1} is
-// not an unknown (node 0).
-void ChordIndices(int omega_prev, int omega, int index[6]) {
-  for (int i = 0; i < 3; ++i) {
-    index[i] = omega_prev >= 0 ? omega_prev + i : -1;
-    index[3 + i] = omega + i;
+// The node blocks of the curvature term of a chord (header): the 3 x 3 blocks of H's lower
+// triangle at rows `row` and columns `col` of the tangent (row == col: a diagonal block, its
+// lower half; row > col: the whole block). The constructor checks every pair against the
+// pattern; AddBlock then adds without a check per entry.
+struct NodeBlock {
+  int row, col;
+};
+
+// The blocks of chord c: (omega_prev, omega_prev), (omega, omega) and the off-diagonal block
+// in the lower triangle, or (omega, omega) alone for the first chord of a beam (node 0 is not an
+// unknown). Returns how many.
+int ChordBlocks(int omega_prev, int omega, NodeBlock blocks[3]) {
+  if (omega_prev < 0) {
+    blocks[0] = {omega, omega};
+    return 1;
+  }
+  blocks[0] = {omega_prev, omega_prev};
+  blocks[1] = {omega, omega};
+  blocks[2] = {std::max(omega, omega_prev), std::min(omega, omega_prev)};
+  return 3;
+}
+
+// A symmetric 3 x 3 matrix, entry (r, c) at a[r][c] in both triangles: plain scalars, so that
+// the blocks below read registers (an Eigen Mat3 built in pieces on the stack and read back as
+// vectors cost a failed store forwarding per chord, the hottest instruction of AddCurvature).
+struct Sym3 {
+  double a[3][3];
+};
+
+// H(block) += A (on a diagonal block its lower half), by columns: a column of a chain's
+// pattern holds consecutive rows, so its three rows are one contiguous run.
+inline void AddBlock(PatternView p, double* values, NodeBlock b, const Sym3& A) {
+  for (int c = 0; c < 3; ++c) {
+    const ColumnSlots slot(p, b.col + c);
+    const int r0 = b.row == b.col ? c : 0;
+    if (slot.consecutive) {
+      double* v = values + slot.begin + (b.row - slot.first);
+      for (int r = r0; r < 3; ++r) v[r] += A.a[r][c];
+    } else {
+      for (int r = r0; r < 3; ++r) {
+        const int k = slot(b.row + r);  // -1 only for a matrix off the constructor's pattern
+        if (k < 0) throw std::logic_error("ChordRetraction::AddCurvature: H is not on its pattern");
+        values[k] += A.a[r][c];
+      }
+    }
   }
 }
 
@@ -37,12 +76,11 @@ ChordRetraction::ChordRetraction(const Problem& problem, PatternView pattern)
       c.position = blocks[bl.PositionBlock(n)].tangent_offset;
       c.omega = blocks[bl.QuaternionBlock(n)].tangent_offset;
       c.omega_prev = n > 1 ? blocks[bl.QuaternionBlock(n - 1)].tangent_offset : -1;
-      int index[6];
-      ChordIndices(c.omega_prev, c.omega, index);
-      for (int a = 0; a < 6; ++a)  // every pair AddCurvature writes is on the pattern
-        for (int e = 0; e < 6; ++e)
-          if (index[a] >= 0 && index[e] >= 0 && index[a] >= index[e])
-            CheckedSlotOf(pattern, index[a], index[e], "ChordRetraction");
+      NodeBlock nb[3];  // every pair AddCurvature writes is on the pattern
+      for (int i = 0, m = ChordBlocks(c.omega_prev, c.omega, nb); i < m; ++i)
+        for (int col = 0; col < 3; ++col)
+          for (int row = nb[i].row == nb[i].col ? col : 0; row < 3; ++row)
+            CheckedSlotOf(pattern, nb[i].row + row, nb[i].col + col, "ChordRetraction");
       chords_.push_back(c);
     }
   }
@@ -260,32 +298,17 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     const Chord& c = chords_[k];
     G += g.segment<3>(c.position);
     const Vec3 chord = frames[c.beam][c.node].r_W - frames[c.beam][c.node - 1].r_W;
-    Mat3 M = 0.5 * (G * chord.transpose() + chord * G.transpose());
-    M.diagonal().array() -= G.dot(chord);
-    M *= factor;
-    // w = A (omega_prev, omega): A = [I/2 I/2], or [0 I] for the first chord of a beam. The
-    // 6 x 6 term A^T M A by node blocks (eb, ab) of three columns and rows, lower triangle.
-    const double f[2] = {c.omega_prev >= 0 ? 0.5 : 0.0, c.omega_prev >= 0 ? 0.5 : 1.0};
-    const int base[2] = {c.omega_prev, c.omega};
-    for (int eb = 0; eb < 2; ++eb) {
-      if (base[eb] < 0) continue;
-      for (int ec = 0; ec < 3; ++ec) {  // the pairs the constructor validated
-        const int j = base[eb] + ec;
-        const ColumnSlots slot(pattern, j);
-        for (int ab = 0; ab < 2; ++ab) {
-          if (base[ab] < 0) continue;
-          const double fae = f[ab] * f[eb];
-          for (int ac = 0; ac < 3; ++ac) {
-            const int i = base[ab] + ac;
-            if (i < j) continue;
-            const int k = slot(i);  // -1 only off the pattern: a column searched, not found
-            if (k < 0)
-              throw std::logic_error("ChordRetraction::AddCurvature: H is not on its pattern");
-            values[k] += fae * M(ac, ec);
-          }
-        }
-      }
-    }
+    // w = A (omega_prev, omega): A = [I/2 I/2], or [0 I] for the first chord of a beam, so
+    // A^T M A is M / 4 in each of the chord's three node blocks, or M alone.
+    NodeBlock nb[3];
+    const int m = ChordBlocks(c.omega_prev, c.omega, nb);
+    const double s = m == 3 ? 0.25 * factor : factor;
+    const double gc = G.dot(chord);
+    Sym3 M;  // s (sym(G c^T) - (G . c) I)
+    for (int r = 0; r < 3; ++r)
+      for (int e = 0; e <= r; ++e)
+        M.a[r][e] = M.a[e][r] = s * (0.5 * (G[r] * chord[e] + chord[r] * G[e]) - (r == e ? gc : 0));
+    for (int i = 0; i < m; ++i) AddBlock(pattern, values, nb[i], M);
   }
 }
 
