@@ -47,7 +47,17 @@ double ModelDecrease(const Linearisation& l, const VecX& scale, const VecX& p) {
 struct Step {
   VecX p;               // dimensionless
   bool newton = false;  // the unshifted Newton step of a positive definite H
+  // H_hat p = -g_hat: the solve of a positive definite H, neither projected off zero modes nor
+  // shortened. The model decrease is then g_hat.p / 2, without the product H_hat p.
+  bool exact = false;
 };
+
+// The model decrease g_hat.p + p.H_hat p / 2 of a step; for an exact Newton step
+// (H_hat p = -g_hat) that is g_hat.p / 2, the same to rounding, without the product with H
+// (IterationPart/product: 39 of 700 us per iteration at N = 1024).
+double PredictedDecrease(const Linearisation& l, const VecX& scale, const Step& s) {
+  return s.exact ? 0.5 * l.g_hat.dot(s.p) : ModelDecrease(l, scale, s.p);
+}
 
 // The most negative mode of the factored (shifted) matrix, by inverse iteration.
 VecX NegativeMode(const StiffnessFactor& f, const Linearisation& l, const VecX& scale) {
@@ -125,9 +135,10 @@ Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double
 // of equilibria; the step is then the one orthogonal to the family). False at a saddle.
 bool NewtonStep(const Problem& problem, const VecX& x, const StiffnessFactor& f,
                 const Linearisation& l, const VecX& scale, Step* s) {
-  s->newton = false;
+  s->newton = s->exact = false;
   if (f.positive_definite()) {
     f.SolveScaled(l.g, &s->p);
+    s->exact = true;
   } else {
     if (!f.ok() || f.zero_pivots() > 0 || f.negative_pivots() > kMaxZeroModes) return false;
     // FamilyTolerance with the held slides' components zeroed: |g_hat| = |S g| off the stops.
@@ -242,9 +253,9 @@ TrustRegionResult RunTrustRegion(const Problem& problem, const SolverOptions& op
     const double alpha = FractionToBoundary(problem, *x, scale, step.p);
     if (alpha < 1) {
       step.p *= alpha;
-      step.newton = false;
+      step.newton = step.exact = false;
     }
-    const double predicted = ModelDecrease(l, scale, step.p);
+    const double predicted = PredictedDecrease(l, scale, step);
     tangent_step = scale.cwiseProduct(step.p);
     retraction.Retract(*x, tangent_step, &trial);
     ClampSlides(problem, &trial);
