@@ -95,9 +95,9 @@ double ElementHessian(const ElementData& d, const double* r0, const double* q0, 
   return HelicoidalHessian(d, r0, q0, r1, q1, g, H, false);
 }
 
-bool ElementHessian4(const ElementData* const d[4], const double* const r0[4],
-                     const double* const q0[4], const double* const r1[4],
-                     const double* const q1[4], double e[4], double (*g)[12], double (*H)[144]) {
+bool ElementHessianLanes(const ElementData* const d[4], const double* const r0[4],
+                         const double* const q0[4], const double* const r1[4],
+                         const double* const q1[4], Lanes* e, Lanes* g, Lanes* H) {
   for (int k = 1; k < kLanes; ++k)
     if (!ShareLanes(*d[0], *d[k])) return false;
   Lanes r0l[3], q0l[4], r1l[3], q1l[4];
@@ -114,12 +114,18 @@ bool ElementHessian4(const ElementData* const d[4], const double* const r0[4],
       q1l[i].v[k] = q1[k][i];
     }
   }
-  Lanes gl[K], Hl[K * K];
   ResetLanesDiverged();
-  const Lanes el = d[0]->kinematics == Kinematics::kMidpoint
-                       ? MidpointHessian4(*d[0], loads, r0l, q0l, r1l, q1l, gl, Hl)
-                       : HelicoidalHessian4(*d[0], loads, r0l, q0l, r1l, q1l, gl, Hl);
-  if (LanesDiverged()) return false;
+  *e = d[0]->kinematics == Kinematics::kMidpoint
+           ? MidpointHessian4(*d[0], loads, r0l, q0l, r1l, q1l, g, H)
+           : HelicoidalHessian4(*d[0], loads, r0l, q0l, r1l, q1l, g, H);
+  return !LanesDiverged();
+}
+
+bool ElementHessian4(const ElementData* const d[4], const double* const r0[4],
+                     const double* const q0[4], const double* const r1[4],
+                     const double* const q1[4], double e[4], double (*g)[12], double (*H)[144]) {
+  Lanes el, gl[K], Hl[K * K];
+  if (!ElementHessianLanes(d, r0, q0, r1, q1, &el, gl, Hl)) return false;
   for (int k = 0; k < kLanes; ++k) {
     e[k] = el.v[k];
     for (int i = 0; i < K; ++i) g[k][i] = gl[i].v[k];

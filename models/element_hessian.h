@@ -47,6 +47,7 @@
 #pragma once
 
 #include "models/element.h"
+#include "models/lanes.h"
 
 namespace jb {
 
@@ -73,5 +74,11 @@ double ElementHessianAD(const ElementData& d, const double* r0, const double* q0
 bool ElementHessian4(const ElementData* const d[4], const double* const r0[4],
                      const double* const q0[4], const double* const r1[4],
                      const double* const q1[4], double e[4], double (*g)[12], double (*H)[144]);
+// The same with the output left in the lanes: element k's potential, g and H (row-major) in lane
+// k of e, g[12] and H[144], for a caller that reads each element's entries from its lane (the
+// assembly's scatter, models/tangent_model.cc) without first transposing them.
+bool ElementHessianLanes(const ElementData* const d[4], const double* const r0[4],
+                         const double* const q0[4], const double* const r1[4],
+                         const double* const q1[4], Lanes* e, Lanes* g, Lanes* H);
 
 }  // namespace jb

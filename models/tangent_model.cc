@@ -301,11 +301,15 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   }
   pattern_ = SparsityPattern(std::move(outer), std::move(inner));
   // The terms whose local coordinates are consecutive tangent indices (an interior element's
-  // r_n, omega_n, r_n+1, omega_n+1), for Scatter's contiguous path.
+  // r_n, omega_n, r_n+1, omega_n+1) and whose columns hold consecutive rows of the pattern, for
+  // the scatter's contiguous path.
   consecutive_term_.assign(terms.size(), 1);
+  const PatternView view(pattern_);
   for (size_t t = 0; t < terms.size(); ++t)
-    for (int a = index_begin_[t] + 1; a < index_begin_[t + 1]; ++a)
-      if (index_[a] != index_[a - 1] + 1) consecutive_term_[t] = 0;
+    for (int a = index_begin_[t]; a < index_begin_[t + 1]; ++a)
+      if ((a > index_begin_[t] && index_[a] != index_[a - 1] + 1) ||
+          !ColumnSlots(view, index_[a]).consecutive)
+        consecutive_term_[t] = 0;
   offset_ = RawGradient(problem.x_ref(), nullptr, nullptr);
   potential_offset_ = ChainPotential(problem, problem.x_ref());
   num_gradient_evaluations = 0;
@@ -320,17 +324,21 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
     std::fill(H->valuePtr(), H->valuePtr() + H->nonZeros(), 0.0);
   }
   const PatternView pattern(pattern_);
-  double e = 0, e4[kLanes], g1[kMaxTermTangent], H1[kMaxTermTangent * kMaxTermTangent];
-  double g12[kLanes][12], H12[kLanes][144];  // four interior elements' (ElementHessian4)
+  double e = 0, g1[kMaxTermTangent], H1[kMaxTermTangent * kMaxTermTangent];
+  Lanes e4, g4[12], H4[144];  // four interior elements' (ElementHessianLanes)
   for (size_t t = 0; t < terms.size();) {
     // Four interior elements at once where they can share the lanes.
     FourElements f;
     if (H && GatherFourElements(problem_, x, t, &f)) {
-      if (ElementHessian4(f.d, f.r0, f.q0, f.r1, f.q1, e4, g12, H12)) {
-        for (int k = 0; k < kLanes; ++k, ++t) {
-          e += e4[k];
-          if (g) Scatter(pattern, t, g12[k], H12[k], g, H);
+      if (ElementHessianLanes(f.d, f.r0, f.q0, f.r1, f.q1, &e4, g4, H4)) {
+        for (int k = 0; k < kLanes; ++k) e += e4.v[k];
+        if (g) {
+          ScatterLane<0>(pattern, t, g4, H4, g, H);
+          ScatterLane<1>(pattern, t + 1, g4, H4, g, H);
+          ScatterLane<2>(pattern, t + 2, g4, H4, g, H);
+          ScatterLane<3>(pattern, t + 3, g4, H4, g, H);
         }
+        t += kLanes;
         continue;
       }
     }
@@ -339,6 +347,44 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
     ++t;
   }
   return e;
+}
+
+// Adds interior element t's gradient and Hessian, lane L of the four-lane output, into g and H:
+// for an element of consecutive columns (consecutive_term_), each column b's rows b .. 11 are
+// one run of its values; the entries are read from the lane in place, with fixed trip counts.
+// The same additions, in the same order, as Scatter of the lane's transposed copy.
+template <int L>
+void TangentModel::ScatterLane(const PatternView& pattern, size_t t, const Lanes* g4,
+                               const Lanes* H4, VecX* g, SparseMatrix* H) const {
+  constexpr int K = 12;
+  if (!consecutive_term_[t] || index_begin_[t + 1] - index_begin_[t] != K) {
+    ScatterLaneCopy(pattern, t, L, g4, H4, g, H);
+    return;
+  }
+  const int j0 = index_[index_begin_[t]];
+  double* gv = g->data() + j0;
+  for (int a = 0; a < K; ++a) gv[a] += g4[a].v[L];
+  double* values = H->valuePtr();
+  const int* outer = pattern.outer + j0;
+  const int* inner = pattern.inner;
+  int begin[K];  // the slots of (j, j) (the columns' first rows are j: a full diagonal)
+  for (int b = 0; b < K; ++b) begin[b] = outer[b] + (j0 + b - inner[outer[b]]);
+#pragma GCC unroll 12
+  for (int b = 0; b < K; ++b) {
+    double* v = values + begin[b];
+    const Lanes* h = H4 + b * K;  // row b = column b (H symmetric)
+#pragma GCC unroll 12
+    for (int a = b; a < K; ++a) v[a - b] += h[a].v[L];
+  }
+}
+
+void TangentModel::ScatterLaneCopy(const PatternView& pattern, size_t t, int lane, const Lanes* g4,
+                                   const Lanes* H4, VecX* g, SparseMatrix* H) const {
+  constexpr int K = 12;
+  double gt[K], Ht[K * K];
+  for (int a = 0; a < K; ++a) gt[a] = g4[a].v[lane];
+  for (int a = 0; a < K * K; ++a) Ht[a] = H4[a].v[lane];
+  Scatter(pattern, t, gt, Ht, g, H);
 }
 
 // Adds term t's local gradient gt (and Hessian Ht, row-major, unless null) into g and H.
@@ -354,7 +400,7 @@ void TangentModel::Scatter(const PatternView& pattern, size_t t, const double* g
     // The term's pairs are on the pattern by construction.
     const int j = index[b];
     const ColumnSlots slot(pattern, j);
-    if (consecutive && slot.consecutive) {
+    if (consecutive) {
       // Rows j .. index[K - 1], consecutive in the column: its slots from j's on; Ht's row b
       // (= its column b: Ht is symmetric) from the diagonal on.
       double* v = values + slot(j);

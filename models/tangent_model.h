@@ -35,6 +35,8 @@
 
 namespace jb {
 
+struct Lanes;  // models/lanes.h
+
 class TangentModel {
  public:
   explicit TangentModel(const Problem& problem);
@@ -61,15 +63,24 @@ class TangentModel {
   // and H.
   void Scatter(const PatternView& pattern, size_t t, const double* gt, const double* Ht, VecX* g,
                SparseMatrix* H) const;
+  // The same for interior element t from lane L of ElementHessianLanes' output.
+  template <int L>
+  void ScatterLane(const PatternView& pattern, size_t t, const Lanes* g4, const Lanes* H4, VecX* g,
+                   SparseMatrix* H) const;
+  // Its path for another element (not of consecutive columns): Scatter of the lane's copy.
+  [[gnu::noinline]] void ScatterLaneCopy(const PatternView& pattern, size_t t, int lane,
+                                         const Lanes* g4, const Lanes* H4, VecX* g,
+                                         SparseMatrix* H) const;
 
   const Problem& problem_;
   SparsityPattern pattern_;
   // Per term, the global tangent index of each local tangent coordinate; flat, term by term:
   // term t's are index_[index_begin_[t] .. index_begin_[t + 1]) (allocated once).
   std::vector<int> index_, index_begin_;
-  std::vector<char> consecutive_term_;  // 1 where a term's tangent indices are consecutive
-  double offset_ = 0;                   // RawGradient's J at the reference state
-  double potential_offset_ = 0;         // ChainPotential there
+  // 1 where a term's tangent indices are consecutive and its columns' rows too (Scatter's runs)
+  std::vector<char> consecutive_term_;
+  double offset_ = 0;            // RawGradient's J at the reference state
+  double potential_offset_ = 0;  // ChainPotential there
 };
 
 // The largest term's tangent size: r_N, q_N, a joint's coordinates, r_1, q_1.
