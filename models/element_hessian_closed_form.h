@@ -103,43 +103,62 @@ void ZSecondCoefficients(const S& t2, S* ddalpha, S* ddgamma) {
 
 // DG (ElementVariation) from its blocks G (rows g_r0, g_w0, g_r1, g_w1; columns delta d,
 // omega_0, omega_1): H's columns are dr_0 (= -delta d), omega_0, dr_1 (= delta d), omega_1.
+// G[0] is not read: it is -G[2] (AssembleHessian).
 template <typename S>
 void WriteVariation(const M3<S> (&G)[4][3], S* DG) {
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < 4; ++i) {
+    const M3<S>(&Gi)[3] = G[i == 0 ? 2 : i];
+    const S sign(i == 0 ? -1.0 : 1.0);
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
         S* row = DG + (3 * i + r) * K;
-        row[c] = -G[i][0](r, c);
-        row[3 + c] = G[i][1](r, c);
-        row[6 + c] = G[i][0](r, c);
-        row[9 + c] = G[i][2](r, c);
+        row[c] = -(sign * Gi[0](r, c));
+        row[3 + c] = sign * Gi[1](r, c);
+        row[6 + c] = sign * Gi[0](r, c);
+        row[9 + c] = sign * Gi[2](r, c);
       }
+  }
 }
 
-// H = sym(DG) with the retraction's 1/2 [G_omega]^ on the two rotation diagonal blocks.
+// H = sym(DG), written block by block from G without DG; G[0] is not read. An interior element's
+// rows satisfy g_r0 = -g_r1 (G[0] = -G[2], translation invariance), so H's r_0 rows and columns are
+// exactly the negatives of its r_1 ones, and six 3 x 3 blocks give all sixteen. The retraction's
+// 1/2 [G_omega]^ on the rotation diagonal blocks (element_hessian.h) is antisymmetric: its
+// symmetric part is zero, so H leaves it out (adding it before the symmetrisation only added
+// rounding).
 template <typename S>
-void AssembleHessian(const M3<S> (&G)[4][3], const S* g, S* H) {
-  S D[K * K];
-  WriteVariation(G, D);
-  const M3<S> h0 = S(0.5) * Hat(V3<S>(g[3], g[4], g[5]));
-  const M3<S> h1 = S(0.5) * Hat(V3<S>(g[9], g[10], g[11]));
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      D[(3 + r) * K + 3 + c] += h0(r, c);
-      D[(9 + r) * K + 9 + c] += h1(r, c);
-    }
-  for (int j = 0; j < K; ++j)
-    for (int i = j; i < K; ++i)
-      H[i * K + j] = H[j * K + i] = S(0.5) * (D[i * K + j] + D[j * K + i]);
+void AssembleHessian(const M3<S> (&G)[4][3], S* H) {
+  using Mat = M3<S>;
+  // H_IJ = B and H_JI = B^T, node blocks 0 r_0, 1 omega_0, 2 r_1, 3 omega_1.
+  auto put = [H](int I, int J, const Mat& B) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        H[(3 * I + r) * K + 3 * J + c] = H[(3 * J + c) * K + 3 * I + r] = B(r, c);
+  };
+  // DG's block (I, J): G[I][0] for r_1 (delta d), -G[I][0] for r_0, G[I][1] for omega_0,
+  // G[I][2] for omega_1; H_IJ = (DG_IJ + DG_JI^T) / 2.
+  const Mat rr = S(0.5) * (G[2][0] + G[2][0].transpose());
+  put(2, 2, rr);
+  put(0, 0, rr);
+  put(2, 0, -rr);
+  const Mat w0r = S(0.5) * (G[1][0] + G[2][1].transpose());
+  put(1, 2, w0r);
+  put(1, 0, -w0r);
+  const Mat w1r = S(0.5) * (G[3][0] + G[2][2].transpose());
+  put(3, 2, w1r);
+  put(3, 0, -w1r);
+  put(1, 1, S(0.5) * (G[1][1] + G[1][1].transpose()));
+  put(3, 1, S(0.5) * (G[3][1] + G[1][2].transpose()));
+  put(3, 3, S(0.5) * (G[3][2] + G[3][2].transpose()));
 }
 
 // H (AssembleHessian) or, with `variation`, DG (WriteVariation), from the blocks G.
 template <typename S>
-void WriteOutput(const M3<S> (&G)[4][3], const S* g, S* H, bool variation) {
+void WriteOutput(const M3<S> (&G)[4][3], S* H, bool variation) {
   if (variation)
     WriteVariation(G, H);
   else
-    AssembleHessian(G, g, H);
+    AssembleHessian(G, H);
 }
 
 // The element's load data n_W and M_W (ElementData) in the scalar S: per lane when four
@@ -224,7 +243,14 @@ S MidpointHessian(const ElementData& d, const ElementLoads<S>& loads, const S* r
   const Mat Q = Re.transpose() * Hat(dr) / h;
   const Mat RC = Re * C.asDiagonal();
   const Mat X = RC * Q - Hat(N);
-  const Mat N_d = RC * Re.transpose() / h, N_1 = X * W, N_0 = X - N_1;  // delta N_W
+  // G's blocks (WriteOutput): rows g_r0 (not computed: -G[2]), g_w0, g_r1, g_w1; columns
+  // delta d, omega_0, omega_1. The blocks that are also intermediate results are computed in
+  // place (copies of 3 x 3 matrices of lanes were a tenth of the four-lane kernel's time).
+  Mat G[4][3];
+  Mat &N_d = G[2][0], &N_0 = G[2][1], &N_1 = G[2][2];  // delta N_W
+  N_d = RC * Re.transpose() / h;
+  N_1 = X * W;
+  N_0 = X - N_1;
   const Mat Hd = Hat(dr);
   const Mat A_d = -Hd * N_d + Hat(N), A_0 = -Hd * N_0, A_1 = -Hd * N_1;  // delta A
   const Mat Y = R0 * JinvT;
@@ -235,18 +261,19 @@ S MidpointHessian(const ElementData& d, const ElementLoads<S>& loads, const S* r
   const Mat V = S(0.5) * Hat<S>(c - u) * Th.transpose() * P;  // T(-phi/2) = T(phi/2)^T
   // R_0 B^T R_0^T = W^T, and R_0 B^T V is shared by the omega blocks.
   const Mat WT = W.transpose(), RBV = R0 * BT * V;
-  const Mat beta_d = WT * A_d;
+  Mat& beta_d = G[3][0];
+  beta_d = WT * A_d;
   const Mat beta_0 = -Hat(beta) + WT * (A_0 + Hat(A)) + RBV;
   const Mat beta_1 = WT * A_1 - RBV;
   const Mat RP = R0 * P, HM = Hat(M_W);
   const Mat rot_0 = -Hat(rot) - RP, rot_1 = RP;  // delta rot_W (none along d)
 
-  const Mat G[4][3] = {
-      {-N_d, -N_0, -N_1},
-      {A_d - beta_d, A_0 - mu_0 + HM * rot_0 - beta_0, A_1 - mu_1 + HM * rot_1 - beta_1},
-      {N_d, N_0, N_1},
-      {beta_d, mu_0 + beta_0, mu_1 + beta_1}};
-  WriteOutput(G, g, H, variation);
+  G[1][0] = A_d - beta_d;
+  G[1][1] = A_0 - mu_0 + HM * rot_0 - beta_0;
+  G[1][2] = A_1 - mu_1 + HM * rot_1 - beta_1;
+  G[3][1] = mu_0 + beta_0;
+  G[3][2] = mu_1 + beta_1;
+  WriteOutput(G, H, variation);
   return e;
 }
 
@@ -308,7 +335,11 @@ S HelicoidalHessian(const ElementData& d, const ElementLoads<S>& loads, const S*
   const Mat Zs = ZMatrix<S>(-phi, s_mat, za, zg, zda, zdg);
   const Mat ZsP = Zs * P, JTC = JinvT * C.asDiagonal();
   const Mat sm_d = JTC * v_d, sm_1 = JTC * v_1 + JinvT * ZsP, sm_0 = JTC * v_0 - JinvT * ZsP;
-  const Mat N_d = R0 * sm_d, N_1 = R0 * sm_1, N_0 = R0 * sm_0 - Hat(N);  // delta N_W
+  Mat G[4][3];  // as MidpointHessian's: G[0] not computed, intermediate blocks in place
+  Mat &N_d = G[2][0], &N_0 = G[2][1], &N_1 = G[2][2];  // delta N_W
+  N_d = R0 * sm_d;
+  N_1 = R0 * sm_1;
+  N_0 = R0 * sm_0 - Hat(N);
   const Mat A_d = -Hd * N_d + Hat(N), A_0 = -Hd * N_0, A_1 = -Hd * N_1;  // delta A
   // delta zs = Zv^T delta s_mat - Zs^T delta v + Hf delta phi;
   // delta mu_mat = J^-T (delta m_eff + Zm delta phi), Zm = Z(-phi, mu_mat).
@@ -320,14 +351,16 @@ S HelicoidalHessian(const ElementData& d, const ElementLoads<S>& loads, const S*
   const Mat E_1 = KP - h * (ZvT * sm_1 - ZsT * v_1);
   const Mat E_0 = -KP - R0T * HM - h * (ZvT * sm_0 - ZsT * v_0);
   const Mat Y = R0 * JinvT;
-  const Mat mu_d = Y * E_d, mu_1 = Y * E_1, mu_0 = Y * E_0 - Hat(mu);  // delta mu
+  Mat &mu_d = G[3][0], &mu_0 = G[3][1], &mu_1 = G[3][2];  // delta mu
+  mu_d = Y * E_d;
+  mu_1 = Y * E_1;
+  mu_0 = Y * E_0 - Hat(mu);
   const Mat RP = R0 * P;
   const Mat rot_0 = -Hat(rot) - RP, rot_1 = RP;  // delta rot_W (none along d)
-  const Mat G[4][3] = {{-N_d, -N_0, -N_1},
-                       {A_d - mu_d, A_0 - mu_0 + HM * rot_0, A_1 - mu_1 + HM * rot_1},
-                       {N_d, N_0, N_1},
-                       {mu_d, mu_0, mu_1}};
-  WriteOutput(G, g, H, variation);
+  G[1][0] = A_d - mu_d;
+  G[1][1] = A_0 - mu_0 + HM * rot_0;
+  G[1][2] = A_1 - mu_1 + HM * rot_1;
+  WriteOutput(G, H, variation);
   return e;
 }
 
