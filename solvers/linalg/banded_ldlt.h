@@ -34,6 +34,12 @@ class BandedLdlt {
   // entry outside the band.
   template <typename Off, typename Diagonal>
   void Fill(PatternView lower, Off&& off, Diagonal&& diagonal);
+  // Fill with off(k, i, j) = s_i v_k s_j and diagonal(k, j) = s_j v_k s_j + shift w_j (the
+  // factorisation's common case, solvers/linalg/stiffness_factor.h), v the values of `lower`:
+  // the same values. A chain's column (its diagonal, then consecutive rows) is one pass that
+  // writes each band entry once; any other column goes through Fill's path.
+  void FillScaled(PatternView lower, const double* v, const double* s, double shift,
+                  const double* w);
   bool FactorizeInPlace();
   const std::vector<double>& D() const { return d_; }
   // x = A^-1 b in place (x may be b).
