@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "models/lanes.h"
 #include "models/model_breaks.h"
 #include "models/rotation.h"
 
@@ -132,22 +133,115 @@ void ApplyChordMap(Kinematics kin, const ChordMap<T>& m, const T* v, T* c) {
 }
 
 // v = P^-1 c.
-void InvertChordMap(Kinematics kin, const ChordMap<double>& m, const double* c, double* v) {
+template <typename T>
+void InvertChordMap(Kinematics kin, const ChordMap<T>& m, const T* c, T* v) {
   if (kin == Kinematics::kMidpoint) {
     QuatRotateInverse(m.q, c, v);
   } else {
-    double a[3];
+    T a[3];
     QuatRotateInverse(m.q, c, a);
     ApplyInverseT(m.phi, a, v);
   }
 }
 
-ChordMap<double> ValueOf(Kinematics kin, const ChordMap<Jet1>& m) {
-  ChordMap<double> out;
+template <typename T, typename J>
+ChordMap<T> ValueOf(Kinematics kin, const ChordMap<J>& m) {
+  ChordMap<T> out;
   for (int i = 0; i < 4; ++i) out.q[i] = m.q[i].a;
   if (kin != Kinematics::kMidpoint)
     for (int i = 0; i < 3; ++i) out.phi[i] = m.phi[i].a;
   return out;
+}
+
+// A value and its derivative along the step on four lanes (models/lanes.h): the chord maps of
+// four elements at once, with the arithmetic of ceres::Jet<double, 1>.
+struct Dual4 {
+  Lanes a, d;
+  Dual4() = default;
+  Dual4(double x) : a(x), d(0.0) {}  // NOLINT: implicit, as a scalar
+  Dual4(const Lanes& x, const Lanes& y) : a(x), d(y) {}
+};
+inline Dual4 operator+(const Dual4& x, const Dual4& y) { return {x.a + y.a, x.d + y.d}; }
+inline Dual4 operator-(const Dual4& x, const Dual4& y) { return {x.a - y.a, x.d - y.d}; }
+inline Dual4 operator-(const Dual4& x) { return {-x.a, -x.d}; }
+inline Dual4 operator*(const Dual4& x, const Dual4& y) {
+  return {x.a * y.a, x.a * y.d + x.d * y.a};
+}
+inline Dual4 operator/(const Dual4& x, const Dual4& y) {
+  const Lanes inv = Lanes(1.0) / y.a, q = x.a * inv;
+  return {q, (x.d - q * y.d) * inv};
+}
+inline LaneMask operator<(const Dual4& x, const Dual4& y) { return x.a < y.a; }
+inline LaneMask operator>(const Dual4& x, const Dual4& y) { return x.a > y.a; }
+inline Dual4 sqrt(const Dual4& x) {
+  const Lanes r = sqrt(x.a);
+  return {r, x.d / (Lanes(2.0) * r)};
+}
+inline Dual4 sin(const Dual4& x) { return {sin(x.a), cos(x.a) * x.d}; }
+inline Dual4 cos(const Dual4& x) { return {cos(x.a), -sin(x.a) * x.d}; }
+inline Dual4 atan2(const Dual4& y, const Dual4& x) {
+  return {atan2(y.a, x.a), (x.a * y.d - y.a * x.d) / (x.a * x.a + y.a * y.a)};
+}
+
+// The inputs of one element's chord increment: its two nodes' rotations at x and after the
+// step, their rates along the step, and its chord at x.
+struct ChordInputs {
+  const double *qa_old, *qa_new, *dqa, *qb_old, *qb_new, *dqb, *chord;
+};
+
+// One element's increment (c' - c) - dc: the chord map at x with its derivative along the step
+// (one forward-mode direction), v = P^-1 c from its value and dc from its derivative, then the
+// map at the new rotations.
+void ChordIncrement(Kinematics kin, const ChordInputs& c, double* delta) {
+  Jet1 ja[4], jb4[4], jc[3], vj[3];
+  for (int i = 0; i < 4; ++i) {
+    ja[i] = Jet1(c.qa_old[i], 0);
+    ja[i].v[0] = c.dqa[i];
+    jb4[i] = Jet1(c.qb_old[i], 0);
+    jb4[i].v[0] = c.dqb[i];
+  }
+  const ChordMap<Jet1> old_map = MakeChordMap(kin, ja, jb4);
+  double v[3], c_new[3];
+  InvertChordMap(kin, ValueOf<double>(kin, old_map), c.chord, v);
+  for (int i = 0; i < 3; ++i) vj[i] = Jet1(v[i]);
+  ApplyChordMap(kin, old_map, vj, jc);
+  ApplyChordMap(kin, MakeChordMap(kin, c.qa_new, c.qb_new), v, c_new);
+  for (int i = 0; i < 3; ++i) delta[i] = (c_new[i] - jc[i].a) - jc[i].v[0];
+}
+
+// Four elements' increments (c' - c) - dc in the lanes, the scalar loop's computation in
+// Retract on four elements at once (the chord map at x with its derivative along the step, v,
+// then the map at the new rotations). False when a branch of the maps falls differently on the
+// lanes (LanesDiverged): nothing is then written.
+bool ChordIncrements4(Kinematics kin, const ChordInputs (&in)[kLanes], double (*delta)[3]) {
+  Dual4 ja[4], jb4[4];
+  Lanes qa_new[4], qb_new[4], chord[3];
+  for (int k = 0; k < kLanes; ++k) {
+    const ChordInputs& c = in[k];
+    for (int i = 0; i < 4; ++i) {
+      ja[i].a.v[k] = c.qa_old[i];
+      ja[i].d.v[k] = c.dqa[i];
+      jb4[i].a.v[k] = c.qb_old[i];
+      jb4[i].d.v[k] = c.dqb[i];
+      qa_new[i].v[k] = c.qa_new[i];
+      qb_new[i].v[k] = c.qb_new[i];
+    }
+    for (int i = 0; i < 3; ++i) chord[i].v[k] = c.chord[i];
+  }
+  ResetLanesDiverged();
+  const ChordMap<Dual4> old_map = MakeChordMap(kin, ja, jb4);
+  Lanes v[3], c_new[3];
+  InvertChordMap(kin, ValueOf<Lanes>(kin, old_map), chord, v);
+  Dual4 vj[3], jc[3];
+  for (int i = 0; i < 3; ++i) vj[i] = Dual4(v[i], Lanes(0.0));
+  ApplyChordMap(kin, old_map, vj, jc);
+  ApplyChordMap(kin, MakeChordMap(kin, qa_new, qb_new), v, c_new);
+  if (LanesDiverged()) return false;
+  for (int i = 0; i < 3; ++i) {
+    const Lanes di = (c_new[i] - jc[i].a) - jc[i].d;
+    for (int k = 0; k < kLanes; ++k) delta[k][i] = di.v[k];
+  }
+  return true;
 }
 
 // d/dt exp(t omega) q at t = 0: [0, omega / 2] q.
@@ -240,46 +334,49 @@ void QuatRate(const double* omega, const double* q, double* dq) {
     // r'_n = r_n + dr_n + start_shift + sum_{j<=n} (c'_j - c_j - dc_j), c'_j the chord of
     // the same strain v at the new rotations, dc_j its first-order part.
     Vec3 acc = start_shift;
-    double qa_old[4], qa_new[4], dqa[4];
-    QuatToArray(old_frames[b][0].q, qa_old);
-    for (int i = 0; i < 4; ++i) {
-      qa_new[i] = q0_new[i];
-      dqa[i] = dq0[i];
+    // Node m's rotation at x and after the step, and its rate along the step (node 0: the
+    // beam's start frame, above).
+    struct NodeRotation {
+      const double *q_old, *q_new;
+      double dq[4];
+    };
+    double q0_old[4];
+    QuatToArray(old_frames[b][0].q, q0_old);
+    const size_t k0 = k;
+    auto node_rotation = [&](int m, NodeRotation* r) {
+      if (m == 0) {
+        r->q_old = q0_old;
+        r->q_new = q0_new;
+        std::copy(dq0, dq0 + 4, r->dq);
+        return;
+      }
+      const int oq = blocks[bl.QuaternionBlock(m)].offset;
+      r->q_old = x.data() + oq;
+      r->q_new = x_out->data() + oq;
+      QuatRate(xi.data() + chords_[k0 + m - 1].omega, r->q_old, r->dq);
+    };
+    // Four elements at once in the lanes where their branches agree, else one.
+    NodeRotation nodes[kLanes + 1];
+    Vec3 chord[kLanes];
+    ChordInputs in[kLanes];
+    for (int n = 1; n <= bl.elements;) {
+      const int width = n + kLanes - 1 <= bl.elements ? kLanes : 1;
+      for (int m = 0; m <= width; ++m) node_rotation(n - 1 + m, &nodes[m]);
+      for (int e = 0; e < width; ++e) {
+        chord[e] = old_frames[b][n + e].r_W - old_frames[b][n + e - 1].r_W;
+        in[e] = {nodes[e].q_old,     nodes[e].q_new,  nodes[e].dq,    nodes[e + 1].q_old,
+                 nodes[e + 1].q_new, nodes[e + 1].dq, chord[e].data()};
+      }
+      double delta[kLanes][3];
+      const int done = width == kLanes && ChordIncrements4(kin, in, delta) ? kLanes : 1;
+      if (done == 1) ChordIncrement(kin, in[0], delta[0]);
+      for (int e = 0; e < done; ++e, ++n) {
+        for (int i = 0; i < 3; ++i) acc[i] += delta[e][i];
+        const int o = blocks[bl.PositionBlock(n)].offset;
+        x_out->segment<3>(o) = x.segment<3>(o) + xi.segment<3>(chords_[k0 + n - 1].position) + acc;
+      }
     }
-    for (int n = 1; n <= bl.elements; ++n, ++k) {
-      const Chord& c = chords_[k];
-      const int oq = blocks[bl.QuaternionBlock(n)].offset;
-      double qb_old[4], qb_new[4], dqb[4];
-      for (int i = 0; i < 4; ++i) {
-        qb_old[i] = x[oq + i];
-        qb_new[i] = (*x_out)[oq + i];
-      }
-      QuatRate(xi.data() + c.omega, qb_old, dqb);
-      const Vec3 chord = old_frames[b][n].r_W - old_frames[b][n - 1].r_W;
-      // The map at x with its first-order change along the step (one forward-mode direction):
-      // v from its value, dc_j from its derivative; then the map at the new rotations.
-      Jet1 ja[4], jb4[4], jc[3], vj[3];
-      for (int i = 0; i < 4; ++i) {
-        ja[i] = Jet1(qa_old[i], 0);
-        ja[i].v[0] = dqa[i];
-        jb4[i] = Jet1(qb_old[i], 0);
-        jb4[i].v[0] = dqb[i];
-      }
-      const ChordMap<Jet1> old_map = MakeChordMap(kin, ja, jb4);
-      double v[3], c_new[3];
-      InvertChordMap(kin, ValueOf(kin, old_map), chord.data(), v);
-      for (int i = 0; i < 3; ++i) vj[i] = Jet1(v[i]);
-      ApplyChordMap(kin, old_map, vj, jc);
-      ApplyChordMap(kin, MakeChordMap(kin, qa_new, qb_new), v, c_new);
-      for (int i = 0; i < 3; ++i) acc[i] += (c_new[i] - jc[i].a) - jc[i].v[0];
-      const int o = blocks[bl.PositionBlock(n)].offset;
-      x_out->segment<3>(o) = x.segment<3>(o) + xi.segment<3>(c.position) + acc;
-      for (int i = 0; i < 4; ++i) {
-        qa_old[i] = qb_old[i];
-        qa_new[i] = qb_new[i];
-        dqa[i] = dqb[i];
-      }
-    }
+    k = k0 + bl.elements;
   }
 }
 

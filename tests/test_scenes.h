@@ -105,9 +105,10 @@ inline std::vector<NamedScene> JointScenes(int elements) {
   return cases;
 }
 
-// JointScenes(4) and three mixed scenes (three beams with a cylindrical and a convected
+// JointScenes(4) and four mixed scenes (three beams with a cylindrical and a convected
 // prismatic joint, curvature, distributed loads and an end moment, in both kinematics; a
-// curved beam under an end moment): every joint, law, support, load and kinematics.
+// curved beam of six elements under an end moment, in both kinematics): every joint, law,
+// support, load and kinematics.
 inline std::vector<NamedScene> CoverageScenes() {
   std::vector<NamedScene> cases = JointScenes(4);
   const Section sec = IsoSection(1e3, 5e2, 2.0, 1.5);
@@ -132,6 +133,10 @@ inline std::vector<NamedScene> CoverageScenes() {
     s.loads = {Load(LoadType::kTipMoment, 0, Vec3(0, 0, 1.0)),
                Load(LoadType::kTipForce, 0, Vec3(0, 1, 0))};
     cases.push_back({"CurvedMoment", s});
+    // Helicoidal on six elements: four of them in the lanes of the four-element kernels (the
+    // assembly, the chord retraction), two one by one.
+    s.kinematics = Kinematics::kHelicoidal;
+    cases.push_back({"CurvedMomentHelicoidal", s});
   }
   return cases;
 }
