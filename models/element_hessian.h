@@ -13,8 +13,10 @@
 // Closed form (midpoint). With F(xi) the potential at Retract(x, xi) and G the spatial tangent
 // gradient of element_gradient.h, Hess F(0) = DG + 1/2 [G_omega]^ on the two rotation blocks
 // (grad F(xi) = J_l(xi)^T G, J_l(xi)^T = I - xi^/2 + O(xi^2)), DG the first variation of G's
-// formula under dr_k, delta R_k = omega_k^ R_k. Every quantity of that formula varies linearly in
-// (delta d, omega_0, omega_1) through 3 x 9 matrices (S_0 = [0 I 0], S_w = [0 -I I]):
+// formula under dr_k, delta R_k = omega_k^ R_k. That sum is symmetric and [G_omega]^ is
+// antisymmetric, so Hess F(0) = sym(DG), which is what the closed forms compute. Every quantity of
+// that formula varies linearly in (delta d, omega_0, omega_1) through 3 x 9 matrices (S_0 = [0 I
+// 0], S_w = [0 -I I]):
 //   a = R_0^T (omega_1 - omega_0),             delta phi = J^-1 a,       J = J_l(phi) (= T(phi))
 //   omega_e = omega_0 + R_0 B R_0^T S_w x,     B = (I + exp(phi^/2))^-1 = 1/2 J_l(phi/2) J^-1
 //   delta v = R_e^T (delta d + d x omega_e) / h,   delta N_W = omega_e x N_W + R_e C delta v
@@ -55,7 +57,7 @@ double ElementHessian(const ElementData& d, const double* r0, const double* q0, 
                       const double* q1, double* g, double* H);
 // The first variation DG of the spatial tangent gradient G (the header's blocks), 12 x 12
 // row-major, columns dr_0, omega_0, dr_1, omega_1 (delta d = dr_1 - dr_0), without the
-// retraction's 1/2 [G_omega]^: Hess = sym(DG) + 1/2 [G_omega]^ on the two rotation blocks. For an
+// retraction's 1/2 [G_omega]^ on the two rotation blocks: Hess = sym(DG). For an
 // element whose node 0 is a map of other unknowns (a support's or a joint's frame,
 // models/tangent_model.cc) the Hessian is M^T DG M plus the map's own second order, M its
 // tangent map. g and the return value as ElementHessian.
