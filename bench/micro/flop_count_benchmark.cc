@@ -25,8 +25,8 @@
 // IterationCost/N holds one newton-rtr iteration against that count: the
 // 45-degree bend (curved-cantilever-45-600) at N elements, from the reference state, solved
 // with the iteration caps 2 and 4 (tolerance 0: both stop at the cap); the time of one
-// iteration is half the difference of the two solve times (medians of 5), so set-up and the
-// final measure cancel. Counters:
+// iteration is half the difference of the two solve times (the fastest of 9 each), so set-up
+// and the final measure cancel. Counters:
 //   ops_per_iteration   N stiffness_flops (assembly, the closed form's own count)
 //                       + n b^2 (banded LDL^T) + 4 n b (solve),
 //                       n unknowns, b the half bandwidth; the energy, retraction and curvature
@@ -43,6 +43,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "bench/cases/analytic_case.h"
 #include "bench/micro/micro_scenes.h"
@@ -221,20 +222,24 @@ double GemmGflops() {
   return best;
 }
 
+// The fastest of 9 solves: what the machine adds to a solve (page faults of its first-touched
+// buffers, other processes) only adds time, so the minimum is the solve's own time; the median
+// of 5 moved the difference of the two caps by a factor of 2 between runs on this project's
+// machines.
 double SolveSeconds(const Problem& p, int cap) {
   const auto solver = MakeSolver("newton-rtr");
   SolverOptions o;
   o.max_iterations = cap;
   o.tolerance = 1e-300;  // never reached: every solve stops at the cap
-  std::vector<double> t;
-  for (int rep = 0; rep < 5; ++rep) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int rep = 0; rep < 9; ++rep) {
     VecX x = p.x_ref();
     const auto t0 = std::chrono::steady_clock::now();
     solver->Solve(p, o, &x);
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    best = std::min(best,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return best;
 }
 
 void IterationCost(benchmark::State& state) {
