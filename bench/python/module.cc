@@ -43,6 +43,7 @@
 
 #include "bench/cases/analytic_case.h"
 #include "bench/cli/commands.h"
+#include "bench/harness/allocator.h"
 #include "bench/harness/build_info.h"
 #include "bench/harness/runner.h"
 #include "bench/harness/solution_json.h"
@@ -415,6 +416,8 @@ py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick,
 
 PYBIND11_MODULE(jointbench, m) {
   using namespace jb;
+  // Each solve's buffers reused by the next, as in the command line (bench/harness/allocator.h).
+  KeepFreedMemory();
   m.doc() =
       "jointbench: equilibria of chains of geometrically exact beams with joints "
       "(the C++ core's scenes, solvers and suites; docs/design.md)";
