@@ -281,23 +281,47 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
     }
     index_begin_.push_back(static_cast<int>(index_.size()));
   }
-  // The lower pattern column by column: the rows that share a term with column j, and j.
-  std::vector<std::vector<int>> rows(n);
-  for (int j = 0; j < n; ++j) rows[j].push_back(j);  // a full diagonal
+  // The lower pattern column by column: the rows that share a term with column j, and j. The
+  // terms of each column first (compressed), then each column's rows from its terms, each row
+  // once (stamp: the last column that took it), sorted; one array for all columns (a vector
+  // per column was 1.9 ms of 2.7 for the measure's set-up at N = 1024).
+  std::vector<int> terms_begin(n + 1, 0);
+  for (size_t t = 0; t < terms.size(); ++t)
+    for (int a = index_begin_[t]; a < index_begin_[t + 1]; ++a) ++terms_begin[index_[a] + 1];
+  for (int j = 0; j < n; ++j) terms_begin[j + 1] += terms_begin[j];
+  std::vector<int> terms_of(terms_begin[n]), fill(terms_begin.begin(), terms_begin.end() - 1);
   for (size_t t = 0; t < terms.size(); ++t)
     for (int a = index_begin_[t]; a < index_begin_[t + 1]; ++a)
-      for (int c = index_begin_[t]; c < index_begin_[t + 1]; ++c)
-        if (index_[a] > index_[c]) rows[index_[c]].push_back(index_[a]);
+      terms_of[fill[index_[a]]++] = static_cast<int>(t);
+  std::vector<int>().swap(fill);
+  // Column j's rows below the diagonal, each once, to f (stamp[i] == j: row i taken).
+  std::vector<int> stamp(n, -1);
+  auto for_rows = [&](int j, auto&& f) {
+    for (int e = terms_begin[j]; e < terms_begin[j + 1]; ++e) {
+      const int t = terms_of[e];
+      for (int a = index_begin_[t]; a < index_begin_[t + 1]; ++a) {
+        const int i = index_[a];
+        if (i > j && stamp[i] != j) {
+          stamp[i] = j;
+          f(i);
+        }
+      }
+    }
+  };
   std::vector<int> outer(n + 1, 0);
   for (int j = 0; j < n; ++j) {
-    std::sort(rows[j].begin(), rows[j].end());
-    rows[j].erase(std::unique(rows[j].begin(), rows[j].end()), rows[j].end());
-    outer[j + 1] = outer[j] + static_cast<int>(rows[j].size());
+    int count = 1;  // a full diagonal
+    for_rows(j, [&](int) { ++count; });
+    outer[j + 1] = outer[j] + count;
   }
-  std::vector<int> inner(outer[n]);
+  std::fill(stamp.begin(), stamp.end(), -1);
+  std::vector<int> inner(outer[n]);  // exactly the pattern's size
   for (int j = 0; j < n; ++j) {
-    std::copy(rows[j].begin(), rows[j].end(), inner.begin() + outer[j]);
-    std::vector<int>().swap(rows[j]);
+    int* rows = inner.data() + outer[j];
+    int k = 0;
+    rows[k++] = j;
+    for_rows(j, [&](int i) { rows[k++] = i; });
+    std::sort(rows, rows + k);
   }
   pattern_ = SparsityPattern(std::move(outer), std::move(inner));
   // The terms whose local coordinates are consecutive tangent indices (an interior element's
