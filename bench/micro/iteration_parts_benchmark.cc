@@ -15,10 +15,13 @@
 //   energy      TangentModel::Energy at the trial point;
 //   retract     ChordRetraction::Retract: the trial point;
 //   product     (K + C) p, the symmetric product of the model decrease (ModelDecrease);
-//   all         the parts above one after the other (curvature once), each reading what the
-//               others left in the caches, as in the iteration.
-// Their sum is what one accepted Newton iteration costs at least; IterationCost's measured
-// time per iteration against it shows what the loop itself adds.
+//   all         the parts of an accepted Newton iteration one after the other, each reading
+//               what the others left in the caches: assemble, curvature (once), factorize,
+//               solve, retract. An accepted Newton step needs neither the energy pass (its
+//               trial point's assembly gives the energy) nor the product (its model decrease
+//               is g.p / 2): solvers/methods/trust_region.cc.
+// `all` is what one accepted Newton iteration costs at least; IterationCost's measured time
+// per iteration against it shows what the loop itself adds.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -89,14 +92,12 @@ void IterationPart(benchmark::State& state, Part part) {
       case Part::kProduct:
         out.noalias() = s.H.selfadjointView<Eigen::Lower>() * s.step;
         break;
-      case Part::kAll:  // one after the other, as the iteration calls them
+      case Part::kAll:  // one after the other, as an accepted Newton iteration calls them
         s.tangent->Assemble(s.x, &s.g, &s.H);
         s.retraction->AddCurvature(s.x, s.g, &s.H);
         s.factor->Factorize(s.H, {});
         s.factor->SolveScaled(s.g, &out);
-        out.noalias() = s.H.selfadjointView<Eigen::Lower>() * s.step;
         s.retraction->Retract(s.x, s.step, &trial);
-        benchmark::DoNotOptimize(s.tangent->Energy(trial));
         break;
     }
     benchmark::ClobberMemory();
