@@ -154,7 +154,8 @@ ChordMap<T> ValueOf(Kinematics kin, const ChordMap<J>& m) {
 }
 
 // A value and its derivative along the step on four lanes (models/lanes.h): the chord maps of
-// four elements at once, with the arithmetic of ceres::Jet<double, 1>.
+// four elements at once, with the arithmetic of ceres::Jet<double, 1> to rounding (FMA
+// contraction, and sqrt and atan2 divide where Jet multiplies by a reciprocal: a few ulps).
 struct Dual4 {
   Lanes a, d;
   Dual4() = default;
@@ -367,9 +368,12 @@ void QuatRate(const double* omega, const double* q, double* dq) {
         in[e] = {nodes[e].q_old,     nodes[e].q_new,  nodes[e].dq,    nodes[e + 1].q_old,
                  nodes[e + 1].q_new, nodes[e + 1].dq, chord[e].data()};
       }
+      // Where the lanes' branches differ (a series threshold between them), the four one by
+      // one: a coarse helicoidal mesh can straddle a threshold in most groups.
       double delta[kLanes][3];
-      const int done = width == kLanes && ChordIncrements4(kin, in, delta) ? kLanes : 1;
-      if (done == 1) ChordIncrement(kin, in[0], delta[0]);
+      if (width == 1 || !ChordIncrements4(kin, in, delta))
+        for (int e = 0; e < width; ++e) ChordIncrement(kin, in[e], delta[e]);
+      const int done = width;
       for (int e = 0; e < done; ++e, ++n) {
         for (int i = 0; i < 3; ++i) acc[i] += delta[e][i];
         const int o = blocks[bl.PositionBlock(n)].offset;

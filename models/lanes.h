@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Four doubles computed as one: the scalar on which the element closed forms
 // (models/element_hessian_closed_form.h, templated on the scalar) run four elements at once
-// (ElementHessian4, models/element_hessian.h). A GCC/Clang vector extension: one AVX register
+// (ElementHessian4, models/element_hessian.h) and the chord retraction its chord maps
+// (models/chord_retraction.cc, with a value-and-derivative type on them). A GCC/Clang vector
+// extension: one AVX register
 // with -march=x86-64-v3 (the default build), two SSE2 registers on the x86-64 baseline.
 //
 // Contract.

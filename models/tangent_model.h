@@ -13,14 +13,13 @@
 // How. Each term's gradient is analytic in its tangent coordinates (models/element_gradient.h;
 // JointModel::PullBack and PotentialGradient; the support's fixed axis). An interior element's
 // Hessian is models/element_hessian.h (closed forms), four consecutive elements at once in the
-// lanes of ElementHessian4 where their branches agree. The first element of a beam, whose node 0
-// is the support's or a joint's frame, chains that closed form through the frame's tangent map
-// and differentiates only the pull-back (tangent_model.cc, ChainedElementHessian). A joint's or
-// the support's own term is one level of forward differentiation (ceres::Jet) of its gradient
-// along xi: with G(xi) the
-// tangent gradient at Retract(x, xi), grad F(xi) = J_l(xi_q)^T G(xi) block by block for the
-// rotations (exp(xi + t e) = exp(t J_l(xi) e) exp(xi) + O(t^2)), so
-// Hess F(0) = d/dxi [J_l(xi)^T G(xi)] at 0. No nested jets.
+// lanes of ElementHessianLanes where their branches agree (scattered from the lanes). The first
+// element of a beam, whose node 0 is the support's or a joint's frame, chains that closed form
+// through the frame's tangent map and differentiates only the pull-back (tangent_model.cc,
+// ChainedElementHessian). A joint's or the support's own term is one level of forward
+// differentiation (ceres::Jet) of its gradient along xi: with G(xi) the tangent gradient at
+// Retract(x, xi), grad F(xi) = J_l(xi_q)^T G(xi) block by block for the rotations (exp(xi + t e) =
+// exp(t J_l(xi) e) exp(xi) + O(t^2)), so Hess F(0) = d/dxi [J_l(xi)^T G(xi)] at 0. No nested jets.
 //
 // Storage: the lower triangle of a compressed-column matrix whose pattern is fixed at
 // construction (every pair of tangent coordinates that share a term); Assemble only writes

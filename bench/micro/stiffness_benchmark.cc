@@ -10,7 +10,8 @@
 //   1 / items_per_second is the time of one element stiffness.
 // ElementStiffness4/<kinematics>: the same elements four at a time (GatherFourElements,
 //   ElementHessian4: the closed forms on the lanes of models/lanes.h, as the assembly computes
-//   them); items = elements; shared_groups = the fraction of groups the lanes took.
+//   them, plus the transposition of their output that the assembly, which scatters from the
+//   lanes, does not do); items = elements; shared_groups = the fraction of groups the lanes took.
 // ElementStiffnessAD/<kinematics>: the same elements through the forward-differentiation oracle
 //   (ElementHessianAD, one level of ceres::Jet<double, 12>), the cost the closed forms replace.
 // FirstElementStiffness/chained|forward: the first element of each beam (node 0 the clamp's

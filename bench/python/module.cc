@@ -416,11 +416,15 @@ py::dict RunSuitePy(const py::object& suite, const std::string& out, bool quick,
 
 PYBIND11_MODULE(jointbench, m) {
   using namespace jb;
-  // Each solve's buffers reused by the next, as in the command line (bench/harness/allocator.h).
+  // Each solve's buffers reused by the next, as in the command line (bench/harness/allocator.h):
+  // importing the module keeps freed heap mapped in the whole process (up to 256 MB);
+  // JB_KEEP_FREED_MEMORY=0 before the import keeps glibc's defaults. Said in the docstring.
   KeepFreedMemory();
   m.doc() =
       "jointbench: equilibria of chains of geometrically exact beams with joints "
-      "(the C++ core's scenes, solvers and suites; docs/design.md)";
+      "(the C++ core's scenes, solvers and suites; docs/design.md). Importing it keeps freed "
+      "heap memory mapped for the next solve (up to 256 MB; JB_KEEP_FREED_MEMORY=0 before the "
+      "import keeps glibc's defaults; docs/performance.md, The allocator)";
   // The version of the C++ core this module was built with, and where it comes from
   // (bench/harness/build_info.h): the same values as `jointbench --version`.
   m.attr("__version__") = BuildVersion();
