@@ -373,8 +373,7 @@ void QuatRate(const double* omega, const double* q, double* dq) {
       double delta[kLanes][3];
       if (width == 1 || !ChordIncrements4(kin, in, delta))
         for (int e = 0; e < width; ++e) ChordIncrement(kin, in[e], delta[e]);
-      const int done = width;
-      for (int e = 0; e < done; ++e, ++n) {
+      for (int e = 0; e < width; ++e, ++n) {
         for (int i = 0; i < 3; ++i) acc[i] += delta[e][i];
         const int o = blocks[bl.PositionBlock(n)].offset;
         x_out->segment<3>(o) = x.segment<3>(o) + xi.segment<3>(chords_[k0 + n - 1].position) + acc;

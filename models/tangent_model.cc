@@ -389,10 +389,8 @@ void TangentModel::ScatterLane(const PatternView& pattern, size_t t, const Lanes
   double* gv = g->data() + j0;
   for (int a = 0; a < K; ++a) gv[a] += g4[a].v[L];
   double* values = H->valuePtr();
-  const int* outer = pattern.outer + j0;
-  const int* inner = pattern.inner;
-  int begin[K];  // the slots of (j, j) (the columns' first rows are j: a full diagonal)
-  for (int b = 0; b < K; ++b) begin[b] = outer[b] + (j0 + b - inner[outer[b]]);
+  // Column j's first slot is (j, j): the pattern has a full diagonal and sorted rows.
+  const int* begin = pattern.outer + j0;
 #pragma GCC unroll 12
   for (int b = 0; b < K; ++b) {
     double* v = values + begin[b];
