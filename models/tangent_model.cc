@@ -326,7 +326,7 @@ TangentModel::TangentModel(const Problem& problem) : problem_(problem) {
   pattern_ = SparsityPattern(std::move(outer), std::move(inner));
   // The terms whose local coordinates are consecutive tangent indices (an interior element's
   // r_n, omega_n, r_n+1, omega_n+1) and whose columns hold consecutive rows of the pattern, for
-  // the scatter's contiguous path.
+  // the scatter's contiguous path (the lanes' path: an interior element has 12 coordinates).
   consecutive_term_.assign(terms.size(), 1);
   const PatternView view(pattern_);
   for (size_t t = 0; t < terms.size(); ++t)
@@ -380,8 +380,8 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
 template <int L>
 void TangentModel::ScatterLane(const PatternView& pattern, size_t t, const Lanes* g4,
                                const Lanes* H4, VecX* g, SparseMatrix* H) const {
-  constexpr int K = 12;
-  if (!consecutive_term_[t] || index_begin_[t + 1] - index_begin_[t] != K) {
+  constexpr int K = 12;  // an interior element's tangent size (Problem::lane_group)
+  if (!consecutive_term_[t]) {
     ScatterLaneCopy(pattern, t, L, g4, H4, g, H);
     return;
   }

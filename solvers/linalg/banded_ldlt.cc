@@ -396,36 +396,6 @@ bool BandedLdlt::Factorize(const SparseMatrix& lower) {
   return FactorizeInPlace();
 }
 
-void BandedLdlt::FillScaled(PatternView lower, const double* v, const double* s, double shift,
-                            const double* w) {
-  if (lower.n != n_) ThrowOutsideTheBand();
-  for (int j = 0; j < n_; ++j) {
-    const int k = lower.outer[j], end = lower.outer[j + 1], m = end - k - 1;
-    double* col = band_.data() + static_cast<size_t>(j) * b_;
-    const double sj = s[j];
-    if (k < end && m <= b_ && lower.inner[k] == j && lower.inner[end - 1] == j + m) {
-      d_[j] = sj * v[k] * sj + shift * w[j];
-      const double* in = v + k + 1;
-      const double* si = s + j + 1;
-      for (int r = 0; r < m; ++r) col[r] = si[r] * in[r] * sj;
-      for (int r = m; r < b_; ++r) col[r] = 0;
-      continue;
-    }
-    std::fill(col, col + b_, 0.0);
-    d_[j] = 0;
-    for (int e = k; e < end; ++e) {
-      const int i = lower.inner[e];
-      if (i < j) continue;  // an upper entry: not the lower triangle's
-      if (i == j)
-        d_[j] = sj * v[e] * sj + shift * w[j];
-      else if (i - j <= b_)
-        col[i - j - 1] = s[i] * v[e] * sj;
-      else
-        ThrowOutsideTheBand();
-    }
-  }
-}
-
 bool BandedLdlt::FactorizeInPlace() {
   int j = 0;
 #ifdef JB_BANDED_LDLT_AVX2

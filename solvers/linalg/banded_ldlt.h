@@ -27,19 +27,16 @@ class BandedLdlt {
   // non-finite pivot.
   bool Factorize(const SparseMatrix& lower);
   // The same in two steps, without a matrix: Fill, then FactorizeInPlace. Fill writes the band
-  // from `lower` (the pattern of Analyze, lower triangle), entry (i, j) stored at index k of its
-  // values as off(k, i, j) and (j, j) as diagonal(k, j) (upper entries skipped), column by
-  // column, each band column
-  // cleared just before it is written (one pass over the band); std::invalid_argument for an
-  // entry outside the band.
+  // from `lower` (the pattern of Analyze, lower triangle, each column's rows in increasing
+  // order, as a compressed Eigen matrix has them), entry (i, j) stored at index k of its values
+  // as off(k, i, j) and (j, j) as diagonal(k, j) (upper entries skipped), column by column, in
+  // one pass over the band; std::invalid_argument for an entry outside the band. A chain's
+  // column (its diagonal, then consecutive rows: every column of a chain of beams) writes each
+  // band entry once, the rows as one contiguous run and zeros past it; any other column is
+  // cleared, then written entry by entry. off and diagonal read the caller's values, never
+  // the band.
   template <typename Off, typename Diagonal>
   void Fill(PatternView lower, Off&& off, Diagonal&& diagonal);
-  // Fill with off(k, i, j) = s_i v_k s_j and diagonal(k, j) = s_j v_k s_j + shift w_j (the
-  // factorisation's common case, solvers/linalg/stiffness_factor.h), v the values of `lower`:
-  // the same values. A chain's column (its diagonal, then consecutive rows) is one pass that
-  // writes each band entry once; any other column goes through Fill's path.
-  void FillScaled(PatternView lower, const double* v, const double* s, double shift,
-                  const double* w);
   bool FactorizeInPlace();
   const std::vector<double>& D() const { return d_; }
   // x = A^-1 b in place (x may be b).
@@ -59,22 +56,22 @@ void BandedLdlt::Fill(PatternView lower, Off&& off, Diagonal&& diagonal) {
   if (lower.n != n_) ThrowOutsideTheBand();
   for (int j = 0; j < n_; ++j) {
     double* col = band_.data() + static_cast<size_t>(j) * b_;
-    std::fill(col, col + b_, 0.0);
-    d_[j] = 0;
-    int k = lower.outer[j];
-    const int end = lower.outer[j + 1];
-    while (k < end && lower.inner[k] < j) ++k;
-    if (k < end && lower.inner[k] == j) d_[j] = diagonal(k++, j);
-    if (k == end) continue;
-    const int first = lower.inner[k], m = end - k;
-    if (first == j + 1 && lower.inner[end - 1] == j + m && m <= b_) {
-      // Rows j+1 .. j+m (a chain's column): a contiguous run, which the compiler vectorises.
-      for (int r = 0; r < m; ++r) col[r] = off(k + r, j + 1 + r, j);
+    const int begin = lower.outer[j], end = lower.outer[j + 1], m = end - begin - 1;
+    if (m >= 0 && m <= b_ && lower.inner[begin] == j && lower.inner[end - 1] == j + m) {
+      // (j, j), then rows j+1 .. j+m (sorted, hence all of them): a run the compiler vectorises.
+      d_[j] = diagonal(begin, j);
+      // ivdep: off reads no band entry (the contract); without it the vectorised loop tests
+      // the overlap of the band and off's operands in every column.
+#pragma GCC ivdep
+      for (int r = 0; r < m; ++r) col[r] = off(begin + 1 + r, j + 1 + r, j);
+      for (int r = m; r < b_; ++r) col[r] = 0;
       continue;
     }
-    for (; k < end; ++k) {
+    std::fill(col, col + b_, 0.0);
+    d_[j] = 0;
+    for (int k = begin; k < end; ++k) {
       const int i = lower.inner[k];
-      if (i < j) continue;  // an upper entry (rows not sorted): not the lower triangle's
+      if (i < j) continue;  // an upper entry: not the lower triangle's
       if (i == j)
         d_[j] = diagonal(k, j);
       else if (i - j <= b_)

@@ -70,7 +70,9 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
     const double* s = scale_.data();
     const double* w = weights_.data();
     if (metric_.size() == 0 && held.empty()) {  // the common case: no branch per entry
-      banded_.FillScaled(H, in, s, shift, w);
+      banded_.Fill(
+          H, [s, in](int k, int i, int j) { return s[i] * in[k] * s[j]; },
+          [s, in, shift, w](int k, int j) { return s[j] * in[k] * s[j] + shift * w[j]; });
     } else {
       const char* hd = held_.data();
       const double* metric = metric_.data();
@@ -86,10 +88,8 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
     }
     ok_ = banded_.FactorizeInPlace();
     if (!ok_) return false;
-    for (double d : banded_.D()) {
-      if (d < 0) ++negative_;
-      if (d == 0 || !std::isfinite(d)) ++zero_;
-    }
+    // FactorizeInPlace refuses a zero or non-finite pivot: zero_ stays 0. Without a branch.
+    for (double d : banded_.D()) negative_ += d < 0;
     return true;
   }
   const int* outer = H.outerIndexPtr();
@@ -111,10 +111,8 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
   if (use_banded_) {
     ok_ = banded_.Factorize(work_);
     if (!ok_) return false;
-    for (double d : banded_.D()) {
-      if (d < 0) ++negative_;
-      if (d == 0 || !std::isfinite(d)) ++zero_;
-    }
+    // FactorizeInPlace refuses a zero or non-finite pivot: zero_ stays 0. Without a branch.
+    for (double d : banded_.D()) negative_ += d < 0;
     return true;
   }
   ldlt_.factorize(work_);

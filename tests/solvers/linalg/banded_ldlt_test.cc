@@ -95,11 +95,12 @@ TEST(BandedLdlt, EveryBandAndSizeAgainstDenseAndTheGenericKernel) {
   }
 }
 
-// FillScaled (S A S + shift W into the band) against dense algebra, on a pattern with holes
-// inside the band, so that columns of both kinds occur: a chain's (its diagonal, then
-// consecutive rows: the one-pass path) and others (the per-entry path): the solve of the
-// scaled, shifted matrix has a residual at rounding and its inertia is the dense one.
-TEST(BandedLdlt, FillScaledIsTheScaledShiftedMatrixOnAnyPatternInTheBand) {
+// Fill with the stiffness factor's scaled, shifted values (S A S + shift W into the band)
+// against dense algebra, on a pattern with holes inside the band, so that columns of both kinds
+// occur: a chain's (its diagonal, then consecutive rows: the one-pass path) and others (the
+// per-entry path): the solve of the scaled, shifted matrix has a residual at rounding and its
+// inertia is the dense one.
+TEST(BandedLdlt, FillIsTheScaledShiftedMatrixOnAnyPatternInTheBand) {
   const int n = 40, b = 6;
   std::mt19937 gen(11);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -130,7 +131,10 @@ TEST(BandedLdlt, FillScaledIsTheScaledShiftedMatrixOnAnyPatternInTheBand) {
   for (double shift : {0.0, 2.5, -9.0}) {
     BandedLdlt f;
     f.Analyze(A);
-    f.FillScaled(A, A.valuePtr(), s.data(), shift, w.data());
+    const double* v = A.valuePtr();
+    f.Fill(
+        A, [&](int k, int i, int j) { return s[i] * v[k] * s[j]; },
+        [&](int k, int j) { return s[j] * v[k] * s[j] + shift * w[j]; });
     ASSERT_TRUE(f.FactorizeInPlace());
     SparseMatrix scaled = A;  // S A S + shift W, lower triangle
     for (int j = 0; j < n; ++j)
