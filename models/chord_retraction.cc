@@ -190,30 +190,47 @@ struct ChordInputs {
   const double *qa_old, *qa_new, *dqa, *qb_old, *qb_new, *dqb, *chord;
 };
 
-// One element's increment (c' - c) - dc: the chord map at x with its derivative along the step
-// (one forward-mode direction), v = P^-1 c from its value and dc from its derivative, then the
-// map at the new rotations.
+// The value, derivative and constant of both dual types: Jet1 on double (one element) and Dual4
+// on Lanes (four elements).
+inline double Value(const Jet1& x) { return x.a; }
+inline double Derivative(const Jet1& x) { return x.v[0]; }
+inline Jet1 Constant(double x) { return Jet1(x); }
+inline const Lanes& Value(const Dual4& x) { return x.a; }
+inline const Lanes& Derivative(const Dual4& x) { return x.d; }
+inline Dual4 Constant(const Lanes& x) { return Dual4(x, Lanes(0.0)); }
+
+// An element's increment (c' - c) - dc from its rotations at x with their rates along the step
+// (qa, qb: one forward-mode direction), its rotations after the step and its chord c at x: the
+// chord map at x with its derivative, v = P^-1 c from its value and dc from its derivative, then
+// the map at the new rotations. V a value type (double, Lanes), D its dual (Jet1, Dual4).
+template <typename V, typename D>
+void ChordIncrementOf(Kinematics kin, const D* qa, const D* qb, const V* qa_new, const V* qb_new,
+                      const V* chord, V* delta) {
+  const ChordMap<D> old_map = MakeChordMap(kin, qa, qb);
+  V v[3], c_new[3];
+  InvertChordMap(kin, ValueOf<V>(kin, old_map), chord, v);
+  D vj[3], jc[3];
+  for (int i = 0; i < 3; ++i) vj[i] = Constant(v[i]);
+  ApplyChordMap(kin, old_map, vj, jc);
+  ApplyChordMap(kin, MakeChordMap(kin, qa_new, qb_new), v, c_new);
+  for (int i = 0; i < 3; ++i) delta[i] = (c_new[i] - Value(jc[i])) - Derivative(jc[i]);
+}
+
+// One element's increment.
 void ChordIncrement(Kinematics kin, const ChordInputs& c, double* delta) {
-  Jet1 ja[4], jb4[4], jc[3], vj[3];
+  Jet1 ja[4], jb4[4];
   for (int i = 0; i < 4; ++i) {
     ja[i] = Jet1(c.qa_old[i], 0);
     ja[i].v[0] = c.dqa[i];
     jb4[i] = Jet1(c.qb_old[i], 0);
     jb4[i].v[0] = c.dqb[i];
   }
-  const ChordMap<Jet1> old_map = MakeChordMap(kin, ja, jb4);
-  double v[3], c_new[3];
-  InvertChordMap(kin, ValueOf<double>(kin, old_map), c.chord, v);
-  for (int i = 0; i < 3; ++i) vj[i] = Jet1(v[i]);
-  ApplyChordMap(kin, old_map, vj, jc);
-  ApplyChordMap(kin, MakeChordMap(kin, c.qa_new, c.qb_new), v, c_new);
-  for (int i = 0; i < 3; ++i) delta[i] = (c_new[i] - jc[i].a) - jc[i].v[0];
+  ChordIncrementOf<double, Jet1>(kin, ja, jb4, c.qa_new, c.qb_new, c.chord, delta);
 }
 
-// Four elements' increments (c' - c) - dc in the lanes, the scalar loop's computation in
-// Retract on four elements at once (the chord map at x with its derivative along the step, v,
-// then the map at the new rotations). False when a branch of the maps falls differently on the
-// lanes (LanesDiverged): nothing is then written.
+// Four elements' increments in the lanes, the same computation on four elements at once. False
+// when a branch of the maps falls differently on the lanes (LanesDiverged): nothing is then
+// written.
 bool ChordIncrements4(Kinematics kin, const ChordInputs (&in)[kLanes], double (*delta)[3]) {
   Dual4 ja[4], jb4[4];
   Lanes qa_new[4], qb_new[4], chord[3];
@@ -230,18 +247,11 @@ bool ChordIncrements4(Kinematics kin, const ChordInputs (&in)[kLanes], double (*
     for (int i = 0; i < 3; ++i) chord[i].v[k] = c.chord[i];
   }
   ResetLanesDiverged();
-  const ChordMap<Dual4> old_map = MakeChordMap(kin, ja, jb4);
-  Lanes v[3], c_new[3];
-  InvertChordMap(kin, ValueOf<Lanes>(kin, old_map), chord, v);
-  Dual4 vj[3], jc[3];
-  for (int i = 0; i < 3; ++i) vj[i] = Dual4(v[i], Lanes(0.0));
-  ApplyChordMap(kin, old_map, vj, jc);
-  ApplyChordMap(kin, MakeChordMap(kin, qa_new, qb_new), v, c_new);
+  Lanes d[3];
+  ChordIncrementOf<Lanes, Dual4>(kin, ja, jb4, qa_new, qb_new, chord, d);
   if (LanesDiverged()) return false;
-  for (int i = 0; i < 3; ++i) {
-    const Lanes di = (c_new[i] - jc[i].a) - jc[i].d;
-    for (int k = 0; k < kLanes; ++k) delta[k][i] = di.v[k];
-  }
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < kLanes; ++k) delta[k][i] = d[i].v[k];
   return true;
 }
 
