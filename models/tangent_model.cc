@@ -351,9 +351,11 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
   double e = 0, g1[kMaxTermTangent], H1[kMaxTermTangent * kMaxTermTangent];
   Lanes e4, g4[12], H4[144];  // four interior elements' (ElementHessianLanes)
   for (size_t t = 0; t < terms.size();) {
-    // Four interior elements at once where they can share the lanes.
+    // Four interior elements at once where they can share the lanes and each of their columns
+    // is one run of the pattern (consecutive_term_: ScatterLane).
     FourElements f;
-    if (H && GatherFourElements(problem_, x, t, &f)) {
+    if (H && GatherFourElements(problem_, x, t, &f) && consecutive_term_[t] &&
+        consecutive_term_[t + 1] && consecutive_term_[t + 2] && consecutive_term_[t + 3]) {
       if (ElementHessianLanes(f.d, f.r0, f.q0, f.r1, f.q1, &e4, g4, H4)) {
         for (int k = 0; k < kLanes; ++k) e += e4.v[k];
         if (g) {
@@ -373,18 +375,15 @@ double TangentModel::RawGradient(const VecX& x, VecX* g, SparseMatrix* H) const 
   return e;
 }
 
-// Adds interior element t's gradient and Hessian, lane L of the four-lane output, into g and H:
-// for an element of consecutive columns (consecutive_term_), each column b's rows b .. 11 are
-// one run of its values; the entries are read from the lane in place, with fixed trip counts.
-// The same additions, in the same order, as Scatter of the lane's transposed copy.
+// Adds interior element t's gradient and Hessian, lane L of the four-lane output, into g and H,
+// for an element of consecutive columns (consecutive_term_; RawGradient takes the lanes only
+// for four such elements): each column b's rows b .. 11 are one run of its values; the entries are
+// read from the lane in place, with fixed trip counts. The same additions, in the same order, as
+// Scatter of the lane's transposed copy.
 template <int L>
 void TangentModel::ScatterLane(const PatternView& pattern, size_t t, const Lanes* g4,
                                const Lanes* H4, VecX* g, SparseMatrix* H) const {
   constexpr int K = 12;  // an interior element's tangent size (Problem::lane_group)
-  if (!consecutive_term_[t]) {
-    ScatterLaneCopy(pattern, t, L, g4, H4, g, H);
-    return;
-  }
   const int j0 = index_[index_begin_[t]];
   double* gv = g->data() + j0;
   for (int a = 0; a < K; ++a) gv[a] += g4[a].v[L];
@@ -398,15 +397,6 @@ void TangentModel::ScatterLane(const PatternView& pattern, size_t t, const Lanes
 #pragma GCC unroll 12
     for (int a = b; a < K; ++a) v[a - b] += h[a].v[L];
   }
-}
-
-void TangentModel::ScatterLaneCopy(const PatternView& pattern, size_t t, int lane, const Lanes* g4,
-                                   const Lanes* H4, VecX* g, SparseMatrix* H) const {
-  constexpr int K = 12;
-  double gt[K], Ht[K * K];
-  for (int a = 0; a < K; ++a) gt[a] = g4[a].v[lane];
-  for (int a = 0; a < K * K; ++a) Ht[a] = H4[a].v[lane];
-  Scatter(pattern, t, gt, Ht, g, H);
 }
 
 // Adds term t's local gradient gt (and Hessian Ht, row-major, unless null) into g and H.

@@ -62,14 +62,11 @@ class TangentModel {
   // and H.
   void Scatter(const PatternView& pattern, size_t t, const double* gt, const double* Ht, VecX* g,
                SparseMatrix* H) const;
-  // The same for interior element t from lane L of ElementHessianLanes' output.
+  // The same for interior element t from lane L of ElementHessianLanes' output, an element of
+  // consecutive columns (consecutive_term_).
   template <int L>
   void ScatterLane(const PatternView& pattern, size_t t, const Lanes* g4, const Lanes* H4, VecX* g,
                    SparseMatrix* H) const;
-  // Its path for another element (not of consecutive columns): Scatter of the lane's copy.
-  [[gnu::noinline]] void ScatterLaneCopy(const PatternView& pattern, size_t t, int lane,
-                                         const Lanes* g4, const Lanes* H4, VecX* g,
-                                         SparseMatrix* H) const;
 
   const Problem& problem_;
   SparsityPattern pattern_;
