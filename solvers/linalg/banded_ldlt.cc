@@ -363,9 +363,28 @@ const FastKernels* FastKernelsFor(int b) {
   return b >= 0 && b <= kMaxFastBand && kFastKernels[b].factor ? &kFastKernels[b] : nullptr;
 }
 
+// A band of fast kernels is stored padded to a multiple of 4 (11 -> 12): a column is then a
+// whole number of 32-byte vectors, every vector of the factorisation starts at a multiple of 32
+// bytes of the (aligned) band and none crosses a cache line. With 11 a column's update loaded
+// vectors that straddled two lines, the hottest instructions of FactorFast<11> in perf
+// annotate; the padding row adds no vector (ceil(b / 4) vectors per column either way) and one
+// column update per column, and the factor keeps its entries zero (no fill outside the band).
+int PaddedBand(int b) {
+  const int padded = (b + 3) / 4 * 4;
+  return HasFastKernels(b) && HasFastKernels(padded) ? padded : b;
+}
+
 #endif  // JB_BANDED_LDLT_AVX2
 
 }  // namespace
+
+int BandedLdlt::StoredBand(int b) {
+#ifdef JB_BANDED_LDLT_AVX2
+  return PaddedBand(b);
+#else
+  return b;
+#endif
+}
 
 int BandedLdlt::HalfBandwidth(PatternView lower) {
   int b = 0;
@@ -376,7 +395,8 @@ int BandedLdlt::HalfBandwidth(PatternView lower) {
 
 void BandedLdlt::Analyze(PatternView lower) {
   n_ = lower.n;
-  b_ = std::max(1, HalfBandwidth(lower));
+  pattern_b_ = std::max(1, HalfBandwidth(lower));
+  b_ = StoredBand(pattern_b_);
   band_.assign(static_cast<size_t>(n_) * b_, 0.0);
   d_.assign(n_, 0.0);
   work_.assign(b_, 0.0);
@@ -385,7 +405,7 @@ void BandedLdlt::Analyze(PatternView lower) {
 void BandedLdlt::ThrowOutsideTheBand() const {
   throw std::invalid_argument("BandedLdlt: an entry outside the band (or another size) of " +
                               std::to_string(n_) + " unknowns, half bandwidth " +
-                              std::to_string(b_));
+                              std::to_string(pattern_b_));
 }
 
 bool BandedLdlt::Factorize(const SparseMatrix& lower) {

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
 // LDL^T of a symmetric banded matrix without pivoting, in place, allocation-free after
 // Analyze: the factorisation of the tangent stiffness (solvers/linalg/stiffness_factor.h) in the
-// chain order, where the pattern of models/tangent_model.h is banded (half bandwidth 12 for a
-// chain of beams: two nodes of six coordinates per element). A sparse LDL^T in the natural
-// order has no fill outside the band either, and without pivoting the same inertia (Sylvester:
-// the signs of D); n b^2 flops, on contiguous columns. With AVX2 and FMA, bands of 4 to 24 run
-// vectorised kernels (banded_ldlt.cc): the factor is the generic loops' operations in their
-// order, each update one fused multiply-add (bit for bit the generic code's where the compiler
-// contracts its a - b * c into an FMA, as the Release build does), and the back substitution
-// sums in another order (a few ulps).
+// chain order, where the pattern of models/tangent_model.h is banded (half bandwidth 11 for a
+// chain of beams: two nodes of six coordinates per element; stored as 12, StoredBand). A sparse
+// LDL^T in the natural order has no fill outside the band either, and without pivoting the same
+// inertia (Sylvester: the signs of D); n b^2 flops, on contiguous columns. With AVX2 and FMA, bands
+// of 4 to 24 run vectorised kernels (banded_ldlt.cc): the factor is the generic loops' operations
+// in their order, each update one fused multiply-add (bit for bit the generic code's where the
+// compiler contracts its a - b * c into an FMA, as the Release build does), and the back
+// substitution sums in another order (a few ulps).
 #pragma once
 
 #include <algorithm>
@@ -41,14 +41,20 @@ class BandedLdlt {
   const std::vector<double>& D() const { return d_; }
   // x = A^-1 b in place (x may be b).
   void Solve(double* x) const;
-  int bandwidth() const { return b_; }
+  // The half bandwidth of Analyze's pattern.
+  int bandwidth() const { return pattern_b_; }
+  // The half bandwidth the band is stored with for a pattern's b: b, or with AVX2 and FMA b
+  // rounded up to a multiple of 4 where both have vectorised kernels (banded_ldlt.cc).
+  static int StoredBand(int b);
 
  private:
   void ThrowOutsideTheBand() const;
 
-  int n_ = 0, b_ = 0;
-  // Column j holds L(j+1 .. j+b, j) at band_[j * b_ + (i - j - 1)] (zero past the end).
-  std::vector<double> band_, d_, work_;
+  int n_ = 0, pattern_b_ = 0, b_ = 0;  // b_ = StoredBand(pattern_b_)
+  // Column j holds L(j+1 .. j+b_, j) at band_[j * b_ + (i - j - 1)] (zero past the pattern's
+  // band); 32-byte aligned, as the vectorised kernels' columns.
+  std::vector<double, Eigen::aligned_allocator<double>> band_;
+  std::vector<double> d_, work_;
 };
 
 template <typename Off, typename Diagonal>
