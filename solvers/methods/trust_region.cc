@@ -87,10 +87,11 @@ Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double
   const double gnorm = DualNorm(w, l.g_hat);
   double lo = 0, hi = std::numeric_limits<double>::infinity();
   double lambda = std::max(gnorm / radius, 1e-300);
-  VecX best;
+  VecX best, wp, z;
   double best_lambda = -1;
   for (int it = 0; it < 60; ++it) {
     f->Factorize(l.H, l.held, lambda);
+    double newton = -1;  // the secular equation's Newton shift, if there is one
     if (!f->positive_definite()) {
       lo = lambda;
     } else {
@@ -104,9 +105,23 @@ Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double
       } else {
         lo = lambda;
       }
+      // Newton's step on 1/|p(lambda)| = 1/target, nearly linear in lambda (More and Sorensen
+      // 1983), aimed inside the window [Delta / 2, Delta]: d|p|^2/d lambda = -2 p.W z with
+      // z = (H + lambda W)^-1 W p, one more solve with the same factor.
+      const double target = 0.75 * radius;
+      wp = w.cwiseProduct(p);
+      for (int i : l.held) wp[i] = 0;
+      f->SolveScaledRaw(wp, &z);
+      const double pwz = p.dot(w.cwiseProduct(z));
+      if (pwz > 0 && std::isfinite(pwz)) newton = lambda + (n * n / pwz) * (n - target) / target;
     }
     if (std::isfinite(hi) && hi <= lo * 1.0001) break;
-    lambda = std::isfinite(hi) ? std::sqrt(std::max(lo, hi * 1e-12) * hi) : lambda * 10;
+    // The Newton shift where it falls strictly inside the bracket (lo, hi); else the bracket is
+    // widened tenfold or bisected in the logarithm.
+    if (newton > lo && newton < hi)
+      lambda = newton;
+    else
+      lambda = std::isfinite(hi) ? std::sqrt(std::max(lo, hi * 1e-12) * hi) : lambda * 10;
   }
   Step s;
   if (best_lambda < 0) {  // no shift gave a step inside: the gradient direction, scaled

@@ -14,9 +14,12 @@
 //      p_N = -H^-1 g. When max |p_N| <= 10 tolerance, the convergence measure
 //      (solvers/measure/convergence.h, on K alone) decides the stop. If |p_N| <= Delta, p = p_N;
 //   3. otherwise solve the subproblem min g.p + p.H p / 2, |p| <= Delta, by shifted
-//      factorisations H + lambda W (More-Sorensen): lambda bracketed, then bisected in its
-//      logarithm until |p(lambda)| is in [Delta / 2, Delta]; the inertia says which shifts are
-//      positive definite, so negative curvature is followed. In the hard case (g nearly
+//      factorisations H + lambda W (More-Sorensen) until |p(lambda)| is in [Delta / 2, Delta]:
+//      each positive definite shift gives Newton's step on the secular equation
+//      1/|p(lambda)| = 1/(3 Delta / 4) (one more solve with its factor), taken where it falls
+//      inside the bracket of lambda, which is otherwise widened tenfold or bisected in its
+//      logarithm; the inertia says which shifts are positive definite, so negative curvature is
+//      followed. In the hard case (g nearly
 //      orthogonal to the negative mode: a compressed column on its straight path) the step is
 //      completed to the boundary along the negative mode, from inverse iteration;
 //   4. a slide on its stop that the step pushes outward is held and the step recomputed; a
