@@ -78,10 +78,16 @@ ChordRetraction::ChordRetraction(const Problem& problem, PatternView pattern)
       c.omega = blocks[bl.QuaternionBlock(n)].tangent_offset;
       c.omega_prev = n > 1 ? blocks[bl.QuaternionBlock(n - 1)].tangent_offset : -1;
       NodeBlock nb[3];  // every pair AddCurvature writes is on the pattern
+      c.runs = true;
       for (int i = 0, m = ChordBlocks(c.omega_prev, c.omega, nb); i < m; ++i)
-        for (int col = 0; col < 3; ++col)
-          for (int row = nb[i].row == nb[i].col ? col : 0; row < 3; ++row)
+        for (int col = 0; col < 3; ++col) {
+          const int r0 = nb[i].row == nb[i].col ? col : 0;
+          for (int row = r0; row < 3; ++row)
             CheckedSlotOf(pattern, nb[i].row + row, nb[i].col + col, "ChordRetraction");
+          const ColumnSlots slot(pattern, nb[i].col + col);
+          c.runs = c.runs && slot.consecutive;
+          c.run[i][col] = slot.consecutive ? slot(nb[i].row + r0) : -1;
+        }
       chords_.push_back(c);
     }
   }
@@ -418,7 +424,18 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     for (int r = 0; r < 3; ++r)
       for (int e = 0; e <= r; ++e)
         M.a[r][e] = M.a[e][r] = s * (0.5 * (G[r] * chord[e] + chord[r] * G[e]) - (r == e ? gc : 0));
-    for (int i = 0; i < m; ++i) AddBlock(pattern, values, nb[i], M);
+    if (c.runs) {  // the column runs found by the constructor
+      for (int i = 0; i < m; ++i) {
+        const bool diagonal = nb[i].row == nb[i].col;
+        for (int col = 0; col < 3; ++col) {
+          double* v = values + c.run[i][col];
+          const int r0 = diagonal ? col : 0;
+          for (int r = r0; r < 3; ++r) v[r - r0] += M.a[r][col];
+        }
+      }
+    } else {
+      for (int i = 0; i < m; ++i) AddBlock(pattern, values, nb[i], M);
+    }
   }
 }
 

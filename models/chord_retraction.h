@@ -55,8 +55,9 @@ class ChordRetraction {
 
   // x_out = R(x, xi). x_out must not alias x.
   void Retract(const VecX& x, const VecX& xi, VecX* x_out) const;
-  // H (lower triangle, the tangent model's pattern) += factor times the curvature term above
-  // at x, for the tangent gradient g (factor -1 takes it out again, to within rounding).
+  // H (lower triangle, on the constructor's pattern: the slots it adds to are found there) +=
+  // factor times the curvature term above at x, for the tangent gradient g (factor -1 takes it out
+  // again, to within rounding).
   void AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H, double factor = 1.0) const;
 
  private:
@@ -65,6 +66,11 @@ class ChordRetraction {
     int omega_prev = -1;     // tangent offset of omega_{node-1} (-1: node 0, not an unknown)
     int omega = 0;           // tangent offset of omega_node
     int position = 0;        // tangent offset of r_node
+    // Where AddCurvature adds: for node block i (ChordBlocks) and its column c, the slot of
+    // the block's first row in that column (the diagonal for a diagonal block), when the
+    // column's rows are one run of the pattern (runs true); else found per entry.
+    int run[3][3] = {};
+    bool runs = false;
   };
   const Problem& problem_;
   // The constructor's pattern, whose pairs it validated: AddCurvature's H must have its size.

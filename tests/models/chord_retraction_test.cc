@@ -147,6 +147,37 @@ TEST_P(ChordRetractionTest, RigidTurnIsExact) {
   EXPECT_NEAR(after_elements, before_elements, 1e-12 * (1 + std::abs(before_elements)));
 }
 
+// On a pattern whose columns are not one run each (the tangent pattern plus the last row in
+// every column), AddCurvature finds its slots entry by entry: the same values as on the tangent
+// pattern's column runs (the rigid-turn test above checks those), exactly, and nothing added
+// to the extra entries.
+TEST_P(ChordRetractionTest, CurvatureIsTheSameOnAPatternWithoutColumnRuns) {
+  const Problem p(GetParam().scene);
+  const TangentModel tangent(p);
+  const int n = p.tangent_size();
+  const PatternView tight = tangent.pattern();
+  std::vector<Eigen::Triplet<double, int>> t;
+  for (int j = 0; j < n; ++j) {
+    for (int k = tight.outer[j]; k < tight.outer[j + 1]; ++k)
+      t.emplace_back(tight.inner[k], j, 0.0);
+    if (tight.inner[tight.outer[j + 1] - 1] != n - 1) t.emplace_back(n - 1, j, 0.0);
+  }
+  SparseMatrix wide(n, n);
+  wide.setFromTriplets(t.begin(), t.end());
+  wide.makeCompressed();
+  const VecX x = RandomConfiguration(p, 0.3, 23);
+  VecX g;
+  SparseMatrix H;
+  tangent.Assemble(x, &g, &H);
+  SparseMatrix C = H;  // the curvature alone, on each pattern
+  std::fill(C.valuePtr(), C.valuePtr() + C.nonZeros(), 0.0);
+  ChordRetraction(p, tangent.pattern()).AddCurvature(x, g, &C);
+  ChordRetraction(p, wide).AddCurvature(x, g, &wide);
+  ASSERT_GT(C.norm(), 0);
+  const Eigen::MatrixXd a(C), b(wide);
+  EXPECT_EQ((a - b).lpNorm<Eigen::Infinity>(), 0.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllJointsSupportsLoads, ChordRetractionTest,
                          ::testing::ValuesIn(CoverageScenes()),
                          [](const auto& info) { return info.param.name; });
