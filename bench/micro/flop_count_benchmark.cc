@@ -29,8 +29,10 @@
 // and the final measure cancel. Counters:
 //   ops_per_iteration   N stiffness_flops (assembly, the closed form's own count)
 //                       + n b^2 (banded LDL^T) + 4 n b (solve),
-//                       n unknowns, b the half bandwidth; the energy, retraction and curvature
-//                       terms (a few hundred flops per element) are left out;
+//                       n unknowns, b the pattern's half bandwidth (11: the band is stored
+//                       padded to 12, whose zero row the count leaves out); the energy,
+//                       retraction and curvature terms (a few hundred flops per element) are
+//                       left out;
 //   us_per_iteration    the measured time of one iteration;
 //   gflops              ops_per_iteration / us_per_iteration;
 //   gemm_gflops         Eigen's dense 96 x 96 matrix product on this machine (2 n^3 flops), the
