@@ -90,10 +90,11 @@
 #define JB_PLUGIN_ABI_EIGEN                                                      \
   ";eigen_align=" JB_PLUGIN_STR(EIGEN_MAX_STATIC_ALIGN_BYTES) "/" JB_PLUGIN_STR( \
       EIGEN_MAX_ALIGN_BYTES)
-// The revision of the layouts of the shared structs (Report, JointFrames, ...): raised when a
-// member is added or changed, since a plug-in built with the old layout would read or write
+// The revision of the layouts of the shared structs and classes (Report, JointFrames, the
+// StiffnessFactor and BandedLdlt a plug-in solver may hold, ...): raised when a member is added
+// or changed, since a plug-in built with the old layout would read or write
 // past the end of the new one (Report is returned by value across the boundary).
-#define JB_PLUGIN_ABI_LAYOUT ";layout=2"
+#define JB_PLUGIN_ABI_LAYOUT ";layout=3"
 #define JB_PLUGIN_ABI                                      \
   "compiler=" JB_PLUGIN_ABI_COMPILER JB_PLUGIN_ABI_CXX     \
   ";march=" JB_MARCH JB_PLUGIN_ABI_ISA JB_PLUGIN_ABI_EIGEN \

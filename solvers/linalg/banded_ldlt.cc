@@ -17,8 +17,9 @@
 namespace jb {
 
 // The generic kernels below are the reference arithmetic (any b, any n), and all of it without
-// AVX2 and FMA. With them, a half bandwidth with kernels of its own (HasFastKernels: 4 .. 24;
-// 12 for a chain of beams, up to 16 with joints between them) runs kernels templated on it,
+// AVX2 and FMA. With them, a half bandwidth with kernels of its own (HasFastKernels: 4 .. 24,
+// stored as PaddedBand; 11 for a chain of beams, stored as 12, and 12 to 14 with joints
+// between them) runs kernels templated on it,
 // on 4-wide vectors, for the interior columns; the generic kernels do the first and last few.
 // Why: the generic loops have short variable trip counts, and each column's update reads what
 // the previous column's update has just stored, in pieces of other sizes (the store-to-load
@@ -335,12 +336,23 @@ void SolveFast(int n, const double* band, const double* d, double* x) {
   }
 }
 
-// The half bandwidths with kernels of their own: every one from 4 (a column's vectors then pass
-// its end by less than a column) to 24 (a chain of beams: 12, and 12 plus a joint's
+// The half bandwidths with vectorised kernels: every one from 4 (a column's vectors then pass
+// its end by less than a column) to 24 (a chain of beams: 11, and up to 11 plus a joint's
 // coordinates, at most kMaxJointTangent = 4); the others run the generic kernels (each kernel
 // is unrolled for its band: the compile time grows as b^2, and bands past 24 take a buffer path
 // that only wider joints would use).
 constexpr bool HasFastKernels(int b) { return b >= 4 && b <= kMaxFastBand; }
+
+// A band of 3 mod 4 (7, 11, ..., 23) is stored with one more row, zero, so that a column is a
+// whole number of 32-byte vectors: every vector of the factorisation then starts at a multiple
+// of 32 bytes of the (aligned) band, and none crosses a cache line. With 11, perf annotate of
+// FactorFast<11> had a store and a blend right after the loads of the updated columns as its
+// hottest instructions (36 % and 16 % of its samples); the extra row adds no vector
+// (ceil(b / 4) per column either way) and one column update per column, and the factor keeps it
+// zero (no fill outside the band). Measured at n = 6144 on random bands (factorisation, fastest
+// of 7): 7, 11, 15, 19, 23 padded as fast or faster; bands of 1 or 2 mod 4 padded to the next
+// multiple were slower (5 -> 8, 9, 10 -> 12, 13, 14 -> 16 by 10-30 %), so they are not.
+constexpr int PaddedBand(int b) { return HasFastKernels(b) && b % 4 == 3 ? b + 1 : b; }
 
 struct FastKernels {
   int (*factor)(int, double*, double*);
@@ -348,7 +360,7 @@ struct FastKernels {
 };
 template <int B>
 constexpr FastKernels KernelsOf() {
-  if constexpr (HasFastKernels(B))
+  if constexpr (HasFastKernels(B) && PaddedBand(B) == B)  // a padded band never runs its own
     return {&FactorFast<B>, &SolveFast<B>};
   else
     return {nullptr, nullptr};
@@ -361,17 +373,6 @@ constexpr auto kFastKernels = MakeFastKernels(std::make_integer_sequence<int, kM
 
 const FastKernels* FastKernelsFor(int b) {
   return b >= 0 && b <= kMaxFastBand && kFastKernels[b].factor ? &kFastKernels[b] : nullptr;
-}
-
-// A band of fast kernels is stored padded to a multiple of 4 (11 -> 12): a column is then a
-// whole number of 32-byte vectors, every vector of the factorisation starts at a multiple of 32
-// bytes of the (aligned) band and none crosses a cache line. With 11 a column's update loaded
-// vectors that straddled two lines, the hottest instructions of FactorFast<11> in perf
-// annotate; the padding row adds no vector (ceil(b / 4) vectors per column either way) and one
-// column update per column, and the factor keeps its entries zero (no fill outside the band).
-int PaddedBand(int b) {
-  const int padded = (b + 3) / 4 * 4;
-  return HasFastKernels(b) && HasFastKernels(padded) ? padded : b;
 }
 
 #endif  // JB_BANDED_LDLT_AVX2

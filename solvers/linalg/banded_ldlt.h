@@ -2,7 +2,9 @@
 // LDL^T of a symmetric banded matrix without pivoting, in place, allocation-free after
 // Analyze: the factorisation of the tangent stiffness (solvers/linalg/stiffness_factor.h) in the
 // chain order, where the pattern of models/tangent_model.h is banded (half bandwidth 11 for a
-// chain of beams: two nodes of six coordinates per element; stored as 12, StoredBand). A sparse
+// chain of beams: two nodes of six coordinates per element; stored as 12, StoredBand).
+// Entries past Analyze's half bandwidth are refused (std::invalid_argument), whatever the
+// stored band. A sparse
 // LDL^T in the natural order has no fill outside the band either, and without pivoting the same
 // inertia (Sylvester: the signs of D); n b^2 flops, on contiguous columns. With AVX2 and FMA, bands
 // of 4 to 24 run vectorised kernels (banded_ldlt.cc): the factor is the generic loops' operations
@@ -43,8 +45,9 @@ class BandedLdlt {
   void Solve(double* x) const;
   // The half bandwidth of Analyze's pattern.
   int bandwidth() const { return pattern_b_; }
-  // The half bandwidth the band is stored with for a pattern's b: b, or with AVX2 and FMA b
-  // rounded up to a multiple of 4 where both have vectorised kernels (banded_ldlt.cc).
+  // The half bandwidth the band is stored with for a pattern's b: b, or with AVX2 and FMA b + 1
+  // for a band of 3 mod 4 from 7 to 23 (a zero row: columns of whole aligned vectors,
+  // banded_ldlt.cc).
   static int StoredBand(int b);
 
  private:
@@ -63,7 +66,7 @@ void BandedLdlt::Fill(PatternView lower, Off&& off, Diagonal&& diagonal) {
   for (int j = 0; j < n_; ++j) {
     double* col = band_.data() + static_cast<size_t>(j) * b_;
     const int begin = lower.outer[j], end = lower.outer[j + 1], m = end - begin - 1;
-    if (m >= 0 && m <= b_ && lower.inner[begin] == j && lower.inner[end - 1] == j + m) {
+    if (m >= 0 && m <= pattern_b_ && lower.inner[begin] == j && lower.inner[end - 1] == j + m) {
       // (j, j), then rows j+1 .. j+m (sorted, hence all of them): a run the compiler vectorises.
       d_[j] = diagonal(begin, j);
       // ivdep: off reads no band entry (the contract); without it the vectorised loop tests
@@ -80,7 +83,7 @@ void BandedLdlt::Fill(PatternView lower, Off&& off, Diagonal&& diagonal) {
       if (i < j) continue;  // an upper entry: not the lower triangle's
       if (i == j)
         d_[j] = diagonal(k, j);
-      else if (i - j <= b_)
+      else if (i - j <= pattern_b_)
         col[i - j - 1] = off(k, i, j);
       else
         ThrowOutsideTheBand();

@@ -32,7 +32,7 @@ class StiffnessFactor {
  public:
   // The symbolic analysis of `pattern` (lower triangle), done here; the band factor keeps no
   // copy of it. Every H factored later has this pattern (the band factor accepts any lower
-  // matrix inside the band without a metric; otherwise std::invalid_argument).
+  // matrix inside the pattern's band without a metric; otherwise std::invalid_argument).
   StiffnessFactor(const Problem& problem, PatternView pattern);
 
   // False if the factorisation met an exact zero pivot (then nothing else is valid). The shift

@@ -2,8 +2,9 @@
 // The banded LDL^T (solvers/linalg/banded_ldlt.h) against dense linear algebra: on random symmetric
 // banded matrices, definite and indefinite, the solve has a residual at rounding and the signs
 // of D count the eigenvalues of each sign (Sylvester's law of inertia, Eigen's
-// SelfAdjointEigenSolver as the independent count), on every band of the vectorised kernels and
-// around their bounds; and on the tangent of a chain it is the factor StiffnessFactor uses.
+// SelfAdjointEigenSolver as the independent count), on every band from 4 to 24 (the vectorised
+// kernels; the bands of 3 mod 4 stored with a zero row) and around their bounds; and on the
+// tangent of a chain it is the factor StiffnessFactor uses.
 #include "solvers/linalg/banded_ldlt.h"
 
 #include <gtest/gtest.h>
@@ -63,11 +64,12 @@ TEST(BandedLdlt, SolvesAndCountsTheInertiaOfDenseEigenvalues) {
   }
 }
 
-// The same on every band of its own kernels (4 .. 24, solvers/linalg/banded_ldlt.cc) and past
-// them, at sizes around each kernel's bounds (the generic head and tail, n < b): the residual
-// at rounding, the inertia of the dense eigenvalues, and the factor the same as the generic
-// arithmetic's on a band without its kernels (a band of 30 holding the same matrix: every
-// entry past the real band zero, which the factorisation keeps zero).
+// The same on bands of the vectorised kernels (4 .. 24, solvers/linalg/banded_ldlt.cc; 7, 11
+// and 23 stored padded with a zero row, the others as they are) and past them, at sizes around each
+// kernel's bounds (the generic head and tail, n < b): the residual at rounding, the inertia of the
+// dense eigenvalues, and the factor the same as the generic arithmetic's on a band without its
+// kernels (a band of 30 holding the same matrix: every entry past the real band zero, which the
+// factorisation keeps zero).
 TEST(BandedLdlt, EveryBandAndSizeAgainstDenseAndTheGenericKernel) {
   for (int b : {4, 5, 6, 7, 11, 12, 13, 16, 17, 23, 24, 30}) {
     for (int n : {1, 3, 5, 13, 17, 29, 30, 31, 57, 101, 203}) {
@@ -92,6 +94,26 @@ TEST(BandedLdlt, EveryBandAndSizeAgainstDenseAndTheGenericKernel) {
               << "b " << b << " n " << n << " i " << i;
       }
     }
+  }
+}
+
+// A band of 11 is stored as 12 with AVX2 (a zero row): an entry at distance 12 is still past the
+// band Analyze saw, and refused, by the chain path of Fill (a column's run of 12 rows) and by
+// its per-entry path (a column with a hole) alike.
+TEST(BandedLdlt, RefusesAnEntryPastTheAnalysedBandWhateverTheStoredBand) {
+  const int n = 40, b = 11;
+  const SparseMatrix A = RandomBanded(n, b, 8.0, 7);
+  BandedLdlt f;
+  f.Analyze(A);
+  ASSERT_EQ(f.bandwidth(), b);
+  ASSERT_TRUE(f.Factorize(A));
+  for (const bool hole : {false, true}) {
+    SparseMatrix wider = A;
+    wider.coeffRef(18 + b + 1, 18) = 1e-3;  // column 18: rows 18 .. 30, a run of 12 below
+    if (hole) wider.coeffRef(20, 18) = 0.0;
+    if (hole) wider.prune([](int i, int j, double) { return !(i == 20 && j == 18); });
+    wider.makeCompressed();
+    EXPECT_THROW(f.Factorize(wider), std::invalid_argument) << "hole " << hole;
   }
 }
 
