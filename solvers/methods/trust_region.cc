@@ -109,6 +109,7 @@ Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double
       // 1983), aimed inside the window [Delta / 2, Delta]: d|p|^2/d lambda = -2 p.W z with
       // z = (H + lambda W)^-1 W p, one more solve with the same factor.
       const double target = 0.75 * radius;
+      if (std::isfinite(hi) && hi <= lo * 1.0001) break;  // the bracket closed: no shift needed
       wp = w.cwiseProduct(p);
       for (int i : l.held) wp[i] = 0;
       f->SolveScaledRaw(wp, &z);
