@@ -417,6 +417,43 @@ bool BandedLdlt::Factorize(const SparseMatrix& lower) {
   return FactorizeInPlace();
 }
 
+void BandedLdlt::FillScaled(PatternView lower, const double* v, const double* s, double shift,
+                            const double* w) {
+  if (lower.n != n_) ThrowOutsideTheBand();
+  auto off = [v, s](int k, int i, int j) { return s[i] * v[k] * s[j]; };
+  auto diagonal = [v, s, shift, w](int k, int j) { return s[j] * v[k] * s[j] + shift * w[j]; };
+#ifdef JB_BANDED_LDLT_AVX2
+  if (b_ % 4 == 0) {
+    // A chain's column: vector q holds rows j+1+4q .. j+4+4q, the lanes past the run m masked
+    // (a masked-off lane is read as 0 and never faults, past the arrays' ends too), the column
+    // stored whole (aligned: b_ a multiple of 4). The same products, in the same order, as off.
+    const int* outer = lower.outer;
+    const int* inner = lower.inner;
+    const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
+    for (int j = 0; j < n_; ++j) {
+      const int begin = outer[j], end = outer[j + 1], m = end - begin - 1;
+      if (!(m >= 0 && m <= pattern_b_ && inner[begin] == j && inner[end - 1] == j + m)) {
+        FillColumn(lower, j, off, diagonal);
+        continue;
+      }
+      d_[j] = diagonal(begin, j);
+      double* col = band_.data() + static_cast<size_t>(j) * b_;
+      const __m256d sj = _mm256_set1_pd(s[j]);
+      const __m256i run = _mm256_set1_epi64x(m);
+      for (int q = 0; 4 * q < b_; ++q) {
+        const __m256i in_run =
+            _mm256_cmpgt_epi64(run, _mm256_add_epi64(lane, _mm256_set1_epi64x(4 * q)));
+        const __m256d si = _mm256_maskload_pd(s + j + 1 + 4 * q, in_run);
+        const __m256d vi = _mm256_maskload_pd(v + begin + 1 + 4 * q, in_run);
+        _mm256_store_pd(col + 4 * q, _mm256_mul_pd(_mm256_mul_pd(si, vi), sj));
+      }
+    }
+    return;
+  }
+#endif
+  for (int j = 0; j < n_; ++j) FillColumn(lower, j, off, diagonal);
+}
+
 bool BandedLdlt::FactorizeInPlace() {
   int j = 0;
 #ifdef JB_BANDED_LDLT_AVX2

@@ -39,6 +39,12 @@ class BandedLdlt {
   // the band.
   template <typename Off, typename Diagonal>
   void Fill(PatternView lower, Off&& off, Diagonal&& diagonal);
+  // Fill with off(k, i, j) = s_i v_k s_j and diagonal(k, j) = s_j v_k s_j + shift w_j, v the
+  // values of `lower`: the stiffness factor's common case, the same values. With AVX2 a chain's
+  // column is written as whole vectors (masked loads of its run, zeros past it: no loop of
+  // variable length); every other column as Fill writes it.
+  void FillScaled(PatternView lower, const double* v, const double* s, double shift,
+                  const double* w);
   bool FactorizeInPlace();
   const std::vector<double>& D() const { return d_; }
   // x = A^-1 b in place (x may be b).
@@ -52,6 +58,9 @@ class BandedLdlt {
 
  private:
   void ThrowOutsideTheBand() const;
+  // Column j of Fill.
+  template <typename Off, typename Diagonal>
+  void FillColumn(PatternView lower, int j, Off&& off, Diagonal&& diagonal);
 
   int n_ = 0, pattern_b_ = 0, b_ = 0;  // b_ = StoredBand(pattern_b_)
   // Column j holds L(j+1 .. j+b_, j) at band_[j * b_ + (i - j - 1)] (zero past the pattern's
@@ -63,31 +72,34 @@ class BandedLdlt {
 template <typename Off, typename Diagonal>
 void BandedLdlt::Fill(PatternView lower, Off&& off, Diagonal&& diagonal) {
   if (lower.n != n_) ThrowOutsideTheBand();
-  for (int j = 0; j < n_; ++j) {
-    double* col = band_.data() + static_cast<size_t>(j) * b_;
-    const int begin = lower.outer[j], end = lower.outer[j + 1], m = end - begin - 1;
-    if (m >= 0 && m <= pattern_b_ && lower.inner[begin] == j && lower.inner[end - 1] == j + m) {
-      // (j, j), then rows j+1 .. j+m (sorted, hence all of them): a run the compiler vectorises.
-      d_[j] = diagonal(begin, j);
-      // ivdep: off reads no band entry (the contract); without it the vectorised loop tests
-      // the overlap of the band and off's operands in every column.
+  for (int j = 0; j < n_; ++j) FillColumn(lower, j, off, diagonal);
+}
+
+template <typename Off, typename Diagonal>
+void BandedLdlt::FillColumn(PatternView lower, int j, Off&& off, Diagonal&& diagonal) {
+  double* col = band_.data() + static_cast<size_t>(j) * b_;
+  const int begin = lower.outer[j], end = lower.outer[j + 1], m = end - begin - 1;
+  if (m >= 0 && m <= pattern_b_ && lower.inner[begin] == j && lower.inner[end - 1] == j + m) {
+    // (j, j), then rows j+1 .. j+m (sorted, hence all of them): a run the compiler vectorises.
+    d_[j] = diagonal(begin, j);
+    // ivdep: off reads no band entry (the contract); without it the vectorised loop tests
+    // the overlap of the band and off's operands in every column.
 #pragma GCC ivdep
-      for (int r = 0; r < m; ++r) col[r] = off(begin + 1 + r, j + 1 + r, j);
-      for (int r = m; r < b_; ++r) col[r] = 0;
-      continue;
-    }
-    std::fill(col, col + b_, 0.0);
-    d_[j] = 0;
-    for (int k = begin; k < end; ++k) {
-      const int i = lower.inner[k];
-      if (i < j) continue;  // an upper entry: not the lower triangle's
-      if (i == j)
-        d_[j] = diagonal(k, j);
-      else if (i - j <= pattern_b_)
-        col[i - j - 1] = off(k, i, j);
-      else
-        ThrowOutsideTheBand();
-    }
+    for (int r = 0; r < m; ++r) col[r] = off(begin + 1 + r, j + 1 + r, j);
+    for (int r = m; r < b_; ++r) col[r] = 0;
+    return;
+  }
+  std::fill(col, col + b_, 0.0);
+  d_[j] = 0;
+  for (int k = begin; k < end; ++k) {
+    const int i = lower.inner[k];
+    if (i < j) continue;  // an upper entry: not the lower triangle's
+    if (i == j)
+      d_[j] = diagonal(k, j);
+    else if (i - j <= pattern_b_)
+      col[i - j - 1] = off(k, i, j);
+    else
+      ThrowOutsideTheBand();
   }
 }
 

@@ -70,9 +70,7 @@ bool StiffnessFactor::Factorize(const SparseMatrix& H, const std::vector<int>& h
     const double* s = scale_.data();
     const double* w = weights_.data();
     if (metric_.size() == 0 && held.empty()) {  // the common case: no branch per entry
-      banded_.Fill(
-          H, [s, in](int k, int i, int j) { return s[i] * in[k] * s[j]; },
-          [s, in, shift, w](int k, int j) { return s[j] * in[k] * s[j] + shift * w[j]; });
+      banded_.FillScaled(H, in, s, shift, w);
     } else {
       const char* hd = held_.data();
       const double* metric = metric_.data();

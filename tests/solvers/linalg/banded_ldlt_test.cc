@@ -117,54 +117,63 @@ TEST(BandedLdlt, RefusesAnEntryPastTheAnalysedBandWhateverTheStoredBand) {
   }
 }
 
-// Fill with the stiffness factor's scaled, shifted values (S A S + shift W into the band)
-// against dense algebra, on a pattern with holes inside the band, so that columns of both kinds
-// occur: a chain's (its diagonal, then consecutive rows: the one-pass path) and others (the
-// per-entry path): the solve of the scaled, shifted matrix has a residual at rounding and its
-// inertia is the dense one.
+// Fill with the stiffness factor's scaled, shifted values (S A S + shift W into the band), and
+// FillScaled, against dense algebra, on patterns with holes inside the band, so that columns of
+// both kinds occur: a chain's (its diagonal, then consecutive rows: the one-pass path, and
+// FillScaled's whole vectors where the stored band is a multiple of 4: 8, and 11 stored as 12)
+// and others (the per-entry path): the solve of the scaled, shifted matrix has a residual at
+// rounding and its inertia is the dense one; FillScaled's factor is Fill's bit for bit.
 TEST(BandedLdlt, FillIsTheScaledShiftedMatrixOnAnyPatternInTheBand) {
-  const int n = 40, b = 6;
-  std::mt19937 gen(11);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Eigen::Triplet<double, int>> t;
-  int chain_columns = 0, other_columns = 0;
-  for (int j = 0; j < n; ++j) {
-    t.emplace_back(j, j, 6 + u(gen));
-    const bool holes = j % 3 == 0;  // every third column skips rows
-    int last = j;
-    bool consecutive = true;
-    for (int i = j + 1; i <= std::min(n - 1, j + b); ++i) {
-      if (holes && (i - j) % 2 == 0) continue;
-      consecutive = consecutive && i == last + 1;
-      last = i;
-      t.emplace_back(i, j, u(gen));
-    }
-    (consecutive ? chain_columns : other_columns) += 1;
-  }
-  ASSERT_GT(chain_columns, 0);
-  ASSERT_GT(other_columns, 0);
-  SparseMatrix A(n, n);
-  A.setFromTriplets(t.begin(), t.end());
-  VecX s(n), w(n);
-  for (int i = 0; i < n; ++i) {
-    s[i] = 0.5 + 0.1 * (i % 7);
-    w[i] = 1.0 + 0.05 * (i % 5);
-  }
-  for (double shift : {0.0, 2.5, -9.0}) {
-    BandedLdlt f;
-    f.Analyze(A);
-    const double* v = A.valuePtr();
-    f.Fill(
-        A, [&](int k, int i, int j) { return s[i] * v[k] * s[j]; },
-        [&](int k, int j) { return s[j] * v[k] * s[j] + shift * w[j]; });
-    ASSERT_TRUE(f.FactorizeInPlace());
-    SparseMatrix scaled = A;  // S A S + shift W, lower triangle
-    for (int j = 0; j < n; ++j)
-      for (SparseMatrix::InnerIterator it(scaled, j); it; ++it) {
-        it.valueRef() *= s[it.row()] * s[j];
-        if (it.row() == j) it.valueRef() += shift * w[j];
+  for (int b : {6, 8, 11}) {
+    SCOPED_TRACE("b " + std::to_string(b));
+    const int n = 40;
+    std::mt19937 gen(11 + b);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Eigen::Triplet<double, int>> t;
+    int chain_columns = 0, other_columns = 0;
+    for (int j = 0; j < n; ++j) {
+      t.emplace_back(j, j, 6 + u(gen));
+      const bool holes = j % 3 == 0;  // every third column skips rows
+      int last = j;
+      bool consecutive = true;
+      for (int i = j + 1; i <= std::min(n - 1, j + b); ++i) {
+        if (holes && (i - j) % 2 == 0) continue;
+        consecutive = consecutive && i == last + 1;
+        last = i;
+        t.emplace_back(i, j, u(gen));
       }
-    ExpectSolvesWithTheDenseInertia(scaled, f, 1e-12);
+      (consecutive ? chain_columns : other_columns) += 1;
+    }
+    ASSERT_GT(chain_columns, 0);
+    ASSERT_GT(other_columns, 0);
+    SparseMatrix A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    VecX s(n), w(n);
+    for (int i = 0; i < n; ++i) {
+      s[i] = 0.5 + 0.1 * (i % 7);
+      w[i] = 1.0 + 0.05 * (i % 5);
+    }
+    for (double shift : {0.0, 2.5, -9.0}) {
+      BandedLdlt f, g;
+      f.Analyze(A);
+      g.Analyze(A);
+      const double* v = A.valuePtr();
+      f.Fill(
+          A, [&](int k, int i, int j) { return s[i] * v[k] * s[j]; },
+          [&](int k, int j) { return s[j] * v[k] * s[j] + shift * w[j]; });
+      g.FillScaled(A, v, s.data(), shift, w.data());
+      ASSERT_TRUE(f.FactorizeInPlace());
+      ASSERT_TRUE(g.FactorizeInPlace());
+      SparseMatrix scaled = A;  // S A S + shift W, lower triangle
+      for (int j = 0; j < n; ++j)
+        for (SparseMatrix::InnerIterator it(scaled, j); it; ++it) {
+          it.valueRef() *= s[it.row()] * s[j];
+          if (it.row() == j) it.valueRef() += shift * w[j];
+        }
+      ExpectSolvesWithTheDenseInertia(scaled, f, 1e-12);
+      ExpectSolvesWithTheDenseInertia(scaled, g, 1e-12);
+      EXPECT_EQ(f.D(), g.D());
+    }
   }
 }
 
