@@ -41,6 +41,11 @@ struct Sym3 {
   double a[3][3];
 };
 
+// Column c of A from row r0 on, added to the run of slots starting at v.
+inline void AddRun(double* v, const Sym3& A, int c, int r0) {
+  for (int r = r0; r < 3; ++r) v[r - r0] += A.a[r][c];
+}
+
 // H(block) += A (on a diagonal block its lower half), by columns: a column of a chain's
 // pattern holds consecutive rows, so its three rows are one contiguous run.
 inline void AddBlock(PatternView p, double* values, NodeBlock b, const Sym3& A) {
@@ -48,8 +53,7 @@ inline void AddBlock(PatternView p, double* values, NodeBlock b, const Sym3& A) 
     const ColumnSlots slot(p, b.col + c);
     const int r0 = b.row == b.col ? c : 0;
     if (slot.consecutive) {
-      double* v = values + slot.begin + (b.row - slot.first);
-      for (int r = r0; r < 3; ++r) v[r] += A.a[r][c];
+      AddRun(values + slot(b.row + r0), A, c, r0);
     } else {
       for (int r = r0; r < 3; ++r) {
         const int k = slot(b.row + r);  // -1 only for a matrix off the constructor's pattern
@@ -427,11 +431,8 @@ void ChordRetraction::AddCurvature(const VecX& x, const VecX& g, SparseMatrix* H
     if (c.runs) {  // the column runs found by the constructor
       for (int i = 0; i < m; ++i) {
         const bool diagonal = nb[i].row == nb[i].col;
-        for (int col = 0; col < 3; ++col) {
-          double* v = values + c.run[i][col];
-          const int r0 = diagonal ? col : 0;
-          for (int r = r0; r < 3; ++r) v[r - r0] += M.a[r][col];
-        }
+        for (int col = 0; col < 3; ++col)
+          AddRun(values + c.run[i][col], M, col, diagonal ? col : 0);
       }
     } else {
       for (int i = 0; i < m; ++i) AddBlock(pattern, values, nb[i], M);

@@ -427,12 +427,10 @@ void BandedLdlt::FillScaled(PatternView lower, const double* v, const double* s,
     // A chain's column: vector q holds rows j+1+4q .. j+4+4q, the lanes past the run m masked
     // (a masked-off lane is read as 0 and never faults, past the arrays' ends too), the column
     // stored whole (aligned: b_ a multiple of 4). The same products, in the same order, as off.
-    const int* outer = lower.outer;
-    const int* inner = lower.inner;
     const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
     for (int j = 0; j < n_; ++j) {
-      const int begin = outer[j], end = outer[j + 1], m = end - begin - 1;
-      if (!(m >= 0 && m <= pattern_b_ && inner[begin] == j && inner[end - 1] == j + m)) {
+      const int begin = lower.outer[j], m = ChainRun(lower, j);
+      if (m < 0) {
         FillColumn(lower, j, off, diagonal);
         continue;
       }

@@ -4,13 +4,12 @@
 // chain order, where the pattern of models/tangent_model.h is banded (half bandwidth 11 for a
 // chain of beams: two nodes of six coordinates per element; stored as 12, StoredBand).
 // Entries past Analyze's half bandwidth are refused (std::invalid_argument), whatever the
-// stored band. A sparse
-// LDL^T in the natural order has no fill outside the band either, and without pivoting the same
-// inertia (Sylvester: the signs of D); n b^2 flops, on contiguous columns. With AVX2 and FMA, bands
-// of 4 to 24 run vectorised kernels (banded_ldlt.cc): the factor is the generic loops' operations
-// in their order, each update one fused multiply-add (bit for bit the generic code's where the
-// compiler contracts its a - b * c into an FMA, as the Release build does), and the back
-// substitution sums in another order (a few ulps).
+// stored band. A sparse LDL^T in the natural order has no fill outside the band either, and without
+// pivoting the same inertia (Sylvester: the signs of D); n b^2 flops, on contiguous columns. With
+// AVX2 and FMA, bands of 4 to 24 run vectorised kernels (banded_ldlt.cc): the factor is the generic
+// loops' operations in their order, each update one fused multiply-add (bit for bit the generic
+// code's where the compiler contracts its a - b * c into an FMA, as the Release build does), and
+// the back substitution sums in another order (a few ulps).
 #pragma once
 
 #include <algorithm>
@@ -61,6 +60,13 @@ class BandedLdlt {
   // Column j of Fill.
   template <typename Off, typename Diagonal>
   void FillColumn(PatternView lower, int j, Off&& off, Diagonal&& diagonal);
+  // m if column j of `lower` is a chain's, (j, j) then rows j+1 .. j+m inside the analysed
+  // band (models/sparsity_pattern.h ColumnSlots: one run from the diagonal); else -1.
+  int ChainRun(PatternView lower, int j) const {
+    const ColumnSlots slot(lower, j);
+    const int m = slot.end - slot.begin - 1;
+    return slot.consecutive && slot.first == j && m <= pattern_b_ ? m : -1;
+  }
 
   int n_ = 0, pattern_b_ = 0, b_ = 0;  // b_ = StoredBand(pattern_b_)
   // Column j holds L(j+1 .. j+b_, j) at band_[j * b_ + (i - j - 1)] (zero past the pattern's
@@ -78,8 +84,8 @@ void BandedLdlt::Fill(PatternView lower, Off&& off, Diagonal&& diagonal) {
 template <typename Off, typename Diagonal>
 void BandedLdlt::FillColumn(PatternView lower, int j, Off&& off, Diagonal&& diagonal) {
   double* col = band_.data() + static_cast<size_t>(j) * b_;
-  const int begin = lower.outer[j], end = lower.outer[j + 1], m = end - begin - 1;
-  if (m >= 0 && m <= pattern_b_ && lower.inner[begin] == j && lower.inner[end - 1] == j + m) {
+  const int begin = lower.outer[j], end = lower.outer[j + 1], m = ChainRun(lower, j);
+  if (m >= 0) {
     // (j, j), then rows j+1 .. j+m (sorted, hence all of them): a run the compiler vectorises.
     d_[j] = diagonal(begin, j);
     // ivdep: off reads no band entry (the contract); without it the vectorised loop tests

@@ -110,10 +110,9 @@ Step Subproblem(const Linearisation& l, const VecX& scale, const VecX& w, double
       // z = (H + lambda W)^-1 W p, one more solve with the same factor.
       const double target = 0.75 * radius;
       if (std::isfinite(hi) && hi <= lo * 1.0001) break;  // the bracket closed: no shift needed
-      wp = w.cwiseProduct(p);
-      for (int i : l.held) wp[i] = 0;
+      wp = w.cwiseProduct(p);  // held coordinates: p and so W p are 0 there
       f->SolveScaledRaw(wp, &z);
-      const double pwz = p.dot(w.cwiseProduct(z));
+      const double pwz = wp.dot(z);
       if (pwz > 0 && std::isfinite(pwz)) newton = lambda + (n * n / pwz) * (n - target) / target;
     }
     if (std::isfinite(hi) && hi <= lo * 1.0001) break;
